@@ -1,0 +1,1 @@
+//! Runs a validated job: scene -> draw -> render -> output.

@@ -1,0 +1,226 @@
+//! Frame state -> [`DrawList`]: what a frame shows, as plain data with no GPU in it, so that it
+//! can be built and tested anywhere. The renderer ([`crate::render`]) is the only consumer.
+//!
+//! Coordinates: 3D scenes are in world units, z up, right-handed. The overlay is in pixels with
+//! the origin at the top-left corner of the image, y down. Colours are sRGB (as they appear on
+//! screen) in [0, 1] with straight alpha; alpha < 1 makes a shape translucent.
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
+//! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
+
+pub mod primitives;
+pub mod text;
+
+use nalgebra::{Matrix4, Point3, Vector3};
+
+/// sRGB colour with straight alpha, each channel in [0, 1].
+pub type Color = [f32; 4];
+
+/// The axis colours of every frame triad: x red, y green, z blue.
+pub const AXIS_COLORS: [Color; 3] = [
+    [0.86, 0.15, 0.15, 1.0],
+    [0.10, 0.62, 0.20, 1.0],
+    [0.12, 0.32, 0.88, 1.0],
+];
+
+/// An axis-aligned rectangle in pixels, top-left origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rect {
+    pub x: f32,
+    pub y: f32,
+    pub w: f32,
+    pub h: f32,
+}
+
+impl Rect {
+    pub fn new(x: f32, y: f32, w: f32, h: f32) -> Self {
+        Rect { x, y, w, h }
+    }
+}
+
+/// A perspective camera looking from `eye` at `target`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: Point3<f32>,
+    pub target: Point3<f32>,
+    pub up: Vector3<f32>,
+    /// Vertical field of view in degrees.
+    pub fov_y_deg: f32,
+}
+
+impl Camera {
+    /// A camera on a sphere of radius `distance` around `target` (z up): `azimuth_deg` is measured
+    /// in the x-y plane from +x towards +y, `elevation_deg` above that plane.
+    pub fn orbit(
+        target: Point3<f32>,
+        distance: f32,
+        azimuth_deg: f32,
+        elevation_deg: f32,
+        fov_y_deg: f32,
+    ) -> Self {
+        let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+        let dir = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
+        Camera {
+            eye: target + dir * distance,
+            target,
+            up: Vector3::z(),
+            fov_y_deg,
+        }
+    }
+}
+
+/// The unit shapes the renderer has meshes for. Each is defined in its own local frame:
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shape {
+    /// Radius 1, from z = 0 to z = 1.
+    Cylinder,
+    /// Base of radius 1 at z = 0, apex at z = 1.
+    Cone,
+    /// Radius 1, centred at the origin.
+    Sphere,
+    /// The cube [-1, 1]^3.
+    Cube,
+    /// A bone: an octahedron from (0, 0, 0) to (0, 0, 1) whose widest square section, of
+    /// half-width 1 in x and y, lies at z = 0.2.
+    Bone,
+}
+
+/// One placed shape: `transform` maps the unit shape's frame into the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshInstance {
+    pub shape: Shape,
+    pub transform: Matrix4<f32>,
+    pub color: Color,
+}
+
+/// A thick 3D polyline drawn as geometry with round caps and joins, `radius` in world units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tube {
+    pub points: Vec<Point3<f32>>,
+    pub radius: f32,
+    pub color: Color,
+}
+
+/// One 3D view: a camera looking at meshes and tubes, drawn into `viewport`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene3d {
+    pub viewport: Rect,
+    pub camera: Camera,
+    /// Filled behind the scene inside the viewport; `None` keeps the image background.
+    pub background: Option<Color>,
+    pub meshes: Vec<MeshInstance>,
+    pub tubes: Vec<Tube>,
+}
+
+impl Scene3d {
+    pub fn new(viewport: Rect, camera: Camera) -> Self {
+        Scene3d {
+            viewport,
+            camera,
+            background: None,
+            meshes: Vec::new(),
+            tubes: Vec::new(),
+        }
+    }
+}
+
+/// A thick 2D polyline in pixels with round caps and joins, `width` in pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Polyline2d {
+    pub points: Vec<[f32; 2]>,
+    pub width: f32,
+    pub color: Color,
+}
+
+/// Which point of a label's box `Label::pos` names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Anchor {
+    TopLeft,
+    TopCenter,
+    TopRight,
+    CenterLeft,
+    Center,
+    CenterRight,
+    BottomLeft,
+    BottomCenter,
+    BottomRight,
+}
+
+/// Font weight of a label.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Weight {
+    Regular,
+    Bold,
+}
+
+/// A line of text in pixels. The box is the advance width by the font's line height
+/// (ascent - descent) at `size_px`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    pub text: String,
+    pub pos: [f32; 2],
+    pub anchor: Anchor,
+    pub size_px: f32,
+    pub weight: Weight,
+    pub color: Color,
+}
+
+/// The 2D layer drawn over every 3D scene, in painter's order: rectangles, then lines, then text.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Overlay {
+    pub rects: Vec<(Rect, Color)>,
+    pub lines: Vec<Polyline2d>,
+    pub labels: Vec<Label>,
+}
+
+impl Overlay {
+    /// Adds a label.
+    pub fn text(
+        &mut self,
+        text: impl Into<String>,
+        pos: [f32; 2],
+        anchor: Anchor,
+        size_px: f32,
+        weight: Weight,
+        color: Color,
+    ) {
+        self.labels.push(Label {
+            text: text.into(),
+            pos,
+            anchor,
+            size_px,
+            weight,
+            color,
+        });
+    }
+
+    /// Adds a polyline.
+    pub fn line(&mut self, points: Vec<[f32; 2]>, width: f32, color: Color) {
+        self.lines.push(Polyline2d { points, width, color });
+    }
+}
+
+/// Everything one frame shows: the image size, its background, 3D scenes (each in its own
+/// viewport), and a 2D overlay on top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawList {
+    pub width: u32,
+    pub height: u32,
+    pub background: Color,
+    pub scenes: Vec<Scene3d>,
+    pub overlay: Overlay,
+}
+
+impl DrawList {
+    pub fn new(width: u32, height: u32, background: Color) -> Self {
+        DrawList {
+            width,
+            height,
+            background,
+            scenes: Vec::new(),
+            overlay: Overlay::default(),
+        }
+    }
+}

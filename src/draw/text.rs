@@ -1,0 +1,92 @@
+//! Text: the shipped font (DejaVu Sans from the `dejavu` crate, never a system font), its
+//! metrics, and the layout of a label into positioned glyphs. Rasterisation is the renderer's.
+
+use super::{Anchor, Label, Weight};
+use ab_glyph::{Font as _, FontRef, GlyphId, ScaleFont as _};
+use std::sync::OnceLock;
+
+/// The font of a weight, parsed once.
+pub fn font(weight: Weight) -> &'static FontRef<'static> {
+    static REGULAR: OnceLock<FontRef<'static>> = OnceLock::new();
+    static BOLD: OnceLock<FontRef<'static>> = OnceLock::new();
+    let (cell, bytes) = match weight {
+        Weight::Regular => (&REGULAR, dejavu::sans::regular()),
+        Weight::Bold => (&BOLD, dejavu::sans::bold()),
+    };
+    cell.get_or_init(|| {
+        FontRef::try_from_slice(bytes).expect("the DejaVu font shipped by the dejavu crate parses")
+    })
+}
+
+/// A glyph placed on the pixel grid: `origin` is its pen position on the baseline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedGlyph {
+    pub id: GlyphId,
+    pub origin: [f32; 2],
+}
+
+/// Width and height in pixels of `text` at `size_px`: the sum of advances (with kerning) and the
+/// line height ascent - descent.
+pub fn measure(text: &str, size_px: f32, weight: Weight) -> [f32; 2] {
+    let f = font(weight).as_scaled(size_px);
+    let mut w = 0.0;
+    let mut prev: Option<GlyphId> = None;
+    for ch in text.chars() {
+        let id = f.glyph_id(ch);
+        if let Some(p) = prev {
+            w += f.kern(p, id);
+        }
+        w += f.h_advance(id);
+        prev = Some(id);
+    }
+    [w, f.ascent() - f.descent()]
+}
+
+/// The glyphs of a label at their pen positions in image pixels, honouring its anchor.
+pub fn layout(label: &Label) -> Vec<PlacedGlyph> {
+    let f = font(label.weight).as_scaled(label.size_px);
+    let [w, h] = measure(&label.text, label.size_px, label.weight);
+    let (fx, fy) = match label.anchor {
+        Anchor::TopLeft => (0.0, 0.0),
+        Anchor::TopCenter => (0.5, 0.0),
+        Anchor::TopRight => (1.0, 0.0),
+        Anchor::CenterLeft => (0.0, 0.5),
+        Anchor::Center => (0.5, 0.5),
+        Anchor::CenterRight => (1.0, 0.5),
+        Anchor::BottomLeft => (0.0, 1.0),
+        Anchor::BottomCenter => (0.5, 1.0),
+        Anchor::BottomRight => (1.0, 1.0),
+    };
+    let mut x = label.pos[0] - fx * w;
+    let baseline = label.pos[1] - fy * h + f.ascent();
+    let mut out = Vec::with_capacity(label.text.len());
+    let mut prev: Option<GlyphId> = None;
+    for ch in label.text.chars() {
+        let id = f.glyph_id(ch);
+        if let Some(p) = prev {
+            x += f.kern(p, id);
+        }
+        out.push(PlacedGlyph {
+            id,
+            origin: [x, baseline],
+        });
+        x += f.h_advance(id);
+        prev = Some(id);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn longer_text_is_wider_and_greek_has_glyphs() {
+        let a = measure("slerp", 16.0, Weight::Regular);
+        let b = measure("slerp slerp", 16.0, Weight::Regular);
+        assert!(b[0] > 1.9 * a[0] && a[1] > 16.0 && a[1] < 24.0);
+        for ch in "λθωπ°·√‖".chars() {
+            assert_ne!(font(Weight::Regular).glyph_id(ch).0, 0, "no glyph for {ch}");
+        }
+    }
+}

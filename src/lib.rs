@@ -1,0 +1,37 @@
+//! # so3anim
+//!
+//! A headless animation generator for the mathematics of rotations and kinematic chains:
+//! interpolation on SO(3), inverse kinematics, rotation averaging, drawn offscreen with wgpu
+//! and written as PNG frame sequences with a `manifest.json` of every number drawn.
+//!
+//! Data flows one way; each module imports only from the ones listed before it:
+//!
+//! | module     | role |
+//! |------------|------|
+//! | [`error`]  | the error type and its exit codes (2 bad input / environment, 1 check failed) |
+//! | [`so3`]    | rotations: hat/vee, exp/log, Euler angles, quaternions, projection, interpolation, metrics, averaging |
+//! | [`se3`]    | twists and rigid transforms |
+//! | [`chain`]  | kinematic chains, forward kinematics, Jacobians, IK solvers with traces |
+//! | [`scene`]  | what an animation is: parameters -> sequence of frame states + manifest |
+//! | [`draw`]   | frame state -> [`draw::DrawList`] (plain data: meshes, tubes, labels, plots); no GPU |
+//! | [`render`] | headless wgpu device, pipelines, offscreen targets, readback: the only GPU code |
+//! | [`output`] | PNG writing, manifest, contact sheet, image comparison |
+//! | [`app`]    | runs a validated job: scene -> draw -> render -> output |
+//! | [`cli`]    | command-line arguments -> validated jobs |
+//!
+//! Conventions: right-handed frames, axis colours x red, y green, z blue; Euler angles are
+//! R = Rx(alpha) Ry(beta) Rz(gamma) (intrinsic X-Y-Z); angle-axis vectors in radians;
+//! quaternions (w, x, y, z); matrices in files row-major.
+
+pub mod app;
+pub mod chain;
+pub mod cli;
+pub mod draw;
+pub mod error;
+pub mod output;
+pub mod render;
+pub mod scene;
+pub mod se3;
+pub mod so3;
+
+pub use error::{Error, Result};

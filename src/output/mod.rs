@@ -1,0 +1,1 @@
+//! PNG writing, manifest, contact sheet, image comparison.

@@ -1,0 +1,1 @@
+//! The headless wgpu renderer: the only module that touches the GPU.

@@ -1,0 +1,1 @@
+//! What an animation is: parameters -> a sequence of frame states and a manifest.

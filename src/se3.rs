@@ -1,0 +1,1 @@
+//! Twists and rigid transforms (SE(3)).
