@@ -155,8 +155,8 @@ pub enum Weight {
     Bold,
 }
 
-/// A line of text in pixels. The box is the advance width by the font's line height
-/// (ascent - descent) at `size_px`.
+/// A line of text in pixels. `size_px` is the font's line height (ascent - descent), about
+/// 1.16 times its em size for DejaVu Sans; the box is the advance width by that height.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Label {
     pub text: String,

@@ -84,7 +84,8 @@ mod tests {
     fn longer_text_is_wider_and_greek_has_glyphs() {
         let a = measure("slerp", 16.0, Weight::Regular);
         let b = measure("slerp slerp", 16.0, Weight::Regular);
-        assert!(b[0] > 1.9 * a[0] && a[1] > 16.0 && a[1] < 24.0);
+        assert!(b[0] > 1.9 * a[0]);
+        assert!((a[1] - 16.0).abs() < 1e-3, "line height is the pixel size: {}", a[1]);
         for ch in "λθωπ°·√‖".chars() {
             assert_ne!(font(Weight::Regular).glyph_id(ch).0, 0, "no glyph for {ch}");
         }

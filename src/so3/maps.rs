@@ -178,8 +178,9 @@ mod tests {
 
     #[test]
     fn log_at_pi_chooses_the_positive_largest_component() {
-        let w = Vector3::new(0.0, -std::f64::consts::PI, 0.0);
-        let back = log(&exp(&w));
+        // A half turn about y, exact: the skew part is exactly zero, so the sign rule decides.
+        let r = Rotation3::from_matrix_unchecked(Matrix3::from_diagonal(&Vector3::new(-1.0, 1.0, -1.0)));
+        let back = log(&r);
         assert!((back - Vector3::new(0.0, std::f64::consts::PI, 0.0)).norm() < 1e-12);
     }
 }
