@@ -1,1 +1,19 @@
-fn main() {}
+//! The `so3anim` binary: parse the arguments, run the job, map errors to exit codes
+//! (0 success, 1 a comparison or check failed, 2 bad input or environment).
+
+use clap::Parser;
+
+fn main() {
+    // A panic is a bug in so3anim, never the user's fault: say so in one line, no backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("so3anim: internal error ({info}); please report it with the command line that caused it");
+    }));
+    let cli = match so3anim::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => e.exit(), // --help/--version exit 0, usage errors exit 2
+    };
+    if let Err(e) = cli.into_job().and_then(so3anim::app::run) {
+        eprintln!("so3anim: {e}");
+        std::process::exit(e.exit_code());
+    }
+}

@@ -10,7 +10,10 @@
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod interp;
+pub mod plot;
 pub mod primitives;
+pub mod style;
 pub mod text;
 
 use nalgebra::{Matrix4, Point3, Vector3};

@@ -1,1 +1,27 @@
-//! What an animation is: parameters -> a sequence of frame states and a manifest.
+//! What an animation is: validated parameters -> a sequence of frame states and a manifest of
+//! every number drawn. No drawing and no IO here: [`crate::draw`] turns a frame state into a
+//! DrawList, [`crate::output`] writes the manifest this module serialises.
+//!
+//! | file | animation |
+//! |------|-----------|
+//! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
+
+pub mod interp;
+
+use nalgebra::{Matrix3, Rotation3};
+
+/// A rotation matrix as the manifest stores it: row-major nested arrays, `m[row][col]`.
+pub fn row_major(r: &Rotation3<f64>) -> [[f64; 3]; 3] {
+    matrix_row_major(r.matrix())
+}
+
+/// Any 3x3 matrix as row-major nested arrays, `m[row][col]`.
+pub fn matrix_row_major(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
+}
+
+/// The curve parameter of frame `index` out of `count`: evenly spaced from 0 to 1, both ends
+/// included (a single frame shows l = 0).
+pub fn frame_lambda(index: usize, count: usize) -> f64 {
+    if count <= 1 { 0.0 } else { index as f64 / (count - 1) as f64 }
+}

@@ -1,1 +1,0 @@
-//! Runs a validated job: scene -> draw -> render -> output.

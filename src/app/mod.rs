@@ -1,0 +1,152 @@
+//! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
+//! stages together; each function here reads as the recipe of one command.
+
+use crate::cli::{InterpJob, Job, OutputOptions};
+use crate::draw::DrawList;
+use crate::output::contact_sheet::ContactSheet;
+use crate::output::manifest::write_json_atomic;
+use crate::output::png::FrameWriter;
+use crate::render::{Renderer, RendererOptions};
+use crate::scene::interp::InterpScene;
+use crate::so3::interp::Method;
+use crate::{Error, Result};
+use serde::Serialize;
+use std::io::IsTerminal;
+use std::path::Path;
+
+/// Holds what outlives one animation: the renderer, opened on first use and reused by every
+/// animation of a gallery.
+#[derive(Default)]
+pub struct Session {
+    renderer: Option<Renderer>,
+}
+
+impl Session {
+    /// The renderer for `out`, opened on first use; checks the image size against the adapter.
+    fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
+        if self.renderer.is_none() {
+            let opts = RendererOptions { adapter: out.adapter.clone(), msaa: None };
+            self.renderer = Some(Renderer::new(&opts)?);
+        }
+        let renderer = self.renderer.as_mut().expect("renderer opened above");
+        let max = renderer.max_image_size();
+        if out.width > max || out.height > max {
+            return Err(Error::input(format!(
+                "--size {}x{}: the adapter {} draws images of at most {max}x{max} pixels",
+                out.width,
+                out.height,
+                renderer.adapter().name
+            )));
+        }
+        Ok(renderer)
+    }
+
+    /// Writes one animation into `out.dir`: the frames `frame_0000.png ...` (unless
+    /// `--data-only`), `contact_sheet.png`, and last `manifest.json`, every file under a
+    /// temporary name first. Frames left from an earlier, longer run are removed.
+    pub fn animate<M: Serialize>(
+        &mut self,
+        out: &OutputOptions,
+        manifest: &M,
+        draw: impl Fn(usize) -> DrawList,
+    ) -> Result<()> {
+        std::fs::create_dir_all(&out.dir).map_err(|e| {
+            Error::env(format!("cannot create the output folder {}: {e}; pass a writable --out", out.dir.display()))
+        })?;
+        if !out.data_only {
+            let frames = out.frames;
+            let renderer = self.renderer(out)?;
+            let writer = FrameWriter::new(&out.dir, encoder_threads())?;
+            let mut sheet = ContactSheet::new(frames, out.width, out.height);
+            let progress = progress_bar(out, frames as u64);
+            renderer.render_sequence(frames, draw, |i, image| {
+                sheet.offer(i, &image);
+                writer.submit(i, image)?;
+                progress.inc(1);
+                Ok(())
+            })?;
+            writer.finish()?;
+            progress.finish_and_clear();
+            crate::output::png::write_png_atomic(&out.dir.join("contact_sheet.png"), &sheet.into_image())?;
+            remove_stale_frames(&out.dir, frames)?;
+        }
+        write_json_atomic(&out.dir.join("manifest.json"), manifest)?;
+        if !out.quiet {
+            eprintln!("so3anim: wrote {}", out.dir.display());
+        }
+        Ok(())
+    }
+}
+
+/// PNG encoder threads: one per core beyond the rendering thread, at least one.
+fn encoder_threads() -> usize {
+    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(2).clamp(2, 8) - 1
+}
+
+fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {
+    if out.quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    let style = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style.progress_chars("=> "));
+    bar.set_message(out.dir.display().to_string());
+    bar
+}
+
+/// Removes `frame_NNNN.png` files with NNNN >= `count` left by an earlier run.
+fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let index = name
+            .to_str()
+            .and_then(|n| n.strip_prefix("frame_"))
+            .and_then(|n| n.strip_suffix(".png"))
+            .and_then(|n| n.parse::<usize>().ok());
+        if index.is_some_and(|i| i >= count) {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
+/// Runs a job to completion.
+pub fn run(job: Job) -> Result<()> {
+    let mut session = Session::default();
+    match job {
+        Job::Gallery(out) => gallery(&mut session, &out),
+        Job::Interp(job) => interp(&mut session, &job, "interp"),
+        Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
+    }
+}
+
+/// An interpolation comparison or a winding animation.
+pub fn interp(session: &mut Session, job: &InterpJob, mode: &'static str) -> Result<()> {
+    let out = &job.output;
+    let scene = InterpScene::new(job.from, job.to, &job.methods, out.frames);
+    let manifest = scene.manifest(mode, (out.width, out.height));
+    session.animate(out, &manifest, |i| crate::draw::interp::draw_frame(&scene, i, out.width, out.height))
+}
+
+/// The default gallery: one folder per example under `out.dir`.
+pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
+    let sub = |name: &str| OutputOptions { dir: out.dir.join(name), ..out.clone() };
+    let e = |a: f64, b: f64, g: f64| crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians());
+    let comparison = InterpJob {
+        from: e(0.0, 0.0, 0.0),
+        to: e(20.0, 80.0, 130.0),
+        methods: vec![Method::Slerp, Method::Euler, Method::AxisAngle, Method::Matrix, Method::Nlerp],
+        output: sub("interp"),
+    };
+    interp(session, &comparison, "interp")?;
+    let winding = InterpJob {
+        from: e(0.0, 0.0, 0.0),
+        to: e(0.0, 0.0, 120.0),
+        methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
+        output: sub("winding"),
+    };
+    interp(session, &winding, "winding")?;
+    Ok(())
+}

@@ -1,1 +1,0 @@
-//! Command-line arguments -> validated jobs.

@@ -1,0 +1,170 @@
+//! Command-line arguments -> validated jobs. Raw clap structs stay in this module; what leaves
+//! it ([`Job`]) has every value checked, so the rest of the crate never re-validates input.
+
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`values`] | parsers of argument values: ROT, WxH, method lists |
+
+pub mod values;
+
+use crate::so3::interp::Method;
+use crate::{Error, Result};
+use clap::{Args, Parser, Subcommand};
+use nalgebra::Rotation3;
+use std::path::PathBuf;
+use values::{parse_methods, parse_rotation, parse_size};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "so3anim",
+    version,
+    about = "Headless animations of rotations and kinematic chains, as PNG frame sequences",
+    after_help = "ROT is one of: euler:A,B,G (degrees, R = Rx(A) Ry(B) Rz(G)), rotvec:WX,WY,WZ (radians), \
+                  axis-angle:X,Y,Z,DEG, quat:W,X,Y,Z, matrix:R00,R01,...,R22 (row-major).\n\
+                  With no command, renders the default gallery into ./out."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    #[command(flatten)]
+    pub common: CommonArgs,
+}
+
+/// Options every rendering command takes.
+#[derive(Args, Debug, Clone)]
+pub struct CommonArgs {
+    /// Number of frames to render (default depends on the command).
+    #[arg(long, global = true)]
+    pub frames: Option<usize>,
+    /// Image size as WIDTHxHEIGHT, e.g. 1280x720.
+    #[arg(long, global = true, default_value = "1280x720")]
+    pub size: String,
+    /// Output folder (default: out/<command>).
+    #[arg(long, global = true)]
+    pub out: Option<PathBuf>,
+    /// Compute and write manifest.json only; open no GPU.
+    #[arg(long, global = true)]
+    pub data_only: bool,
+    /// No progress bar or summary on stderr.
+    #[arg(long, global = true)]
+    pub quiet: bool,
+    /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
+    #[arg(long, global = true)]
+    pub adapter: Option<String>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Compare interpolation methods between two rotations, one panel per method.
+    Interp {
+        #[arg(long)]
+        from: String,
+        #[arg(long)]
+        to: String,
+        /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
+        #[arg(long, default_value = "slerp,euler,axis-angle,matrix,nlerp")]
+        methods: String,
+        /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
+        #[arg(long)]
+        project: bool,
+    },
+    /// The geodesic from R1 that passes N times through R2 and R1 before ending in R2.
+    Winding {
+        #[arg(long)]
+        from: String,
+        #[arg(long)]
+        to: String,
+        #[arg(long, default_value_t = 1)]
+        turns: u32,
+        #[arg(long)]
+        project: bool,
+    },
+    /// Render the default gallery (the same as no command).
+    Gallery,
+}
+
+/// Where and how an animation is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutputOptions {
+    pub dir: PathBuf,
+    pub frames: usize,
+    pub width: u32,
+    pub height: u32,
+    pub data_only: bool,
+    pub quiet: bool,
+    pub adapter: Option<String>,
+}
+
+/// An interpolation comparison (also the winding animation, with `winding_turns`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct InterpJob {
+    pub from: Rotation3<f64>,
+    pub to: Rotation3<f64>,
+    pub methods: Vec<Method>,
+    pub output: OutputOptions,
+}
+
+/// A validated command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Job {
+    Gallery(OutputOptions),
+    Interp(InterpJob),
+    Winding { job: InterpJob, turns: u32 },
+}
+
+/// Default frame count of an animation when `--frames` is not given.
+pub const DEFAULT_FRAMES: usize = 90;
+
+impl Cli {
+    /// Checks every value and turns the arguments into a [`Job`].
+    pub fn into_job(self) -> Result<Job> {
+        let common = self.common;
+        let output = |default_dir: &str| output_options(&common, default_dir);
+        match self.command {
+            None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
+            Some(Command::Interp { from, to, methods, project }) => Ok(Job::Interp(InterpJob {
+                from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
+                to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
+                methods: parse_methods(&methods)?,
+                output: output("out/interp")?,
+            })),
+            Some(Command::Winding { from, to, turns, project }) => {
+                if turns > 20 {
+                    return Err(Error::input(format!(
+                        "--turns {turns} is more than 20 passes; a viewer cannot follow that many (use 0 to 20)"
+                    )));
+                }
+                let job = InterpJob {
+                    from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
+                    to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
+                    methods: vec![Method::Slerp, Method::Winding { turns }],
+                    output: output("out/winding")?,
+                };
+                Ok(Job::Winding { job, turns })
+            }
+        }
+    }
+}
+
+fn flag_error(flag: &str, e: Error) -> Error {
+    Error::input(format!("{flag}: {e}"))
+}
+
+fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOptions> {
+    let frames = common.frames.unwrap_or(DEFAULT_FRAMES);
+    if frames == 0 || frames > 100_000 {
+        return Err(Error::input(format!("--frames {frames}: give a frame count from 1 to 100000")));
+    }
+    let (width, height) = parse_size(&common.size)?;
+    Ok(OutputOptions {
+        dir: common.out.clone().unwrap_or_else(|| PathBuf::from(default_dir)),
+        frames,
+        width,
+        height,
+        data_only: common.data_only,
+        quiet: common.quiet,
+        adapter: common.adapter.clone().or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
+    })
+}
+

@@ -1,0 +1,122 @@
+//! Parsers of argument values: rotations (ROT), image sizes, method lists. Each returns a
+//! checked value or an [`Error::Input`] that says what was wrong and gives an example.
+
+use crate::so3::interp::Method;
+use crate::so3::{euler, project, quat};
+use crate::{Error, Result};
+use nalgebra::{Matrix3, Rotation3, Vector3};
+
+/// Largest ||M^T M - I||_F for which a `matrix:` rotation is accepted as given (then re-orthonormalised).
+pub const MATRIX_ORTHOGONALITY_TOLERANCE: f64 = 1e-6;
+
+/// Smallest image side the layouts can draw legibly.
+pub const MIN_IMAGE_SIDE: u32 = 64;
+
+/// Parses `WIDTHxHEIGHT`; each side from [`MIN_IMAGE_SIDE`] to 16384 (the adapter's own limit is
+/// checked when it is opened).
+pub fn parse_size(s: &str) -> Result<(u32, u32)> {
+    let bad = || Error::input(format!("--size {s:?}: expected WIDTHxHEIGHT, for example 1280x720"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    for side in [w, h] {
+        if !(MIN_IMAGE_SIDE..=16384).contains(&side) {
+            return Err(Error::input(format!(
+                "--size {s}: each side must be from {MIN_IMAGE_SIDE} to 16384 pixels"
+            )));
+        }
+    }
+    Ok((w, h))
+}
+
+/// Parses a comma-separated list of interpolation method names, rejecting repeats.
+pub fn parse_methods(s: &str) -> Result<Vec<Method>> {
+    let mut methods: Vec<Method> = Vec::new();
+    for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        let m: Method = name.parse().map_err(|e: Error| Error::input(format!("--methods: {e}")))?;
+        if methods.contains(&m) {
+            return Err(Error::input(format!("--methods: {name} is listed twice")));
+        }
+        methods.push(m);
+    }
+    if methods.is_empty() {
+        return Err(Error::input("--methods: give at least one method, e.g. slerp,euler"));
+    }
+    Ok(methods)
+}
+
+/// The comma-separated numbers after a ROT prefix, exactly `n` of them, all finite.
+fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = body.split(',').map(str::trim).collect();
+    if parts.len() != n {
+        return Err(Error::input(format!(
+            "{kind}: expects {n} comma-separated numbers, got {} ({kind}:{body}); for example {example}",
+            parts.len()
+        )));
+    }
+    parts
+        .iter()
+        .map(|p| match p.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(Error::input(format!("{kind}: {p:?} is not a finite number; for example {example}"))),
+        })
+        .collect()
+}
+
+/// Parses a ROT argument (see the crate docs for the forms). A `matrix:` must be a rotation
+/// within [`MATRIX_ORTHOGONALITY_TOLERANCE`]; with `project` any non-degenerate matrix is
+/// replaced by its nearest rotation.
+pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
+    let (kind, body) = s.split_once(':').ok_or_else(|| {
+        Error::input(format!(
+            "{s:?} is not a rotation; use euler:A,B,G (degrees), rotvec:WX,WY,WZ (radians), \
+             axis-angle:X,Y,Z,DEG, quat:W,X,Y,Z or matrix:R00,...,R22"
+        ))
+    })?;
+    match kind.trim() {
+        "euler" => {
+            let v = numbers("euler", body, 3, "euler:30,45,60")?;
+            Ok(euler::from_euler_xyz(v[0].to_radians(), v[1].to_radians(), v[2].to_radians()))
+        }
+        "rotvec" => {
+            let v = numbers("rotvec", body, 3, "rotvec:0,0,1.5708")?;
+            Ok(crate::so3::exp(&Vector3::new(v[0], v[1], v[2])))
+        }
+        "axis-angle" => {
+            let v = numbers("axis-angle", body, 4, "axis-angle:0,0,1,90")?;
+            let axis = Vector3::new(v[0], v[1], v[2]);
+            let norm = axis.norm();
+            if norm < 1e-12 {
+                return Err(Error::input("axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90"));
+            }
+            Ok(crate::so3::exp(&(axis * (v[3].to_radians() / norm))))
+        }
+        "quat" => {
+            let v = numbers("quat", body, 4, "quat:1,0,0,0")?;
+            quat::from_quaternion_wxyz([v[0], v[1], v[2], v[3]])
+                .map_err(|e| Error::input(format!("quat: {e}")))
+        }
+        "matrix" => {
+            let v = numbers("matrix", body, 9, "matrix:1,0,0,0,1,0,0,0,1")?;
+            let m = Matrix3::from_row_slice(&v);
+            let p = project::project_to_so3(&m);
+            let err = project::orthogonality_error(&m);
+            if p.degenerate {
+                return Err(Error::input(format!(
+                    "matrix: rank below 2 (singular values {:.3e}, {:.3e}, {:.3e}); no nearest rotation is defined",
+                    p.singular_values[0], p.singular_values[1], p.singular_values[2]
+                )));
+            }
+            if !project && (err > MATRIX_ORTHOGONALITY_TOLERANCE || m.determinant() < 0.0) {
+                return Err(Error::input(format!(
+                    "matrix: not a rotation: ||M^T M - I||_F = {err:.3e} (tolerance {MATRIX_ORTHOGONALITY_TOLERANCE:e}), \
+                     det = {:.6}; pass --project to use the nearest rotation",
+                    m.determinant()
+                )));
+            }
+            Ok(p.rotation)
+        }
+        other => Err(Error::input(format!(
+            "unknown rotation kind {other:?} in {s:?}; use euler, rotvec, axis-angle, quat or matrix"
+        ))),
+    }
+}

@@ -1,0 +1,204 @@
+//! The interpolation comparison layout (also used by the winding animation): a row of 3D panels,
+//! one per method, and below them two plots of every method's angular speed and deviation from
+//! the geodesic against l, with a cursor at the current l.
+//!
+//! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
+//! axis tips so far, an asymmetric body and the moving frame triad.
+
+use super::plot::{Plot, Series};
+use super::primitives::{oriented_body, sphere, triad, wire_sphere};
+use super::style::{self, Sizes, lighten, with_alpha};
+use super::{AXIS_COLORS, Anchor, Camera, DrawList, Rect, Scene3d, Shape, Tube, Weight};
+use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
+use crate::so3::interp::Method;
+use nalgebra::{Matrix3, Point3, Rotation3};
+
+/// The palette colour of a method (stable across runs and layouts).
+pub fn method_color(method: Method) -> super::Color {
+    let index = match method {
+        Method::Slerp => 0,
+        Method::Euler => 1,
+        Method::AxisAngle => 2,
+        Method::Matrix => 3,
+        Method::Nlerp => 4,
+        Method::QuatSlerp => 5,
+        Method::Winding { .. } => 6,
+        Method::LongWay => 7,
+    };
+    style::PALETTE[index]
+}
+
+fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
+    r.matrix().map(|v| v as f32)
+}
+
+/// A camera that frames the unit sphere with its axis arrows (radius about 1.2) in a viewport of
+/// the given aspect ratio, from a fixed three-quarter view.
+pub fn sphere_camera(aspect: f32) -> Camera {
+    let fov_y = 30.0_f32;
+    let half_y = (fov_y.to_radians() / 2.0).tan();
+    let half = half_y.min(half_y * aspect);
+    Camera::orbit(Point3::origin(), 1.22 / half, 32.0, 20.0, fov_y)
+}
+
+/// The unit sphere as a faint translucent shell with a few guide circles.
+pub fn unit_sphere_backdrop(scene: &mut Scene3d) {
+    scene.tubes.extend(wire_sphere(1.0, 3, 4, 0.0045, style::GUIDE));
+    scene.meshes.push(sphere(Point3::origin(), 1.0, with_alpha([0.70, 0.76, 0.86, 1.0], 0.10)));
+}
+
+/// Everything frame `index` of `scene` shows, at `width` x `height`.
+pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> DrawList {
+    let frame = scene.frame(index);
+    let s = Sizes::for_height(height);
+    let (w, h) = (width as f32, height as f32);
+    let mut list = DrawList::new(width, height, style::BACKGROUND);
+
+    let header_h = 40.0 * s.scale;
+    let winding = scene.curves.iter().any(|c| matches!(c.method, Method::Winding { .. }));
+    let title = if winding { "Winding: the geodesic that passes through R₂ and R₁ again" } else { "Interpolating between two rotations" };
+    list.overlay.text(title, [s.margin, header_h * 0.5], Anchor::CenterLeft, s.title, Weight::Bold, style::INK);
+    list.overlay.text(
+        format!("λ = {:.3}    θ(R₁, R₂) = {:.1}°", frame.lambda, scene.geodesic_angle().to_degrees()),
+        [w - s.margin, header_h * 0.5],
+        Anchor::CenterRight,
+        s.heading,
+        Weight::Regular,
+        style::INK,
+    );
+
+    let n = scene.curves.len().max(1);
+    let panel_w = ((w - s.margin) / n as f32 - s.margin).min(h * 0.62);
+    let row_w = n as f32 * (panel_w + s.margin) - s.margin;
+    let x0 = (w - row_w) * 0.5;
+    let panel_top = header_h;
+    let panel_h = (h * 0.56).min(panel_w * 1.45);
+    for (m, (curve, state)) in scene.curves.iter().zip(&frame.methods).enumerate() {
+        let rect = Rect::new(x0 + m as f32 * (panel_w + s.margin), panel_top, panel_w, panel_h);
+        method_panel(&mut list, scene, m, curve.method, state, &frame, rect, &s);
+    }
+
+    let plot_top = panel_top + panel_h + s.margin;
+    let plot_h = h - plot_top - s.margin;
+    let plot_w = (w - 3.0 * s.margin) / 2.0;
+    let speed_plot = plot_of(scene, &frame, Rect::new(s.margin, plot_top, plot_w, plot_h), PlotKind::Speed, &s);
+    let deviation_plot =
+        plot_of(scene, &frame, Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h), PlotKind::Deviation, &s);
+    speed_plot.draw(&mut list.overlay);
+    deviation_plot.draw(&mut list.overlay);
+    list
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum PlotKind {
+    Speed,
+    Deviation,
+}
+
+fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind, s: &Sizes) -> Plot {
+    let n = crate::scene::interp::DENSE_SAMPLES;
+    let series = scene
+        .curves
+        .iter()
+        .map(|c| {
+            let values = match kind {
+                PlotKind::Speed => &c.dense_speed,
+                PlotKind::Deviation => &c.dense_deviation,
+            };
+            let points = values
+                .iter()
+                .enumerate()
+                .map(|(k, v)| [k as f64 / n as f64, if kind == PlotKind::Deviation { v.to_degrees() } else { *v }])
+                .collect();
+            Series::new(c.method.label(), method_color(c.method), points)
+        })
+        .collect();
+    let (title, y_label) = match kind {
+        PlotKind::Speed => ("Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h", "rad per unit λ"),
+        PlotKind::Deviation => ("Distance from the geodesic d(R(λ), SLERP(λ))", "degrees"),
+    };
+    let mut plot = Plot::new(rect, title, "λ", y_label, series);
+    plot.x_range = Some((0.0, 1.0));
+    plot.cursor_x = Some(frame.lambda);
+    plot.title_size = s.body;
+    plot.tick_size = s.small;
+    plot
+}
+
+#[allow(clippy::too_many_arguments)]
+fn method_panel(
+    list: &mut DrawList,
+    scene: &InterpScene,
+    m: usize,
+    method: Method,
+    state: &MethodState,
+    frame: &InterpFrame,
+    rect: Rect,
+    s: &Sizes,
+) {
+    let color = method_color(method);
+    let title_h = 30.0 * s.scale;
+    let info_h = 44.0 * s.scale;
+    // The overlay is drawn over the 3D scenes, so it fills only the strips around the viewport.
+    list.overlay.rects.push((Rect::new(rect.x, rect.y, rect.w, title_h), style::PANEL_BACKGROUND));
+    list.overlay.rects.push((Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h), style::PANEL_BACKGROUND));
+    list.overlay.rects.push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
+    list.overlay.text(
+        method.label(),
+        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
+        Anchor::Center,
+        s.heading,
+        Weight::Bold,
+        color,
+    );
+
+    let viewport = Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h);
+    let camera = sphere_camera(viewport.w / viewport.h);
+    let mut scene3d = Scene3d::new(viewport, camera);
+    scene3d.background = Some(style::PANEL_BACKGROUND);
+    unit_sphere_backdrop(&mut scene3d);
+    let r = to_f32(&state.rotation);
+    let origin = Point3::origin();
+    for (end, label) in [(&scene.from, "R₁"), (&scene.to, "R₂")] {
+        let e = to_f32(end);
+        scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
+        let tip = Point3::from(e.column(0).into_owned() * 1.12);
+        if let Some(p) = camera.project(&tip, &viewport) {
+            list.overlay.text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+        }
+    }
+    for axis in 0..3 {
+        let points: Vec<Point3<f32>> =
+            scene.trail(m, axis, frame.lambda).iter().map(|p| Point3::from(p.map(|v| v as f32))).collect();
+        scene3d.tubes.push(Tube { points, radius: 0.014, color: lighten(AXIS_COLORS[axis], 0.15) });
+        let tip = Point3::from(r.column(axis).into_owned());
+        scene3d.meshes.push(sphere(tip, 0.035, AXIS_COLORS[axis]));
+    }
+    scene3d.meshes.extend(oriented_body(origin, &r, 0.62, style::BODY));
+    scene3d.meshes.extend(triad(origin, &r, 1.0, 0.024, 1.0));
+    scene3d.meshes.push(sphere(origin, 0.05, style::INK));
+    debug_assert!(scene3d.meshes.iter().all(|mi| mi.shape != Shape::Bone));
+    list.scenes.push(scene3d);
+
+    let mut lines = vec![format!(
+        "speed {:.2} rad/λ   off geodesic {:.1}°",
+        state.angular_speed,
+        state.deviation.to_degrees()
+    )];
+    if let Some(det) = state.unprojected_determinant {
+        lines.push(format!("det((1-λ)R₁ + λR₂) = {det:.3} before projection"));
+    }
+    if let Some((r1, r2)) = state.passes {
+        lines.push(format!("passes through R₂: {r2}   through R₁: {r1}"));
+    }
+    for (k, line) in lines.iter().enumerate() {
+        list.overlay.text(
+            line.clone(),
+            [rect.x + rect.w * 0.5, rect.y + rect.h - info_h + (4.0 + 19.0 * k as f32) * s.scale],
+            Anchor::TopCenter,
+            s.small,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+    }
+}

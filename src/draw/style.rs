@@ -1,0 +1,57 @@
+//! The house style shared by every layout: background, ink, method colours, sizes scaled to
+//! the image height (designed at 1280x720).
+
+use super::Color;
+
+/// Image background: a warm off-white that prints well and reads on projectors.
+pub const BACKGROUND: Color = [0.972, 0.968, 0.955, 1.0];
+/// Background of 3D panels.
+pub const PANEL_BACKGROUND: Color = [1.0, 1.0, 1.0, 1.0];
+/// Main text colour.
+pub const INK: Color = [0.13, 0.14, 0.16, 1.0];
+/// Secondary text colour (values, captions).
+pub const MUTED_INK: Color = [0.38, 0.40, 0.44, 1.0];
+/// Wire sphere and grid lines.
+pub const GUIDE: Color = [0.78, 0.80, 0.84, 1.0];
+/// The oriented body.
+pub const BODY: Color = [0.93, 0.74, 0.30, 1.0];
+
+/// A qualitative palette (Tableau 10) for methods, solvers and series; indexed cyclically.
+pub const PALETTE: [Color; 8] = [
+    [0.122, 0.467, 0.706, 1.0],
+    [1.000, 0.498, 0.055, 1.0],
+    [0.173, 0.627, 0.173, 1.0],
+    [0.839, 0.153, 0.157, 1.0],
+    [0.580, 0.404, 0.741, 1.0],
+    [0.090, 0.745, 0.812, 1.0],
+    [0.549, 0.337, 0.294, 1.0],
+    [0.890, 0.467, 0.761, 1.0],
+];
+
+/// Pixel sizes for an image of height `h`, scaled from the 720-pixel design.
+#[derive(Clone, Copy, Debug)]
+pub struct Sizes {
+    pub scale: f32,
+    pub title: f32,
+    pub heading: f32,
+    pub body: f32,
+    pub small: f32,
+    pub margin: f32,
+}
+
+impl Sizes {
+    pub fn for_height(h: u32) -> Self {
+        let scale = (h as f32 / 720.0).max(0.25);
+        Sizes { scale, title: 24.0 * scale, heading: 19.0 * scale, body: 16.0 * scale, small: 13.5 * scale, margin: 12.0 * scale }
+    }
+}
+
+/// `c` with its alpha multiplied by `a`.
+pub fn with_alpha(c: Color, a: f32) -> Color {
+    [c[0], c[1], c[2], c[3] * a]
+}
+
+/// `c` mixed towards white by `t` in [0, 1].
+pub fn lighten(c: Color, t: f32) -> Color {
+    [c[0] + (1.0 - c[0]) * t, c[1] + (1.0 - c[1]) * t, c[2] + (1.0 - c[2]) * t, c[3]]
+}
