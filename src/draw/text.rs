@@ -85,7 +85,11 @@ mod tests {
         let a = measure("slerp", 16.0, Weight::Regular);
         let b = measure("slerp slerp", 16.0, Weight::Regular);
         assert!(b[0] > 1.9 * a[0]);
-        assert!((a[1] - 16.0).abs() < 1e-3, "line height is the pixel size: {}", a[1]);
+        assert!(
+            (a[1] - 16.0).abs() < 1e-3,
+            "line height is the pixel size: {}",
+            a[1]
+        );
         for ch in "λθωπ°·√‖".chars() {
             assert_ne!(font(Weight::Regular).glyph_id(ch).0, 0, "no glyph for {ch}");
         }

@@ -28,17 +28,22 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
-/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula, by series for small t.
-fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
-    if theta < SMALL_ANGLE {
-        let t2 = theta * theta;
-        (
-            1.0 - t2 / 6.0 * (1.0 - t2 / 20.0),
-            0.5 - t2 / 24.0 * (1.0 - t2 / 30.0),
-        )
+/// sin(x) / x, by its Taylor series below [`SMALL_ANGLE`] (where the quotient loses digits).
+pub fn sinc(x: f64) -> f64 {
+    if x.abs() < SMALL_ANGLE {
+        let x2 = x * x;
+        1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)
     } else {
-        (theta.sin() / theta, (1.0 - theta.cos()) / (theta * theta))
+        x.sin() / x
     }
+}
+
+/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula. The second is computed
+/// as sinc(t / 2)^2 / 2 = 2 sin^2(t / 2) / t^2, which has no cancellation at any t (1 - cos t
+/// loses all digits as t -> 0).
+fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
+    let half = sinc(0.5 * theta);
+    (sinc(theta), 0.5 * half * half)
 }
 
 /// exp: so(3) -> SO(3) by Rodrigues' formula, for an angle-axis vector `w` (|w| = angle, rad):
@@ -48,6 +53,7 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
 /// ```
 ///
 /// Accurate to machine precision for every `w`, including `w = 0` (series below [`SMALL_ANGLE`]).
+/// Any |w| is accepted (angles beyond pi wrap around, exp is not injective).
 pub fn exp(w: &Vector3<f64>) -> Rotation3<f64> {
     let (a, b) = rodrigues_coefficients(w.norm());
     let k = hat(w);
@@ -64,17 +70,47 @@ pub fn angle(r: &Rotation3<f64>) -> f64 {
     s.atan2(c.clamp(-1.0, 1.0))
 }
 
+/// A rotation whose skew part |vee(R - R^T) / 2| = sin(theta) is at most this, with theta near
+/// pi, is taken as an exact half turn by [`log`]: the sign of sin(theta) n is then rounding
+/// noise (each entry of a computed rotation carries ~1e-16 of error), so the axis sign is chosen
+/// by the deterministic rule instead. This treats angles within ~1.8e-15 rad of pi as pi.
+pub const HALF_TURN_TIE: f64 = 8.0 * f64::EPSILON;
+
+/// The sign rule for an axis `n` of a half turn, where n and -n give the same rotation: the
+/// component of largest magnitude is made positive (ties: the first such component). Returns
+/// `n` or `-n`. [`log`] and the quaternion conversions both use it, so they agree.
+pub fn canonical_half_turn_axis(n: &Vector3<f64>) -> Vector3<f64> {
+    let k = largest_magnitude_index(n);
+    if n[k] < 0.0 { -n } else { *n }
+}
+
+/// The index of the component of largest magnitude (the first one on ties).
+fn largest_magnitude_index(v: &Vector3<f64>) -> usize {
+    let mut k = 0;
+    for i in 1..3 {
+        if v[i].abs() > v[k].abs() {
+            k = i;
+        }
+    }
+    k
+}
+
 /// log: SO(3) -> so(3), the principal logarithm as an angle-axis vector with |w| in [0, pi]:
 ///
 /// ```text
-/// log(R) = theta / (2 sin theta) vee(R - R^T),   theta = arccos((trace R - 1) / 2)
+/// log(R) = theta / (2 sin theta) vee(R - R^T),   theta = atan2(|vee(R - R^T)| / 2, (trace R - 1) / 2)
 /// ```
 ///
-/// That formula breaks down near theta = pi, where sin theta -> 0: there the axis is recovered
-/// from the symmetric part, (R + R^T) / 2 - cos(theta) I = (1 - cos theta) n n^T, using its
-/// largest diagonal entry, and its sign from the skew part. At exactly theta = pi both n and -n
-/// are logarithms; the choice is deterministic: the component of largest magnitude is positive.
-/// Near the identity a series replaces theta / sin theta.
+/// That formula breaks down near theta = pi, where sin theta -> 0. For theta > 2 pi / 3 the axis
+/// is recovered from the symmetric part, (R + R^T) / 2 - cos(theta) I = (1 - cos theta) n n^T,
+/// using its largest diagonal entry (well conditioned there), and its sign from the skew part.
+/// At a half turn (sin theta <= [`HALF_TURN_TIE`]) both n pi and -n pi are logarithms; the
+/// choice is [`canonical_half_turn_axis`]: the component of largest magnitude is positive.
+/// Near the identity (theta < [`SMALL_ANGLE`]) a series replaces theta / sin theta.
+///
+/// Accuracy: |log(exp(w)) - w| ~ 1e-16 for |w| away from pi; at |w| = pi - d the axis is
+/// recovered to ~1e-16 and the angle to ~1e-16 as well (atan2 of both parts), so the round trip
+/// stays below 1e-12 down to d ~ 1e-15.
 pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
     let m = r.matrix();
     let skew = vee(m); // sin(theta) n
@@ -92,9 +128,8 @@ pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
     // theta > 2 pi / 3: axis from the symmetric part, which is well conditioned here.
     let sym = (m + m.transpose()) * 0.5 - Matrix3::identity() * c;
     let one_minus_c = 1.0 - c;
-    let k = (0..3)
-        .max_by(|&i, &j| sym[(i, i)].total_cmp(&sym[(j, j)]))
-        .unwrap_or(0);
+    let diagonal = sym.diagonal();
+    let k = largest_magnitude_index(&diagonal);
     let nk = (sym[(k, k)] / one_minus_c).max(0.0).sqrt();
     let mut n = Vector3::zeros();
     for i in 0..3 {
@@ -105,22 +140,27 @@ pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
         };
     }
     n /= n.norm();
-    let d = n.dot(&skew);
-    if d < 0.0 || (d == 0.0 && n[k] < 0.0) {
+    if s <= HALF_TURN_TIE {
+        n = canonical_half_turn_axis(&n);
+    } else if n.dot(&skew) < 0.0 {
         n = -n;
     }
     n * theta
 }
 
-/// The coefficients ((1 - cos t) / t^2, (t - sin t) / t^3) shared by the Jacobians.
+/// The coefficients ((1 - cos t) / t^2, (t - sin t) / t^3) shared by the Jacobians, the first
+/// without cancellation (as in [`exp`]), the second by its series below 1e-2 where the closed
+/// form loses digits (relative error ~6 eps / t^2).
 fn jacobian_coefficients(theta: f64) -> (f64, f64) {
-    if theta < SMALL_ANGLE {
-        let t2 = theta * theta;
-        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    let half = sinc(0.5 * theta);
+    let t2 = theta * theta;
+    let b = if theta < 1e-2 {
+        // (t - sin t) / t^3 = 1/6 - t^2/120 + t^4/5040 - t^6/362880
+        1.0 / 6.0 - t2 / 120.0 * (1.0 - t2 / 42.0 * (1.0 - t2 / 72.0))
     } else {
-        let t2 = theta * theta;
-        ((1.0 - theta.cos()) / t2, (theta - theta.sin()) / (t2 * theta))
-    }
+        (theta - theta.sin()) / (t2 * theta)
+    };
+    (0.5 * half * half, b)
 }
 
 /// The left Jacobian of SO(3), with exp(w + d) ~ exp(J_l(w) d) exp(w) for small d:
@@ -128,6 +168,8 @@ fn jacobian_coefficients(theta: f64) -> (f64, f64) {
 /// ```text
 /// J_l(w) = I + (1 - cos t) / t^2 hat(w) + (t - sin t) / t^3 hat(w)^2,   t = |w|
 /// ```
+///
+/// It is also the matrix V of the SE(3) exponential ([`crate::se3::exp`]).
 pub fn left_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
     let (a, b) = jacobian_coefficients(w.norm());
     let k = hat(w);
@@ -140,17 +182,22 @@ pub fn right_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
     left_jacobian(&-w)
 }
 
-/// The inverse of the left Jacobian, valid for |w| < 2 pi:
+/// The inverse of the left Jacobian, valid for |w| < 2 pi (J_l is singular at |w| = 2 pi k):
 ///
 /// ```text
 /// J_l(w)^-1 = I - hat(w) / 2 + (1 / t^2 - (1 + cos t) / (2 t sin t)) hat(w)^2
 /// ```
+///
+/// The coefficient is evaluated as (1 - (t / 2) cot(t / 2)) / t^2, which is finite at t = pi
+/// (where the printed form is 0 / 0) and uses the series 1/12 + t^2/720 below 1e-2.
 pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
     let theta = w.norm();
-    let c = if theta < SMALL_ANGLE {
-        1.0 / 12.0 + theta * theta / 720.0
+    let c = if theta < 1e-2 {
+        let t2 = theta * theta;
+        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
     } else {
-        1.0 / (theta * theta) - (1.0 + theta.cos()) / (2.0 * theta * theta.sin())
+        let half = 0.5 * theta;
+        (1.0 - half * half.cos() / half.sin()) / (theta * theta)
     };
     let k = hat(w);
     Matrix3::identity() - k * 0.5 + k * k * c
@@ -159,6 +206,28 @@ pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
 /// The inverse of the right Jacobian: J_r(w)^-1 = J_l(-w)^-1.
 pub fn right_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
     left_jacobian_inverse(&-w)
+}
+
+/// The exact partial derivatives of Rodrigues' formula, d exp(w) / d w_i for i = x, y, z:
+///
+/// ```text
+/// d exp(w) / d w_i = hat(J_l(w) e_i) exp(w)
+/// ```
+///
+/// (from exp(w + h e_i) ~ exp(h J_l(w) e_i) exp(w)). The lecture's hat(e_i) exp(w), see
+/// [`lecture_exp_partial_derivatives`], equals it only at w = 0 or when e_i is parallel to w.
+pub fn exp_partial_derivatives(w: &Vector3<f64>) -> [Matrix3<f64>; 3] {
+    let jl = left_jacobian(w);
+    let r = exp(w).into_inner();
+    [0, 1, 2].map(|i| hat(&jl.column(i).into_owned()) * r)
+}
+
+/// The lecture's derivative of the exponential, d exp(w) / d w_i ~ hat(e_i) exp(w) (slide "The
+/// Jacobian of the Forward Kinematics"). Exact only at w = 0 or when e_i is parallel to w; the
+/// exact one is [`exp_partial_derivatives`]. Kept so the two can be compared.
+pub fn lecture_exp_partial_derivatives(w: &Vector3<f64>) -> [Matrix3<f64>; 3] {
+    let r = exp(w).into_inner();
+    [0, 1, 2].map(|i| hat(&Vector3::ith(i, 1.0)) * r)
 }
 
 #[cfg(test)]

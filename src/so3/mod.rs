@@ -3,8 +3,24 @@
 //!
 //! | file | content |
 //! |------|---------|
-//! | [`maps`] | hat, vee, exp (Rodrigues), log, the rotation angle, left/right Jacobians |
+//! | [`maps`] | hat, vee, exp (Rodrigues), log (accurate at 0 and pi), the rotation angle, left/right Jacobians and the exact derivative of exp |
+//! | [`euler`] | Euler angles R = Rx(alpha) Ry(beta) Rz(gamma) both ways, gimbal lock detection |
+//! | [`quat`] | unit quaternions (w, x, y, z), the double cover and its sign rules, slerp, nlerp |
+//! | [`project`] | projection of a 3x3 matrix onto SO(3) by SVD, with degeneracy reports |
+//! | [`interp`] | interpolation R(l) by SLERP, quaternion slerp, Euler, angle-axis, matrix, nlerp, winding, long way |
+//!
+//! Sign conventions at the double-cover ties: a half turn's axis (from [`log`]) and a
+//! quaternion with w = 0 (from [`quat::to_quaternion`]) both have their largest-magnitude
+//! component positive.
 
+pub mod euler;
+pub mod interp;
 pub mod maps;
+pub mod project;
+pub mod quat;
 
-pub use maps::{angle, exp, hat, log, vee};
+pub use euler::{from_euler_xyz, gimbal_lock_proximity, to_euler_xyz};
+pub use interp::{Interpolation, MatrixBlend, Method};
+pub use maps::{angle, exp, hat, left_jacobian, log, right_jacobian, vee};
+pub use project::{Projection, orthogonality_error, project_to_so3};
+pub use quat::{from_quaternion_wxyz, to_quaternion};
