@@ -6,9 +6,9 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 use so3anim::so3::maps::{
-    HALF_TURN_TIE, angle, canonical_half_turn_axis, exp, exp_partial_derivatives, hat, left_jacobian,
-    left_jacobian_inverse, lecture_exp_partial_derivatives, log, right_jacobian, right_jacobian_inverse,
-    vee,
+    HALF_TURN_TIE, angle, canonical_half_turn_axis, exp, exp_partial_derivatives, hat,
+    lecture_exp_partial_derivatives, left_jacobian, left_jacobian_inverse, log, right_jacobian,
+    right_jacobian_inverse, vee,
 };
 
 fn unit(x: f64, y: f64, z: f64) -> Vector3<f64> {
@@ -80,13 +80,27 @@ proptest! {
 #[test]
 fn sophus_hard_cases_round_trip_to_machine_precision() {
     let n = unit(0.36, -0.48, 0.8);
-    for angle_rad in [0.0, 1e-15, 1e-9, 1e-5, 1e-4, 1e-4 * (1.0 + 1e-9), 0.5, 2.0, PI - 1e-5, PI - 1e-9] {
+    for angle_rad in [
+        0.0,
+        1e-15,
+        1e-9,
+        1e-5,
+        1e-4,
+        1e-4 * (1.0 + 1e-9),
+        0.5,
+        2.0,
+        PI - 1e-5,
+        PI - 1e-9,
+    ] {
         let w = n * angle_rad;
         let r = exp(&w);
         let back = log(&r);
         // Relative error: meaningful at 1e-9 rad too (the absolute error there is ~1e-25).
         let relative = (back - w).norm() / angle_rad.max(1e-300);
-        assert!(angle_rad == 0.0 || relative < 1e-12, "angle {angle_rad:e}: relative error {relative:e}");
+        assert!(
+            angle_rad == 0.0 || relative < 1e-12,
+            "angle {angle_rad:e}: relative error {relative:e}"
+        );
         assert!((angle(&r) - angle_rad).abs() < 1e-15 * angle_rad.max(1.0) + 1e-300);
     }
     assert_eq!(log(&Rotation3::identity()), Vector3::zeros());
@@ -116,7 +130,12 @@ fn log_near_pi_states_its_bound() {
 #[test]
 fn exact_half_turns_use_the_documented_sign_rule() {
     // exp(pi n) for axes whose largest component is negative: log flips them.
-    for n in [unit(0.0, -1.0, 0.0), unit(-3.0, 1.0, 2.0), unit(0.2, 0.3, -0.9), unit(1.0, 1.0, 1.0)] {
+    for n in [
+        unit(0.0, -1.0, 0.0),
+        unit(-3.0, 1.0, 2.0),
+        unit(0.2, 0.3, -0.9),
+        unit(1.0, 1.0, 1.0),
+    ] {
         let r = exp(&(n * PI));
         let v = log(&r);
         let expected = canonical_half_turn_axis(&n) * PI;
@@ -130,7 +149,11 @@ fn exact_half_turns_use_the_documented_sign_rule() {
 fn half_turn_conjugated_by_another_rotation() {
     // Q exp(pi n) Q^T = exp(pi Q n): its log is +-pi Q n, with the canonical sign.
     let n = unit(0.0, 0.0, 1.0);
-    for q in [Vector3::new(0.3, -1.2, 0.7), Vector3::new(2.0, 0.1, -0.4), Vector3::new(-0.9, 0.9, 2.5)] {
+    for q in [
+        Vector3::new(0.3, -1.2, 0.7),
+        Vector3::new(2.0, 0.1, -0.4),
+        Vector3::new(-0.9, 0.9, 2.5),
+    ] {
         let q = exp(&q);
         let r = q * exp(&(n * PI)) * q.inverse();
         let v = log(&r);
@@ -157,11 +180,22 @@ fn jacobians_match_central_differences() {
         for i in 0..3 {
             let e = Vector3::ith(i, h);
             let numeric_exp = (exp(&(w + e)).into_inner() - exp(&(w - e)).into_inner()) / (2.0 * h);
-            assert!((derivatives[i] - numeric_exp).norm() < 1e-8, "d exp / d w_{i} at {w}");
-            let numeric_left = (log(&(exp(&(w + e)) * r.inverse())) - log(&(exp(&(w - e)) * r.inverse()))) / (2.0 * h);
-            assert!((left_jacobian(&w).column(i) - numeric_left).norm() < 1e-8, "J_l at {w}");
-            let numeric_right = (log(&(r.inverse() * exp(&(w + e)))) - log(&(r.inverse() * exp(&(w - e))))) / (2.0 * h);
-            assert!((right_jacobian(&w).column(i) - numeric_right).norm() < 1e-8, "J_r at {w}");
+            assert!(
+                (derivatives[i] - numeric_exp).norm() < 1e-8,
+                "d exp / d w_{i} at {w}"
+            );
+            let numeric_left =
+                (log(&(exp(&(w + e)) * r.inverse())) - log(&(exp(&(w - e)) * r.inverse()))) / (2.0 * h);
+            assert!(
+                (left_jacobian(&w).column(i) - numeric_left).norm() < 1e-8,
+                "J_l at {w}"
+            );
+            let numeric_right =
+                (log(&(r.inverse() * exp(&(w + e)))) - log(&(r.inverse() * exp(&(w - e))))) / (2.0 * h);
+            assert!(
+                (right_jacobian(&w).column(i) - numeric_right).norm() < 1e-8,
+                "J_r at {w}"
+            );
         }
     }
 }
@@ -199,14 +233,28 @@ fn left_jacobian_by_power_series(w: &Vector3<f64>) -> Matrix3<f64> {
 #[test]
 fn closed_forms_and_series_agree_with_independent_references() {
     let n = unit(0.2, -0.7, 0.4);
-    for t in [1e-7, 1e-4 * (1.0 - 1e-9), 1e-4 * (1.0 + 1e-9), 1e-2 * (1.0 - 1e-9), 1e-2 * (1.0 + 1e-9), 0.7, 2.5] {
+    for t in [
+        1e-7,
+        1e-4 * (1.0 - 1e-9),
+        1e-4 * (1.0 + 1e-9),
+        1e-2 * (1.0 - 1e-9),
+        1e-2 * (1.0 + 1e-9),
+        0.7,
+        2.5,
+    ] {
         let w = n * t;
         let reference_exp = hat(&w).exp();
-        assert!((exp(&w).into_inner() - reference_exp).norm() < 2e-15, "exp at {t:e}");
+        assert!(
+            (exp(&w).into_inner() - reference_exp).norm() < 2e-15,
+            "exp at {t:e}"
+        );
         let reference_jl = left_jacobian_by_power_series(&w);
         assert!((left_jacobian(&w) - reference_jl).norm() < 2e-15, "J_l at {t:e}");
         let reference_inverse = reference_jl.try_inverse().expect("J_l invertible below 2 pi");
-        assert!((left_jacobian_inverse(&w) - reference_inverse).norm() < 1e-14, "J_l^-1 at {t:e}");
+        assert!(
+            (left_jacobian_inverse(&w) - reference_inverse).norm() < 1e-14,
+            "J_l^-1 at {t:e}"
+        );
         assert!((log(&exp(&w)) - w).norm() < 1e-15 * t.max(1e-3), "log at {t:e}");
     }
 }

@@ -69,7 +69,10 @@ fn euler_xyz_matches_scipy_both_ways() {
         let ours = to_euler_xyz(&rotation(&case["matrix"]));
         let locked = case["gimbal_locked"].as_bool().unwrap();
         if locked || gimbal_lock_proximity(&r) > 1e-3 {
-            assert!(max_abs_diff(&ours, &scipy) < TOL, "to_euler {a:?}: {ours:?} vs {scipy:?}");
+            assert!(
+                max_abs_diff(&ours, &scipy) < TOL,
+                "to_euler {a:?}: {ours:?} vs {scipy:?}"
+            );
         }
         if locked {
             assert!(euler::is_gimbal_locked(&r) && ours[2] == 0.0);
@@ -91,12 +94,19 @@ fn exp_and_log_match_scipy_rotvec() {
     for case in cases(&data, "matrix_log") {
         let r = rotation(&case["matrix"]);
         let scipy = vector3(&case["as_rotvec"]);
-        assert!((log(&r) - scipy).abs().max() < TOL, "log of matrix: {} vs {scipy}", log(&r));
+        assert!(
+            (log(&r) - scipy).abs().max() < TOL,
+            "log of matrix: {} vs {scipy}",
+            log(&r)
+        );
         let q = wxyz(&to_quaternion(&r));
         let expected = numbers(&case["as_quat_wxyz"]);
         // Both put w >= 0; SciPy's w = 0 tie rule (first non-zero component positive) differs
         // from ours (largest component positive), but none of these cases is a half turn.
-        assert!(max_abs_diff(&q, &expected) < TOL, "quaternion {q:?} vs {expected:?}");
+        assert!(
+            max_abs_diff(&q, &expected) < TOL,
+            "quaternion {q:?} vs {expected:?}"
+        );
     }
 }
 
@@ -125,7 +135,10 @@ fn projection_matches_the_svd_nearest_rotation() {
         let m = matrix3(&case["matrix"]);
         let p = project_to_so3(&m);
         let expected = matrix3(&case["projection"]);
-        assert!((p.rotation.matrix() - expected).abs().max() < TOL, "projection of {m}");
+        assert!(
+            (p.rotation.matrix() - expected).abs().max() < TOL,
+            "projection of {m}"
+        );
         let s = vector3(&case["singular_values"]);
         assert!((p.singular_values - s).abs().max() < TOL);
         assert!((p.determinant - case["determinant"].as_f64().unwrap()).abs() < TOL);
@@ -140,11 +153,17 @@ fn true_se3_exp_and_log_match_scipy_rigid_transform() {
         let xi = Se3Tangent::new(vector3(&case["rho"]), vector3(&case["omega"]));
         let expected = Matrix4::from_row_slice(&numbers(&case["matrix"]));
         let ours = se3::exp(&xi).to_homogeneous();
-        assert!((ours - expected).abs().max() < TOL, "exp {xi:?}: {ours} vs {expected}");
+        assert!(
+            (ours - expected).abs().max() < TOL,
+            "exp {xi:?}: {ours} vs {expected}"
+        );
         let coordinates = numbers(&case["as_exp_coords"]);
         let transform: Isometry3<f64> = se3::exp(&xi);
         let back = se3::log(&transform);
         let ours = [back.omega.as_slice(), back.rho.as_slice()].concat();
-        assert!(max_abs_diff(&ours, &coordinates) < TOL, "log: {ours:?} vs {coordinates:?}");
+        assert!(
+            max_abs_diff(&ours, &coordinates) < TOL,
+            "log: {ours:?} vs {coordinates:?}"
+        );
     }
 }

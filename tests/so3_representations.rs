@@ -12,8 +12,8 @@ use so3anim::so3::euler::{
 use so3anim::so3::maps::{exp, log};
 use so3anim::so3::project::{ProjectionChoice, orthogonality_error, project_to_so3};
 use so3anim::so3::quat::{
-    aligned_to, canonical, from_quaternion_wxyz, negated, quaternion_from_rotvec, same_rotation, to_quaternion,
-    unit_quaternion_wxyz, wxyz,
+    aligned_to, canonical, from_quaternion_wxyz, negated, quaternion_from_rotvec, same_rotation,
+    to_quaternion, unit_quaternion_wxyz, wxyz,
 };
 
 fn rotation_error(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
@@ -116,7 +116,9 @@ fn near_gimbal_lock_the_matrix_still_comes_back() {
 fn degrees_helpers_convert() {
     let r = from_euler_xyz_degrees(30.0, -45.0, 60.0);
     let back = to_euler_xyz_degrees(&r);
-    assert!((back[0] - 30.0).abs() < 1e-12 && (back[1] + 45.0).abs() < 1e-12 && (back[2] - 60.0).abs() < 1e-12);
+    assert!(
+        (back[0] - 30.0).abs() < 1e-12 && (back[1] + 45.0).abs() < 1e-12 && (back[2] - 60.0).abs() < 1e-12
+    );
 }
 
 #[test]
@@ -141,7 +143,9 @@ fn quaternion_helpers_handle_the_double_cover() {
     assert_eq!(aligned_to(&minus, &q), q);
     let tiny = quaternion_from_rotvec(&Vector3::new(1e-10, 0.0, 0.0));
     assert!((tiny.i - 5e-11).abs() < 1e-25 && tiny.w == 1.0);
-    let err = unit_quaternion_wxyz([0.0, 1e-13, 0.0, 0.0]).unwrap_err().to_string();
+    let err = unit_quaternion_wxyz([0.0, 1e-13, 0.0, 0.0])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("norm"), "{err}");
     assert!(from_quaternion_wxyz([1.0, f64::INFINITY, 0.0, 0.0]).is_err());
     let r = from_quaternion_wxyz([0.0, 0.0, 0.0, -3.0]).unwrap();
@@ -170,7 +174,10 @@ fn projection_reports_every_case() {
     assert!((p.rotation * Vector3::new(0.0, -1.0, 0.0) - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-14);
     assert!(p.rotation.matrix().iter().all(|x| x.is_finite()));
     let p = project_to_so3(&Matrix3::zeros());
-    assert_eq!((p.choice, p.rotation), (ProjectionChoice::RankZero, Rotation3::identity()));
+    assert_eq!(
+        (p.choice, p.rotation),
+        (ProjectionChoice::RankZero, Rotation3::identity())
+    );
     let p = project_to_so3(&Matrix3::new(f64::NAN, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0));
     assert_eq!(p.choice, ProjectionChoice::NotFinite);
     assert!(p.degenerate && p.determinant == 0.0);
