@@ -124,7 +124,7 @@ fn log_near_pi_states_its_bound() {
         assert!((v.norm() - PI).abs() < 2e-15 && rotation_error(&exp(&v), &r) < 2e-15);
         assert!((v - n * PI).norm() < 1e-14 || (v + n * PI).norm() < 1e-14);
     }
-    assert!(HALF_TURN_TIE < 2e-15);
+    const { assert!(HALF_TURN_TIE < 2e-15) };
 }
 
 #[test]
@@ -177,13 +177,10 @@ fn jacobians_match_central_differences() {
     ] {
         let r = exp(&w);
         let derivatives = exp_partial_derivatives(&w);
-        for i in 0..3 {
+        for (i, derivative) in derivatives.iter().enumerate() {
             let e = Vector3::ith(i, h);
             let numeric_exp = (exp(&(w + e)).into_inner() - exp(&(w - e)).into_inner()) / (2.0 * h);
-            assert!(
-                (derivatives[i] - numeric_exp).norm() < 1e-8,
-                "d exp / d w_{i} at {w}"
-            );
+            assert!((derivative - numeric_exp).norm() < 1e-8, "d exp / d w_{i} at {w}");
             let numeric_left =
                 (log(&(exp(&(w + e)) * r.inverse())) - log(&(exp(&(w - e)) * r.inverse()))) / (2.0 * h);
             assert!(

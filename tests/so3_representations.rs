@@ -29,7 +29,7 @@ proptest! {
     /// conditioning is 1 / |cos beta|.
     #[test]
     fn euler_angles_round_trip_away_from_gimbal_lock(
-        a in -3.14..3.14f64, b in -(FRAC_PI_2 - 0.01)..(FRAC_PI_2 - 0.01), g in -3.14..3.14f64
+        a in -(PI - 1e-3)..(PI - 1e-3), b in -(FRAC_PI_2 - 0.01)..(FRAC_PI_2 - 0.01), g in -(PI - 1e-3)..(PI - 1e-3)
     ) {
         let back = to_euler_xyz(&from_euler_xyz(a, b, g));
         prop_assert!((back[0] - a).abs() < 1e-12 && (back[1] - b).abs() < 1e-12 && (back[2] - g).abs() < 1e-12,
