@@ -72,6 +72,35 @@ impl Camera {
             fov_y_deg,
         }
     }
+
+    /// The world -> clip-space matrix for a viewport of `aspect` = width / height: a right-handed
+    /// look-at view and a perspective projection with depth in [0, 1] (wgpu's convention),
+    /// near and far planes at 1/20 and 20 times the eye-target distance.
+    pub fn view_projection(&self, aspect: f32) -> Matrix4<f32> {
+        let distance = (self.eye - self.target).norm().max(1e-6);
+        let view = Matrix4::look_at_rh(&self.eye, &self.target, &self.up);
+        let (near, far) = (distance / 20.0, distance * 20.0);
+        let f = 1.0 / (self.fov_y_deg.to_radians() / 2.0).tan();
+        #[rustfmt::skip]
+        let proj = Matrix4::new(
+            f / aspect, 0.0, 0.0, 0.0,
+            0.0, f, 0.0, 0.0,
+            0.0, 0.0, far / (near - far), near * far / (near - far),
+            0.0, 0.0, -1.0, 0.0,
+        );
+        proj * view
+    }
+
+    /// Where the world point `p` lands in `viewport`, in image pixels (top-left origin);
+    /// `None` behind the camera.
+    pub fn project(&self, p: &Point3<f32>, viewport: &Rect) -> Option<[f32; 2]> {
+        let clip = self.view_projection(viewport.w / viewport.h) * p.to_homogeneous();
+        if clip.w <= 1e-6 {
+            return None;
+        }
+        let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+        Some([viewport.x + (x + 1.0) * 0.5 * viewport.w, viewport.y + (1.0 - y) * 0.5 * viewport.h])
+    }
 }
 
 /// The unit shapes the renderer has meshes for. Each is defined in its own local frame:
