@@ -18,12 +18,14 @@
 //! | [`output`] | PNG writing, manifest, contact sheet, image comparison |
 //! | [`app`]    | runs a validated job: scene -> draw -> render -> output |
 //! | [`cli`]    | command-line arguments -> validated jobs |
+//! | [`bench`]  | benchmarks behind `so3anim bench` |
 //!
 //! Conventions: right-handed frames, axis colours x red, y green, z blue; Euler angles are
 //! R = Rx(alpha) Ry(beta) Rz(gamma) (intrinsic X-Y-Z); angle-axis vectors in radians;
 //! quaternions (w, x, y, z); matrices in files row-major.
 
 pub mod app;
+pub mod bench;
 pub mod chain;
 pub mod cli;
 pub mod draw;

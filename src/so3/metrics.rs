@@ -1,0 +1,192 @@
+//! The lecture's four distances on SO(3) ("Metric in SO(3)"), plus the sign-invariant quaternion
+//! distance that makes the fourth one a function of the rotations.
+//!
+//! For two rotations at geodesic angle theta apart:
+//!
+//! ```text
+//! d_R = theta                              (the length of the geodesic)
+//! d_F = 2 sqrt(2) sin(theta / 2)           (the chord in R^9)
+//! d_Q = sqrt(2 - 2 |q1 . q2|) = 2 sin(theta / 4)
+//! ```
+//!
+//! while d_H and the lecture's quaternion distance depend on where the two rotations are, not
+//! only on how far apart: they are not invariant under R -> Q R, and they jump where the
+//! principal logarithm (or the quaternion sign) wraps at theta = pi. With raw quaternions the
+//! lecture's ||q1 - q2|| is not even a function of the rotations, since q and -q are one rotation
+//! at distance 2 (see the tests).
+
+use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
+
+use super::maps::log;
+
+/// Below this angle the half-angle sinc of [`canonical_quaternion`] uses its Taylor series.
+const SMALL_HALF_ANGLE: f64 = 1e-4;
+
+/// The Riemannian / geodesic / angle metric, the lecture's
+///
+/// ```text
+/// d_R(R1, R2) = 1 / sqrt(2) ||log(R1^-1 R2)||_F
+/// ```
+///
+/// with log the skew matrix, whose Frobenius norm is sqrt(2) times the angle; so d_R is the
+/// rotation angle of R1^T R2 in [0, pi], the length of the geodesic from R1 to R2.
+pub fn geodesic(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+    super::maps::angle(&(r1.inverse() * r2))
+}
+
+/// The lecture's "hyperbolic" metric, the distance of the principal logarithms:
+///
+/// ```text
+/// d_H(R1, R2) = ||log(R2) - log(R1)||_F = sqrt(2) |w2 - w1|
+/// ```
+///
+/// where log(R) is the skew matrix and w the angle-axis vector, |w| in [0, pi]. Note the factor
+/// sqrt(2) against [`geodesic`]: for R1 = I, d_H = sqrt(2) d_R. It is the Euclidean distance of
+/// the angle-axis vectors, so it jumps where log wraps (theta = pi) and changes when both
+/// rotations are composed with a third.
+pub fn hyperbolic(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+    std::f64::consts::SQRT_2 * (log(r2) - log(r1)).norm()
+}
+
+/// The Frobenius / chordal metric, the lecture's
+///
+/// ```text
+/// d_F(R1, R2) = ||R1 - R2||_F = 2 sqrt(2) sin(theta / 2),   theta = d_R(R1, R2)
+/// ```
+pub fn frobenius(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+    (r1.matrix() - r2.matrix()).norm()
+}
+
+/// The lecture's quaternion metric, literally the distance in R^4
+///
+/// ```text
+/// d_S3(q1, q2) = ||q1 - q2||_2
+/// ```
+///
+/// of the canonical quaternions of [`canonical_quaternion`] (w >= 0; at w = 0 the sign that
+/// [`log`] chooses at theta = pi). The lecture leaves the sign of q open; with a fixed choice
+/// this is a function of the rotations, but it jumps from ~0 to ~2 where the canonical sign
+/// flips (theta = pi), so nearby rotations can be far apart. See [`quaternion`] for the
+/// sign-invariant version.
+pub fn quaternion_lecture(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+    (canonical_quaternion(r1).into_inner() - canonical_quaternion(r2).into_inner()).norm()
+}
+
+/// The sign-invariant quaternion distance, the lecture's ||q1 - q2|| minimised over the double
+/// cover (q and -q are one rotation):
+///
+/// ```text
+/// d_Q(R1, R2) = min(||q1 - q2||, ||q1 + q2||) = sqrt(2 - 2 |q1 . q2|) = 2 sin(theta / 4)
+/// ```
+///
+/// It does not depend on which sign of q1 or q2 is used, and it is invariant under composing
+/// both rotations with a third.
+pub fn quaternion(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+    let q1 = canonical_quaternion(r1).into_inner();
+    let q2 = canonical_quaternion(r2).into_inner();
+    (q1 - q2).norm().min((q1 + q2).norm())
+}
+
+/// The canonical unit quaternion q = (cos(theta / 2), sin(theta / 2) n) of R, built from the
+/// principal logarithm theta n = [`log`]`(R)` with theta in [0, pi]: so w >= 0, and at theta = pi
+/// (w = 0) the sign is log's deterministic choice (largest axis component positive).
+// TODO(merge): replace with so3::quat::to_quaternion once its sign convention is checked to match.
+pub(crate) fn canonical_quaternion(r: &Rotation3<f64>) -> UnitQuaternion<f64> {
+    let w = log(r);
+    let theta = w.norm();
+    let half = 0.5 * theta;
+    // sin(theta / 2) / theta, by its series near 0.
+    let half_sinc = if half < SMALL_HALF_ANGLE {
+        0.5 * (1.0 - half * half / 6.0)
+    } else {
+        half.sin() / theta
+    };
+    let v = w * half_sinc;
+    UnitQuaternion::new_unchecked(Quaternion::new(half.cos(), v.x, v.y, v.z))
+}
+
+/// The distances of this module by name, for manifests and the `metrics` command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// [`geodesic`]: d_R = ||log(R1^-1 R2)||_F / sqrt(2), the angle.
+    Geodesic,
+    /// [`hyperbolic`]: d_H = ||log R2 - log R1||_F.
+    Hyperbolic,
+    /// [`frobenius`]: d_F = ||R1 - R2||_F.
+    Frobenius,
+    /// [`quaternion`]: min(||q1 - q2||, ||q1 + q2||).
+    Quaternion,
+    /// [`quaternion_lecture`]: ||q1 - q2|| of the canonical quaternions.
+    QuaternionLecture,
+}
+
+impl Metric {
+    /// Every metric, in the order of the lecture (the sign-invariant quaternion distance first,
+    /// the literal lecture one after it).
+    pub fn all() -> [Metric; 5] {
+        [
+            Metric::Geodesic,
+            Metric::Hyperbolic,
+            Metric::Frobenius,
+            Metric::Quaternion,
+            Metric::QuaternionLecture,
+        ]
+    }
+
+    /// The manifest key: `distances.<name>`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::Geodesic => "geodesic",
+            Metric::Hyperbolic => "hyperbolic",
+            Metric::Frobenius => "frobenius",
+            Metric::Quaternion => "quaternion",
+            Metric::QuaternionLecture => "quaternion-lecture",
+        }
+    }
+
+    /// The distance from `r1` to `r2` in this metric.
+    pub fn distance(self, r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
+        match self {
+            Metric::Geodesic => geodesic(r1, r2),
+            Metric::Hyperbolic => hyperbolic(r1, r2),
+            Metric::Frobenius => frobenius(r1, r2),
+            Metric::Quaternion => quaternion(r1, r2),
+            Metric::QuaternionLecture => quaternion_lecture(r1, r2),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn canonical_quaternion_is_nalgebras_up_to_sign_with_w_nonnegative() {
+        for w in [
+            Vector3::zeros(),
+            Vector3::new(1e-9, 0.0, 0.0),
+            Vector3::new(0.3, -0.2, 0.1),
+            Vector3::new(1.0, 2.0, -0.5),
+            Vector3::new(0.0, 0.0, PI - 1e-9),
+        ] {
+            let r = super::super::maps::exp(&w);
+            let q = canonical_quaternion(&r).into_inner();
+            let reference = UnitQuaternion::from_rotation_matrix(&r).into_inner();
+            let error = (q - reference).norm().min((q + reference).norm());
+            assert!(error < 1e-12, "{w}: {error:e}");
+            assert!(q.w >= 0.0);
+        }
+    }
+
+    #[test]
+    fn canonical_quaternion_at_pi_follows_logs_sign() {
+        // The exact half turn about y (exp(-pi y) would carry a 1e-16 skew part that decides).
+        let r = Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_diagonal(&Vector3::new(
+            -1.0, 1.0, -1.0,
+        )));
+        let q = canonical_quaternion(&r);
+        assert!((q.into_inner() - Quaternion::new(0.0, 0.0, 1.0, 0.0)).norm() < 1e-12);
+    }
+}
