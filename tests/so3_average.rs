@@ -3,8 +3,8 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use so3anim::so3::average::{
-    IterativeOptions, MeanMethod, axis_angle_mean, euler_mean, geodesic_median, karcher_mean,
-    karcher_residual, markley_mean, matrix_mean, median_residual, quaternion_mean,
+    IterativeOptions, MeanMethod, axis_angle_mean, euler_mean, geodesic_median, karcher_mean, markley_mean,
+    matrix_mean, quaternion_mean,
 };
 use so3anim::so3::metrics::geodesic;
 use so3anim::so3::sampling::noisy_samples;
@@ -17,6 +17,19 @@ fn matrix_from_rows(rows: &serde_json::Value) -> Rotation3<f64> {
 
 fn rot(x: f64, y: f64, z: f64) -> Rotation3<f64> {
     exp(&Vector3::new(x, y, z))
+}
+
+/// sum_i log(R^T R_i), by the matrix log of so3::maps (not the quaternion route of the means).
+fn sum_of_logs(r: &Rotation3<f64>, samples: &[Rotation3<f64>]) -> Vector3<f64> {
+    samples.iter().map(|ri| log(&(r.inverse() * ri))).sum()
+}
+
+/// sum_i log(R^T R_i) / |log(R^T R_i)|, the negative subgradient of the L1 cost.
+fn sum_of_unit_logs(r: &Rotation3<f64>, samples: &[Rotation3<f64>]) -> Vector3<f64> {
+    samples
+        .iter()
+        .map(|ri| log(&(r.inverse() * ri)).normalize())
+        .sum()
 }
 
 fn median_options() -> IterativeOptions {
@@ -79,7 +92,7 @@ fn karcher_first_order_condition_holds_at_the_result() {
         let r = set.rotations();
         let mean = karcher_mean(&r, None, &IterativeOptions::default()).expect("converges");
         // The unnormalised sum of the lecture, sum_i log(R^T R_i).
-        let residual = karcher_residual(&mean.rotation, &r, None).expect("residual") * r.len() as f64;
+        let residual = sum_of_logs(&mean.rotation, &r);
         assert!(
             residual.norm() < 1e-10,
             "sigma {sigma_deg}: |sum log| = {:e}",
@@ -122,7 +135,7 @@ fn median_sum_of_unit_tangent_vectors_vanishes() {
     let set = noisy_samples(&rot(1.0, 1.0, 0.0), 200, 0.3, 40, 11).expect("samples");
     let r = set.rotations();
     let median = geodesic_median(&r, None, &median_options()).expect("converges");
-    let residual = median_residual(&median.rotation, &r, None, 1e-9).expect("residual");
+    let residual = sum_of_unit_logs(&median.rotation, &r) / r.len() as f64;
     assert!(
         residual.norm() < 1e-9,
         "|mean unit vector| = {:e}",
