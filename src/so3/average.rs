@@ -411,7 +411,8 @@ fn relative_log(a: &[f64; 4], b: &[f64; 4]) -> Vector3<f64> {
 }
 
 /// Cephes' rational approximation atan(x) = x + x z P(z) / Q(z), z = x^2, for |x| <= 0.66
-/// (S. L. Moshier, Cephes Math Library, atan.c).
+/// (S. L. Moshier, Cephes Math Library, atan.c), digits as published there.
+#[allow(clippy::excessive_precision)]
 const ATAN_P: [f64; 5] = [
     -8.750608600031904122785e-1,
     -1.615753718733365076637e1,
@@ -419,6 +420,7 @@ const ATAN_P: [f64; 5] = [
     -1.228866684490136173410e2,
     -6.485021904942025371773e1,
 ];
+#[allow(clippy::excessive_precision)]
 const ATAN_Q: [f64; 5] = [
     2.485846490142306297962e1,
     1.650270098316988542046e2,
