@@ -18,7 +18,7 @@
 //! | [`output`] | PNG writing, manifest, contact sheet, image comparison |
 //! | [`app`]    | runs a validated job: scene -> draw -> render -> output |
 //! | [`cli`]    | command-line arguments -> validated jobs |
-//! | [`bench`]  | benchmarks behind `so3anim bench` |
+//! | [`bench`](mod@bench)  | benchmarks behind `so3anim bench` |
 //!
 //! Conventions: right-handed frames, axis colours x red, y green, z blue; Euler angles are
 //! R = Rx(alpha) Ry(beta) Rz(gamma) (intrinsic X-Y-Z); angle-axis vectors in radians;

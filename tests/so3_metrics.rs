@@ -5,7 +5,10 @@ use std::f64::consts::{PI, SQRT_2};
 
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use so3anim::so3::metrics::{Metric, frobenius, geodesic, hyperbolic, quaternion, quaternion_lecture};
+use so3anim::so3::metrics::{
+    BallPlane, Metric, angle_sweep, ball_slice, frobenius, geodesic, hyperbolic, quaternion,
+    quaternion_lecture,
+};
 use so3anim::so3::{angle, exp};
 
 /// Angle-axis vectors with |w| < pi (away from the wrap, where log is smooth).
@@ -130,4 +133,83 @@ fn metric_names_are_the_manifest_keys() {
         Metric::QuaternionLecture.distance(&r1, &r2),
         quaternion_lecture(&r1, &r2)
     );
+}
+
+#[test]
+fn ball_slice_from_the_identity_is_the_angle_inside_the_ball_only() {
+    let slice = ball_slice(&Rotation3::identity(), Metric::Geodesic, BallPlane::Zx, 41).expect("slice");
+    assert_eq!(slice.distances.len(), 41 * 41);
+    let (mut inside, mut outside) = (0, 0);
+    for row in 0..41 {
+        for col in 0..41 {
+            let w = BallPlane::Zx.point(slice.coordinate(col), slice.coordinate(row));
+            match slice.at(row, col) {
+                Some(d) => {
+                    inside += 1;
+                    assert!((d - w.norm()).abs() < 1e-12);
+                }
+                None => {
+                    outside += 1;
+                    assert!(w.norm() > PI);
+                }
+            }
+        }
+    }
+    // The disc covers pi / 4 of the square.
+    let fraction = inside as f64 / (inside + outside) as f64;
+    assert!((fraction - PI / 4.0).abs() < 0.02, "{fraction}");
+    assert!(slice.max() <= PI && slice.max() > 0.95 * PI);
+    assert_eq!(slice.at(41, 0), None);
+    assert!(ball_slice(&Rotation3::identity(), Metric::Geodesic, BallPlane::Xy, 1).is_err());
+}
+
+#[test]
+fn ball_slice_of_the_hyperbolic_metric_is_centred_on_the_reference_log() {
+    // d_H(R_ref, exp(w)) = sqrt 2 |w - log R_ref|: circles about log R_ref in the slice.
+    let reference = exp(&Vector3::new(0.5, -1.0, 0.0));
+    let slice = ball_slice(&reference, Metric::Hyperbolic, BallPlane::Xy, 30).expect("slice");
+    for row in 0..30 {
+        for col in 0..30 {
+            if let Some(d) = slice.at(row, col) {
+                let w = BallPlane::Xy.point(slice.coordinate(col), slice.coordinate(row));
+                assert!((d - SQRT_2 * (w - Vector3::new(0.5, -1.0, 0.0)).norm()).abs() < 1e-9);
+            }
+        }
+    }
+}
+
+#[test]
+fn angle_sweep_shows_the_wrap_at_pi() {
+    // From R_ref = exp(0.8 pi z) along exp(t z), t in [0, 2 pi]: d_R is continuous (a tent), d_H
+    // jumps where exp(t z)'s log wraps at t = pi.
+    let reference = exp(&Vector3::new(0.0, 0.0, 0.8 * PI));
+    let sweep = angle_sweep(&reference, &Vector3::new(0.0, 0.0, 2.0), 2.0 * PI, 401).expect("sweep");
+    assert_eq!(sweep.len(), 401);
+    assert_eq!(sweep[0].angle, 0.0);
+    assert!((sweep[400].angle - 2.0 * PI).abs() < 1e-15);
+    let column = |m: Metric| Metric::all().iter().position(|x| *x == m).expect("metric");
+    let largest_jump = |m: Metric| {
+        let k = column(m);
+        sweep
+            .windows(2)
+            .map(|p| (p[1].distances[k] - p[0].distances[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    let dt = 2.0 * PI / 400.0;
+    assert!(largest_jump(Metric::Geodesic) < 1.01 * dt);
+    assert!(largest_jump(Metric::Frobenius) < 2.0 * dt);
+    assert!(largest_jump(Metric::Quaternion) < dt);
+    assert!(
+        largest_jump(Metric::Hyperbolic) > 3.0,
+        "{}",
+        largest_jump(Metric::Hyperbolic)
+    );
+    assert!(largest_jump(Metric::QuaternionLecture) > 1.0);
+    for p in &sweep {
+        let expected = geodesic(&reference, &exp(&Vector3::new(0.0, 0.0, p.angle)));
+        assert!((p.distances[column(Metric::Geodesic)] - expected).abs() < 1e-12);
+    }
+    assert!(angle_sweep(&reference, &Vector3::zeros(), PI, 10).is_err());
+    assert!(angle_sweep(&reference, &Vector3::z(), -1.0, 10).is_err());
+    assert!(angle_sweep(&reference, &Vector3::z(), PI, 1).is_err());
 }

@@ -13,11 +13,13 @@
 //! only on how far apart: they are not invariant under R -> Q R, and they jump where the
 //! principal logarithm (or the quaternion sign) wraps at theta = pi. With raw quaternions the
 //! lecture's ||q1 - q2|| is not even a function of the rotations, since q and -q are one rotation
-//! at distance 2 (see the tests).
+//! at distance 2 (see the tests). [`ball_slice`] and [`angle_sweep`] sample the distances for the
+//! `metrics` images.
 
-use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
+use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
 
-use super::maps::log;
+use super::maps::{exp, log};
+use crate::{Error, Result};
 
 /// Below this angle the half-angle sinc of [`canonical_quaternion`] uses its Taylor series.
 const SMALL_HALF_ANGLE: f64 = 1e-4;
@@ -63,7 +65,8 @@ pub fn frobenius(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
 /// d_S3(q1, q2) = ||q1 - q2||_2
 /// ```
 ///
-/// of the canonical quaternions of [`canonical_quaternion`] (w >= 0; at w = 0 the sign that
+/// of the canonical quaternions q = (cos(theta / 2), sin(theta / 2) n) from the principal log
+/// theta n = log R (so w >= 0; at w = 0 the sign that
 /// [`log`] chooses at theta = pi). The lecture leaves the sign of q open; with a fixed choice
 /// this is a function of the rotations, but it jumps from ~0 to ~2 where the canonical sign
 /// flips (theta = pi), so nearby rotations can be far apart. See [`quaternion`] for the
@@ -156,10 +159,162 @@ impl Metric {
     }
 }
 
+/// A plane through the centre of the angle-axis ball (|w| <= pi), spanned by two coordinate axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BallPlane {
+    /// w = (u, v, 0).
+    Xy,
+    /// w = (0, u, v).
+    Yz,
+    /// w = (v, 0, u).
+    Zx,
+}
+
+impl BallPlane {
+    /// The angle-axis vector at plane coordinates (u, v).
+    pub fn point(self, u: f64, v: f64) -> Vector3<f64> {
+        match self {
+            BallPlane::Xy => Vector3::new(u, v, 0.0),
+            BallPlane::Yz => Vector3::new(0.0, u, v),
+            BallPlane::Zx => Vector3::new(v, 0.0, u),
+        }
+    }
+
+    /// "xy", "yz" or "zx".
+    pub fn name(self) -> &'static str {
+        match self {
+            BallPlane::Xy => "xy",
+            BallPlane::Yz => "yz",
+            BallPlane::Zx => "zx",
+        }
+    }
+}
+
+/// One metric's distance from a reference rotation over a slice of the angle-axis ball: the data
+/// of a heat map with contour lines. Cell (row, col) has plane coordinates
+/// (u, v) = ([`BallSlice::coordinate`]`(col)`, `coordinate(row)`) and holds
+/// d(reference, exp(w(u, v))), or `None` outside the ball |w| <= pi.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BallSlice {
+    /// The plane of the slice.
+    pub plane: BallPlane,
+    /// The metric sampled.
+    pub metric: Metric,
+    /// Cells per side; the slice covers [-pi, pi]^2.
+    pub resolution: usize,
+    /// Row-major distances, `resolution^2` of them.
+    pub distances: Vec<Option<f64>>,
+}
+
+impl BallSlice {
+    /// The plane coordinate of the centre of cell `index`: -pi + (index + 1/2) 2 pi / resolution.
+    pub fn coordinate(&self, index: usize) -> f64 {
+        cell_centre(index, self.resolution)
+    }
+
+    /// The distance in cell (row, col), `None` outside the ball or the grid.
+    pub fn at(&self, row: usize, col: usize) -> Option<f64> {
+        if row >= self.resolution || col >= self.resolution {
+            return None;
+        }
+        self.distances[row * self.resolution + col]
+    }
+
+    /// The largest distance in the slice (0 when it has none), for a colour scale.
+    pub fn max(&self) -> f64 {
+        self.distances.iter().flatten().fold(0.0, |m, d| m.max(*d))
+    }
+}
+
+/// -pi + (index + 1/2) 2 pi / resolution.
+fn cell_centre(index: usize, resolution: usize) -> f64 {
+    let pi = std::f64::consts::PI;
+    -pi + (index as f64 + 0.5) * 2.0 * pi / resolution as f64
+}
+
+/// Samples `metric`'s distance from `reference` to exp(w) on a `resolution` x `resolution` grid
+/// of cell centres over [-pi, pi]^2 in `plane`. Errors for a resolution below 2.
+pub fn ball_slice(
+    reference: &Rotation3<f64>,
+    metric: Metric,
+    plane: BallPlane,
+    resolution: usize,
+) -> Result<BallSlice> {
+    if resolution < 2 {
+        return Err(Error::input(format!(
+            "a ball slice needs at least 2 cells per side, got {resolution}"
+        )));
+    }
+    let distances = (0..resolution * resolution)
+        .map(|k| {
+            let (u, v) = (
+                cell_centre(k % resolution, resolution),
+                cell_centre(k / resolution, resolution),
+            );
+            let w = plane.point(u, v);
+            (w.norm() <= std::f64::consts::PI).then(|| metric.distance(reference, &exp(&w)))
+        })
+        .collect();
+    Ok(BallSlice {
+        plane,
+        metric,
+        resolution,
+        distances,
+    })
+}
+
+/// One rotation of an [`angle_sweep`]: its angle t about the sweep axis and its distance from
+/// the reference in every metric, in the order of [`Metric::all`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// t, radians.
+    pub angle: f64,
+    /// d(reference, exp(t n)) per metric, in [`Metric::all`] order.
+    pub distances: [f64; 5],
+}
+
+/// The distances from `reference` to the rotations exp(t n) about the unit axis n of `axis`, for
+/// `count` angles t evenly from 0 to `max_angle` inclusive: the data of the plot of each metric
+/// against the angle, past pi where log wraps. Errors for a zero or non-finite axis, a
+/// non-finite or negative `max_angle`, or `count < 2`.
+pub fn angle_sweep(
+    reference: &Rotation3<f64>,
+    axis: &Vector3<f64>,
+    max_angle: f64,
+    count: usize,
+) -> Result<Vec<SweepPoint>> {
+    let norm = axis.norm();
+    if !(norm.is_finite() && norm > 0.0) {
+        return Err(Error::input(format!(
+            "the sweep axis must be a non-zero vector, got {axis:?}"
+        )));
+    }
+    if !(max_angle.is_finite() && max_angle >= 0.0) {
+        return Err(Error::input(format!(
+            "the sweep's largest angle must be >= 0, got {max_angle}"
+        )));
+    }
+    if count < 2 {
+        return Err(Error::input(format!(
+            "a sweep needs at least 2 angles, got {count}"
+        )));
+    }
+    let n = axis / norm;
+    Ok((0..count)
+        .map(|k| {
+            let angle = max_angle * k as f64 / (count - 1) as f64;
+            let r = exp(&(n * angle));
+            SweepPoint {
+                angle,
+                distances: Metric::all().map(|m| m.distance(reference, &r)),
+            }
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector3;
     use std::f64::consts::PI;
 
     #[test]

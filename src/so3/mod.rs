@@ -4,7 +4,7 @@
 //! | file | content |
 //! |------|---------|
 //! | [`maps`] | hat, vee, exp (Rodrigues), log, the rotation angle, left/right Jacobians |
-//! | [`metrics`] | the lecture's distances d_R, d_H, d_F, quaternion (literal and sign-invariant) |
+//! | [`metrics`] | the lecture's distances d_R, d_H, d_F, quaternion (literal and sign-invariant); ball slices and angle sweeps of them |
 //! | [`average`] | Euler, angle-axis, matrix, quaternion, Markley, Karcher means; geodesic median |
 //! | [`sampling`] | seeded noisy estimates of a rotation: tangent-space Gaussian noise, uniform outliers |
 
