@@ -66,8 +66,7 @@ pub fn frobenius(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
 /// ```
 ///
 /// of the canonical quaternions q = (cos(theta / 2), sin(theta / 2) n) from the principal log
-/// theta n = log R (so w >= 0; at w = 0 the sign that
-/// [`log`] chooses at theta = pi). The lecture leaves the sign of q open; with a fixed choice
+/// theta n = log R (so w >= 0; at w = 0 the sign that [`log`] chooses at theta = pi). The lecture leaves the sign of q open; with a fixed choice
 /// this is a function of the rotations, but it jumps from ~0 to ~2 where the canonical sign
 /// flips (theta = pi), so nearby rotations can be far apart. See [`quaternion`] for the
 /// sign-invariant version.
