@@ -8,17 +8,22 @@
 //! | [`quat`] | unit quaternions (w, x, y, z), the double cover and its sign rules, slerp, nlerp |
 //! | [`project`] | projection of a 3x3 matrix onto SO(3) by SVD, with degeneracy reports |
 //! | [`interp`] | interpolation R(l) by SLERP, quaternion slerp, Euler, angle-axis, matrix, nlerp, winding, long way |
+//! | [`metrics`] | the lecture's distances d_R, d_H, d_F, quaternion (literal and sign-invariant); ball slices and angle sweeps of them |
+//! | [`average`] | Euler, angle-axis, matrix, quaternion, Markley, Karcher means; geodesic median |
+//! | [`sampling`] | seeded noisy estimates of a rotation: tangent-space Gaussian noise, uniform outliers |
 //!
 //! Sign conventions at the double-cover ties: a half turn's axis (from [`log`]) and a
 //! quaternion with w = 0 (from [`quat::to_quaternion`]) both have their largest-magnitude
 //! component positive.
 
+pub mod average;
 pub mod euler;
 pub mod interp;
 pub mod maps;
+pub mod metrics;
 pub mod project;
 pub mod quat;
-
+pub mod sampling;
 pub use euler::{from_euler_xyz, gimbal_lock_proximity, to_euler_xyz};
 pub use interp::{Interpolation, MatrixBlend, Method};
 pub use maps::{angle, exp, hat, left_jacobian, log, right_jacobian, vee};
