@@ -21,7 +21,9 @@
 use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, SymmetricEigen, UnitQuaternion, Vector3, Vector4};
 
 use super::maps::{exp, log};
-use super::metrics::canonical_quaternion;
+use super::euler::{from_euler_xyz, to_euler_xyz};
+use super::project::{Projection, project_to_so3};
+use super::quat::to_quaternion as canonical_quaternion;
 use crate::{Error, Result};
 
 /// Stopping rule of the iterative means.
@@ -174,22 +176,8 @@ pub fn euler_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> Result
     let mean = samples
         .iter()
         .zip(&w)
-        .fold(Vector3::zeros(), |acc, (r, wi)| acc + to_euler_xyz(r) * *wi);
-    Ok(from_euler_xyz(&mean))
-}
-
-/// R = Rx(a) Ry(b) Rz(g), the lecture's intrinsic X-Y-Z Euler angles (radians). nalgebra's
-/// `from_euler_angles(roll, pitch, yaw)` is Rz(yaw) Ry(pitch) Rx(roll), so R^T = that of -angles.
-// TODO(merge): replace with so3::euler::from_euler_xyz.
-fn from_euler_xyz(angles: &Vector3<f64>) -> Rotation3<f64> {
-    Rotation3::from_euler_angles(-angles.x, -angles.y, -angles.z).inverse()
-}
-
-/// The inverse of [`from_euler_xyz`]: (a, b, g) with b in [-pi/2, pi/2].
-// TODO(merge): replace with so3::euler::to_euler_xyz.
-fn to_euler_xyz(r: &Rotation3<f64>) -> Vector3<f64> {
-    let (roll, pitch, yaw) = r.inverse().euler_angles();
-    -Vector3::new(roll, pitch, yaw)
+        .fold(Vector3::zeros(), |acc, (r, wi)| acc + Vector3::from(to_euler_xyz(r)) * *wi);
+    Ok(from_euler_xyz(mean.x, mean.y, mean.z))
 }
 
 /// The geometric mean of the lecture, the average of the angle-axis vectors,
@@ -219,7 +207,7 @@ pub fn axis_angle_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> R
 /// every rotation in a circle minimises and there is no mean to report.
 pub fn matrix_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> Result<Rotation3<f64>> {
     let w = normalised_weights(samples, weights)?;
-    let (rotation, singular_values, degenerate) = project_to_rotation(&weighted_matrix_sum(samples, &w));
+    let Projection { rotation, singular_values, degenerate, .. } = project_to_so3(&weighted_matrix_sum(samples, &w));
     if degenerate {
         return Err(Error::input(format!(
             "the matrix mean is not unique: the averaged matrix has singular values {:.3e}, {:.3e}, \
@@ -236,25 +224,6 @@ fn weighted_matrix_sum(samples: &[Rotation3<f64>], w: &[f64]) -> Matrix3<f64> {
         .iter()
         .zip(w)
         .fold(Matrix3::zeros(), |acc, (r, wi)| acc + r.matrix() * *wi)
-}
-
-/// argmin_R ||M - R||_F over SO(3) by SVD with the determinant fix (the smallest singular
-/// direction is flipped when det(U V^T) < 0), with the singular values (descending) and whether
-/// M has rank below 2 (then the answer is not unique; the SVD's choice is returned).
-// TODO(merge): replace with so3::project::project_to_so3.
-fn project_to_rotation(m: &Matrix3<f64>) -> (Rotation3<f64>, Vector3<f64>, bool) {
-    let svd = m.svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return (Rotation3::identity(), Vector3::zeros(), true);
-    };
-    let s = svd.singular_values;
-    let mut d = Matrix3::identity();
-    if (u * v_t).determinant() < 0.0 {
-        d[(2, 2)] = -1.0;
-    }
-    let degenerate = s[1] <= 1e-12 * s[0];
-    let rotation = Rotation3::from_matrix_unchecked(u * d * v_t);
-    (rotation, s, degenerate)
 }
 
 /// The lecture's quaternion mean: the normalised weighted sum of the quaternions, each sign
@@ -475,7 +444,7 @@ fn iterate_in_tangent_space(
     }
     let w = normalised_weights(samples, weights)?;
     // A degenerate matrix mean still gives a rotation, a fine place to start from.
-    let (mut r, _, _) = project_to_rotation(&weighted_matrix_sum(samples, &w));
+    let mut r = project_to_so3(&weighted_matrix_sum(samples, &w)).rotation;
     let quaternions = QuaternionSamples::new(samples);
     let mut iterates = Vec::with_capacity(16);
     let mut step_norms = Vec::with_capacity(16);

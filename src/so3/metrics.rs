@@ -16,13 +16,11 @@
 //! at distance 2 (see the tests). [`ball_slice`] and [`angle_sweep`] sample the distances for the
 //! `metrics` images.
 
-use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, Vector3};
 
+use super::quat::to_quaternion as canonical_quaternion;
 use super::maps::{exp, log};
 use crate::{Error, Result};
-
-/// Below this angle the half-angle sinc of [`canonical_quaternion`] uses its Taylor series.
-const SMALL_HALF_ANGLE: f64 = 1e-4;
 
 /// The Riemannian / geodesic / angle metric, the lecture's
 ///
@@ -87,24 +85,6 @@ pub fn quaternion(r1: &Rotation3<f64>, r2: &Rotation3<f64>) -> f64 {
     let q1 = canonical_quaternion(r1).into_inner();
     let q2 = canonical_quaternion(r2).into_inner();
     (q1 - q2).norm().min((q1 + q2).norm())
-}
-
-/// The canonical unit quaternion q = (cos(theta / 2), sin(theta / 2) n) of R, built from the
-/// principal logarithm theta n = [`log`]`(R)` with theta in [0, pi]: so w >= 0, and at theta = pi
-/// (w = 0) the sign is log's deterministic choice (largest axis component positive).
-// TODO(merge): replace with so3::quat::to_quaternion once its sign convention is checked to match.
-pub(crate) fn canonical_quaternion(r: &Rotation3<f64>) -> UnitQuaternion<f64> {
-    let w = log(r);
-    let theta = w.norm();
-    let half = 0.5 * theta;
-    // sin(theta / 2) / theta, by its series near 0.
-    let half_sinc = if half < SMALL_HALF_ANGLE {
-        0.5 * (1.0 - half * half / 6.0)
-    } else {
-        half.sin() / theta
-    };
-    let v = w * half_sinc;
-    UnitQuaternion::new_unchecked(Quaternion::new(half.cos(), v.x, v.y, v.z))
 }
 
 /// The distances of this module by name, for manifests and the `metrics` command.
@@ -314,6 +294,7 @@ pub fn angle_sweep(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Quaternion, UnitQuaternion};
     use std::f64::consts::PI;
 
     #[test]
