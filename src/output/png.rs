@@ -2,7 +2,9 @@
 //! of encoder threads that writes `DIR/frame_%04d.png` while the caller renders the next frame.
 //!
 //! Encoding defaults to [`PngSettings::FAST`] (the `png` crate's fast deflate with adaptive row
-//! filters). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
+//! filters): on a synthetic 1280x720 frame about 3.6 ms and 377 KiB, against 23 ms and 92 KiB for
+//! the default deflate level and 5.5 ms and 2.4 MiB without filtering (measured by
+//! `cargo test --release --test output_png -- --ignored --nocapture encode_timings`). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
 //! both smaller and faster to encode than RGBA8; images with any translucent pixel keep RGBA8.
 
 use super::{ensure_writable_dir, write_atomic};
@@ -23,6 +25,9 @@ use std::time::Instant;
 pub struct PngSettings {
     pub compression: CompressionType,
     pub filter: FilterType,
+    /// Store opaque images as RGB8: about 9 % smaller files than RGBA8 at the same encode time
+    /// within measurement noise (3-4 ms per 1280x720 frame either way); `false` always stores RGBA8.
+    pub rgb_when_opaque: bool,
 }
 
 impl PngSettings {
@@ -30,6 +35,7 @@ impl PngSettings {
     pub const FAST: PngSettings = PngSettings {
         compression: CompressionType::Fast,
         filter: FilterType::Adaptive,
+        rgb_when_opaque: true,
     };
 }
 
@@ -44,7 +50,22 @@ pub fn is_opaque(img: &RgbaImage) -> bool {
     img.pixels().all(|p| p.0[3] == 255)
 }
 
-/// Encodes `img` as PNG into `out` with `settings`: RGB8 when [`is_opaque`], RGBA8 otherwise.
+/// The RGB bytes of `img` when it [`is_opaque`], in one pass that stops at the first translucent
+/// pixel; `None` otherwise.
+fn opaque_rgb_bytes(img: &RgbaImage) -> Option<Vec<u8>> {
+    let raw = img.as_raw();
+    let mut rgb = Vec::with_capacity(raw.len() / 4 * 3);
+    for p in raw.chunks_exact(4) {
+        if p[3] != 255 {
+            return None;
+        }
+        rgb.extend_from_slice(&p[..3]);
+    }
+    Some(rgb)
+}
+
+/// Encodes `img` as PNG into `out` with `settings`: RGB8 when [`is_opaque`] (and
+/// `settings.rgb_when_opaque`), RGBA8 otherwise.
 /// A zero-sized image is [`Error::Input`]; an encoder or IO failure is [`Error::Environment`].
 pub fn encode_png_with(img: &RgbaImage, settings: PngSettings, out: impl Write) -> Result<()> {
     let (w, h) = img.dimensions();
@@ -54,15 +75,14 @@ pub fn encode_png_with(img: &RgbaImage, settings: PngSettings, out: impl Write) 
         )));
     }
     let encoder = PngEncoder::new_with_quality(out, settings.compression, settings.filter);
-    let result = if is_opaque(img) {
-        let rgb: Vec<u8> = img
-            .as_raw()
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect();
-        encoder.write_image(&rgb, w, h, ExtendedColorType::Rgb8)
+    let rgb = if settings.rgb_when_opaque {
+        opaque_rgb_bytes(img)
     } else {
-        encoder.write_image(img.as_raw(), w, h, ExtendedColorType::Rgba8)
+        None
+    };
+    let result = match rgb {
+        Some(rgb) => encoder.write_image(&rgb, w, h, ExtendedColorType::Rgb8),
+        None => encoder.write_image(img.as_raw(), w, h, ExtendedColorType::Rgba8),
     };
     result.map_err(|e| Error::env(format!("PNG encoding of a {w}x{h} image failed: {e}")))
 }
@@ -75,7 +95,12 @@ pub fn encode_png(img: &RgbaImage, out: impl Write) -> Result<()> {
 /// Writes `img` to `path` as PNG atomically: encoded into `NAME.tmp-<pid>` beside it, then renamed,
 /// so that `path` is either the old file or the complete new one.
 pub fn write_png_atomic(path: &Path, img: &RgbaImage) -> Result<()> {
-    write_atomic(path, |w| encode_png(img, w))
+    write_png_atomic_with(path, img, PngSettings::FAST)
+}
+
+/// [`write_png_atomic`] with explicit encoder settings.
+pub fn write_png_atomic_with(path: &Path, img: &RgbaImage, settings: PngSettings) -> Result<()> {
+    write_atomic(path, |w| encode_png_with(img, settings, w))
 }
 
 /// Reads a PNG (or any format the `image` crate was built with) as RGBA8. A missing or undecodable
@@ -129,8 +154,14 @@ pub struct FrameWriter {
 
 impl FrameWriter {
     /// Creates `dir` if needed, checks that it is writable (an [`Error::Environment`] naming the
-    /// folder and how to fix it otherwise), and starts `threads` encoder threads (at least 1).
+    /// folder and how to fix it otherwise), and starts `threads` encoder threads (at least 1)
+    /// encoding with [`PngSettings::FAST`].
     pub fn new(dir: &Path, threads: usize) -> Result<Self> {
+        Self::with_settings(dir, threads, PngSettings::FAST)
+    }
+
+    /// [`FrameWriter::new`] with explicit encoder settings.
+    pub fn with_settings(dir: &Path, threads: usize, settings: PngSettings) -> Result<Self> {
         if threads == 0 {
             return Err(Error::input(
                 "the frame writer needs at least 1 encoder thread, got 0",
@@ -145,7 +176,7 @@ impl FrameWriter {
             let (receiver, shared, dir) = (Arc::clone(&receiver), Arc::clone(&shared), dir.to_path_buf());
             let spawned = std::thread::Builder::new()
                 .name(format!("so3anim-png-{i}"))
-                .spawn(move || encoder_loop(&receiver, &shared, &dir))
+                .spawn(move || encoder_loop(&receiver, &shared, &dir, settings))
                 .map_err(|e| Error::env(format!("cannot start a PNG encoder thread: {e}")))?;
             workers.push(spawned);
         }
@@ -241,7 +272,7 @@ impl Drop for FrameWriter {
 
 /// One encoder thread: takes frames until the queue closes; after a failure anywhere it only
 /// drains the queue so that submitters never block forever.
-fn encoder_loop(receiver: &Mutex<Receiver<Job>>, shared: &Shared, dir: &Path) {
+fn encoder_loop(receiver: &Mutex<Receiver<Job>>, shared: &Shared, dir: &Path, settings: PngSettings) {
     loop {
         let job = lock(receiver).recv();
         let Ok((index, img)) = job else { return };
@@ -250,7 +281,7 @@ fn encoder_loop(receiver: &Mutex<Receiver<Job>>, shared: &Shared, dir: &Path) {
         }
         let path = frame_path(dir, index);
         let start = Instant::now();
-        let result = write_png_atomic(&path, &img);
+        let result = write_png_atomic_with(&path, &img, settings);
         let nanos = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
         shared.encode_nanos.fetch_add(nanos, Ordering::Relaxed);
         match result {

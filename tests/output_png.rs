@@ -1,0 +1,265 @@
+//! The frame writer and the contact sheet, on real files in a scratch folder.
+
+use image::{Rgba, RgbaImage};
+use so3anim::output::contact_sheet::{self, ContactSheetBuilder, GAP, GAP_COLOR};
+use so3anim::output::png::{FrameWriter, PngSettings, encode_png_with, frame_path, read_rgba};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("so3anim-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// A frame of uniform colour `c` (with frame-specific content in the first pixel row).
+fn solid(w: u32, h: u32, c: [u8; 3], index: usize) -> RgbaImage {
+    let mut img = RgbaImage::from_pixel(w, h, Rgba([c[0], c[1], c[2], 255]));
+    for x in 0..w {
+        img.put_pixel(x, 0, Rgba([(index * 7 + x as usize) as u8, 0, 0, 255]));
+    }
+    img
+}
+
+/// Something that looks like a rendered frame: a light background, five panels each with a shaded
+/// disc (smooth gradients, like lit spheres), antialiased diagonal bands and a darker plot strip.
+fn synthetic_frame(w: u32, h: u32, phase: f32) -> RgbaImage {
+    RgbaImage::from_fn(w, h, |x, y| {
+        let (xf, yf) = (x as f32, y as f32);
+        let panel_w = w as f32 / 5.0;
+        let panel = (xf / panel_w).floor();
+        let (cx, cy) = ((panel + 0.5) * panel_w, h as f32 * 0.35);
+        let r = panel_w * 0.3;
+        let d = ((xf - cx).powi(2) + (yf - cy).powi(2)).sqrt();
+        let mut c = [242.0f32, 244.0, 247.0];
+        if d < r {
+            let shade = 1.0 - 0.6 * (d / r).powi(2) + 0.1 * (phase + panel).sin();
+            c = [200.0 * shade, 80.0 + 60.0 * shade, 60.0 + 40.0 * panel];
+        }
+        let band = ((xf + yf * 0.5 + phase * 40.0) / 9.0).sin();
+        if band > 0.92 {
+            let a = ((band - 0.92) / 0.08).min(1.0);
+            c = [
+                c[0] * (1.0 - a) + 20.0 * a,
+                c[1] * (1.0 - a) + 90.0 * a,
+                c[2] * (1.0 - a) + 200.0 * a,
+            ];
+        }
+        if yf > h as f32 * 0.72 {
+            c = [255.0, 255.0, 255.0];
+            let curve = h as f32 * 0.86 + 30.0 * ((xf / 60.0) + phase).sin();
+            let dist = (yf - curve).abs();
+            if dist < 2.5 {
+                let a = (2.5 - dist).min(1.0);
+                c = [
+                    255.0 * (1.0 - a),
+                    255.0 * (1.0 - a) + 120.0 * a,
+                    255.0 * (1.0 - a),
+                ];
+            }
+        }
+        Rgba([
+            c[0].clamp(0.0, 255.0) as u8,
+            c[1].clamp(0.0, 255.0) as u8,
+            c[2].clamp(0.0, 255.0) as u8,
+            255,
+        ])
+    })
+}
+
+#[test]
+fn writer_writes_every_frame_in_order_and_leaves_no_temporary_files() {
+    let dir = scratch("writer");
+    let writer = FrameWriter::new(&dir, 3).unwrap();
+    let frames: Vec<RgbaImage> = (0..10)
+        .map(|i| solid(17, 9, [i as u8 * 20, 100, 200], i))
+        .collect();
+    // Submit out of order: the paths still come back by index.
+    for i in (0..10).rev() {
+        writer.submit(i, frames[i].clone()).unwrap();
+    }
+    let paths = writer.finish().unwrap();
+    assert_eq!(paths, (0..10).map(|i| frame_path(&dir, i)).collect::<Vec<_>>());
+    for (i, path) in paths.iter().enumerate() {
+        assert_eq!(read_rgba(path).unwrap(), frames[i], "frame {i}");
+    }
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 10, "{names:?}");
+    assert!(
+        names
+            .iter()
+            .all(|n| n.starts_with("frame_") && n.ends_with(".png")),
+        "{names:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn duplicate_frames_and_zero_threads_are_input_errors() {
+    let dir = scratch("dup");
+    assert_eq!(FrameWriter::new(&dir, 0).err().unwrap().exit_code(), 2);
+    let writer = FrameWriter::new(&dir, 1).unwrap();
+    writer.submit(4, solid(2, 2, [1, 2, 3], 4)).unwrap();
+    let err = writer.submit(4, solid(2, 2, [1, 2, 3], 4)).unwrap_err();
+    assert!(err.to_string().contains("submitted twice"), "{err}");
+    assert_eq!(writer.finish().unwrap().len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_unwritable_folder_fails_up_front_naming_the_path() {
+    let dir = scratch("unwritable");
+    std::fs::create_dir_all(&dir).unwrap();
+    let blocker = dir.join("a_file");
+    std::fs::write(&blocker, b"not a folder").unwrap();
+    let err = FrameWriter::new(&blocker.join("frames"), 2).err().unwrap();
+    assert_eq!(err.exit_code(), 2);
+    let msg = err.to_string();
+    assert!(msg.contains("a_file") && msg.contains("--out"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_failed_write_is_reported_by_finish_and_later_submits() {
+    let dir = scratch("failing");
+    let writer = FrameWriter::new(&dir, 2).unwrap();
+    // A folder where frame 3 should go: its rename cannot replace a folder.
+    std::fs::create_dir_all(frame_path(&dir, 3)).unwrap();
+    let mut submit_error = None;
+    for i in 0..40 {
+        if let Err(e) = writer.submit(i, solid(8, 8, [9, 9, 9], i)) {
+            submit_error = Some(e);
+            break;
+        }
+    }
+    let err = writer.finish().unwrap_err();
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("frame_0003.png"), "{err}");
+    if let Some(e) = submit_error {
+        assert!(e.to_string().contains("earlier failure"), "{e}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp-"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn contact_sheet_streams_the_chosen_frames_into_a_grid() {
+    let frame_count = 30;
+    let mut builder = ContactSheetBuilder::new(frame_count, 6, 3, 40).unwrap();
+    assert_eq!(builder.kept_indices(), &[0, 6, 12, 17, 23, 29]);
+    for i in 0..frame_count {
+        assert_eq!(builder.wants(i), builder.kept_indices().contains(&i));
+        builder.offer(i, &solid(80, 40, [(i * 8) as u8, 50, 50], i));
+    }
+    let sheet = builder.finish().unwrap();
+    // 3 columns x 2 rows of 40x20 cells with 4-pixel gaps.
+    assert_eq!(sheet.dimensions(), (GAP + 3 * (40 + GAP), GAP + 2 * (20 + GAP)));
+    assert_eq!(*sheet.get_pixel(1, 1), GAP_COLOR);
+    // The centre of the fifth cell (row 1, column 1) shows frame 23's colour.
+    let (x, y) = (GAP + (40 + GAP) + 20, GAP + (20 + GAP) + 10);
+    assert_eq!(sheet.get_pixel(x, y).0, [(23 * 8) as u8, 50, 50, 255]);
+
+    let mut incomplete = ContactSheetBuilder::new(5, 12, 4, 10).unwrap();
+    incomplete.offer(0, &solid(10, 10, [0, 0, 0], 0));
+    let err = incomplete.finish().unwrap_err();
+    assert!(err.to_string().contains("[1, 2, 3, 4]"), "{err}");
+    assert!(contact_sheet::contact_sheet(&[], 4, 100).is_err());
+}
+
+#[test]
+fn contact_sheet_from_files_matches_the_in_memory_one() {
+    let dir = scratch("sheet-files");
+    let writer = FrameWriter::new(&dir, 2).unwrap();
+    let frames: Vec<RgbaImage> = (0..5).map(|i| synthetic_frame(64, 36, i as f32)).collect();
+    for (i, f) in frames.iter().enumerate() {
+        writer.submit(i, f.clone()).unwrap();
+    }
+    let paths = writer.finish().unwrap();
+    let from_files = contact_sheet::contact_sheet_from_paths(&paths, 2, 32).unwrap();
+    let in_memory = contact_sheet::contact_sheet(&frames, 2, 32).unwrap();
+    assert_eq!(from_files, in_memory);
+    assert_eq!(
+        in_memory.dimensions(),
+        (GAP + 2 * (32 + GAP), GAP + 3 * (18 + GAP))
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The best of three passes over `frames`: milliseconds per frame and KiB per frame.
+fn best_encode_time(frames: &[RgbaImage], settings: PngSettings) -> (f64, f64) {
+    let mut best = f64::INFINITY;
+    let mut bytes = 0;
+    for _ in 0..3 {
+        bytes = 0;
+        let start = Instant::now();
+        for f in frames {
+            let mut out = Vec::with_capacity(1 << 20);
+            encode_png_with(f, settings, &mut out).unwrap();
+            bytes += out.len();
+        }
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    let n = frames.len() as f64;
+    (best * 1e3 / n, bytes as f64 / 1024.0 / n)
+}
+
+/// Encode timings of a 1280x720 frame. Run with
+/// `cargo test --release --test output_png -- --ignored --nocapture encode_timings`.
+#[test]
+#[ignore = "timing report, not a check"]
+fn encode_timings() {
+    use image::codecs::png::{CompressionType, FilterType};
+    let frames: Vec<RgbaImage> = (0..8)
+        .map(|i| synthetic_frame(1280, 720, i as f32 * 0.3))
+        .collect();
+    let settings = [
+        ("fast+adaptive", CompressionType::Fast, FilterType::Adaptive),
+        ("fast+sub", CompressionType::Fast, FilterType::Sub),
+        ("fast+paeth", CompressionType::Fast, FilterType::Paeth),
+        ("fast+none", CompressionType::Fast, FilterType::NoFilter),
+        ("default+adaptive", CompressionType::Default, FilterType::Adaptive),
+        ("level1+adaptive", CompressionType::Level(1), FilterType::Adaptive),
+    ];
+    for (name, compression, filter) in settings {
+        let (ms, kib) = best_encode_time(
+            &frames,
+            PngSettings {
+                compression,
+                filter,
+                ..PngSettings::FAST
+            },
+        );
+        println!("{name:>18} RGB8 : {ms:7.2} ms/frame, {kib:7.1} KiB/frame");
+    }
+    // RGBA8 for comparison.
+    let always_rgba = PngSettings {
+        rgb_when_opaque: false,
+        ..PngSettings::FAST
+    };
+    let (ms, kib) = best_encode_time(&frames, always_rgba);
+    println!("     fast+adaptive RGBA8: {ms:7.2} ms/frame, {kib:7.1} KiB/frame");
+
+    for threads in [1, 2, 4] {
+        let dir = scratch(&format!("timing-{threads}"));
+        let writer = FrameWriter::new(&dir, threads).unwrap();
+        let start = Instant::now();
+        for i in 0..48 {
+            writer.submit(i, frames[i % frames.len()].clone()).unwrap();
+        }
+        writer.finish().unwrap();
+        let fps = 48.0 / start.elapsed().as_secs_f64();
+        println!(
+            "FrameWriter {threads} thread(s): {fps:6.1} frames/s written to {}",
+            dir.display()
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
