@@ -10,6 +10,7 @@
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod plot;
 pub mod primitives;
 pub mod text;
 
