@@ -1,1 +1,468 @@
 //! The headless wgpu renderer: the only module that touches the GPU.
+//!
+//! A [`Renderer`] is long-lived: the device, pipelines, unit meshes, glyph atlas and buffers are
+//! made once and reused; each frame only rebuilds its [`prepare::FramePlan`] from the
+//! [`DrawList`] and uploads it. One render pass draws everything: each scene's background, then
+//! per scene (own viewport, scissor, camera and depth slice) opaque meshes, opaque tubes and
+//! translucent shapes back to front without depth writes, then the 2D overlay (rects and lines,
+//! then text). The multisampled colour target (sRGB) is resolved and copied into a staging
+//! buffer with rows padded to 256 bytes, then read back.
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`device`] | adapter choice, MSAA support, device creation |
+//! | [`meshes`] | unit meshes and the unit tube segment |
+//! | [`tubes`] | thick 3D polylines -> ring records and caps |
+//! | [`overlay`] | 2D rects, round-capped polylines and glyph quads as triangles |
+//! | [`text_atlas`] | glyphs rasterised with ab_glyph into a cached atlas |
+//! | [`prepare`] | DrawList -> frame plan (uploads + draw calls), depth layout |
+//! | [`gpu`] | the structs shared with the WGSL shaders |
+//! | [`pipelines`] | shader modules and pipelines |
+//! | [`readback`] | staging ring and padded-row readback |
+
+pub mod device;
+pub mod gpu;
+pub mod meshes;
+pub mod overlay;
+pub mod pipelines;
+pub mod prepare;
+pub mod readback;
+pub mod text_atlas;
+pub mod tubes;
+
+use crate::Error;
+use crate::draw::DrawList;
+use gpu::SCENE_UNIFORM_STRIDE;
+use meshes::MeshPool;
+use pipelines::Pipelines;
+use prepare::{FramePlan, SceneDraw};
+use readback::Targets;
+use std::collections::VecDeque;
+use std::sync::{Arc, Mutex};
+use text_atlas::GlyphAtlas;
+use wgpu::util::DeviceExt;
+
+/// How to open the renderer.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct RendererOptions {
+    /// A case-insensitive substring of the adapter's name; when `None` the environment variable
+    /// `SO3ANIM_ADAPTER` is read, and when that is unset the preferred adapter is used.
+    pub adapter: Option<String>,
+    /// MSAA samples; `None` = 4 where the adapter supports it, else 1.
+    pub msaa: Option<u32>,
+}
+
+/// Which adapter renders, in words.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AdapterSummary {
+    pub name: String,
+    pub backend: String,
+    pub driver: String,
+    pub driver_info: String,
+}
+
+/// Frames in flight at most in [`Renderer::render_sequence`]: the size of the staging ring.
+pub const STAGING_RING: usize = 3;
+
+/// A buffer that is recreated, twice as large, when the data outgrows it.
+struct GrowBuffer {
+    buffer: wgpu::Buffer,
+    usage: wgpu::BufferUsages,
+    label: &'static str,
+}
+
+impl GrowBuffer {
+    fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, size: u64) -> GrowBuffer {
+        let usage = usage | wgpu::BufferUsages::COPY_DST;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false });
+        GrowBuffer { buffer, usage, label }
+    }
+
+    /// Uploads `data`; true when the buffer had to be replaced (bind groups must follow).
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> bool {
+        let need = data.len() as u64;
+        let grown = need > self.buffer.size();
+        if grown {
+            let size = need.next_power_of_two().max(256);
+            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size,
+                usage: self.usage,
+                mapped_at_creation: false,
+            });
+        }
+        if !data.is_empty() {
+            queue.write_buffer(&self.buffer, 0, data);
+        }
+        grown
+    }
+}
+
+/// The headless renderer. Create one and reuse it for every frame.
+pub struct Renderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    summary: AdapterSummary,
+    samples: u32,
+    max_size: u32,
+    errors: Arc<Mutex<Vec<String>>>,
+    pipelines: Pipelines,
+    pool: MeshPool,
+    mesh_vertices: wgpu::Buffer,
+    mesh_indices: wgpu::Buffer,
+    tube_vertices: wgpu::Buffer,
+    tube_indices: wgpu::Buffer,
+    tube_index_count: u32,
+    instances: GrowBuffer,
+    tube_points: GrowBuffer,
+    solid: GrowBuffer,
+    text: GrowBuffer,
+    scene_uniforms: GrowBuffer,
+    scene_bind_group: wgpu::BindGroup,
+    overlay_uniform: wgpu::Buffer,
+    atlas: GlyphAtlas,
+    atlas_texture: wgpu::Texture,
+    overlay_bind_group: wgpu::BindGroup,
+    targets: Option<Targets>,
+    plan: FramePlan,
+}
+
+fn scene_bind_group(device: &wgpu::Device, p: &Pipelines, buffer: &wgpu::Buffer) -> wgpu::BindGroup {
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("scene uniform"),
+        layout: &p.scene_layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer,
+                offset: 0,
+                size: wgpu::BufferSize::new(SCENE_UNIFORM_STRIDE),
+            }),
+        }],
+    })
+}
+
+fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("glyph atlas"),
+        size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::R8Unorm,
+        usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+        view_formats: &[],
+    })
+}
+
+fn overlay_bind_group(device: &wgpu::Device, p: &Pipelines, uniform: &wgpu::Buffer, atlas: &wgpu::Texture) -> wgpu::BindGroup {
+    let view = atlas.create_view(&Default::default());
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("overlay"),
+        layout: &p.overlay_layout,
+        entries: &[
+            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+        ],
+    })
+}
+
+impl Renderer {
+    /// Opens the adapter chosen by `opts` (see [`device::choose_adapter`]), its device, and builds
+    /// every pipeline and unit mesh. No adapter -> [`Error::Environment`] naming what to install.
+    pub fn new(opts: &RendererOptions) -> crate::Result<Renderer> {
+        let filter = device::adapter_filter(opts.adapter.as_deref());
+        let adapter = device::choose_adapter(filter.as_deref())?;
+        let samples = device::sample_count(&adapter, opts.msaa)?;
+        let summary = device::summary(&adapter.get_info());
+        let (device, queue) = device::open_device(&adapter)?;
+        let errors = Arc::new(Mutex::new(Vec::new()));
+        let sink = errors.clone();
+        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut v) = sink.lock() {
+                v.push(e.to_string());
+            }
+        }));
+        let max_size = device.limits().max_texture_dimension_2d;
+        let pipelines = Pipelines::new(&device, samples);
+        let pool = MeshPool::build();
+        let init = |label, contents: &[u8], usage| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+        };
+        let mesh_vertices = init("mesh vertices", bytemuck::cast_slice(&pool.vertices), wgpu::BufferUsages::VERTEX);
+        let mesh_indices = init("mesh indices", bytemuck::cast_slice(&pool.indices), wgpu::BufferUsages::INDEX);
+        let (tv, ti) = meshes::tube_segment();
+        let tube_vertices = init("tube vertices", bytemuck::cast_slice(&tv), wgpu::BufferUsages::VERTEX);
+        let tube_indices = init("tube indices", bytemuck::cast_slice(&ti), wgpu::BufferUsages::INDEX);
+        let vertex = wgpu::BufferUsages::VERTEX;
+        let scene_uniforms = GrowBuffer::new(&device, "scene uniforms", wgpu::BufferUsages::UNIFORM, 8 * SCENE_UNIFORM_STRIDE);
+        let scene_bind_group = scene_bind_group(&device, &pipelines, &scene_uniforms.buffer);
+        let overlay_uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("overlay uniform"),
+            size: std::mem::size_of::<gpu::OverlayUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let atlas = GlyphAtlas::new(max_size.min(8192));
+        let atlas_tex = atlas_texture(&device, atlas.size());
+        let overlay_bind_group = overlay_bind_group(&device, &pipelines, &overlay_uniform, &atlas_tex);
+        Ok(Renderer {
+            instances: GrowBuffer::new(&device, "mesh instances", vertex, 1 << 16),
+            tube_points: GrowBuffer::new(&device, "tube rings", vertex, 1 << 18),
+            solid: GrowBuffer::new(&device, "overlay solids", vertex, 1 << 18),
+            text: GrowBuffer::new(&device, "overlay text", vertex, 1 << 16),
+            tube_index_count: ti.len() as u32,
+            device,
+            queue,
+            summary,
+            samples,
+            max_size,
+            errors,
+            pipelines,
+            pool,
+            mesh_vertices,
+            mesh_indices,
+            tube_vertices,
+            tube_indices,
+            scene_uniforms,
+            scene_bind_group,
+            overlay_uniform,
+            atlas,
+            atlas_texture: atlas_tex,
+            overlay_bind_group,
+            targets: None,
+            plan: FramePlan::default(),
+        })
+    }
+
+    /// The adapter in use.
+    pub fn adapter(&self) -> &AdapterSummary {
+        &self.summary
+    }
+
+    /// The MSAA sample count in use (1 = none).
+    pub fn msaa(&self) -> u32 {
+        self.samples
+    }
+
+    /// The largest image width or height the adapter renders.
+    pub fn max_image_size(&self) -> u32 {
+        self.max_size
+    }
+
+    /// Renders one frame and reads it back.
+    pub fn render(&mut self, list: &DrawList) -> crate::Result<image::RgbaImage> {
+        let index = self.submit(list, 0)?;
+        self.read(0, index)
+    }
+
+    /// Renders frames `0..n`, overlapping GPU work, readback and the sink (which does PNG
+    /// encoding on other threads): a small ring of staging buffers ([`STAGING_RING`]). Frame
+    /// k + 1 is prepared and submitted while frame k renders; frames reach `sink` in order.
+    /// With a sink that drops its images this measures render-only throughput.
+    pub fn render_sequence(
+        &mut self,
+        n: usize,
+        mut make: impl FnMut(usize) -> DrawList,
+        mut sink: impl FnMut(usize, image::RgbaImage) -> crate::Result<()>,
+    ) -> crate::Result<()> {
+        let mut in_flight: VecDeque<(usize, usize, wgpu::SubmissionIndex)> = VecDeque::new();
+        for k in 0..n {
+            let list = make(k);
+            // The slot of frame k is free: the frame that used it last was read back already.
+            let slot = k % STAGING_RING;
+            let index = self.submit(&list, slot)?;
+            in_flight.push_back((k, slot, index));
+            while in_flight.len() >= STAGING_RING - 1 {
+                let Some((frame, slot, index)) = in_flight.pop_front() else { break };
+                let image = self.read(slot, index)?;
+                sink(frame, image)?;
+            }
+        }
+        while let Some((frame, slot, index)) = in_flight.pop_front() {
+            let image = self.read(slot, index)?;
+            sink(frame, image)?;
+        }
+        Ok(())
+    }
+
+    fn take_errors(&self) -> crate::Result<()> {
+        let mut errors = self.errors.lock().map_err(|_| Error::env("the GPU error log was poisoned"))?;
+        if errors.is_empty() {
+            return Ok(());
+        }
+        let text = errors.join("; ");
+        errors.clear();
+        Err(Error::env(format!("the GPU reported an error: {text}")))
+    }
+
+    /// Builds, uploads, encodes and submits one frame whose pixels go to staging slot `slot`.
+    fn submit(&mut self, list: &DrawList, slot: usize) -> crate::Result<wgpu::SubmissionIndex> {
+        let (w, h) = (list.width, list.height);
+        if w == 0 || h == 0 || w > self.max_size || h > self.max_size {
+            return Err(Error::input(format!(
+                "the image size {w}x{h} is not renderable: width and height must lie in 1..={} on {}",
+                self.max_size, self.summary.name
+            )));
+        }
+        if self.targets.as_ref().is_none_or(|t| t.size() != [w, h]) {
+            self.targets = Some(Targets::new(&self.device, w, h, self.samples, STAGING_RING));
+        }
+        let mut plan = std::mem::take(&mut self.plan);
+        let built = plan.build(list, &mut self.atlas);
+        let result = built.and_then(|()| self.encode(&plan, slot));
+        self.plan = plan;
+        result
+    }
+
+    fn sync_atlas(&mut self) {
+        let size = self.atlas.size();
+        let tex_size = [self.atlas_texture.width(), self.atlas_texture.height()];
+        let rows = if size != tex_size {
+            self.atlas_texture = atlas_texture(&self.device, size);
+            self.overlay_bind_group =
+                overlay_bind_group(&self.device, &self.pipelines, &self.overlay_uniform, &self.atlas_texture);
+            self.atlas.take_dirty_rows();
+            Some((0, size[1]))
+        } else {
+            self.atlas.take_dirty_rows()
+        };
+        if let Some((y0, y1)) = rows {
+            let start = (y0 * size[0]) as usize;
+            let end = (y1 * size[0]) as usize;
+            self.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &self.atlas_texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d { x: 0, y: y0, z: 0 },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                &self.atlas.pixels()[start..end],
+                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size[0]), rows_per_image: Some(y1 - y0) },
+                wgpu::Extent3d { width: size[0], height: y1 - y0, depth_or_array_layers: 1 },
+            );
+        }
+    }
+
+    fn encode(&mut self, plan: &FramePlan, slot: usize) -> crate::Result<wgpu::SubmissionIndex> {
+        self.sync_atlas();
+        let (device, queue) = (&self.device, &self.queue);
+        if self.scene_uniforms.write(device, queue, bytemuck::cast_slice(&plan.uniforms)) {
+            self.scene_bind_group = scene_bind_group(device, &self.pipelines, &self.scene_uniforms.buffer);
+        }
+        self.instances.write(device, queue, bytemuck::cast_slice(&plan.instances));
+        self.tube_points.write(device, queue, bytemuck::cast_slice(&plan.tube_points));
+        self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
+        self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
+        queue.write_buffer(&self.overlay_uniform, 0, bytemuck::bytes_of(&plan.overlay_uniform));
+
+        let targets = self.targets.as_ref().ok_or_else(|| Error::env("render targets missing"))?;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        {
+            let (view, resolve) = match &targets.msaa_view {
+                Some(m) => (m, Some(&targets.resolve_view)),
+                None => (&targets.resolve_view, None),
+            };
+            let [r, g, b, a] = plan.clear;
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: resolve,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.draw_frame(&mut pass, plan);
+        }
+        targets.copy_to_staging(&mut encoder, slot);
+        let index = queue.submit([encoder.finish()]);
+        if let Some(t) = self.targets.as_mut() {
+            t.map_staging(slot);
+        }
+        self.take_errors()?;
+        Ok(index)
+    }
+
+    fn draw_frame(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan) {
+        let p = &self.pipelines;
+        let (w, h) = (plan.width as f32, plan.height as f32);
+        // Scene backgrounds at the far end of each scene's depth slice.
+        pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+        pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
+        if plan.background_vertices > 0 {
+            pass.set_pipeline(&p.overlay_solid);
+            pass.draw(0..plan.background_vertices, 0..1);
+        }
+        let mesh_stride = std::mem::size_of::<gpu::MeshInstanceGpu>() as u64;
+        let ring_stride = std::mem::size_of::<gpu::TubePointGpu>() as u64;
+        for scene in &plan.scenes {
+            let [x, y, vw, vh] = scene.viewport;
+            pass.set_viewport(x, y, vw, vh, scene.depth_range[0], scene.depth_range[1]);
+            let [sx, sy, sw, sh] = scene.scissor;
+            pass.set_scissor_rect(sx, sy, sw, sh);
+            let offset = scene.uniform_index * SCENE_UNIFORM_STRIDE as u32;
+            pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
+            for draw in &scene.draws {
+                match *draw {
+                    SceneDraw::Meshes { kind, first, count, translucent, mirrored } => {
+                        pass.set_pipeline(&p.mesh[2 * translucent as usize + mirrored as usize]);
+                        pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
+                        pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
+                        let start = first as u64 * mesh_stride;
+                        pass.set_vertex_buffer(1, self.instances.buffer.slice(start..start + count as u64 * mesh_stride));
+                        let (first_index, index_count, base_vertex) = self.pool.range(kind);
+                        pass.draw_indexed(first_index..first_index + index_count, base_vertex, 0..count);
+                    }
+                    SceneDraw::Tube { first, segments, translucent } => {
+                        pass.set_pipeline(&p.tube[translucent as usize]);
+                        pass.set_vertex_buffer(0, self.tube_vertices.slice(..));
+                        pass.set_index_buffer(self.tube_indices.slice(..), wgpu::IndexFormat::Uint32);
+                        let a = first as u64 * ring_stride;
+                        let len = segments as u64 * ring_stride;
+                        pass.set_vertex_buffer(1, self.tube_points.buffer.slice(a..a + len));
+                        pass.set_vertex_buffer(2, self.tube_points.buffer.slice(a + ring_stride..a + ring_stride + len));
+                        pass.draw_indexed(0..self.tube_index_count, 0, 0..segments);
+                    }
+                }
+            }
+        }
+        // The overlay over the whole image.
+        pass.set_viewport(0.0, 0.0, w, h, 0.0, 1.0);
+        pass.set_scissor_rect(0, 0, plan.width, plan.height);
+        pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+        let solid_count = plan.solid.len() as u32;
+        if solid_count > plan.background_vertices {
+            pass.set_pipeline(&p.overlay_solid);
+            pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
+            pass.draw(plan.background_vertices..solid_count, 0..1);
+        }
+        if !plan.text.is_empty() {
+            pass.set_pipeline(&p.overlay_text);
+            pass.set_vertex_buffer(0, self.text.buffer.slice(..));
+            pass.draw(0..plan.text.len() as u32, 0..1);
+        }
+    }
+
+    /// Waits for submission `index`, then copies staging slot `slot` into an image.
+    fn read(&mut self, slot: usize, index: wgpu::SubmissionIndex) -> crate::Result<image::RgbaImage> {
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None })
+            .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))?;
+        let targets = self.targets.as_mut().ok_or_else(|| Error::env("render targets missing"))?;
+        let image = targets.read_staging(&self.device, slot)?;
+        self.take_errors()?;
+        Ok(image)
+    }
+}

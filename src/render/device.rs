@@ -1,0 +1,131 @@
+//! Adapter choice and device creation: Vulkan and GL adapters, sorted by a stable key so the
+//! choice is the same on every run (a real GPU before a CPU rasteriser, Vulkan before GL, then
+//! by name), optionally filtered by a case-insensitive name substring.
+
+use super::AdapterSummary;
+use crate::Error;
+
+/// The environment variable that picks an adapter by (part of) its name.
+pub const ADAPTER_ENV: &str = "SO3ANIM_ADAPTER";
+
+/// The backends searched for adapters.
+pub const BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN.union(wgpu::Backends::GL);
+
+/// The colour format rendered into (and read back): 8-bit sRGB with alpha.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The depth format.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Where an adapter's device type sorts: discrete, integrated, virtual GPU, then CPU.
+fn type_rank(t: wgpu::DeviceType) -> u8 {
+    match t {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Other => 3,
+        wgpu::DeviceType::Cpu => 4,
+    }
+}
+
+fn backend_rank(b: wgpu::Backend) -> u8 {
+    match b {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Gl => 1,
+        _ => 2,
+    }
+}
+
+/// The summary of an adapter as the user sees it.
+pub fn summary(info: &wgpu::AdapterInfo) -> AdapterSummary {
+    AdapterSummary {
+        name: info.name.clone(),
+        backend: format!("{:?}", info.backend),
+        driver: info.driver.clone(),
+        driver_info: info.driver_info.clone(),
+    }
+}
+
+/// The stable sort key of an adapter: preference first, then identity.
+fn sort_key(info: &wgpu::AdapterInfo) -> (u8, u8, String, u32, u32, String) {
+    (
+        type_rank(info.device_type),
+        backend_rank(info.backend),
+        info.name.clone(),
+        info.vendor,
+        info.device,
+        info.driver.clone(),
+    )
+}
+
+/// The adapter filter in effect: the option if given, else the environment variable.
+pub fn adapter_filter(option: Option<&str>) -> Option<String> {
+    option
+        .map(str::to_owned)
+        .or_else(|| std::env::var(ADAPTER_ENV).ok())
+        .map(|s| s.trim().to_lowercase())
+        .filter(|s| !s.is_empty())
+}
+
+/// Picks the adapter: the first by [`sort_key`] among those whose name contains `filter`.
+pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+    desc.backends = BACKENDS;
+    desc.flags = wgpu::InstanceFlags::empty();
+    let instance = wgpu::Instance::new(desc);
+    let mut adapters = pollster::block_on(instance.enumerate_adapters(BACKENDS));
+    adapters.sort_by_cached_key(|a| sort_key(&a.get_info()));
+    let seen: Vec<String> = adapters
+        .iter()
+        .map(|a| {
+            let i = a.get_info();
+            format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type)
+        })
+        .collect();
+    let seen_text = if seen.is_empty() { "none".to_owned() } else { seen.join("; ") };
+    let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
+    let chosen = adapters
+        .into_iter()
+        .find(|a| filter.is_none_or(|f| a.get_info().name.to_lowercase().contains(f)));
+    chosen.ok_or_else(|| {
+        Error::env(format!(
+            "no graphics adapter {filter_text}was found (adapters seen: {seen_text}). Install a Vulkan \
+             driver: on Debian/Ubuntu without a GPU `apt-get install mesa-vulkan-drivers libvulkan1` \
+             (lavapipe, a CPU rasteriser), or your GPU's driver; pick an adapter by name with \
+             {ADAPTER_ENV}=NAME or --adapter NAME"
+        ))
+    })
+}
+
+/// The MSAA sample count: the requested one if colour and depth formats support it, else the
+/// default 4 where supported, else 1.
+pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<u32> {
+    let ok = |n: u32| {
+        let color = adapter.get_texture_format_features(COLOR_FORMAT);
+        let depth = adapter.get_texture_format_features(DEPTH_FORMAT);
+        n == 1
+            || (color.flags.sample_count_supported(n)
+                && depth.flags.sample_count_supported(n)
+                && color.flags.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
+    };
+    match requested {
+        Some(n) if ok(n) => Ok(n),
+        Some(n) => Err(Error::input(format!(
+            "the adapter {:?} cannot render with {n}x MSAA; use one of {:?}",
+            adapter.get_info().name,
+            [1, 2, 4, 8, 16].into_iter().filter(|&k| ok(k)).collect::<Vec<_>>()
+        ))),
+        None => Ok(if ok(4) { 4 } else { 1 }),
+    }
+}
+
+/// Opens the device with the adapter's own limits (so large images work where it allows).
+pub fn open_device(adapter: &wgpu::Adapter) -> crate::Result<(wgpu::Device, wgpu::Queue)> {
+    let desc = wgpu::DeviceDescriptor {
+        label: Some("so3anim"),
+        required_limits: adapter.limits(),
+        ..Default::default()
+    };
+    pollster::block_on(adapter.request_device(&desc)).map_err(|e| {
+        Error::env(format!("the adapter {:?} refused to open a device: {e}", adapter.get_info().name))
+    })
+}

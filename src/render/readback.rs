@@ -1,0 +1,167 @@
+//! Render targets of one image size and the ring of staging buffers they are read back through.
+//!
+//! Texture-to-buffer copies need rows aligned to 256 bytes, so a `w`-pixel row occupies
+//! `padded_row(w) = ceil(4 w / 256) * 256` bytes in a staging buffer; [`unpad_rows`] drops the
+//! padding again.
+
+use super::device::{COLOR_FORMAT, DEPTH_FORMAT};
+use crate::Error;
+use std::sync::mpsc::{Receiver, channel};
+
+/// Bytes per row of a `width`-pixel RGBA8 image in a staging buffer (256-byte aligned).
+pub fn padded_row(width: u32) -> u32 {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    (4 * width).div_ceil(align) * align
+}
+
+/// The tightly packed RGBA rows of an image stored with `padded` bytes per row.
+pub fn unpad_rows(padded_bytes: &[u8], width: u32, height: u32, padded: u32, out: &mut Vec<u8>) {
+    let row = 4 * width as usize;
+    out.clear();
+    out.reserve(row * height as usize);
+    for y in 0..height as usize {
+        let start = y * padded as usize;
+        out.extend_from_slice(&padded_bytes[start..start + row]);
+    }
+}
+
+struct Staging {
+    buffer: wgpu::Buffer,
+    /// Receives the map_async outcome while a map is pending.
+    pending: Option<Receiver<Result<(), wgpu::BufferAsyncError>>>,
+}
+
+/// The multisampled colour and depth targets, the resolve texture and the staging ring.
+pub struct Targets {
+    width: u32,
+    height: u32,
+    padded: u32,
+    /// `None` without MSAA: then the scene renders straight into the resolve texture.
+    pub msaa_view: Option<wgpu::TextureView>,
+    pub resolve: wgpu::Texture,
+    pub resolve_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+    staging: Vec<Staging>,
+}
+
+fn texture(device: &wgpu::Device, label: &str, w: u32, h: u32, samples: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> wgpu::Texture {
+    device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: samples,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
+impl Targets {
+    /// Targets for `width` x `height` with `samples`-fold MSAA and `ring` staging buffers.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, ring: usize) -> Targets {
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let msaa_view = (samples > 1)
+            .then(|| texture(device, "msaa colour", width, height, samples, COLOR_FORMAT, attach).create_view(&Default::default()));
+        let resolve = texture(device, "resolved colour", width, height, 1, COLOR_FORMAT, attach | wgpu::TextureUsages::COPY_SRC);
+        let resolve_view = resolve.create_view(&Default::default());
+        let depth_view = texture(device, "depth", width, height, samples, DEPTH_FORMAT, attach).create_view(&Default::default());
+        let padded = padded_row(width);
+        let staging = (0..ring)
+            .map(|_| Staging {
+                buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("staging"),
+                    size: padded as u64 * height as u64,
+                    usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }),
+                pending: None,
+            })
+            .collect();
+        Targets { width, height, padded, msaa_view, resolve, resolve_view, depth_view, staging }
+    }
+
+    /// Width and height in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        [self.width, self.height]
+    }
+
+    /// Records the copy of the resolved image into staging buffer `slot`.
+    pub fn copy_to_staging(&self, encoder: &mut wgpu::CommandEncoder, slot: usize) {
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.staging[slot].buffer,
+                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.padded), rows_per_image: Some(self.height) },
+            },
+            wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 },
+        );
+    }
+
+    /// Asks for staging buffer `slot` to be mapped once the submitted copy is done.
+    pub fn map_staging(&mut self, slot: usize) {
+        let (tx, rx) = channel();
+        let s = &mut self.staging[slot];
+        s.buffer.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        s.pending = Some(rx);
+    }
+
+    /// Copies the (already waited-for) staging buffer `slot` into an image and unmaps it.
+    pub fn read_staging(&mut self, device: &wgpu::Device, slot: usize) -> crate::Result<image::RgbaImage> {
+        let s = &mut self.staging[slot];
+        let rx = s.pending.take().ok_or_else(|| Error::env("read back a staging buffer that was never mapped"))?;
+        let outcome = match rx.try_recv() {
+            Ok(r) => r,
+            Err(_) => {
+                device
+                    .poll(wgpu::PollType::wait_indefinitely())
+                    .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))?;
+                rx.recv().map_err(|_| Error::env("the GPU dropped a readback"))?
+            }
+        };
+        outcome.map_err(|e| Error::env(format!("reading the frame back failed: {e}")))?;
+        let mut pixels = Vec::new();
+        {
+            let view = s
+                .buffer
+                .get_mapped_range(..)
+                .map_err(|e| Error::env(format!("reading the frame back failed: {e}")))?;
+            unpad_rows(&view, self.width, self.height, self.padded, &mut pixels);
+        }
+        s.buffer.unmap();
+        image::RgbaImage::from_raw(self.width, self.height, pixels)
+            .ok_or_else(|| Error::env("the read-back frame has the wrong size"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_padded_to_256_bytes_and_unpadded_exactly() {
+        assert_eq!(padded_row(64), 256);
+        assert_eq!(padded_row(65), 512);
+        assert_eq!(padded_row(1280), 5120);
+        let (w, h) = (3u32, 2u32);
+        let padded = padded_row(w);
+        let mut src = vec![0u8; (padded * h) as usize];
+        for y in 0..h {
+            for x in 0..4 * w {
+                src[(y * padded + x) as usize] = (10 * y + x) as u8;
+            }
+        }
+        let mut out = Vec::new();
+        unpad_rows(&src, w, h, padded, &mut out);
+        assert_eq!(out.len(), 24);
+        assert_eq!(out[12], 10);
+        assert_eq!(out[23], 21);
+    }
+}

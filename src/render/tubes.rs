@@ -1,0 +1,241 @@
+//! Thick 3D polylines ([`Tube`]) as geometry: each polyline becomes runs of ring records that the
+//! tube vertex shader sweeps a circle through (one instanced unit segment per pair of consecutive
+//! records), with hemispherical caps at the ends of every run.
+//!
+//! A run breaks at a corner sharper than [`SHARP_TURN_DEG`]; the two caps meeting there form the
+//! round join. Closed polylines (last point = first) without sharp corners become seamless loops.
+//! The ring frame (`side` vector) is carried along by parallel transport so the rings do not
+//! twist; a loop spreads its holonomy evenly so that the last ring equals the first.
+
+use super::gpu::{MeshInstanceGpu, TubePointGpu};
+use crate::draw::Tube;
+use nalgebra::{Point3, Rotation3, Unit, Vector3};
+
+/// Corners turning by more than this (degrees) split a tube into runs joined by round caps.
+pub const SHARP_TURN_DEG: f32 = 25.0;
+
+/// Any unit vector perpendicular to the unit vector `t`.
+pub fn perpendicular(t: &Vector3<f32>) -> Vector3<f32> {
+    let a = t.abs();
+    let e = if a.x <= a.y && a.x <= a.z {
+        Vector3::x()
+    } else if a.y <= a.z {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    t.cross(&e).normalize()
+}
+
+/// The affine rows of a cap: the half unit sphere z >= 0 scaled by `radius` at `p`, its pole
+/// along the unit vector `dir`.
+pub fn cap_instance(p: &Point3<f32>, dir: &Vector3<f32>, radius: f32, color: [f32; 4]) -> MeshInstanceGpu {
+    let x = perpendicular(dir);
+    let y = dir.cross(&x);
+    let cols = [x * radius, y * radius, dir * radius];
+    MeshInstanceGpu {
+        rows: [0, 1, 2].map(|r| [cols[0][r], cols[1][r], cols[2][r], p[r]]),
+        color,
+    }
+}
+
+/// Appends the ring records of `tube` (colour already linear) to `points` and its caps to
+/// `caps`. The last record of every run carries the run-end flag, so the segment instance that
+/// starts there is dropped by the vertex shader.
+pub fn push_tube(
+    tube: &Tube,
+    color: [f32; 4],
+    points: &mut Vec<TubePointGpu>,
+    caps: &mut Vec<MeshInstanceGpu>,
+) {
+    let r = tube.radius;
+    // Drop repeated points: a zero-length segment has no direction.
+    let eps = 1e-4 * r;
+    let mut p: Vec<Point3<f32>> = Vec::with_capacity(tube.points.len());
+    for q in &tube.points {
+        if p.last().is_none_or(|l| (q - l).norm() > eps) {
+            p.push(*q);
+        }
+    }
+    match p.len() {
+        0 => return,
+        1 => {
+            caps.push(cap_instance(&p[0], &Vector3::z(), r, color));
+            caps.push(cap_instance(&p[0], &-Vector3::z(), r, color));
+            return;
+        }
+        _ => {}
+    }
+    let cos_sharp = SHARP_TURN_DEG.to_radians().cos();
+    let closed = p.len() >= 4 && (p[0] - p[p.len() - 1]).norm() <= 1e-3 * r.max(1e-6);
+    if closed {
+        p.pop();
+        let n = p.len();
+        let dir = |i: usize| (p[(i + 1) % n] - p[i]).normalize();
+        let sharp: Vec<bool> = (0..n).map(|i| dir((i + n - 1) % n).dot(&dir(i)) < cos_sharp).collect();
+        match sharp.iter().position(|&s| s) {
+            None => {
+                push_loop(&p, r, color, points);
+                return;
+            }
+            Some(start) => {
+                // Open the loop at a sharp corner: start and end there.
+                let mut open: Vec<Point3<f32>> = (0..=n).map(|k| p[(start + k) % n]).collect();
+                std::mem::swap(&mut p, &mut open);
+            }
+        }
+    }
+    // Split the open polyline into runs at sharp corners.
+    let mut run_start = 0;
+    for i in 1..p.len() - 1 {
+        let (a, b) = ((p[i] - p[i - 1]).normalize(), (p[i + 1] - p[i]).normalize());
+        if a.dot(&b) < cos_sharp {
+            push_run(&p[run_start..=i], r, color, points, caps);
+            run_start = i;
+        }
+    }
+    push_run(&p[run_start..], r, color, points, caps);
+}
+
+/// The tangent at point `i` of an open run: the segment direction at the ends, the bisector of
+/// the two segment directions inside.
+fn run_tangents(p: &[Point3<f32>]) -> Vec<Vector3<f32>> {
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            let before = (i > 0).then(|| (p[i] - p[i - 1]).normalize());
+            let after = (i + 1 < n).then(|| (p[i + 1] - p[i]).normalize());
+            match (before, after) {
+                (Some(a), Some(b)) => (a + b).try_normalize(1e-6).unwrap_or(b),
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                (None, None) => Vector3::z(),
+            }
+        })
+        .collect()
+}
+
+/// Parallel transport of a unit side vector `side` onto the plane perpendicular to `t`.
+fn transport(side: &Vector3<f32>, t: &Vector3<f32>) -> Vector3<f32> {
+    (side - t * t.dot(side)).try_normalize(1e-6).unwrap_or_else(|| perpendicular(t))
+}
+
+fn record(p: &Point3<f32>, r: f32, t: &Vector3<f32>, side: &Vector3<f32>, color: [f32; 4]) -> TubePointGpu {
+    TubePointGpu {
+        pos_radius: [p.x, p.y, p.z, r],
+        tangent_end: [t.x, t.y, t.z, 0.0],
+        side: [side.x, side.y, side.z, 0.0],
+        color,
+    }
+}
+
+fn push_run(
+    p: &[Point3<f32>],
+    r: f32,
+    color: [f32; 4],
+    points: &mut Vec<TubePointGpu>,
+    caps: &mut Vec<MeshInstanceGpu>,
+) {
+    let tangents = run_tangents(p);
+    let mut side = perpendicular(&tangents[0]);
+    for (q, t) in p.iter().zip(&tangents) {
+        side = transport(&side, t);
+        points.push(record(q, r, t, &side, color));
+    }
+    if let Some(last) = points.last_mut() {
+        last.tangent_end[3] = 1.0;
+    }
+    caps.push(cap_instance(&p[0], &-tangents[0], r, color));
+    caps.push(cap_instance(&p[p.len() - 1], &tangents[p.len() - 1], r, color));
+}
+
+/// A closed smooth loop through `p` (first point not repeated): n + 1 records, the last a copy
+/// of the first, with the transport's holonomy spread over the loop.
+fn push_loop(p: &[Point3<f32>], r: f32, color: [f32; 4], points: &mut Vec<TubePointGpu>) {
+    let n = p.len();
+    let tangents: Vec<Vector3<f32>> = (0..n)
+        .map(|i| {
+            let a = (p[i] - p[(i + n - 1) % n]).normalize();
+            let b = (p[(i + 1) % n] - p[i]).normalize();
+            (a + b).try_normalize(1e-6).unwrap_or(b)
+        })
+        .collect();
+    let mut sides = Vec::with_capacity(n);
+    let mut side = perpendicular(&tangents[0]);
+    for t in &tangents {
+        side = transport(&side, t);
+        sides.push(side);
+    }
+    // Transport once more around to the start and measure the twist about t0.
+    let back = transport(&side, &tangents[0]);
+    let t0 = tangents[0];
+    let twist = back.cross(&sides[0]).dot(&t0).atan2(back.dot(&sides[0]));
+    let first = points.len();
+    for i in 0..n {
+        let turn = twist * i as f32 / n as f32;
+        let s = Rotation3::from_axis_angle(&Unit::new_unchecked(tangents[i]), turn) * sides[i];
+        points.push(record(&p[i], r, &tangents[i], &s, color));
+    }
+    let mut closing = points[first];
+    closing.tangent_end[3] = 1.0;
+    points.push(closing);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::draw::primitives::circle;
+
+    fn tube(points: Vec<Point3<f32>>) -> Tube {
+        Tube { points, radius: 0.05, color: [1.0; 4] }
+    }
+
+    fn v(r: &TubePointGpu, field: fn(&TubePointGpu) -> [f32; 4]) -> Vector3<f32> {
+        let a = field(r);
+        Vector3::new(a[0], a[1], a[2])
+    }
+
+    #[test]
+    fn a_smooth_circle_is_one_seamless_loop_without_caps() {
+        let c = circle(Point3::new(0.0, 0.0, 0.3), &Vector3::z_axis(), 1.0, 96);
+        let (mut pts, mut caps) = (Vec::new(), Vec::new());
+        push_tube(&tube(c), [1.0; 4], &mut pts, &mut caps);
+        assert_eq!(pts.len(), 97);
+        assert!(caps.is_empty());
+        assert_eq!(pts[0].pos_radius, pts[96].pos_radius);
+        assert_eq!(pts[0].side, pts[96].side);
+        assert!(pts[..96].iter().all(|p| p.tangent_end[3] == 0.0) && pts[96].tangent_end[3] == 1.0);
+        // Frames are orthonormal and change little between neighbours (no twist).
+        for w in pts.windows(2) {
+            let (s0, s1) = (v(&w[0], |r| r.side), v(&w[1], |r| r.side));
+            let t1 = v(&w[1], |r| r.tangent_end);
+            assert!(s1.dot(&t1).abs() < 1e-5 && (s1.norm() - 1.0).abs() < 1e-5);
+            assert!(s0.dot(&s1) > 0.99);
+        }
+    }
+
+    #[test]
+    fn a_sharp_corner_splits_into_capped_runs() {
+        let l = vec![Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(1.0, 1.0, 0.0)];
+        let (mut pts, mut caps) = (Vec::new(), Vec::new());
+        push_tube(&tube(l), [1.0; 4], &mut pts, &mut caps);
+        assert_eq!(pts.len(), 4); // two runs of two records
+        assert_eq!(caps.len(), 4);
+        assert_eq!([pts[1].tangent_end[3], pts[3].tangent_end[3]], [1.0, 1.0]);
+        assert_eq!(pts[0].tangent_end[3], 0.0);
+        // The end cap of the first run points along +x at the corner.
+        let end_cap = &caps[1];
+        assert!((end_cap.rows[0][2] - 0.05).abs() < 1e-6 && (end_cap.rows[0][3] - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn repeated_points_and_single_points_are_handled() {
+        let p = Point3::new(0.5, 0.5, 0.5);
+        let (mut pts, mut caps) = (Vec::new(), Vec::new());
+        push_tube(&tube(vec![p, p, p]), [1.0; 4], &mut pts, &mut caps);
+        assert!(pts.is_empty());
+        assert_eq!(caps.len(), 2);
+        push_tube(&tube(Vec::new()), [1.0; 4], &mut pts, &mut caps);
+        assert_eq!(caps.len(), 2);
+    }
+}
