@@ -123,7 +123,7 @@ fn trails_grow_with_lambda_and_end_at_the_current_axis_tips() {
 #[test]
 fn the_drawlist_of_a_known_frame_has_the_moving_triad_and_trails() {
     let s = scene(9);
-    let list = so3anim::draw::interp::draw_frame(&s, 4, 1280, 720);
+    let list = so3anim::draw::interp::draw_frame(&s, 4, 1280, 720).unwrap();
     assert_eq!(list.scenes.len(), METHODS.len());
     let f = s.frame(4);
     for (panel, state) in list.scenes.iter().zip(&f.methods) {

@@ -3,7 +3,7 @@
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
-use crate::output::contact_sheet::ContactSheet;
+use crate::output::contact_sheet::ContactSheetBuilder;
 use crate::output::manifest::write_json_atomic;
 use crate::output::png::FrameWriter;
 use crate::render::{Renderer, RendererOptions};
@@ -25,7 +25,10 @@ impl Session {
     /// The renderer for `out`, opened on first use; checks the image size against the adapter.
     fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
         if self.renderer.is_none() {
-            let opts = RendererOptions { adapter: out.adapter.clone(), msaa: None };
+            let opts = RendererOptions {
+                adapter: out.adapter.clone(),
+                msaa: None,
+            };
             self.renderer = Some(Renderer::new(&opts)?);
         }
         let renderer = self.renderer.as_mut().expect("renderer opened above");
@@ -48,16 +51,21 @@ impl Session {
         &mut self,
         out: &OutputOptions,
         manifest: &M,
-        draw: impl Fn(usize) -> DrawList,
+        draw: impl Fn(usize) -> Result<DrawList>,
     ) -> Result<()> {
         std::fs::create_dir_all(&out.dir).map_err(|e| {
-            Error::env(format!("cannot create the output folder {}: {e}; pass a writable --out", out.dir.display()))
+            Error::env(format!(
+                "cannot create the output folder {}: {e}; pass a writable --out",
+                out.dir.display()
+            ))
         })?;
         if !out.data_only {
+            // Lay out the first frame before opening the GPU: a layout that cannot fit fails fast.
+            draw(0)?;
             let frames = out.frames;
             let renderer = self.renderer(out)?;
             let writer = FrameWriter::new(&out.dir, encoder_threads())?;
-            let mut sheet = ContactSheet::new(frames, out.width, out.height);
+            let mut sheet = ContactSheetBuilder::with_defaults(frames)?;
             let progress = progress_bar(out, frames as u64);
             renderer.render_sequence(frames, draw, |i, image| {
                 sheet.offer(i, &image);
@@ -67,7 +75,7 @@ impl Session {
             })?;
             writer.finish()?;
             progress.finish_and_clear();
-            crate::output::png::write_png_atomic(&out.dir.join("contact_sheet.png"), &sheet.into_image())?;
+            crate::output::png::write_png_atomic(&out.dir.join("contact_sheet.png"), &sheet.finish()?)?;
             remove_stale_frames(&out.dir, frames)?;
         }
         write_json_atomic(&out.dir.join("manifest.json"), manifest)?;
@@ -80,7 +88,11 @@ impl Session {
 
 /// PNG encoder threads: one per core beyond the rendering thread, at least one.
 fn encoder_threads() -> usize {
-    std::thread::available_parallelism().map(|n| n.get()).unwrap_or(2).clamp(2, 8) - 1
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(2)
+        .clamp(2, 8)
+        - 1
 }
 
 fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {
@@ -88,8 +100,10 @@ fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(n);
-    let style = indicatif::ProgressStyle::with_template("{msg:>24} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template(
+        "{msg:>24} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style.progress_chars("=> "));
     bar.set_message(out.dir.display().to_string());
     bar
@@ -127,17 +141,30 @@ pub fn interp(session: &mut Session, job: &InterpJob, mode: &'static str) -> Res
     let out = &job.output;
     let scene = InterpScene::new(job.from, job.to, &job.methods, out.frames);
     let manifest = scene.manifest(mode, (out.width, out.height));
-    session.animate(out, &manifest, |i| crate::draw::interp::draw_frame(&scene, i, out.width, out.height))
+    session.animate(out, &manifest, |i| {
+        crate::draw::interp::draw_frame(&scene, i, out.width, out.height)
+    })
 }
 
 /// The default gallery: one folder per example under `out.dir`.
 pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
-    let sub = |name: &str| OutputOptions { dir: out.dir.join(name), ..out.clone() };
-    let e = |a: f64, b: f64, g: f64| crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians());
+    let sub = |name: &str| OutputOptions {
+        dir: out.dir.join(name),
+        ..out.clone()
+    };
+    let e = |a: f64, b: f64, g: f64| {
+        crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians())
+    };
     let comparison = InterpJob {
         from: e(0.0, 0.0, 0.0),
         to: e(20.0, 80.0, 130.0),
-        methods: vec![Method::Slerp, Method::Euler, Method::AxisAngle, Method::Matrix, Method::Nlerp],
+        methods: vec![
+            Method::Slerp,
+            Method::Euler,
+            Method::AxisAngle,
+            Method::Matrix,
+            Method::Nlerp,
+        ],
         output: sub("interp"),
     };
     interp(session, &comparison, "interp")?;

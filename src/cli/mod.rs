@@ -123,13 +123,23 @@ impl Cli {
         let output = |default_dir: &str| output_options(&common, default_dir);
         match self.command {
             None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
-            Some(Command::Interp { from, to, methods, project }) => Ok(Job::Interp(InterpJob {
+            Some(Command::Interp {
+                from,
+                to,
+                methods,
+                project,
+            }) => Ok(Job::Interp(InterpJob {
                 from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
                 to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
                 methods: parse_methods(&methods)?,
                 output: output("out/interp")?,
             })),
-            Some(Command::Winding { from, to, turns, project }) => {
+            Some(Command::Winding {
+                from,
+                to,
+                turns,
+                project,
+            }) => {
                 if turns > 20 {
                     return Err(Error::input(format!(
                         "--turns {turns} is more than 20 passes; a viewer cannot follow that many (use 0 to 20)"
@@ -154,7 +164,9 @@ fn flag_error(flag: &str, e: Error) -> Error {
 fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOptions> {
     let frames = common.frames.unwrap_or(DEFAULT_FRAMES);
     if frames == 0 || frames > 100_000 {
-        return Err(Error::input(format!("--frames {frames}: give a frame count from 1 to 100000")));
+        return Err(Error::input(format!(
+            "--frames {frames}: give a frame count from 1 to 100000"
+        )));
     }
     let (width, height) = parse_size(&common.size)?;
     Ok(OutputOptions {
@@ -164,7 +176,9 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
         height,
         data_only: common.data_only,
         quiet: common.quiet,
-        adapter: common.adapter.clone().or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
+        adapter: common
+            .adapter
+            .clone()
+            .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
     })
 }
-

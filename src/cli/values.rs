@@ -15,9 +15,16 @@ pub const MIN_IMAGE_SIDE: u32 = 64;
 /// Parses `WIDTHxHEIGHT`; each side from [`MIN_IMAGE_SIDE`] to 16384 (the adapter's own limit is
 /// checked when it is opened).
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
-    let bad = || Error::input(format!("--size {s:?}: expected WIDTHxHEIGHT, for example 1280x720"));
+    let bad = || {
+        Error::input(format!(
+            "--size {s:?}: expected WIDTHxHEIGHT, for example 1280x720"
+        ))
+    };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
     for side in [w, h] {
         if !(MIN_IMAGE_SIDE..=16384).contains(&side) {
             return Err(Error::input(format!(
@@ -32,14 +39,18 @@ pub fn parse_size(s: &str) -> Result<(u32, u32)> {
 pub fn parse_methods(s: &str) -> Result<Vec<Method>> {
     let mut methods: Vec<Method> = Vec::new();
     for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let m: Method = name.parse().map_err(|e: Error| Error::input(format!("--methods: {e}")))?;
+        let m: Method = name
+            .parse()
+            .map_err(|e: Error| Error::input(format!("--methods: {e}")))?;
         if methods.contains(&m) {
             return Err(Error::input(format!("--methods: {name} is listed twice")));
         }
         methods.push(m);
     }
     if methods.is_empty() {
-        return Err(Error::input("--methods: give at least one method, e.g. slerp,euler"));
+        return Err(Error::input(
+            "--methods: give at least one method, e.g. slerp,euler",
+        ));
     }
     Ok(methods)
 }
@@ -57,7 +68,9 @@ fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> 
         .iter()
         .map(|p| match p.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(Error::input(format!("{kind}: {p:?} is not a finite number; for example {example}"))),
+            _ => Err(Error::input(format!(
+                "{kind}: {p:?} is not a finite number; for example {example}"
+            ))),
         })
         .collect()
 }
@@ -75,7 +88,11 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
     match kind.trim() {
         "euler" => {
             let v = numbers("euler", body, 3, "euler:30,45,60")?;
-            Ok(euler::from_euler_xyz(v[0].to_radians(), v[1].to_radians(), v[2].to_radians()))
+            Ok(euler::from_euler_xyz(
+                v[0].to_radians(),
+                v[1].to_radians(),
+                v[2].to_radians(),
+            ))
         }
         "rotvec" => {
             let v = numbers("rotvec", body, 3, "rotvec:0,0,1.5708")?;
@@ -86,7 +103,9 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
             let axis = Vector3::new(v[0], v[1], v[2]);
             let norm = axis.norm();
             if norm < 1e-12 {
-                return Err(Error::input("axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90"));
+                return Err(Error::input(
+                    "axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90",
+                ));
             }
             Ok(crate::so3::exp(&(axis * (v[3].to_radians() / norm))))
         }

@@ -9,6 +9,7 @@ use super::plot::{Plot, Series};
 use super::primitives::{oriented_body, sphere, triad, wire_sphere};
 use super::style::{self, Sizes, lighten, with_alpha};
 use super::{AXIS_COLORS, Anchor, Camera, DrawList, Rect, Scene3d, Shape, Tube, Weight};
+use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
@@ -44,22 +45,46 @@ pub fn sphere_camera(aspect: f32) -> Camera {
 /// The unit sphere as a faint translucent shell with a few guide circles.
 pub fn unit_sphere_backdrop(scene: &mut Scene3d) {
     scene.tubes.extend(wire_sphere(1.0, 3, 4, 0.0045, style::GUIDE));
-    scene.meshes.push(sphere(Point3::origin(), 1.0, with_alpha([0.70, 0.76, 0.86, 1.0], 0.10)));
+    scene.meshes.push(sphere(
+        Point3::origin(),
+        1.0,
+        with_alpha([0.70, 0.76, 0.86, 1.0], 0.10),
+    ));
 }
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`.
-pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> DrawList {
+///
+/// Errors ([`crate::Error::Input`]) when the image is too small for the plots' labels.
+pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
     let header_h = 40.0 * s.scale;
-    let winding = scene.curves.iter().any(|c| matches!(c.method, Method::Winding { .. }));
-    let title = if winding { "Winding: the geodesic that passes through R₂ and R₁ again" } else { "Interpolating between two rotations" };
-    list.overlay.text(title, [s.margin, header_h * 0.5], Anchor::CenterLeft, s.title, Weight::Bold, style::INK);
+    let winding = scene
+        .curves
+        .iter()
+        .any(|c| matches!(c.method, Method::Winding { .. }));
+    let title = if winding {
+        "Winding: the geodesic that passes through R₂ and R₁ again"
+    } else {
+        "Interpolating between two rotations"
+    };
     list.overlay.text(
-        format!("λ = {:.3}    θ(R₁, R₂) = {:.1}°", frame.lambda, scene.geodesic_angle().to_degrees()),
+        title,
+        [s.margin, header_h * 0.5],
+        Anchor::CenterLeft,
+        s.title,
+        Weight::Bold,
+        style::INK,
+    );
+    list.overlay.text(
+        format!(
+            "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
+            frame.lambda,
+            scene.geodesic_angle().to_degrees()
+        ),
         [w - s.margin, header_h * 0.5],
         Anchor::CenterRight,
         s.heading,
@@ -81,12 +106,21 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
     let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let speed_plot = plot_of(scene, &frame, Rect::new(s.margin, plot_top, plot_w, plot_h), PlotKind::Speed, &s);
-    let deviation_plot =
-        plot_of(scene, &frame, Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h), PlotKind::Deviation, &s);
-    speed_plot.draw(&mut list.overlay);
-    deviation_plot.draw(&mut list.overlay);
-    list
+    let speed_plot = plot_of(
+        scene,
+        &frame,
+        Rect::new(s.margin, plot_top, plot_w, plot_h),
+        PlotKind::Speed,
+    );
+    let deviation_plot = plot_of(
+        scene,
+        &frame,
+        Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h),
+        PlotKind::Deviation,
+    );
+    speed_plot.draw(&mut list.overlay)?;
+    deviation_plot.draw(&mut list.overlay)?;
+    Ok(list)
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -95,7 +129,7 @@ enum PlotKind {
     Deviation,
 }
 
-fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind, s: &Sizes) -> Plot {
+fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind) -> Plot {
     let n = crate::scene::interp::DENSE_SAMPLES;
     let series = scene
         .curves
@@ -108,7 +142,16 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind,
             let points = values
                 .iter()
                 .enumerate()
-                .map(|(k, v)| [k as f64 / n as f64, if kind == PlotKind::Deviation { v.to_degrees() } else { *v }])
+                .map(|(k, v)| {
+                    [
+                        k as f64 / n as f64,
+                        if kind == PlotKind::Deviation {
+                            v.to_degrees()
+                        } else {
+                            *v
+                        },
+                    ]
+                })
                 .collect();
             Series::new(c.method.label(), method_color(c.method), points)
         })
@@ -117,11 +160,12 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind,
         PlotKind::Speed => ("Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h", "rad per unit λ"),
         PlotKind::Deviation => ("Distance from the geodesic d(R(λ), SLERP(λ))", "degrees"),
     };
-    let mut plot = Plot::new(rect, title, "λ", y_label, series);
+    let mut plot = Plot::new(rect, title);
+    plot.x_label = "λ".into();
+    plot.y_label = y_label.into();
+    plot.series = series;
     plot.x_range = Some((0.0, 1.0));
     plot.cursor_x = Some(frame.lambda);
-    plot.title_size = s.body;
-    plot.tick_size = s.small;
     plot
 }
 
@@ -140,9 +184,17 @@ fn method_panel(
     let title_h = 30.0 * s.scale;
     let info_h = 44.0 * s.scale;
     // The overlay is drawn over the 3D scenes, so it fills only the strips around the viewport.
-    list.overlay.rects.push((Rect::new(rect.x, rect.y, rect.w, title_h), style::PANEL_BACKGROUND));
-    list.overlay.rects.push((Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h), style::PANEL_BACKGROUND));
-    list.overlay.rects.push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
+    list.overlay.rects.push((
+        Rect::new(rect.x, rect.y, rect.w, title_h),
+        style::PANEL_BACKGROUND,
+    ));
+    list.overlay.rects.push((
+        Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
+        style::PANEL_BACKGROUND,
+    ));
+    list.overlay
+        .rects
+        .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
     list.overlay.text(
         method.label(),
         [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
@@ -164,17 +216,27 @@ fn method_panel(
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay.text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+            list.overlay
+                .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
         }
     }
     for axis in 0..3 {
-        let points: Vec<Point3<f32>> =
-            scene.trail(m, axis, frame.lambda).iter().map(|p| Point3::from(p.map(|v| v as f32))).collect();
-        scene3d.tubes.push(Tube { points, radius: 0.014, color: lighten(AXIS_COLORS[axis], 0.15) });
+        let points: Vec<Point3<f32>> = scene
+            .trail(m, axis, frame.lambda)
+            .iter()
+            .map(|p| Point3::from(p.map(|v| v as f32)))
+            .collect();
+        scene3d.tubes.push(Tube {
+            points,
+            radius: 0.014,
+            color: lighten(AXIS_COLORS[axis], 0.15),
+        });
         let tip = Point3::from(r.column(axis).into_owned());
         scene3d.meshes.push(sphere(tip, 0.035, AXIS_COLORS[axis]));
     }
-    scene3d.meshes.extend(oriented_body(origin, &r, 0.62, style::BODY));
+    scene3d
+        .meshes
+        .extend(oriented_body(origin, &r, 0.62, style::BODY));
     scene3d.meshes.extend(triad(origin, &r, 1.0, 0.024, 1.0));
     scene3d.meshes.push(sphere(origin, 0.05, style::INK));
     debug_assert!(scene3d.meshes.iter().all(|mi| mi.shape != Shape::Bone));
@@ -194,7 +256,10 @@ fn method_panel(
     for (k, line) in lines.iter().enumerate() {
         list.overlay.text(
             line.clone(),
-            [rect.x + rect.w * 0.5, rect.y + rect.h - info_h + (4.0 + 19.0 * k as f32) * s.scale],
+            [
+                rect.x + rect.w * 0.5,
+                rect.y + rect.h - info_h + (4.0 + 19.0 * k as f32) * s.scale,
+            ],
             Anchor::TopCenter,
             s.small,
             Weight::Regular,

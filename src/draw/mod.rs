@@ -99,7 +99,10 @@ impl Camera {
             return None;
         }
         let (x, y) = (clip.x / clip.w, clip.y / clip.w);
-        Some([viewport.x + (x + 1.0) * 0.5 * viewport.w, viewport.y + (1.0 - y) * 0.5 * viewport.h])
+        Some([
+            viewport.x + (x + 1.0) * 0.5 * viewport.w,
+            viewport.y + (1.0 - y) * 0.5 * viewport.h,
+        ])
     }
 }
 

@@ -185,7 +185,12 @@ pub fn ground_grid(z: f32, cells: usize, spacing: f32, tube_radius: f32, color: 
 /// A small asymmetric "airplane" whose orientation is unmistakable: a fuselage along the local
 /// +x axis with a pointed nose, wings along y, and one tail fin pointing up +z. `rotation` and
 /// `origin` place it; `size` is its length.
-pub fn oriented_body(origin: Point3<f32>, rotation: &Matrix3<f32>, size: f32, color: Color) -> Vec<MeshInstance> {
+pub fn oriented_body(
+    origin: Point3<f32>,
+    rotation: &Matrix3<f32>,
+    size: f32,
+    color: Color,
+) -> Vec<MeshInstance> {
     let place = |local: Matrix4<f32>| {
         let mut world = Matrix4::identity();
         world.fixed_view_mut::<3, 3>(0, 0).copy_from(&(rotation * size));
@@ -193,16 +198,38 @@ pub fn oriented_body(origin: Point3<f32>, rotation: &Matrix3<f32>, size: f32, co
         world * local
     };
     let cube = |center: [f32; 3], half: [f32; 3]| {
-        Matrix4::new_translation(&Vector3::from(center)) * Matrix4::new_nonuniform_scaling(&Vector3::from(half))
+        Matrix4::new_translation(&Vector3::from(center))
+            * Matrix4::new_nonuniform_scaling(&Vector3::from(half))
     };
-    let nose = along(Point3::new(0.3, 0.0, 0.0), Point3::new(0.5, 0.0, 0.0), 0.07).unwrap_or_else(Matrix4::identity);
+    let nose =
+        along(Point3::new(0.3, 0.0, 0.0), Point3::new(0.5, 0.0, 0.0), 0.07).unwrap_or_else(Matrix4::identity);
     let darker = [color[0] * 0.75, color[1] * 0.75, color[2] * 0.75, color[3]];
     vec![
-        MeshInstance { shape: Shape::Cube, transform: place(cube([-0.05, 0.0, 0.0], [0.35, 0.07, 0.07])), color },
-        MeshInstance { shape: Shape::Cone, transform: place(nose), color },
-        MeshInstance { shape: Shape::Cube, transform: place(cube([0.05, 0.0, 0.0], [0.1, 0.42, 0.018])), color: darker },
-        MeshInstance { shape: Shape::Cube, transform: place(cube([-0.33, 0.0, 0.12], [0.07, 0.015, 0.12])), color: darker },
-        MeshInstance { shape: Shape::Cube, transform: place(cube([-0.36, 0.0, 0.0], [0.05, 0.16, 0.012])), color: darker },
+        MeshInstance {
+            shape: Shape::Cube,
+            transform: place(cube([-0.05, 0.0, 0.0], [0.35, 0.07, 0.07])),
+            color,
+        },
+        MeshInstance {
+            shape: Shape::Cone,
+            transform: place(nose),
+            color,
+        },
+        MeshInstance {
+            shape: Shape::Cube,
+            transform: place(cube([0.05, 0.0, 0.0], [0.1, 0.42, 0.018])),
+            color: darker,
+        },
+        MeshInstance {
+            shape: Shape::Cube,
+            transform: place(cube([-0.33, 0.0, 0.12], [0.07, 0.015, 0.12])),
+            color: darker,
+        },
+        MeshInstance {
+            shape: Shape::Cube,
+            transform: place(cube([-0.36, 0.0, 0.0], [0.05, 0.16, 0.012])),
+            color: darker,
+        },
     ]
 }
 

@@ -42,7 +42,14 @@ pub struct Sizes {
 impl Sizes {
     pub fn for_height(h: u32) -> Self {
         let scale = (h as f32 / 720.0).max(0.25);
-        Sizes { scale, title: 24.0 * scale, heading: 19.0 * scale, body: 16.0 * scale, small: 13.5 * scale, margin: 12.0 * scale }
+        Sizes {
+            scale,
+            title: 24.0 * scale,
+            heading: 19.0 * scale,
+            body: 16.0 * scale,
+            small: 13.5 * scale,
+            margin: 12.0 * scale,
+        }
     }
 }
 
@@ -53,5 +60,10 @@ pub fn with_alpha(c: Color, a: f32) -> Color {
 
 /// `c` mixed towards white by `t` in [0, 1].
 pub fn lighten(c: Color, t: f32) -> Color {
-    [c[0] + (1.0 - c[0]) * t, c[1] + (1.0 - c[1]) * t, c[2] + (1.0 - c[2]) * t, c[3]]
+    [
+        c[0] + (1.0 - c[0]) * t,
+        c[1] + (1.0 - c[1]) * t,
+        c[2] + (1.0 - c[2]) * t,
+        c[3],
+    ]
 }

@@ -81,7 +81,11 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
             format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type)
         })
         .collect();
-    let seen_text = if seen.is_empty() { "none".to_owned() } else { seen.join("; ") };
+    let seen_text = if seen.is_empty() {
+        "none".to_owned()
+    } else {
+        seen.join("; ")
+    };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
     let chosen = adapters
         .into_iter()
@@ -105,14 +109,19 @@ pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
         n == 1
             || (color.flags.sample_count_supported(n)
                 && depth.flags.sample_count_supported(n)
-                && color.flags.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
+                && color
+                    .flags
+                    .contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
     };
     match requested {
         Some(n) if ok(n) => Ok(n),
         Some(n) => Err(Error::input(format!(
             "the adapter {:?} cannot render with {n}x MSAA; use one of {:?}",
             adapter.get_info().name,
-            [1, 2, 4, 8, 16].into_iter().filter(|&k| ok(k)).collect::<Vec<_>>()
+            [1, 2, 4, 8, 16]
+                .into_iter()
+                .filter(|&k| ok(k))
+                .collect::<Vec<_>>()
         ))),
         None => Ok(if ok(4) { 4 } else { 1 }),
     }
@@ -126,6 +135,9 @@ pub fn open_device(adapter: &wgpu::Adapter) -> crate::Result<(wgpu::Device, wgpu
         ..Default::default()
     };
     pollster::block_on(adapter.request_device(&desc)).map_err(|e| {
-        Error::env(format!("the adapter {:?} refused to open a device: {e}", adapter.get_info().name))
+        Error::env(format!(
+            "the adapter {:?} refused to open a device: {e}",
+            adapter.get_info().name
+        ))
     })
 }

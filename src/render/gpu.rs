@@ -65,12 +65,21 @@ pub struct OverlayUniform {
 /// sRGB-encoded channel value -> linear light (IEC 61966-2-1).
 pub fn srgb_to_linear(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// An sRGB colour with straight alpha -> linear colour with the same alpha.
 pub fn linear_color(c: [f32; 4]) -> [f32; 4] {
-    [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3].clamp(0.0, 1.0)]
+    [
+        srgb_to_linear(c[0]),
+        srgb_to_linear(c[1]),
+        srgb_to_linear(c[2]),
+        c[3].clamp(0.0, 1.0),
+    ]
 }
 
 #[cfg(test)]

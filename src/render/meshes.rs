@@ -103,7 +103,11 @@ fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
 }
 
 fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn normalize(a: [f32; 3]) -> [f32; 3] {
@@ -216,8 +220,12 @@ impl MeshKind {
                             p[v] = b;
                             p
                         };
-                        let (p0, p1, p2, p3) =
-                            (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
+                        let (p0, p1, p2, p3) = (
+                            corner(-1.0, -1.0),
+                            corner(1.0, -1.0),
+                            corner(1.0, 1.0),
+                            corner(-1.0, 1.0),
+                        );
                         m.flat_triangle(p0, p1, p2);
                         m.flat_triangle(p0, p2, p3);
                     }
@@ -226,7 +234,12 @@ impl MeshKind {
             MeshKind::Bone => {
                 // The octahedral bone of `Shape::Bone`: tail at the origin, head at z = 1, the
                 // square section's corners on the x and y axes at z = 0.2.
-                let ring = [[1.0, 0.0, 0.2], [0.0, 1.0, 0.2], [-1.0, 0.0, 0.2], [0.0, -1.0, 0.2]];
+                let ring = [
+                    [1.0, 0.0, 0.2],
+                    [0.0, 1.0, 0.2],
+                    [-1.0, 0.0, 0.2],
+                    [0.0, -1.0, 0.2],
+                ];
                 for k in 0..4 {
                     let (a, b) = (ring[k], ring[(k + 1) % 4]);
                     m.flat_triangle(a, b, [0.0, 0.0, 1.0]);
@@ -252,8 +265,12 @@ pub fn tube_segment() -> (Vec<TubeVertex>, Vec<u32>) {
     let mut vertices = Vec::with_capacity(2 * TUBE_SIDES);
     for k in 0..TUBE_SIDES {
         let t = k as f32 / TUBE_SIDES as f32 * TAU;
-        vertices.push(TubeVertex { ring: [t.cos(), t.sin(), 0.0] });
-        vertices.push(TubeVertex { ring: [t.cos(), t.sin(), 1.0] });
+        vertices.push(TubeVertex {
+            ring: [t.cos(), t.sin(), 0.0],
+        });
+        vertices.push(TubeVertex {
+            ring: [t.cos(), t.sin(), 1.0],
+        });
     }
     let n = TUBE_SIDES as u32;
     let mut indices = Vec::with_capacity(6 * TUBE_SIDES);
@@ -275,10 +292,18 @@ pub struct MeshPool {
 impl MeshPool {
     /// Builds every unit mesh into one pool.
     pub fn build() -> MeshPool {
-        let mut pool = MeshPool { vertices: Vec::new(), indices: Vec::new(), ranges: Vec::new() };
+        let mut pool = MeshPool {
+            vertices: Vec::new(),
+            indices: Vec::new(),
+            ranges: Vec::new(),
+        };
         for kind in MeshKind::ALL {
             let m = kind.build();
-            pool.ranges.push((pool.indices.len() as u32, m.indices.len() as u32, pool.vertices.len() as i32));
+            pool.ranges.push((
+                pool.indices.len() as u32,
+                m.indices.len() as u32,
+                pool.vertices.len() as i32,
+            ));
             pool.vertices.extend_from_slice(&m.vertices);
             pool.indices.extend_from_slice(&m.indices);
         }
@@ -341,7 +366,10 @@ mod tests {
         ];
         for (kind, expected, tol) in cases {
             let v = volume(&kind.build());
-            assert!((v - expected).abs() < tol * expected.max(1.0), "{kind:?}: {v} vs {expected}");
+            assert!(
+                (v - expected).abs() < tol * expected.max(1.0),
+                "{kind:?}: {v} vs {expected}"
+            );
         }
     }
 

@@ -74,7 +74,12 @@ struct GrowBuffer {
 impl GrowBuffer {
     fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, size: u64) -> GrowBuffer {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false });
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        });
         GrowBuffer { buffer, usage, label }
     }
 
@@ -145,7 +150,11 @@ fn scene_bind_group(device: &wgpu::Device, p: &Pipelines, buffer: &wgpu::Buffer)
 fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("glyph atlas"),
-        size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -155,14 +164,25 @@ fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     })
 }
 
-fn overlay_bind_group(device: &wgpu::Device, p: &Pipelines, uniform: &wgpu::Buffer, atlas: &wgpu::Texture) -> wgpu::BindGroup {
+fn overlay_bind_group(
+    device: &wgpu::Device,
+    p: &Pipelines,
+    uniform: &wgpu::Buffer,
+    atlas: &wgpu::Texture,
+) -> wgpu::BindGroup {
     let view = atlas.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("overlay"),
         layout: &p.overlay_layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
         ],
     })
 }
@@ -187,15 +207,40 @@ impl Renderer {
         let pipelines = Pipelines::new(&device, samples);
         let pool = MeshPool::build();
         let init = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents,
+                usage,
+            })
         };
-        let mesh_vertices = init("mesh vertices", bytemuck::cast_slice(&pool.vertices), wgpu::BufferUsages::VERTEX);
-        let mesh_indices = init("mesh indices", bytemuck::cast_slice(&pool.indices), wgpu::BufferUsages::INDEX);
+        let mesh_vertices = init(
+            "mesh vertices",
+            bytemuck::cast_slice(&pool.vertices),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let mesh_indices = init(
+            "mesh indices",
+            bytemuck::cast_slice(&pool.indices),
+            wgpu::BufferUsages::INDEX,
+        );
         let (tv, ti) = meshes::tube_segment();
-        let tube_vertices = init("tube vertices", bytemuck::cast_slice(&tv), wgpu::BufferUsages::VERTEX);
-        let tube_indices = init("tube indices", bytemuck::cast_slice(&ti), wgpu::BufferUsages::INDEX);
+        let tube_vertices = init(
+            "tube vertices",
+            bytemuck::cast_slice(&tv),
+            wgpu::BufferUsages::VERTEX,
+        );
+        let tube_indices = init(
+            "tube indices",
+            bytemuck::cast_slice(&ti),
+            wgpu::BufferUsages::INDEX,
+        );
         let vertex = wgpu::BufferUsages::VERTEX;
-        let scene_uniforms = GrowBuffer::new(&device, "scene uniforms", wgpu::BufferUsages::UNIFORM, 8 * SCENE_UNIFORM_STRIDE);
+        let scene_uniforms = GrowBuffer::new(
+            &device,
+            "scene uniforms",
+            wgpu::BufferUsages::UNIFORM,
+            8 * SCENE_UNIFORM_STRIDE,
+        );
         let scene_bind_group = scene_bind_group(&device, &pipelines, &scene_uniforms.buffer);
         let overlay_uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("overlay uniform"),
@@ -259,22 +304,25 @@ impl Renderer {
     /// Renders frames `0..n`, overlapping GPU work, readback and the sink (which does PNG
     /// encoding on other threads): a small ring of staging buffers ([`STAGING_RING`]). Frame
     /// k + 1 is prepared and submitted while frame k renders; frames reach `sink` in order.
-    /// With a sink that drops its images this measures render-only throughput.
+    /// With a sink that drops its images this measures render-only throughput. The first error
+    /// of `make` or `sink` stops the sequence and is returned.
     pub fn render_sequence(
         &mut self,
         n: usize,
-        mut make: impl FnMut(usize) -> DrawList,
+        mut make: impl FnMut(usize) -> crate::Result<DrawList>,
         mut sink: impl FnMut(usize, image::RgbaImage) -> crate::Result<()>,
     ) -> crate::Result<()> {
         let mut in_flight: VecDeque<(usize, usize, wgpu::SubmissionIndex)> = VecDeque::new();
         for k in 0..n {
-            let list = make(k);
+            let list = make(k)?;
             // The slot of frame k is free: the frame that used it last was read back already.
             let slot = k % STAGING_RING;
             let index = self.submit(&list, slot)?;
             in_flight.push_back((k, slot, index));
             while in_flight.len() >= STAGING_RING - 1 {
-                let Some((frame, slot, index)) = in_flight.pop_front() else { break };
+                let Some((frame, slot, index)) = in_flight.pop_front() else {
+                    break;
+                };
                 let image = self.read(slot, index)?;
                 sink(frame, image)?;
             }
@@ -287,7 +335,10 @@ impl Renderer {
     }
 
     fn take_errors(&self) -> crate::Result<()> {
-        let mut errors = self.errors.lock().map_err(|_| Error::env("the GPU error log was poisoned"))?;
+        let mut errors = self
+            .errors
+            .lock()
+            .map_err(|_| Error::env("the GPU error log was poisoned"))?;
         if errors.is_empty() {
             return Ok(());
         }
@@ -320,8 +371,12 @@ impl Renderer {
         let tex_size = [self.atlas_texture.width(), self.atlas_texture.height()];
         let rows = if size != tex_size {
             self.atlas_texture = atlas_texture(&self.device, size);
-            self.overlay_bind_group =
-                overlay_bind_group(&self.device, &self.pipelines, &self.overlay_uniform, &self.atlas_texture);
+            self.overlay_bind_group = overlay_bind_group(
+                &self.device,
+                &self.pipelines,
+                &self.overlay_uniform,
+                &self.atlas_texture,
+            );
             self.atlas.take_dirty_rows();
             Some((0, size[1]))
         } else {
@@ -338,8 +393,16 @@ impl Renderer {
                     aspect: wgpu::TextureAspect::All,
                 },
                 &self.atlas.pixels()[start..end],
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size[0]), rows_per_image: Some(y1 - y0) },
-                wgpu::Extent3d { width: size[0], height: y1 - y0, depth_or_array_layers: 1 },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(size[0]),
+                    rows_per_image: Some(y1 - y0),
+                },
+                wgpu::Extent3d {
+                    width: size[0],
+                    height: y1 - y0,
+                    depth_or_array_layers: 1,
+                },
             );
         }
     }
@@ -347,17 +410,30 @@ impl Renderer {
     fn encode(&mut self, plan: &FramePlan, slot: usize) -> crate::Result<wgpu::SubmissionIndex> {
         self.sync_atlas();
         let (device, queue) = (&self.device, &self.queue);
-        if self.scene_uniforms.write(device, queue, bytemuck::cast_slice(&plan.uniforms)) {
+        if self
+            .scene_uniforms
+            .write(device, queue, bytemuck::cast_slice(&plan.uniforms))
+        {
             self.scene_bind_group = scene_bind_group(device, &self.pipelines, &self.scene_uniforms.buffer);
         }
-        self.instances.write(device, queue, bytemuck::cast_slice(&plan.instances));
-        self.tube_points.write(device, queue, bytemuck::cast_slice(&plan.tube_points));
+        self.instances
+            .write(device, queue, bytemuck::cast_slice(&plan.instances));
+        self.tube_points
+            .write(device, queue, bytemuck::cast_slice(&plan.tube_points));
         self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
         self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
-        queue.write_buffer(&self.overlay_uniform, 0, bytemuck::bytes_of(&plan.overlay_uniform));
+        queue.write_buffer(
+            &self.overlay_uniform,
+            0,
+            bytemuck::bytes_of(&plan.overlay_uniform),
+        );
 
-        let targets = self.targets.as_ref().ok_or_else(|| Error::env("render targets missing"))?;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let targets = self
+            .targets
+            .as_ref()
+            .ok_or_else(|| Error::env("render targets missing"))?;
+        let mut encoder =
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
             let (view, resolve) = match &targets.msaa_view {
                 Some(m) => (m, Some(&targets.resolve_view)),
@@ -372,12 +448,19 @@ impl Renderer {
                     resolve_target: resolve,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                        store: if resolve.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -416,23 +499,43 @@ impl Renderer {
             pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
             for draw in &scene.draws {
                 match *draw {
-                    SceneDraw::Meshes { kind, first, count, translucent, mirrored } => {
+                    SceneDraw::Meshes {
+                        kind,
+                        first,
+                        count,
+                        translucent,
+                        mirrored,
+                    } => {
                         pass.set_pipeline(&p.mesh[2 * translucent as usize + mirrored as usize]);
                         pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
                         pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
                         let start = first as u64 * mesh_stride;
-                        pass.set_vertex_buffer(1, self.instances.buffer.slice(start..start + count as u64 * mesh_stride));
+                        pass.set_vertex_buffer(
+                            1,
+                            self.instances
+                                .buffer
+                                .slice(start..start + count as u64 * mesh_stride),
+                        );
                         let (first_index, index_count, base_vertex) = self.pool.range(kind);
                         pass.draw_indexed(first_index..first_index + index_count, base_vertex, 0..count);
                     }
-                    SceneDraw::Tube { first, segments, translucent } => {
+                    SceneDraw::Tube {
+                        first,
+                        segments,
+                        translucent,
+                    } => {
                         pass.set_pipeline(&p.tube[translucent as usize]);
                         pass.set_vertex_buffer(0, self.tube_vertices.slice(..));
                         pass.set_index_buffer(self.tube_indices.slice(..), wgpu::IndexFormat::Uint32);
                         let a = first as u64 * ring_stride;
                         let len = segments as u64 * ring_stride;
                         pass.set_vertex_buffer(1, self.tube_points.buffer.slice(a..a + len));
-                        pass.set_vertex_buffer(2, self.tube_points.buffer.slice(a + ring_stride..a + ring_stride + len));
+                        pass.set_vertex_buffer(
+                            2,
+                            self.tube_points
+                                .buffer
+                                .slice(a + ring_stride..a + ring_stride + len),
+                        );
                         pass.draw_indexed(0..self.tube_index_count, 0, 0..segments);
                     }
                 }
@@ -458,9 +561,15 @@ impl Renderer {
     /// Waits for submission `index`, then copies staging slot `slot` into an image.
     fn read(&mut self, slot: usize, index: wgpu::SubmissionIndex) -> crate::Result<image::RgbaImage> {
         self.device
-            .poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None })
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
             .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))?;
-        let targets = self.targets.as_mut().ok_or_else(|| Error::env("render targets missing"))?;
+        let targets = self
+            .targets
+            .as_mut()
+            .ok_or_else(|| Error::env("render targets missing"))?;
         let image = targets.read_staging(&self.device, slot)?;
         self.take_errors()?;
         Ok(image)

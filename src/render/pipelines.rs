@@ -33,7 +33,10 @@ const TUBE_B: [wgpu::VertexAttribute; 4] =
 const OVERLAY_VERTEX: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4];
 
-fn layout<'a, T>(step_mode: wgpu::VertexStepMode, attributes: &'a [wgpu::VertexAttribute]) -> Option<wgpu::VertexBufferLayout<'a>> {
+fn layout<'a, T>(
+    step_mode: wgpu::VertexStepMode,
+    attributes: &'a [wgpu::VertexAttribute],
+) -> Option<wgpu::VertexBufferLayout<'a>> {
     Some(wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<T>() as u64,
         step_mode,
@@ -79,7 +82,11 @@ fn pipeline(device: &wgpu::Device, v: Variant, samples: u32) -> wgpu::RenderPipe
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        },
         fragment: Some(wgpu::FragmentState {
             module: v.module,
             entry_point: Some(v.fragment_entry),
@@ -163,7 +170,10 @@ impl Pipelines {
             layout::<TubePointGpu>(wgpu::VertexStepMode::Instance, &TUBE_A),
             layout::<TubePointGpu>(wgpu::VertexStepMode::Instance, &TUBE_B),
         ];
-        let overlay_buffers = [layout::<OverlayVertex>(wgpu::VertexStepMode::Vertex, &OVERLAY_VERTEX)];
+        let overlay_buffers = [layout::<OverlayVertex>(
+            wgpu::VertexStepMode::Vertex,
+            &OVERLAY_VERTEX,
+        )];
         let lit = |label, vertex_entry, buffers, translucent: bool, mirrored: bool| {
             let v = Variant {
                 label,
@@ -176,7 +186,11 @@ impl Pipelines {
                 depth_write: !translucent,
                 depth_compare: wgpu::CompareFunction::Less,
                 cull: Some(wgpu::Face::Back),
-                front_face: if mirrored { wgpu::FrontFace::Cw } else { wgpu::FrontFace::Ccw },
+                front_face: if mirrored {
+                    wgpu::FrontFace::Cw
+                } else {
+                    wgpu::FrontFace::Ccw
+                },
             };
             pipeline(device, v, samples)
         };
@@ -190,7 +204,11 @@ impl Pipelines {
                 layout: &overlay_pl,
                 blend: true,
                 depth_write: !text,
-                depth_compare: if text { wgpu::CompareFunction::Always } else { wgpu::CompareFunction::Less },
+                depth_compare: if text {
+                    wgpu::CompareFunction::Always
+                } else {
+                    wgpu::CompareFunction::Less
+                },
                 cull: None,
                 front_face: wgpu::FrontFace::Ccw,
             };

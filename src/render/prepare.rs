@@ -25,9 +25,19 @@ pub const MAX_LABEL_PX: f32 = 512.0;
 pub enum SceneDraw {
     /// `count` instances of a unit mesh starting at instance `first`; `mirrored` instances have
     /// a negative determinant and so wind the other way.
-    Meshes { kind: MeshKind, first: u32, count: u32, translucent: bool, mirrored: bool },
+    Meshes {
+        kind: MeshKind,
+        first: u32,
+        count: u32,
+        translucent: bool,
+        mirrored: bool,
+    },
     /// `segments` tube segments: segment i joins ring records `first + i` and `first + i + 1`.
-    Tube { first: u32, segments: u32, translucent: bool },
+    Tube {
+        first: u32,
+        segments: u32,
+        translucent: bool,
+    },
 }
 
 /// One scene's viewport, scissor, depth slice and draws.
@@ -68,7 +78,9 @@ fn finite(values: &[f32]) -> bool {
 }
 
 fn check_camera(c: &Camera, i: usize) -> crate::Result<()> {
-    let ok = finite(&[c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z]);
+    let ok = finite(&[
+        c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+    ]);
     if !ok || (c.eye - c.target).norm() < 1e-9 {
         return Err(Error::input(format!(
             "scene {i}: the camera needs finite eye, target and up with eye != target (got eye {:?}, target {:?})",
@@ -104,7 +116,9 @@ fn bounds(scene: &Scene3d) -> Option<(Point3<f32>, f32)> {
         let kind = MeshKind::of(m.shape);
         let c = kind.centre();
         let centre = m.transform.transform_point(&Point3::new(c[0], c[1], c[2]));
-        let scale = (0..3).map(|j| m.transform.fixed_view::<3, 1>(0, j).norm()).fold(0.0, f32::max);
+        let scale = (0..3)
+            .map(|j| m.transform.fixed_view::<3, 1>(0, j).norm())
+            .fold(0.0, f32::max);
         add(centre.coords, scale * kind.bounding_radius());
     }
     for t in &scene.tubes {
@@ -124,7 +138,11 @@ pub fn scene_uniform(camera: &Camera, aspect: f32, bounds: Option<(Point3<f32>, 
     let forward = (camera.target - camera.eye).normalize();
     let mut up = camera.up.try_normalize(1e-9).unwrap_or(Vector3::z());
     if forward.cross(&up).norm() < 1e-4 {
-        up = if forward.z.abs() < 0.9 { Vector3::z() } else { Vector3::y() };
+        up = if forward.z.abs() < 0.9 {
+            Vector3::z()
+        } else {
+            Vector3::y()
+        };
     }
     let view = Matrix4::look_at_rh(&camera.eye, &camera.target, &up);
     let (near, far) = match bounds {
@@ -169,7 +187,13 @@ fn mesh_gpu(m: &MeshInstance) -> (MeshInstanceGpu, bool) {
     let t = &m.transform;
     let rows = [0, 1, 2].map(|r| [t[(r, 0)], t[(r, 1)], t[(r, 2)], t[(r, 3)]]);
     let det = t.fixed_view::<3, 3>(0, 0).determinant();
-    (MeshInstanceGpu { rows, color: linear_color(m.color) }, det < 0.0)
+    (
+        MeshInstanceGpu {
+            rows,
+            color: linear_color(m.color),
+        },
+        det < 0.0,
+    )
 }
 
 fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32 {
@@ -194,7 +218,10 @@ impl FramePlan {
         self.solid.clear();
         self.text.clear();
         self.scenes.clear();
-        self.overlay_uniform = OverlayUniform { target_size: [list.width as f32, list.height as f32], pad: [0.0; 2] };
+        self.overlay_uniform = OverlayUniform {
+            target_size: [list.width as f32, list.height as f32],
+            pad: [0.0; 2],
+        };
 
         let n = list.scenes.len().max(1) as f32;
         let slice = (1.0 - OVERLAY_DEPTH) / n;
@@ -202,7 +229,9 @@ impl FramePlan {
             check_camera(&scene.camera, i)?;
             let v = &scene.viewport;
             if !finite(&[v.x, v.y, v.w, v.h]) {
-                return Err(Error::input(format!("scene {i}: the viewport {v:?} has a non-finite value")));
+                return Err(Error::input(format!(
+                    "scene {i}: the viewport {v:?} has a non-finite value"
+                )));
             }
             // wgpu needs the viewport inside the target; a scene partly outside the image would
             // need an off-centre projection, which no layout here asks for.
@@ -213,17 +242,27 @@ impl FramePlan {
                     list.width, list.height
                 )));
             }
-            let Some(sc) = scissor(v, list.width, list.height) else { continue };
+            let Some(sc) = scissor(v, list.width, list.height) else {
+                continue;
+            };
             let (vx0, vy0) = (v.x.max(0.0), v.y.max(0.0));
             let (vx1, vy1) = ((v.x + v.w).min(w), (v.y + v.h).min(h));
             let hi = 1.0 - i as f32 * slice;
             let lo = hi - slice;
             let far_end = hi - 1e-6;
             if let Some(c) = scene.background {
-                push_quad(&mut self.solid, [sc[0] as f32, sc[1] as f32], [(sc[0] + sc[2]) as f32, (sc[1] + sc[3]) as f32], [[0.0; 2]; 2], far_end, linear_color(c));
+                push_quad(
+                    &mut self.solid,
+                    [sc[0] as f32, sc[1] as f32],
+                    [(sc[0] + sc[2]) as f32, (sc[1] + sc[3]) as f32],
+                    [[0.0; 2]; 2],
+                    far_end,
+                    linear_color(c),
+                );
             }
             let uniform_index = self.uniforms.len() as u32;
-            self.uniforms.push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
+            self.uniforms
+                .push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
             let draws = self.build_scene(scene, i)?;
             self.scenes.push(ScenePlan {
                 viewport: [vx0, vy0, vx1 - vx0, vy1 - vy0],
@@ -240,18 +279,35 @@ impl FramePlan {
         let z = |k: usize| OVERLAY_DEPTH * (1.0 - (k as f32 + 1.0) / (items + 2.0));
         for (k, (r, c)) in o.rects.iter().enumerate() {
             if !finite(&[r.x, r.y, r.w, r.h]) {
-                return Err(Error::input(format!("overlay rect {k} {r:?} has a non-finite value")));
+                return Err(Error::input(format!(
+                    "overlay rect {k} {r:?} has a non-finite value"
+                )));
             }
             if r.w > 0.0 && r.h > 0.0 {
-                push_quad(&mut self.solid, [r.x, r.y], [r.x + r.w, r.y + r.h], [[0.0; 2]; 2], z(k), linear_color(*c));
+                push_quad(
+                    &mut self.solid,
+                    [r.x, r.y],
+                    [r.x + r.w, r.y + r.h],
+                    [[0.0; 2]; 2],
+                    z(k),
+                    linear_color(*c),
+                );
             }
         }
         for (k, l) in o.lines.iter().enumerate() {
             if !finite(&[l.width]) || !l.points.iter().all(|p| finite(p)) {
-                return Err(Error::input(format!("overlay line {k} has a non-finite point or width")));
+                return Err(Error::input(format!(
+                    "overlay line {k} has a non-finite point or width"
+                )));
             }
             if l.width > 0.0 {
-                push_polyline(&mut self.solid, &l.points, l.width, z(o.rects.len() + k), linear_color(l.color));
+                push_polyline(
+                    &mut self.solid,
+                    &l.points,
+                    l.width,
+                    z(o.rects.len() + k),
+                    linear_color(l.color),
+                );
             }
         }
         for (k, label) in o.labels.iter().enumerate() {
@@ -282,14 +338,19 @@ impl FramePlan {
         let mut translucent: Vec<(f32, Translucent)> = Vec::new();
         for (k, m) in scene.meshes.iter().enumerate() {
             if !m.transform.iter().all(|v| v.is_finite()) {
-                return Err(Error::input(format!("scene {index}: mesh {k} has a non-finite transform")));
+                return Err(Error::input(format!(
+                    "scene {index}: mesh {k} has a non-finite transform"
+                )));
             }
             let kind = MeshKind::of(m.shape);
             let (gpu, mirrored) = mesh_gpu(m);
             if m.color[3] < 1.0 {
                 let c = kind.centre();
                 let centre = m.transform.transform_point(&Point3::new(c[0], c[1], c[2]));
-                translucent.push((view_depth(&eye, &forward, &centre), Translucent::Mesh(gpu, kind, mirrored)));
+                translucent.push((
+                    view_depth(&eye, &forward, &centre),
+                    Translucent::Mesh(gpu, kind, mirrored),
+                ));
             } else {
                 buckets[2 * kind as usize + mirrored as usize].push(gpu);
             }
@@ -297,7 +358,9 @@ impl FramePlan {
         let tube_first = self.tube_points.len() as u32;
         for (k, t) in scene.tubes.iter().enumerate() {
             if !finite(&[t.radius]) || !t.points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
-                return Err(Error::input(format!("scene {index}: tube {k} has a non-finite point or radius")));
+                return Err(Error::input(format!(
+                    "scene {index}: tube {k} has a non-finite point or radius"
+                )));
             }
             if !(t.radius > 0.0) || t.points.is_empty() {
                 continue;
@@ -317,12 +380,22 @@ impl FramePlan {
                 if !bucket.is_empty() {
                     let first = self.instances.len() as u32;
                     self.instances.extend_from_slice(bucket);
-                    draws.push(SceneDraw::Meshes { kind, first, count: bucket.len() as u32, translucent: false, mirrored });
+                    draws.push(SceneDraw::Meshes {
+                        kind,
+                        first,
+                        count: bucket.len() as u32,
+                        translucent: false,
+                        mirrored,
+                    });
                 }
             }
         }
         if tube_count > 1 {
-            draws.push(SceneDraw::Tube { first: tube_first, segments: tube_count - 1, translucent: false });
+            draws.push(SceneDraw::Tube {
+                first: tube_first,
+                segments: tube_count - 1,
+                translucent: false,
+            });
         }
         // Back to front; the stable sort keeps the list order for equal depths.
         translucent.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -333,12 +406,20 @@ impl FramePlan {
                     let first = self.instances.len() as u32;
                     self.instances.push(gpu);
                     match draws.last_mut() {
-                        Some(SceneDraw::Meshes { kind: k, first: f, count, translucent: true, mirrored: m })
-                            if *k == kind && *m == mirrored && *f + *count == first =>
-                        {
-                            *count += 1
-                        }
-                        _ => draws.push(SceneDraw::Meshes { kind, first, count: 1, translucent: true, mirrored }),
+                        Some(SceneDraw::Meshes {
+                            kind: k,
+                            first: f,
+                            count,
+                            translucent: true,
+                            mirrored: m,
+                        }) if *k == kind && *m == mirrored && *f + *count == first => *count += 1,
+                        _ => draws.push(SceneDraw::Meshes {
+                            kind,
+                            first,
+                            count: 1,
+                            translucent: true,
+                            mirrored,
+                        }),
                     }
                 }
                 Translucent::Tube(t) => {
@@ -347,13 +428,23 @@ impl FramePlan {
                     push_tube(t, linear_color(t.color), &mut self.tube_points, &mut caps);
                     let rings = self.tube_points.len() as u32 - first;
                     if rings > 1 {
-                        draws.push(SceneDraw::Tube { first, segments: rings - 1, translucent: true });
+                        draws.push(SceneDraw::Tube {
+                            first,
+                            segments: rings - 1,
+                            translucent: true,
+                        });
                     }
                     if !caps.is_empty() {
                         let first = self.instances.len() as u32;
                         self.instances.extend_from_slice(&caps);
                         let count = caps.len() as u32;
-                        draws.push(SceneDraw::Meshes { kind: MeshKind::Cap, first, count, translucent: true, mirrored: false });
+                        draws.push(SceneDraw::Meshes {
+                            kind: MeshKind::Cap,
+                            first,
+                            count,
+                            translucent: true,
+                            mirrored: false,
+                        });
                     }
                 }
             }
@@ -374,15 +465,26 @@ mod tests {
         let cam = Camera::orbit(Point3::origin(), 4.0, 30.0, 20.0, 35.0);
         let mut s = Scene3d::new(Rect::new(0.0, 0.0, 160.0, 180.0), cam);
         s.background = Some([0.9, 0.9, 0.9, 1.0]);
-        s.meshes.extend(triad(Point3::origin(), &Matrix3::identity(), 1.0, 0.03, 1.0));
-        s.meshes.push(sphere(Point3::new(0.0, 0.0, 1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
-        s.meshes.push(sphere(Point3::new(0.0, 0.0, -1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
+        s.meshes
+            .extend(triad(Point3::origin(), &Matrix3::identity(), 1.0, 0.03, 1.0));
+        s.meshes
+            .push(sphere(Point3::new(0.0, 0.0, 1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
+        s.meshes
+            .push(sphere(Point3::new(0.0, 0.0, -1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
         s.tubes.extend(wire_sphere(1.0, 3, 4, 0.01, [0.5, 0.5, 0.5, 0.3]));
         l.scenes.push(s.clone());
         s.viewport = Rect::new(160.0, 0.0, 160.0, 180.0);
         l.scenes.push(s);
-        l.overlay.text("slerp", [10.0, 10.0], Anchor::TopLeft, 14.0, Weight::Bold, [0.0, 0.0, 0.0, 1.0]);
-        l.overlay.line(vec![[0.0, 170.0], [300.0, 170.0]], 2.0, [0.0, 0.0, 0.0, 1.0]);
+        l.overlay.text(
+            "slerp",
+            [10.0, 10.0],
+            Anchor::TopLeft,
+            14.0,
+            Weight::Bold,
+            [0.0, 0.0, 0.0, 1.0],
+        );
+        l.overlay
+            .line(vec![[0.0, 170.0], [300.0, 170.0]], 2.0, [0.0, 0.0, 0.0, 1.0]);
         l
     }
 
@@ -394,18 +496,40 @@ mod tests {
         let draws = &plan.scenes[0].draws;
         let first_translucent = draws
             .iter()
-            .position(|d| matches!(d, SceneDraw::Meshes { translucent: true, .. } | SceneDraw::Tube { translucent: true, .. }))
+            .position(|d| {
+                matches!(
+                    d,
+                    SceneDraw::Meshes {
+                        translucent: true,
+                        ..
+                    } | SceneDraw::Tube {
+                        translucent: true,
+                        ..
+                    }
+                )
+            })
             .unwrap();
         assert!(draws[first_translucent..].iter().all(|d| matches!(
             d,
-            SceneDraw::Meshes { translucent: true, .. } | SceneDraw::Tube { translucent: true, .. }
+            SceneDraw::Meshes {
+                translucent: true,
+                ..
+            } | SceneDraw::Tube {
+                translucent: true,
+                ..
+            }
         )));
         // The camera is above the equator: the sphere at z = -1 is further and drawn first.
         let eye = Camera::orbit(Point3::origin(), 4.0, 30.0, 20.0, 35.0).eye;
         let spheres: Vec<f32> = draws
             .iter()
             .filter_map(|d| match d {
-                SceneDraw::Meshes { kind: MeshKind::Sphere, first, translucent: true, .. } => Some(*first),
+                SceneDraw::Meshes {
+                    kind: MeshKind::Sphere,
+                    first,
+                    translucent: true,
+                    ..
+                } => Some(*first),
                 _ => None,
             })
             .map(|f| {
@@ -428,7 +552,12 @@ mod tests {
         let s = &l.scenes[0];
         let u = scene_uniform(&s.camera, 160.0 / 180.0, bounds(s));
         let vp = Matrix4::from_fn(|i, j| u.view_proj[j][i]);
-        for p in [Point3::new(1.0, 0.0, 0.0), Point3::new(-1.0, 0.0, 0.0), Point3::new(0.0, 0.0, 1.0), Point3::origin()] {
+        for p in [
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(-1.0, 0.0, 0.0),
+            Point3::new(0.0, 0.0, 1.0),
+            Point3::origin(),
+        ] {
             let c = vp * p.to_homogeneous();
             let z = c.z / c.w;
             assert!(z > 0.0 && z < 1.0, "{p:?} -> depth {z}");
@@ -442,12 +571,24 @@ mod tests {
     fn bad_input_is_an_error_not_a_panic() {
         let mut l = list();
         l.scenes[0].camera.fov_y_deg = 0.0;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
         let mut l = list();
         l.scenes[0].meshes[0].transform[(0, 0)] = f32::NAN;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
         let mut l = list();
         l.overlay.labels[0].size_px = -3.0;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
     }
 }

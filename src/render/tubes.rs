@@ -72,7 +72,9 @@ pub fn push_tube(
         p.pop();
         let n = p.len();
         let dir = |i: usize| (p[(i + 1) % n] - p[i]).normalize();
-        let sharp: Vec<bool> = (0..n).map(|i| dir((i + n - 1) % n).dot(&dir(i)) < cos_sharp).collect();
+        let sharp: Vec<bool> = (0..n)
+            .map(|i| dir((i + n - 1) % n).dot(&dir(i)) < cos_sharp)
+            .collect();
         match sharp.iter().position(|&s| s) {
             None => {
                 push_loop(&p, r, color, points);
@@ -117,7 +119,9 @@ fn run_tangents(p: &[Point3<f32>]) -> Vec<Vector3<f32>> {
 
 /// Parallel transport of a unit side vector `side` onto the plane perpendicular to `t`.
 fn transport(side: &Vector3<f32>, t: &Vector3<f32>) -> Vector3<f32> {
-    (side - t * t.dot(side)).try_normalize(1e-6).unwrap_or_else(|| perpendicular(t))
+    (side - t * t.dot(side))
+        .try_normalize(1e-6)
+        .unwrap_or_else(|| perpendicular(t))
 }
 
 fn record(p: &Point3<f32>, r: f32, t: &Vector3<f32>, side: &Vector3<f32>, color: [f32; 4]) -> TubePointGpu {
@@ -187,7 +191,11 @@ mod tests {
     use crate::draw::primitives::circle;
 
     fn tube(points: Vec<Point3<f32>>) -> Tube {
-        Tube { points, radius: 0.05, color: [1.0; 4] }
+        Tube {
+            points,
+            radius: 0.05,
+            color: [1.0; 4],
+        }
     }
 
     fn v(r: &TubePointGpu, field: fn(&TubePointGpu) -> [f32; 4]) -> Vector3<f32> {
@@ -216,7 +224,11 @@ mod tests {
 
     #[test]
     fn a_sharp_corner_splits_into_capped_runs() {
-        let l = vec![Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(1.0, 1.0, 0.0)];
+        let l = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+        ];
         let (mut pts, mut caps) = (Vec::new(), Vec::new());
         push_tube(&tube(l), [1.0; 4], &mut pts, &mut caps);
         assert_eq!(pts.len(), 4); // two runs of two records

@@ -70,7 +70,12 @@ impl InterpScene {
                 }
             })
             .collect();
-        InterpScene { from, to, frame_count, curves }
+        InterpScene {
+            from,
+            to,
+            frame_count,
+            curves,
+        }
     }
 
     /// The geodesic angle between the end rotations, in radians.
@@ -103,8 +108,10 @@ impl InterpScene {
     pub fn trail(&self, curve: usize, axis: usize, lambda: f64) -> Vec<Vector3<f64>> {
         let c = &self.curves[curve];
         let below = ((lambda * DENSE_SAMPLES as f64).ceil() as usize).min(DENSE_SAMPLES + 1);
-        let mut pts: Vec<Vector3<f64>> =
-            c.dense_rotations[..below].iter().map(|r| r.matrix().column(axis).into_owned()).collect();
+        let mut pts: Vec<Vector3<f64>> = c.dense_rotations[..below]
+            .iter()
+            .map(|r| r.matrix().column(axis).into_owned())
+            .collect();
         pts.push(c.interpolation.at(lambda).matrix().column(axis).into_owned());
         pts
     }
@@ -135,16 +142,33 @@ impl InterpScene {
                 .map(|(f, index)| FrameEntry {
                     index: *index,
                     lambda: f.lambda,
-                    rotations: self.curves.iter().zip(&f.methods).map(|(c, s)| (name(c), row_major(&s.rotation))).collect(),
-                    angular_speed: self.curves.iter().zip(&f.methods).map(|(c, s)| (name(c), s.angular_speed)).collect(),
+                    rotations: self
+                        .curves
+                        .iter()
+                        .zip(&f.methods)
+                        .map(|(c, s)| (name(c), row_major(&s.rotation)))
+                        .collect(),
+                    angular_speed: self
+                        .curves
+                        .iter()
+                        .zip(&f.methods)
+                        .map(|(c, s)| (name(c), s.angular_speed))
+                        .collect(),
                     matrix_before_projection: self.curves.iter().find_map(|c| {
                         c.interpolation.matrix_blend(f.lambda).map(|b| MatrixEntry {
                             matrix: matrix_row_major(&b.matrix),
                             determinant: b.determinant,
-                            singular_values: [b.singular_values[0], b.singular_values[1], b.singular_values[2]],
+                            singular_values: [
+                                b.singular_values[0],
+                                b.singular_values[1],
+                                b.singular_values[2],
+                            ],
                         })
                     }),
-                    passes: f.methods.iter().find_map(|s| s.passes).map(|(r1, r2)| Passes { through_from: r1, through_to: r2 }),
+                    passes: f.methods.iter().find_map(|s| s.passes).map(|(r1, r2)| Passes {
+                        through_from: r1,
+                        through_to: r2,
+                    }),
                 })
                 .collect(),
         }

@@ -23,5 +23,9 @@ pub fn matrix_row_major(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
 /// The curve parameter of frame `index` out of `count`: evenly spaced from 0 to 1, both ends
 /// included (a single frame shows l = 0).
 pub fn frame_lambda(index: usize, count: usize) -> f64 {
-    if count <= 1 { 0.0 } else { index as f64 / (count - 1) as f64 }
+    if count <= 1 {
+        0.0
+    } else {
+        index as f64 / (count - 1) as f64
+    }
 }

@@ -20,8 +20,8 @@
 
 use nalgebra::{Matrix3, Matrix4, Quaternion, Rotation3, SymmetricEigen, UnitQuaternion, Vector3, Vector4};
 
-use super::maps::{exp, log};
 use super::euler::{from_euler_xyz, to_euler_xyz};
+use super::maps::{exp, log};
 use super::project::{Projection, project_to_so3};
 use super::quat::to_quaternion as canonical_quaternion;
 use crate::{Error, Result};
@@ -173,10 +173,9 @@ fn normalised_weights(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> Re
 /// +-pi average to about 0. Shown as the method not to use.
 pub fn euler_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> Result<Rotation3<f64>> {
     let w = normalised_weights(samples, weights)?;
-    let mean = samples
-        .iter()
-        .zip(&w)
-        .fold(Vector3::zeros(), |acc, (r, wi)| acc + Vector3::from(to_euler_xyz(r)) * *wi);
+    let mean = samples.iter().zip(&w).fold(Vector3::zeros(), |acc, (r, wi)| {
+        acc + Vector3::from(to_euler_xyz(r)) * *wi
+    });
     Ok(from_euler_xyz(mean.x, mean.y, mean.z))
 }
 
@@ -207,7 +206,12 @@ pub fn axis_angle_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> R
 /// every rotation in a circle minimises and there is no mean to report.
 pub fn matrix_mean(samples: &[Rotation3<f64>], weights: Option<&[f64]>) -> Result<Rotation3<f64>> {
     let w = normalised_weights(samples, weights)?;
-    let Projection { rotation, singular_values, degenerate, .. } = project_to_so3(&weighted_matrix_sum(samples, &w));
+    let Projection {
+        rotation,
+        singular_values,
+        degenerate,
+        ..
+    } = project_to_so3(&weighted_matrix_sum(samples, &w));
     if degenerate {
         return Err(Error::input(format!(
             "the matrix mean is not unique: the averaged matrix has singular values {:.3e}, {:.3e}, \

@@ -18,8 +18,8 @@
 
 use nalgebra::{Rotation3, Vector3};
 
-use super::quat::to_quaternion as canonical_quaternion;
 use super::maps::{exp, log};
+use super::quat::to_quaternion as canonical_quaternion;
 use crate::{Error, Result};
 
 /// The Riemannian / geodesic / angle metric, the lecture's
