@@ -6,9 +6,10 @@
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
 use super::plot::{Plot, Series};
-use super::primitives::{oriented_body, sphere, triad, wire_sphere};
-use super::style::{self, Sizes, lighten, with_alpha};
-use super::{AXIS_COLORS, Anchor, Camera, DrawList, Rect, Scene3d, Shape, Tube, Weight};
+use super::primitives::{oriented_body, sphere, triad};
+use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
+use super::style::{self, Sizes, lighten};
+use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Shape, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
@@ -31,25 +32,6 @@ pub fn method_color(method: Method) -> super::Color {
 
 fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
     r.matrix().map(|v| v as f32)
-}
-
-/// A camera that frames the unit sphere with its axis arrows (radius about 1.2) in a viewport of
-/// the given aspect ratio, from a fixed three-quarter view.
-pub fn sphere_camera(aspect: f32) -> Camera {
-    let fov_y = 30.0_f32;
-    let half_y = (fov_y.to_radians() / 2.0).tan();
-    let half = half_y.min(half_y * aspect);
-    Camera::orbit(Point3::origin(), 1.22 / half, 32.0, 20.0, fov_y)
-}
-
-/// The unit sphere as a faint translucent shell with a few guide circles.
-pub fn unit_sphere_backdrop(scene: &mut Scene3d) {
-    scene.tubes.extend(wire_sphere(1.0, 3, 4, 0.0045, style::GUIDE));
-    scene.meshes.push(sphere(
-        Point3::origin(),
-        1.0,
-        with_alpha([0.70, 0.76, 0.86, 1.0], 0.10),
-    ));
 }
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`.

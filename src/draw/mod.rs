@@ -8,11 +8,16 @@
 //! | file | content |
 //! |------|---------|
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
+//! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
+//! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
+//! | [`interp`] | the interpolation comparison layout (also winding) |
+//! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod interp;
 pub mod plot;
 pub mod primitives;
+pub mod sphere_view;
 pub mod style;
 pub mod text;
 
