@@ -183,9 +183,16 @@ fn contact_sheet_from_files_matches_the_in_memory_one() {
         writer.submit(i, f.clone()).unwrap();
     }
     let paths = writer.finish().unwrap();
+    let mut builder = ContactSheetBuilder::new(5, 12, 2, 32).unwrap();
+    for (i, f) in frames.iter().enumerate() {
+        builder.offer(i, f);
+    }
+    let sheet_path = builder.write_into(&dir).unwrap();
+    assert_eq!(sheet_path, dir.join("contact_sheet.png"));
     let from_files = contact_sheet::contact_sheet_from_paths(&paths, 2, 32).unwrap();
     let in_memory = contact_sheet::contact_sheet(&frames, 2, 32).unwrap();
     assert_eq!(from_files, in_memory);
+    assert_eq!(read_rgba(&sheet_path).unwrap(), in_memory);
     assert_eq!(
         in_memory.dimensions(),
         (GAP + 2 * (32 + GAP), GAP + 3 * (18 + GAP))

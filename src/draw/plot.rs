@@ -114,9 +114,9 @@ pub enum Corner {
     BottomLeft,
 }
 
-/// A 2D plot panel. Ranges are `(min, max)` in data units; `None` chooses them from the data,
-/// widened to the nearest ticks (and, for y, by 5 % of the span first, never below 0 for data
-/// that is not negative).
+/// A 2D plot panel. Ranges are `(min, max)` in data units; `None` chooses them from the data:
+/// for y padded by 5 % of the span (never below 0 for data that is not negative), then widened to
+/// the enclosing ticks when that adds at most a quarter of the span.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plot {
     /// The whole panel in image pixels; the plot area is inside it, after margins for labels.
@@ -340,11 +340,18 @@ fn linear_axis(range: Option<(f64, f64)>, data: Option<(f64, f64)>, target: usiz
             } else {
                 (lo, hi)
             };
+            // Widen to the enclosing ticks unless that would waste more than a quarter of the
+            // span (then the ticks fall inside the padded data range).
             let step = nice_step(hi - lo, target);
-            (
+            let widened = (
                 (lo / step + 1e-9).floor() * step,
                 (hi / step - 1e-9).ceil() * step,
-            )
+            );
+            if widened.1 - widened.0 <= 1.25 * (hi - lo) {
+                widened
+            } else {
+                (lo, hi)
+            }
         }
     };
     let step = nice_step(hi - lo, target);
@@ -1192,6 +1199,51 @@ mod tests {
         )];
         let layout = empty.draw(&mut Overlay::default()).unwrap();
         assert!(layout.y_range.0 < 2.0 && layout.y_range.1 > 2.0);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        #[test]
+        fn any_data_gives_finite_output_inside_the_panel(
+            raw in proptest::collection::vec(
+                proptest::collection::vec((-1e6f64..1e6, 0u8..12), 0..40), 1..5),
+            w in 200f32..1300.0,
+            h in 120f32..500.0,
+            log_y: bool,
+            cursor in -0.5f64..1.5,
+        ) {
+            // Every 12th value on average is NaN or an infinity, to be skipped.
+            let value = |v: f64, k: u8| match k { 0 => f64::NAN, 1 => f64::INFINITY, _ => v };
+            let series: Vec<Series> = raw.iter().enumerate().map(|(i, pts)| {
+                let points = pts.iter().enumerate()
+                    .map(|(j, &(v, k))| [j as f64 / 39.0, value(v, k)])
+                    .collect();
+                Series::new(format!("s{i}"), [0.1 * i as f32, 0.2, 0.3, 1.0], points)
+            }).collect();
+            let mut plot = Plot::new(Rect::new(10.0, 20.0, w, h), "random");
+            plot.x_label = "x".into();
+            plot.y_label = "y".into();
+            plot.log_y = log_y;
+            plot.cursor_x = Some(cursor);
+            plot.series = series;
+            let mut overlay = Overlay::default();
+            let layout = plot.draw(&mut overlay).unwrap();
+            proptest::prop_assert_eq!(layout.legend_entries, plot.series.len());
+            let r = plot.rect;
+            for p in all_points(&overlay) {
+                proptest::prop_assert!(p[0].is_finite() && p[1].is_finite());
+                proptest::prop_assert!(p[0] >= r.x && p[0] <= r.x + r.w && p[1] >= r.y && p[1] <= r.y + r.h);
+            }
+            let a = layout.area;
+            let n = overlay.lines.iter().filter(|l| l.width == CURVE_WIDTH).count();
+            proptest::prop_assert_eq!(n, layout.curve_polylines);
+            for l in overlay.lines.iter().filter(|l| l.width == CURVE_WIDTH) {
+                for p in &l.points {
+                    proptest::prop_assert!(p[0] >= a.x && p[0] <= a.x + a.w && p[1] >= a.y && p[1] <= a.y + a.h);
+                }
+            }
+            proptest::prop_assert!(overlay.labels.iter().all(|l| l.pos.iter().all(|v| v.is_finite())));
+        }
     }
 
     #[test]

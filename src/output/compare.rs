@@ -129,7 +129,11 @@ impl Comparison {
         if let Some(limit) = tol.flip_mean
             && d.flip_mean > limit
         {
-            out.push(format!("FLIP mean {:.5} exceeds {limit:.5}", d.flip_mean));
+            out.push(format!(
+                "FLIP mean {} exceeds {}",
+                flip_value(d.flip_mean),
+                flip_value(limit)
+            ));
         }
         out
     }
@@ -165,11 +169,12 @@ impl fmt::Display for Comparison {
                 )?;
                 let gate = tol
                     .flip_mean
-                    .map_or("not gated".to_string(), |m| format!("allowed {m:.5}"));
+                    .map_or("not gated".to_string(), |m| format!("allowed {}", flip_value(m)));
                 writeln!(
                     f,
-                    "  FLIP mean: {:.5} ({gate}), 99th percentile: {:.5}",
-                    d.flip_mean, d.flip_p99
+                    "  FLIP mean: {} ({gate}), 99th percentile: {}",
+                    flip_value(d.flip_mean),
+                    flip_value(d.flip_p99)
                 )?;
             }
         }
@@ -177,6 +182,16 @@ impl fmt::Display for Comparison {
             writeln!(f, "  failed: {failure}")?;
         }
         Ok(())
+    }
+}
+
+/// A FLIP value for reports: five decimals, or scientific notation when it is small but not 0
+/// (so that a difference never reads as 0.00000).
+fn flip_value(v: f32) -> String {
+    if v != 0.0 && v.abs() < 1e-4 {
+        format!("{v:.2e}")
+    } else {
+        format!("{v:.5}")
     }
 }
 

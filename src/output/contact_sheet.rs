@@ -173,6 +173,14 @@ impl ContactSheetBuilder {
         }
     }
 
+    /// [`ContactSheetBuilder::finish`], written atomically to `DIR/contact_sheet.png`; returns
+    /// the path.
+    pub fn write_into(self, dir: &Path) -> Result<std::path::PathBuf> {
+        let path = dir.join(super::CONTACT_SHEET_FILE);
+        super::png::write_png_atomic(&path, &self.finish()?)?;
+        Ok(path)
+    }
+
     /// The grid of the kept frames. A kept frame that was never offered is [`Error::Input`] naming
     /// it (the sheet would silently misrepresent the sequence otherwise).
     pub fn finish(self) -> Result<RgbaImage> {

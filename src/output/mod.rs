@@ -23,6 +23,11 @@ use crate::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The manifest's file name in an animation folder: `DIR/manifest.json`.
+pub const MANIFEST_FILE: &str = "manifest.json";
+/// The contact sheet's file name in an animation folder: `DIR/contact_sheet.png`.
+pub const CONTACT_SHEET_FILE: &str = "contact_sheet.png";
+
 /// The temporary sibling of `path` that [`write_atomic`] writes first: `NAME.tmp-<pid>` in the
 /// same folder (so the final rename never crosses file systems).
 pub fn temporary_path(path: &Path) -> PathBuf {
