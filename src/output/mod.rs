@@ -39,6 +39,11 @@ pub fn temporary_path(path: &Path) -> PathBuf {
 /// Writes a file atomically: `fill` writes the content into `NAME.tmp-<pid>` (buffered), the file
 /// is flushed and renamed onto `path`. On any failure the temporary file is removed and `path` is
 /// left as it was. IO failures become [`Error::Environment`] naming the path.
+///
+/// The rename makes the write atomic for readers; there is no fsync, so after a power cut a file
+/// may be missing or empty (frames are cheap to remake). Two writers must not target the same path
+/// at once from one process (they would share the temporary name); [`png::FrameWriter`] refuses
+/// duplicate frame indices for that reason.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<()>,
