@@ -23,6 +23,11 @@ use crate::{Error, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The manifest's file name in an animation folder: `DIR/manifest.json`.
+pub const MANIFEST_FILE: &str = "manifest.json";
+/// The contact sheet's file name in an animation folder: `DIR/contact_sheet.png`.
+pub const CONTACT_SHEET_FILE: &str = "contact_sheet.png";
+
 /// The temporary sibling of `path` that [`write_atomic`] writes first: `NAME.tmp-<pid>` in the
 /// same folder (so the final rename never crosses file systems).
 pub fn temporary_path(path: &Path) -> PathBuf {
@@ -34,6 +39,11 @@ pub fn temporary_path(path: &Path) -> PathBuf {
 /// Writes a file atomically: `fill` writes the content into `NAME.tmp-<pid>` (buffered), the file
 /// is flushed and renamed onto `path`. On any failure the temporary file is removed and `path` is
 /// left as it was. IO failures become [`Error::Environment`] naming the path.
+///
+/// The rename makes the write atomic for readers; there is no fsync, so after a power cut a file
+/// may be missing or empty (frames are cheap to remake). Two writers must not target the same path
+/// at once from one process (they would share the temporary name); [`png::FrameWriter`] refuses
+/// duplicate frame indices for that reason.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> Result<()>,
