@@ -5,7 +5,7 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
-use super::plot::{Plot, Series};
+use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
@@ -88,18 +88,23 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
     let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let speed_plot = plot_of(
+    let mut speed_plot = plot_of(
         scene,
         &frame,
         Rect::new(s.margin, plot_top, plot_w, plot_h),
         PlotKind::Speed,
     );
-    let deviation_plot = plot_of(
+    let mut deviation_plot = plot_of(
         scene,
         &frame,
         Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h),
         PlotKind::Deviation,
     );
+    // Text and lines follow the image height; the deviation plot shares the speed plot's colours
+    // (and the panel titles carry them too), so one legend is enough.
+    speed_plot.scale = s.scale;
+    deviation_plot.scale = s.scale;
+    deviation_plot.legend = LegendPlacement::Hidden;
     speed_plot.draw(&mut list.overlay)?;
     deviation_plot.draw(&mut list.overlay)?;
     Ok(list)

@@ -3,6 +3,9 @@
 //! to the plot area (solid or dashed), a legend placed where no curve passes (or outside the plot
 //! area, to the right), a vertical cursor with a dot on every curve, and point markers.
 //!
+//! Sizes are designed for a 1280x720 image and scaled by [`Plot::scale`] (see [`PlotSizes`]).
+//! Series are drawn last to first, so the first listed series is on top.
+//!
 //! Everything is emitted into an [`Overlay`] in pixels. Data points that are not finite (or not
 //! positive on a log axis) are skipped and break the curve there; nothing emitted is ever NaN.
 //!
@@ -13,15 +16,15 @@ use super::text::measure;
 use super::{Anchor, Color, Overlay, Rect, Weight};
 use crate::{Error, Result};
 
-/// Title size in pixels (bold).
+/// Title size in pixels (bold) at scale 1.
 pub const TITLE_PX: f32 = 16.0;
-/// Axis label size in pixels.
+/// Axis label size in pixels at scale 1.
 pub const AXIS_LABEL_PX: f32 = 13.0;
-/// Tick label and legend size in pixels.
+/// Tick label and legend size in pixels at scale 1.
 pub const TICK_PX: f32 = 12.0;
-/// Curve width in pixels.
+/// Curve width in pixels at scale 1.
 pub const CURVE_WIDTH: f32 = 2.0;
-/// Length of a dash and of the gap after it, in pixels, for dashed series.
+/// Length of a dash and of the gap after it, in pixels at scale 1, for dashed series.
 pub const DASH: (f32, f32) = (8.0, 5.0);
 
 const PANEL_BG: Color = [1.0, 1.0, 1.0, 1.0];
@@ -95,11 +98,13 @@ pub struct Marker {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LegendPlacement {
     /// Inside the plot area in the first corner (top-right, top-left, bottom-right, bottom-left)
-    /// that no curve passes through; outside to the right when every corner is crossed.
+    /// that no curve passes through; outside to the right when every corner is crossed; none when
+    /// the panel is too narrow for it outside as well (small images).
     Auto,
     /// Inside, in the given corner, whatever passes there.
     Inside(Corner),
-    /// Outside the plot area, to its right (the plot area shrinks to make room).
+    /// Outside the plot area, to its right (the plot area shrinks to make room); an error when the
+    /// panel is too narrow for that.
     Outside,
     /// No legend.
     Hidden,
@@ -133,10 +138,15 @@ pub struct Plot {
     pub cursor_x: Option<f64>,
     pub markers: Vec<Marker>,
     pub legend: LegendPlacement,
+    /// Size factor of text, lines, pads and tick spacing: 1 for the 1280x720 design, the image
+    /// height / 720 in general (`Sizes::for_height(h).scale`); see [`PlotSizes`] for the floors
+    /// that keep small images legible.
+    pub scale: f32,
 }
 
 impl Plot {
-    /// An empty plot in `rect` with automatic ranges, a linear y axis and an automatic legend.
+    /// An empty plot in `rect` with automatic ranges, a linear y axis, an automatic legend and
+    /// the design sizes (scale 1).
     pub fn new(rect: Rect, title: impl Into<String>) -> Self {
         Plot {
             rect,
@@ -150,6 +160,7 @@ impl Plot {
             cursor_x: None,
             markers: Vec::new(),
             legend: LegendPlacement::Auto,
+            scale: 1.0,
         }
     }
 }
@@ -507,24 +518,127 @@ fn outline(overlay: &mut Overlay, r: &Rect, width: f32, color: Color) {
     );
 }
 
+/// The pixel sizes of a plot drawn at a given scale: the design sizes (the constants above, for a
+/// 1280x720 image) times the scale, with floors that keep small images legible. Text is never
+/// smaller than [`MIN_TEXT_PX`], lines never thinner than [`MIN_LINE_PX`] (curves
+/// [`MIN_CURVE_PX`]); every gap, pad and
+/// tick length follows the text, `unit` = `tick / TICK_PX` pixels per design pixel, so the layout
+/// keeps its proportions when text hits its floor. Tick density follows the text too: about one
+/// y tick per 3.75 tick-text heights of plot area (45 px at scale 1) and one x tick per 7.5 (90 px).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotSizes {
+    /// Pixels per design pixel for gaps and pads: `tick / TICK_PX` (>= the scale).
+    pub unit: f32,
+    pub title: f32,
+    pub axis_label: f32,
+    pub tick: f32,
+    pub curve_width: f32,
+    /// Width of the frame, grid, tick and border lines.
+    pub thin_line: f32,
+    pub cursor_width: f32,
+    /// Diameter of a cursor dot and of the white ring under it.
+    pub cursor_dot: f32,
+    pub cursor_ring: f32,
+    pub marker_dot: f32,
+    pub dash: (f32, f32),
+    pub pad: f32,
+    pub tick_len: f32,
+    pub legend_swatch: f32,
+    /// Target spacing of labelled ticks along y and along x, in pixels.
+    pub y_tick_spacing: f32,
+    pub x_tick_spacing: f32,
+}
+
+/// The smallest text a plot draws, in pixels, at any scale (DejaVu Sans stays readable at 8 px).
+pub const MIN_TEXT_PX: f32 = 8.0;
+/// The thinnest line a plot draws, in pixels, at any scale.
+pub const MIN_LINE_PX: f32 = 1.0;
+/// The thinnest curve a plot draws, in pixels, at any scale (thinner curves lose their colour).
+pub const MIN_CURVE_PX: f32 = 1.5;
+
+impl PlotSizes {
+    /// The sizes at `scale` (1 = the 1280x720 design; `Sizes::for_height(h).scale` for an image
+    /// `h` pixels high). At scale 1 every size equals its design constant.
+    pub fn for_scale(scale: f32) -> PlotSizes {
+        let text = |design: f32| (design * scale).max(MIN_TEXT_PX);
+        let line = |design: f32| (design * scale).max(MIN_LINE_PX);
+        let tick = text(TICK_PX);
+        let unit = tick / TICK_PX;
+        let curve_width = (CURVE_WIDTH * scale).max(MIN_CURVE_PX);
+        let cursor_dot = (6.5 * scale).max(3.0 * curve_width);
+        PlotSizes {
+            unit,
+            title: text(TITLE_PX),
+            axis_label: text(AXIS_LABEL_PX),
+            tick,
+            curve_width,
+            thin_line: line(1.0),
+            cursor_width: line(1.5),
+            cursor_dot,
+            cursor_ring: cursor_dot + (2.5 * scale).max(1.5),
+            marker_dot: (7.0 * scale).max(3.0 * curve_width),
+            dash: (DASH.0 * unit, DASH.1 * unit),
+            pad: PAD * unit,
+            tick_len: TICK_LEN * unit,
+            legend_swatch: LEGEND_SWATCH * unit,
+            y_tick_spacing: 3.75 * tick,
+            x_tick_spacing: 7.5 * tick,
+        }
+    }
+}
+
+/// `text` at `size` bold, shrunk (not below [`MIN_TEXT_PX`]) to fit `max_width`, then cut with an
+/// ellipsis if it still does not fit. Returns the text and its size.
+fn fit_text(text: &str, size: f32, weight: Weight, max_width: f32) -> (String, f32) {
+    let width = measure(text, size, weight)[0];
+    if width <= max_width || text.is_empty() {
+        return (text.to_owned(), size);
+    }
+    let shrunk = (size * max_width / width).max(MIN_TEXT_PX.min(size));
+    if measure(text, shrunk, weight)[0] <= max_width {
+        return (text.to_owned(), shrunk);
+    }
+    let chars: Vec<char> = text.chars().collect();
+    for keep in (0..chars.len()).rev() {
+        let cut: String = chars[..keep].iter().collect::<String>().trim_end().to_owned() + "…";
+        if measure(&cut, shrunk, weight)[0] <= max_width {
+            return (cut, shrunk);
+        }
+    }
+    ("…".to_owned(), shrunk)
+}
+
 /// The size of the legend box: swatch + widest name, one row per series.
-fn legend_size(series: &[Series]) -> [f32; 2] {
+fn legend_size(series: &[Series], sz: &PlotSizes) -> [f32; 2] {
     let widest = series
         .iter()
-        .map(|s| measure(&s.name, TICK_PX, Weight::Regular)[0])
+        .map(|s| measure(&s.name, sz.tick, Weight::Regular)[0])
         .fold(0.0, f32::max);
-    let row = measure("Ag", TICK_PX, Weight::Regular)[1] + 3.0;
+    let row = measure("Ag", sz.tick, Weight::Regular)[1] + 3.0 * sz.unit;
     [
-        LEGEND_SWATCH + 6.0 + widest + 12.0,
-        row * series.len() as f32 + 8.0,
+        sz.legend_swatch + (6.0 + 12.0) * sz.unit + widest,
+        row * series.len() as f32 + 8.0 * sz.unit,
     ]
 }
 
 impl Plot {
-    /// Appends the plot to `overlay` and returns where things went. Errors ([`Error::Input`]):
-    /// an explicit range that is not finite with min < max (or not positive on a log axis), or a
-    /// panel too small for its labels.
+    /// The pixel sizes this plot is drawn with: [`PlotSizes::for_scale`] of its `scale`.
+    pub fn sizes(&self) -> PlotSizes {
+        PlotSizes::for_scale(self.scale)
+    }
+
+    /// Appends the plot to `overlay` and returns where things went. Series are drawn in reverse
+    /// order, so the first listed series lies on top (give the reference curve first); the legend
+    /// lists them in order. Errors ([`Error::Input`]): a scale that is not positive and finite, an
+    /// explicit range that is not finite with min < max (or not positive on a log axis), or a panel
+    /// too small for its labels.
     pub fn draw(&self, overlay: &mut Overlay) -> Result<PlotLayout> {
+        if !(self.scale.is_finite() && self.scale > 0.0) {
+            return Err(Error::input(format!(
+                "plot scale {} must be a positive number (1 = sizes designed for 1280x720)",
+                self.scale
+            )));
+        }
         if let Some(r) = self.x_range {
             check_range(r, false, "x")?;
         }
@@ -535,35 +649,38 @@ impl Plot {
         if !(r.x.is_finite() && r.y.is_finite() && r.w.is_finite() && r.h.is_finite()) {
             return Err(Error::input(format!("plot rectangle {r:?} must be finite")));
         }
+        let sz = self.sizes();
+        let u = sz.unit;
         let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
-        let title_h = if self.title.is_empty() {
+        let (title, title_px) = fit_text(&self.title, sz.title, Weight::Bold, r.w - 2.0 * sz.pad);
+        let title_h = if title.is_empty() {
             0.0
         } else {
-            measure(&self.title, TITLE_PX, Weight::Bold)[1]
+            measure(&title, title_px, Weight::Bold)[1]
         };
-        let title_w = measure(&self.title, TITLE_PX, Weight::Bold)[0];
-        let y_label_w = measure(&self.y_label, AXIS_LABEL_PX, Weight::Regular)[0];
+        let title_w = measure(&title, title_px, Weight::Bold)[0];
+        let y_label_w = measure(&self.y_label, sz.axis_label, Weight::Regular)[0];
         let y_label_h = if self.y_label.is_empty() {
             0.0
         } else {
-            text_h(AXIS_LABEL_PX)
+            text_h(sz.axis_label)
         };
         let x_label_h = if self.x_label.is_empty() {
             0.0
         } else {
-            text_h(AXIS_LABEL_PX) + 2.0
+            text_h(sz.axis_label) + 2.0 * u
         };
-        let tick_h = text_h(TICK_PX);
+        let tick_h = text_h(sz.tick);
 
         // The y label sits above the y axis; it shares the title's row when both fit.
-        let shares_row = PAD + y_label_w + 12.0 < r.w / 2.0 - title_w / 2.0;
+        let shares_row = sz.pad + y_label_w + 12.0 * u < r.w / 2.0 - title_w / 2.0;
         let top_band = if shares_row {
             title_h.max(y_label_h)
         } else {
-            title_h + if y_label_h > 0.0 { y_label_h + 4.0 } else { 0.0 }
+            title_h + if y_label_h > 0.0 { y_label_h + 4.0 * u } else { 0.0 }
         };
-        let top = r.y + PAD + top_band + 6.0;
-        let bottom = r.y + r.h - PAD - x_label_h - tick_h - TICK_LEN - 2.0;
+        let top = r.y + sz.pad + top_band + 6.0 * u;
+        let bottom = r.y + r.h - sz.pad - x_label_h - tick_h - sz.tick_len - 2.0 * u;
         let area_h = bottom - top;
         if area_h < 20.0 {
             return Err(Error::input(format!(
@@ -583,7 +700,7 @@ impl Plot {
             self.series.iter().flat_map(|s| s.points.iter().map(|p| p[0])),
             false,
         );
-        let y_target = ((area_h / 45.0).round() as usize).clamp(2, 8);
+        let y_target = ((area_h / sz.y_tick_spacing).round() as usize).clamp(2, 8);
         let y_axis = if self.log_y {
             log_axis(self.y_range, y_data, y_target)
         } else {
@@ -593,43 +710,45 @@ impl Plot {
         let y_tick_w = y_axis
             .ticks
             .iter()
-            .map(|(_, l)| measure(l, TICK_PX, Weight::Regular)[0])
+            .map(|(_, l)| measure(l, sz.tick, Weight::Regular)[0])
             .fold(0.0, f32::max);
-        let left = r.x + PAD + y_tick_w + TICK_LEN + 4.0;
+        let left = r.x + sz.pad + y_tick_w + sz.tick_len + 4.0 * u;
 
         // Plot area for a given right edge; the x axis depends on its width.
         let layout_x = |right: f32| {
-            let target = (((right - left) / 90.0).round() as usize).clamp(2, 10);
+            let target = (((right - left) / sz.x_tick_spacing).round() as usize).clamp(2, 10);
             let axis = linear_axis(self.x_range, x_data, target, false);
             let last_w = axis
                 .ticks
                 .last()
-                .map_or(0.0, |(_, l)| measure(l, TICK_PX, Weight::Regular)[0]);
+                .map_or(0.0, |(_, l)| measure(l, sz.tick, Weight::Regular)[0]);
             (axis, last_w / 2.0)
         };
-        let full_right = r.x + r.w - PAD;
+        let full_right = r.x + r.w - sz.pad;
         let (x_axis, half_last) = layout_x(full_right);
         let inside_right = full_right - half_last;
-        let legend_size = legend_size(&self.series);
+        let legend_size = legend_size(&self.series, &sz);
         let want_legend = self.legend != LegendPlacement::Hidden && !self.series.is_empty();
 
         let mut area = Rect::new(left, top, inside_right - left, area_h);
         let mut axes = (x_axis, y_axis);
         let mut legend: Option<(Rect, bool)> = None;
         if want_legend {
+            let inset = 6.0 * u;
             let corner_box = |area: &Rect, corner: Corner| {
                 let (w, h) = (legend_size[0], legend_size[1]);
                 let x = match corner {
-                    Corner::TopLeft | Corner::BottomLeft => area.x + 6.0,
-                    Corner::TopRight | Corner::BottomRight => area.x + area.w - 6.0 - w,
+                    Corner::TopLeft | Corner::BottomLeft => area.x + inset,
+                    Corner::TopRight | Corner::BottomRight => area.x + area.w - inset - w,
                 };
                 let y = match corner {
-                    Corner::TopLeft | Corner::TopRight => area.y + 6.0,
-                    Corner::BottomLeft | Corner::BottomRight => area.y + area.h - 6.0 - h,
+                    Corner::TopLeft | Corner::TopRight => area.y + inset,
+                    Corner::BottomLeft | Corner::BottomRight => area.y + area.h - inset - h,
                 };
                 Rect::new(x, y, w, h)
             };
-            let fits_inside = legend_size[0] + 12.0 <= area.w && legend_size[1] + 12.0 <= area.h;
+            let fits_inside =
+                legend_size[0] + 2.0 * inset <= area.w && legend_size[1] + 2.0 * inset <= area.h;
             match self.legend {
                 LegendPlacement::Inside(corner) => legend = Some((corner_box(&area, corner), false)),
                 LegendPlacement::Auto if fits_inside => {
@@ -640,8 +759,10 @@ impl Plot {
                         Corner::BottomRight,
                         Corner::BottomLeft,
                     ];
+                    let margin = 3.0 * u;
                     legend = corners.iter().map(|&c| corner_box(&area, c)).find_map(|b| {
-                        let grown = Rect::new(b.x - 3.0, b.y - 3.0, b.w + 6.0, b.h + 6.0);
+                        let grown =
+                            Rect::new(b.x - margin, b.y - margin, b.w + 2.0 * margin, b.h + 2.0 * margin);
                         let crossed = runs
                             .iter()
                             .flatten()
@@ -653,20 +774,22 @@ impl Plot {
             }
             if legend.is_none() {
                 // Outside, to the right: shrink the plot area and lay the x axis out again.
-                let right = full_right - legend_size[0] - 10.0;
+                let right = full_right - legend_size[0] - 10.0 * u;
                 let (x_axis, half_last) = layout_x(right);
                 let area_w = right - half_last - left;
-                if area_w < 40.0 {
+                if area_w >= 40.0 {
+                    area = Rect::new(left, top, area_w, area_h);
+                    axes.0 = x_axis;
+                    let x = full_right - legend_size[0];
+                    legend = Some((Rect::new(x, top, legend_size[0], legend_size[1]), true));
+                } else if self.legend == LegendPlacement::Outside {
                     return Err(Error::input(format!(
                         "plot panel {}x{} is too narrow for its legend ({:.0} px wide); widen it or use \
                          LegendPlacement::Inside",
                         r.w, r.h, legend_size[0]
                     )));
                 }
-                area = Rect::new(left, top, area_w, area_h);
-                axes.0 = x_axis;
-                let x = full_right - legend_size[0];
-                legend = Some((Rect::new(x, top, legend_size[0], legend_size[1]), true));
+                // Auto with no room outside either: the plot goes without a legend.
             }
         }
         if area.w < 20.0 {
@@ -687,23 +810,24 @@ impl Plot {
         };
 
         // Panel, grid, frame.
+        let thin = sz.thin_line;
         overlay.rects.push((r, PANEL_BG));
-        outline(overlay, &r, 1.0, PANEL_BORDER);
+        outline(overlay, &r, thin, PANEL_BORDER);
         let mut x_ticks = Vec::new();
         for (v, label) in &x_axis.ticks {
             let x = px(&x_axis, *v, true);
-            overlay.line(vec![[x, area.y], [x, area.y + area.h]], 1.0, GRID);
+            overlay.line(vec![[x, area.y], [x, area.y + area.h]], thin, GRID);
             overlay.line(
-                vec![[x, area.y + area.h], [x, area.y + area.h + TICK_LEN]],
-                1.0,
+                vec![[x, area.y + area.h], [x, area.y + area.h + sz.tick_len]],
+                thin,
                 FRAME,
             );
-            let pos = [x, area.y + area.h + TICK_LEN + 1.0];
+            let pos = [x, area.y + area.h + sz.tick_len + u];
             overlay.text(
                 label.clone(),
                 pos,
                 Anchor::TopCenter,
-                TICK_PX,
+                sz.tick,
                 Weight::Regular,
                 MUTED_TEXT,
             );
@@ -716,14 +840,14 @@ impl Plot {
         let mut y_ticks = Vec::new();
         for (c, label) in &y_axis.ticks {
             let y = px(&y_axis, *c, false);
-            overlay.line(vec![[area.x, y], [area.x + area.w, y]], 1.0, GRID);
-            overlay.line(vec![[area.x - TICK_LEN, y], [area.x, y]], 1.0, FRAME);
-            let pos = [area.x - TICK_LEN - 3.0, y];
+            overlay.line(vec![[area.x, y], [area.x + area.w, y]], thin, GRID);
+            overlay.line(vec![[area.x - sz.tick_len, y], [area.x, y]], thin, FRAME);
+            let pos = [area.x - sz.tick_len - 3.0 * u, y];
             overlay.text(
                 label.clone(),
                 pos,
                 Anchor::CenterRight,
-                TICK_PX,
+                sz.tick,
                 Weight::Regular,
                 MUTED_TEXT,
             );
@@ -736,70 +860,66 @@ impl Plot {
         }
         for c in &y_axis.minor {
             let y = px(&y_axis, *c, false);
-            overlay.line(vec![[area.x - TICK_LEN * 0.6, y], [area.x, y]], 1.0, FRAME);
+            overlay.line(vec![[area.x - sz.tick_len * 0.6, y], [area.x, y]], thin, FRAME);
         }
-        outline(overlay, &area, 1.0, FRAME);
+        outline(overlay, &area, thin, FRAME);
 
         // Labels and title.
-        if !self.title.is_empty() {
-            let pos = [r.x + r.w / 2.0, r.y + PAD];
-            overlay.text(
-                self.title.clone(),
-                pos,
-                Anchor::TopCenter,
-                TITLE_PX,
-                Weight::Bold,
-                TEXT,
-            );
+        if !title.is_empty() {
+            let pos = [r.x + r.w / 2.0, r.y + sz.pad];
+            overlay.text(title, pos, Anchor::TopCenter, title_px, Weight::Bold, TEXT);
         }
         if !self.y_label.is_empty() {
             let pos = if shares_row {
-                [r.x + PAD, r.y + PAD + (top_band - y_label_h) / 2.0]
+                [r.x + sz.pad, r.y + sz.pad + (top_band - y_label_h) / 2.0]
             } else {
-                [r.x + PAD, r.y + PAD + title_h + 4.0]
+                [r.x + sz.pad, r.y + sz.pad + title_h + 4.0 * u]
             };
             overlay.text(
                 self.y_label.clone(),
                 pos,
                 Anchor::TopLeft,
-                AXIS_LABEL_PX,
+                sz.axis_label,
                 Weight::Regular,
                 TEXT,
             );
         }
         if !self.x_label.is_empty() {
-            let pos = [area.x + area.w / 2.0, r.y + r.h - PAD];
+            let pos = [area.x + area.w / 2.0, r.y + r.h - sz.pad];
             overlay.text(
                 self.x_label.clone(),
                 pos,
                 Anchor::BottomCenter,
-                AXIS_LABEL_PX,
+                sz.axis_label,
                 Weight::Regular,
                 TEXT,
             );
         }
 
-        // Curves, clipped so that even their round caps stay inside the area.
+        // Curves, clipped so that even their round caps stay inside the area; the last series
+        // first, so that the first lies on top.
+        let half = sz.curve_width / 2.0;
         let clip = Rect::new(
-            area.x + CURVE_WIDTH / 2.0,
-            area.y + CURVE_WIDTH / 2.0,
-            area.w - CURVE_WIDTH,
-            area.h - CURVE_WIDTH,
+            area.x + half,
+            area.y + half,
+            area.w - sz.curve_width,
+            area.h - sz.curve_width,
         );
         let mut curve_polylines = 0;
-        for (series, runs) in self.series.iter().zip(self.curve_runs(&x_axis, &y_axis, &clip)) {
+        let runs = self.curve_runs(&x_axis, &y_axis, &clip);
+        for (series, runs) in self.series.iter().zip(runs).rev() {
             let pieces = if series.dashed {
-                dash_runs(&runs, DASH.0, DASH.1)
+                dash_runs(&runs, sz.dash.0, sz.dash.1)
             } else {
                 runs
             };
             for piece in pieces {
-                overlay.line(piece, CURVE_WIDTH, series.color);
+                overlay.line(piece, sz.curve_width, series.color);
                 curve_polylines += 1;
             }
         }
 
-        // Cursor and its dots, then markers.
+        // Cursor and its dots (the first series' on top), then markers.
         let inside = |p: [f32; 2]| {
             p[0] >= area.x && p[0] <= area.x + area.w && p[1] >= area.y && p[1] <= area.y + area.h
         };
@@ -813,24 +933,24 @@ impl Plot {
             && (0.0..=1.0).contains(&fx)
         {
             let x = area.x + fx as f32 * area.w;
-            overlay.line(vec![[x, area.y], [x, area.y + area.h]], 1.5, CURSOR);
-            for series in &self.series {
+            overlay.line(vec![[x, area.y], [x, area.y + area.h]], sz.cursor_width, CURSOR);
+            for series in self.series.iter().rev() {
                 if let Some(p) = series.y_at(cx).and_then(|y| to_px(cx, y)).filter(|p| inside(*p)) {
-                    dot(overlay, p, 9.0, PANEL_BG);
-                    dot(overlay, p, 6.5, series.color);
+                    dot(overlay, p, sz.cursor_ring, PANEL_BG);
+                    dot(overlay, p, sz.cursor_dot, series.color);
                 }
             }
         }
         for marker in &self.markers {
             if let Some(p) = to_px(marker.at[0], marker.at[1]).filter(|p| inside(*p)) {
-                dot(overlay, p, 7.0, marker.color);
+                dot(overlay, p, sz.marker_dot, marker.color);
                 if let Some(label) = &marker.label {
-                    let pos = [p[0] + 6.0, p[1] - 4.0];
+                    let pos = [p[0] + 6.0 * u, p[1] - 4.0 * u];
                     overlay.text(
                         label.clone(),
                         pos,
                         Anchor::BottomLeft,
-                        TICK_PX,
+                        sz.tick,
                         Weight::Regular,
                         TEXT,
                     );
@@ -841,25 +961,26 @@ impl Plot {
         // Legend.
         if let Some((b, _)) = legend {
             overlay.rects.push((b, LEGEND_BG));
-            outline(overlay, &b, 1.0, PANEL_BORDER);
-            let row = text_h(TICK_PX) + 3.0;
+            outline(overlay, &b, thin, PANEL_BORDER);
+            let row = text_h(sz.tick) + 3.0 * u;
             for (i, series) in self.series.iter().enumerate() {
-                let y = b.y + 4.0 + row * (i as f32 + 0.5);
-                let swatch = vec![vec![[b.x + 6.0, y], [b.x + 6.0 + LEGEND_SWATCH, y]]];
+                let y = b.y + 4.0 * u + row * (i as f32 + 0.5);
+                let x0 = b.x + 6.0 * u;
+                let swatch = vec![vec![[x0, y], [x0 + sz.legend_swatch, y]]];
                 let pieces = if series.dashed {
-                    dash_runs(&swatch, 6.0, 4.0)
+                    dash_runs(&swatch, 6.0 * u, 4.0 * u)
                 } else {
                     swatch
                 };
                 for piece in pieces {
-                    overlay.line(piece, CURVE_WIDTH + 0.5, series.color);
+                    overlay.line(piece, sz.curve_width + 0.5 * u, series.color);
                 }
-                let pos = [b.x + 12.0 + LEGEND_SWATCH, y];
+                let pos = [x0 + sz.legend_swatch + 6.0 * u, y];
                 overlay.text(
                     series.name.clone(),
                     pos,
                     Anchor::CenterLeft,
-                    TICK_PX,
+                    sz.tick,
                     Weight::Regular,
                     TEXT,
                 );
@@ -1244,6 +1365,162 @@ mod tests {
             }
             proptest::prop_assert!(overlay.labels.iter().all(|l| l.pos.iter().all(|v| v.is_finite())));
         }
+    }
+
+    /// The text of every label of `overlay` lies inside `r` (measured with the label's own size).
+    fn labels_inside(overlay: &Overlay, r: &Rect) -> bool {
+        overlay.labels.iter().all(|l| {
+            let [w, _] = measure(&l.text, l.size_px, l.weight);
+            let x0 = match l.anchor {
+                Anchor::TopLeft | Anchor::CenterLeft | Anchor::BottomLeft => l.pos[0],
+                Anchor::TopCenter | Anchor::Center | Anchor::BottomCenter => l.pos[0] - w / 2.0,
+                _ => l.pos[0] - w,
+            };
+            x0 >= r.x - 0.5 && x0 + w <= r.x + r.w + 0.5
+        })
+    }
+
+    #[test]
+    fn sizes_scale_from_the_design_with_legibility_floors() {
+        let one = PlotSizes::for_scale(1.0);
+        assert_eq!(
+            (
+                one.title,
+                one.axis_label,
+                one.tick,
+                one.curve_width,
+                one.pad,
+                one.dash
+            ),
+            (TITLE_PX, AXIS_LABEL_PX, TICK_PX, CURVE_WIDTH, PAD, DASH)
+        );
+        assert_eq!((one.cursor_dot, one.cursor_ring), (6.5, 9.0));
+        let big = PlotSizes::for_scale(1.5);
+        assert_eq!((big.title, big.tick, big.curve_width), (24.0, 18.0, 3.0));
+        assert_eq!(big.y_tick_spacing, 1.5 * one.y_tick_spacing);
+        // A 320x180 image (scale 0.25): text stops at the floor, lines at theirs, and the gaps
+        // follow the text (unit = 8 / 12).
+        let tiny = PlotSizes::for_scale(0.25);
+        assert_eq!((tiny.title, tiny.tick), (MIN_TEXT_PX, MIN_TEXT_PX));
+        assert_eq!((tiny.curve_width, tiny.thin_line), (MIN_CURVE_PX, MIN_LINE_PX));
+        assert!((tiny.unit - MIN_TEXT_PX / TICK_PX).abs() < 1e-6);
+        assert!(tiny.cursor_ring > tiny.cursor_dot && tiny.cursor_dot > tiny.curve_width);
+    }
+
+    #[test]
+    fn a_scaled_plot_draws_every_label_at_its_scaled_size() {
+        for (scale, w, h) in [(0.25, 155.0, 76.0), (0.5, 311.0, 150.0), (1.5, 930.0, 420.0)] {
+            let mut plot = sample_plot();
+            plot.rect = Rect::new(3.0, 5.0, w, h);
+            plot.scale = scale;
+            let sz = plot.sizes();
+            let mut overlay = Overlay::default();
+            let layout = plot
+                .draw(&mut overlay)
+                .unwrap_or_else(|e| panic!("scale {scale}: {e}"));
+            for l in &overlay.labels {
+                assert!(l.size_px >= MIN_TEXT_PX, "{:?} at {} px", l.text, l.size_px);
+                assert!(l.size_px <= sz.title + 1e-4, "{:?} at {} px", l.text, l.size_px);
+            }
+            let ticks = overlay.labels.iter().filter(|l| l.size_px == sz.tick).count();
+            assert!(ticks >= layout.x_ticks.len() + layout.y_ticks.len());
+            assert!(
+                layout.x_ticks.len() >= 3 && layout.y_ticks.len() >= 2,
+                "scale {scale}"
+            );
+            let curves = overlay.lines.iter().filter(|l| l.width == sz.curve_width).count();
+            assert!(curves >= layout.curve_polylines, "scale {scale}");
+            assert!(
+                labels_inside(&overlay, &plot.rect),
+                "scale {scale}: a label leaves the panel"
+            );
+        }
+        // At 1.5 the tick labels are 1.5 times the design size.
+        let mut big = sample_plot();
+        big.scale = 1.5;
+        let mut overlay = Overlay::default();
+        big.draw(&mut overlay).unwrap();
+        assert!(
+            overlay
+                .labels
+                .iter()
+                .any(|l| l.text == "slerp" && l.size_px == 18.0)
+        );
+        let mut bad = sample_plot();
+        for scale in [0.0, -1.0, f32::NAN] {
+            bad.scale = scale;
+            assert_eq!(bad.draw(&mut Overlay::default()).unwrap_err().exit_code(), 2);
+        }
+    }
+
+    #[test]
+    fn a_title_too_wide_for_its_panel_shrinks_then_ends_in_an_ellipsis() {
+        let mut plot = sample_plot();
+        plot.rect = Rect::new(0.0, 0.0, 150.0, 120.0);
+        plot.title = "Distance from the geodesic d(R(λ), SLERP(λ)) and much more".into();
+        plot.legend = LegendPlacement::Hidden;
+        plot.scale = 0.25;
+        let mut overlay = Overlay::default();
+        plot.draw(&mut overlay).unwrap();
+        let title = overlay.labels.iter().find(|l| l.weight == Weight::Bold).unwrap();
+        assert!(
+            title.text.ends_with('…') && title.size_px >= MIN_TEXT_PX,
+            "{title:?}"
+        );
+        assert!(labels_inside(&overlay, &plot.rect));
+        // Slightly too wide: shrunk, kept whole.
+        let (text, size) = fit_text("Angular speed", 16.0, Weight::Bold, 100.0);
+        assert_eq!(text, "Angular speed");
+        assert!(size < 16.0 && measure(&text, size, Weight::Bold)[0] <= 100.0);
+    }
+
+    #[test]
+    fn the_first_series_is_drawn_last_so_it_lies_on_top() {
+        let plot = sample_plot();
+        let mut overlay = Overlay::default();
+        plot.draw(&mut overlay).unwrap();
+        let last_index = |color: Color, width: f32| {
+            overlay
+                .lines
+                .iter()
+                .rposition(|l| l.color == color && l.width == width)
+                .unwrap()
+        };
+        let first_index = |color: Color, width: f32| {
+            overlay
+                .lines
+                .iter()
+                .position(|l| l.color == color && l.width == width)
+                .unwrap()
+        };
+        let [a, b, c] = [0, 1, 2].map(|k| plot.series[k].color);
+        // Curves: matrix, then euler, then slerp (ignoring the legend swatches, drawn later).
+        assert!(first_index(a, CURVE_WIDTH) > last_index(b, CURVE_WIDTH));
+        assert!(first_index(b, CURVE_WIDTH) > last_index(c, CURVE_WIDTH));
+        // Cursor dots likewise.
+        assert!(first_index(a, 6.5) > last_index(b, 6.5));
+        // The legend keeps the listed order, top to bottom.
+        let y = |name: &str| overlay.labels.iter().find(|l| l.text == name).unwrap().pos[1];
+        assert!(y("slerp") < y("euler") && y("euler") < y("matrix"));
+    }
+
+    #[test]
+    fn hidden_and_crowded_legends() {
+        let mut plot = sample_plot();
+        plot.legend = LegendPlacement::Hidden;
+        let mut overlay = Overlay::default();
+        let layout = plot.draw(&mut overlay).unwrap();
+        assert_eq!((layout.legend, layout.legend_entries), (None, 0));
+        assert!(overlay.labels.iter().all(|l| l.text != "slerp"));
+        // A panel too narrow for the legend anywhere: Auto goes without it, Outside refuses.
+        let mut narrow = sample_plot();
+        narrow.rect = Rect::new(0.0, 0.0, 150.0, 200.0);
+        narrow.series[0].name = "a rather long series name".into();
+        let layout = narrow.draw(&mut Overlay::default()).unwrap();
+        assert_eq!(layout.legend, None);
+        narrow.legend = LegendPlacement::Outside;
+        let err = narrow.draw(&mut Overlay::default()).unwrap_err();
+        assert!(err.to_string().contains("too narrow for its legend"), "{err}");
     }
 
     #[test]
