@@ -1,6 +1,8 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
 //! stages together; each function here reads as the recipe of one command.
 
+pub mod compare;
+
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
 use crate::output::contact_sheet::ContactSheetBuilder;
@@ -133,6 +135,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Gallery(out) => gallery(&mut session, &out),
         Job::Interp(job) => interp(&mut session, &job, "interp"),
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
+        Job::Compare(job) => compare::run(&job),
     }
 }
 

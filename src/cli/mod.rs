@@ -5,7 +5,9 @@
 //! | file | content |
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
+//! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 
+pub mod compare;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -82,6 +84,9 @@ pub enum Command {
     },
     /// Render the default gallery (the same as no command).
     Gallery,
+    /// Compare two images under a tolerance (golden-image checks): exit 0 within it, 1 outside,
+    /// 2 when an input cannot be read.
+    Compare(compare::CompareArgs),
 }
 
 /// Where and how an animation is written.
@@ -111,6 +116,7 @@ pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
     Winding { job: InterpJob, turns: u32 },
+    Compare(compare::CompareJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -123,6 +129,7 @@ impl Cli {
         let output = |default_dir: &str| output_options(&common, default_dir);
         match self.command {
             None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
+            Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
                 from,
                 to,

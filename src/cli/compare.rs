@@ -1,0 +1,130 @@
+//! `so3anim compare EXPECTED.png ACTUAL.png`: the arguments of the image comparison and their
+//! checks. The comparison itself is [`crate::output::compare`]; [`crate::app::compare`] runs it.
+
+use crate::output::compare::Tolerance;
+use crate::{Error, Result};
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+/// The defaults of the tolerance options, the same as [`Tolerance::default`].
+const DEFAULT_TOLERANCE: Tolerance = Tolerance {
+    max_channel_delta: 8,
+    max_differing_fraction: 0.002,
+    flip_mean: None,
+};
+
+/// Compare two images under a tolerance: exit 0 within it, 1 outside it, 2 when an input cannot
+/// be read.
+#[derive(Args, Debug, Clone)]
+#[command(
+    after_help = "A pixel differs when any of its R, G, B, A channels differs by more than \
+                  --max-channel-delta; the images match when their sizes agree, at most \
+                  --max-differing-fraction of the pixels differ and, if --flip-mean is given, the \
+                  mean FLIP error (perceptual, 0 = identical, 1 = opposite) is at most that. The \
+                  report gives every measure and the 99th percentile of FLIP."
+)]
+pub struct CompareArgs {
+    /// The reference image (PNG, or another format the image crate reads).
+    pub expected: PathBuf,
+    /// The image to check against it.
+    pub actual: PathBuf,
+    /// Also write a diff image: expected | difference heat map | actual.
+    #[arg(long, value_name = "DIFF.png")]
+    pub diff: Option<PathBuf>,
+    /// Per-channel difference (0-255) above which a pixel counts as differing.
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_TOLERANCE.max_channel_delta)]
+    pub max_channel_delta: u8,
+    /// Largest allowed fraction of differing pixels, in [0, 1].
+    #[arg(long, value_name = "F", allow_negative_numbers = true,
+          default_value_t = DEFAULT_TOLERANCE.max_differing_fraction)]
+    pub max_differing_fraction: f64,
+    /// Largest allowed mean FLIP error, in [0, 1]; without it FLIP is reported, not gated.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub flip_mean: Option<f32>,
+}
+
+/// A validated comparison: two input paths, an optional diff path that is neither input, and a
+/// tolerance whose ranges were checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompareJob {
+    pub expected: PathBuf,
+    pub actual: PathBuf,
+    pub diff: Option<PathBuf>,
+    pub tolerance: Tolerance,
+}
+
+/// Whether two paths name the same file: equal as given, or equal once both resolve (when they
+/// exist).
+fn same_file(a: &Path, b: &Path) -> bool {
+    a == b
+        || matches!(
+            (std::fs::canonicalize(a), std::fs::canonicalize(b)),
+            (Ok(x), Ok(y)) if x == y
+        )
+}
+
+impl CompareArgs {
+    /// Checks the tolerance ranges ([`Tolerance::validate`]) and that `--diff` would not overwrite
+    /// an input; [`Error::Input`] otherwise.
+    pub fn into_job(self) -> Result<CompareJob> {
+        let tolerance = Tolerance {
+            max_channel_delta: self.max_channel_delta,
+            max_differing_fraction: self.max_differing_fraction,
+            flip_mean: self.flip_mean,
+        };
+        tolerance.validate()?;
+        if let Some(diff) = &self.diff {
+            for (input, role) in [(&self.expected, "EXPECTED"), (&self.actual, "ACTUAL")] {
+                if same_file(diff, input) {
+                    return Err(Error::input(format!(
+                        "--diff {} is the {role} image; give the diff image a path of its own, for \
+                         example diff.png",
+                        diff.display()
+                    )));
+                }
+            }
+        }
+        Ok(CompareJob {
+            expected: self.expected,
+            actual: self.actual,
+            diff: self.diff,
+            tolerance,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(diff: Option<&str>) -> CompareArgs {
+        CompareArgs {
+            expected: "a.png".into(),
+            actual: "b.png".into(),
+            diff: diff.map(PathBuf::from),
+            max_channel_delta: 8,
+            max_differing_fraction: 0.002,
+            flip_mean: None,
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_library_defaults() {
+        assert_eq!(DEFAULT_TOLERANCE, Tolerance::default());
+        assert_eq!(args(None).into_job().unwrap().tolerance, Tolerance::default());
+    }
+
+    #[test]
+    fn out_of_range_tolerances_and_a_diff_over_an_input_are_refused() {
+        let mut bad = args(None);
+        bad.max_differing_fraction = 1.5;
+        let err = bad.into_job().unwrap_err();
+        assert!(err.to_string().contains("--max-differing-fraction"), "{err}");
+        let mut bad = args(None);
+        bad.flip_mean = Some(f32::NAN);
+        assert_eq!(bad.into_job().unwrap_err().exit_code(), 2);
+        let err = args(Some("b.png")).into_job().unwrap_err();
+        assert!(err.to_string().contains("ACTUAL"), "{err}");
+        assert!(args(Some("d.png")).into_job().is_ok());
+    }
+}

@@ -1,0 +1,177 @@
+//! `so3anim compare` run as a user runs it: the exit code (0 within tolerance, 1 outside, 2 for an
+//! unreadable input or a bad option), the report on stdout, the diff image.
+
+use image::{Rgba, RgbaImage};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn so3anim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_so3anim"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("so3anim-cli-compare-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A 96x64 picture: a gradient with a dark square.
+fn picture() -> RgbaImage {
+    RgbaImage::from_fn(96, 64, |x, y| {
+        if (30..50).contains(&x) && (20..40).contains(&y) {
+            Rgba([20, 30, 40, 255])
+        } else {
+            Rgba([(x * 2) as u8, (y * 3) as u8, 200, 255])
+        }
+    })
+}
+
+/// `img` with the pixels of rows `rows` brightened by `delta` in every colour channel.
+fn brightened(img: &RgbaImage, rows: std::ops::Range<u32>, delta: u8) -> RgbaImage {
+    let mut out = img.clone();
+    for (_, y, p) in out.enumerate_pixels_mut() {
+        if rows.contains(&y) {
+            for c in &mut p.0[..3] {
+                *c = c.saturating_add(delta);
+            }
+        }
+    }
+    out
+}
+
+fn save(dir: &Path, name: &str, img: &RgbaImage) -> String {
+    let path = dir.join(name);
+    img.save(&path).unwrap();
+    path.to_string_lossy().into_owned()
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+#[test]
+fn identical_images_exit_0_with_a_pass_report() {
+    let dir = scratch("same");
+    let a = save(&dir, "a.png", &picture());
+    let b = save(&dir, "b.png", &picture());
+    let out = so3anim(&["compare", &a, &b]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{stdout}{}", text(&out.stderr));
+    assert!(stdout.contains("PASS: images 96x64"), "{stdout}");
+    assert!(stdout.contains("largest channel difference: 0"), "{stdout}");
+    assert!(stdout.contains("FLIP mean: 0.00000"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_changed_band_exits_1_and_the_diff_shows_expected_difference_actual() {
+    let dir = scratch("band");
+    let expected = picture();
+    // 4 of 64 rows (6.25 % of the pixels) brightened by 40: far over 0.2 % beyond a delta of 8.
+    let actual = brightened(&expected, 10..14, 40);
+    let a = save(&dir, "expected.png", &expected);
+    let b = save(&dir, "actual.png", &actual);
+    let diff = dir.join("diff.png");
+    let d = diff.to_string_lossy().into_owned();
+    let out = so3anim(&["compare", &a, &b, "--diff", &d]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}{}", text(&out.stderr));
+    assert!(
+        stdout.starts_with("expected: ") && stdout.contains("FAIL"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("largest channel difference: 40"), "{stdout}");
+    assert!(stdout.contains("384 of 6144 = 6.2500 %"), "{stdout}");
+    assert!(stdout.contains("99th percentile"), "{stdout}");
+    assert!(text(&out.stderr).contains("differ beyond the tolerance"));
+    let image = image::open(&diff).unwrap().into_rgba8();
+    // Three 96-pixel panels with two 4-pixel gaps; the left one is the expected image, the right
+    // one the actual image, and the middle one marks the band (bright) and nothing else.
+    assert_eq!(image.dimensions(), (3 * 96 + 8, 64));
+    assert_eq!(image.get_pixel(5, 12), expected.get_pixel(5, 12));
+    assert_eq!(image.get_pixel(200 + 5, 12), actual.get_pixel(5, 12));
+    let middle = |x: u32, y: u32| image.get_pixel(100 + x, y).0;
+    assert!(middle(5, 12)[0] > 150, "band pixel {:?}", middle(5, 12));
+    assert!(middle(5, 40)[0] < 70, "calm pixel {:?}", middle(5, 40));
+
+    // The same pair passes a tolerance that allows the change.
+    let loose = so3anim(&["compare", &a, &b, "--max-channel-delta", "40"]);
+    assert_eq!(loose.status.code(), Some(0), "{}", text(&loose.stdout));
+    let loose = so3anim(&["compare", &a, &b, "--max-differing-fraction", "0.07"]);
+    assert_eq!(loose.status.code(), Some(0), "{}", text(&loose.stdout));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_flip_gate_catches_a_change_under_the_channel_tolerance() {
+    let dir = scratch("flip");
+    let expected = picture();
+    // Every pixel brightened by 6: under the per-channel delta of 8, so only FLIP sees it.
+    let actual = brightened(&expected, 0..64, 6);
+    let a = save(&dir, "a.png", &expected);
+    let b = save(&dir, "b.png", &actual);
+    let ungated = so3anim(&["compare", &a, &b]);
+    assert_eq!(ungated.status.code(), Some(0), "{}", text(&ungated.stdout));
+    assert!(text(&ungated.stdout).contains("(not gated)"));
+    let gated = so3anim(&["compare", &a, &b, "--flip-mean", "0.0001"]);
+    let stdout = text(&gated.stdout);
+    assert_eq!(gated.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("failed: FLIP mean"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_size_mismatch_exits_1_and_says_both_sizes() {
+    let dir = scratch("size");
+    let a = save(&dir, "a.png", &picture());
+    let b = save(
+        &dir,
+        "b.png",
+        &RgbaImage::from_pixel(64, 96, Rgba([0, 0, 0, 255])),
+    );
+    let out = so3anim(&["compare", &a, &b]);
+    let stdout = text(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("expected 96x64, actual 64x96"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
+    let dir = scratch("bad");
+    let a = save(&dir, "a.png", &picture());
+    let missing = dir.join("missing.png").to_string_lossy().into_owned();
+    let garbage = dir.join("garbage.png");
+    std::fs::write(&garbage, b"not a png at all").unwrap();
+    let g = garbage.to_string_lossy().into_owned();
+    let cases: [(Vec<&str>, &str); 6] = [
+        (vec!["compare", &missing, &a], "missing.png"),
+        (vec!["compare", &a, &g], "garbage.png"),
+        (
+            vec!["compare", &a, &a, "--max-differing-fraction", "-0.1"],
+            "--max-differing-fraction",
+        ),
+        (vec!["compare", &a, &a, "--flip-mean", "-1"], "--flip-mean"),
+        (vec!["compare", &a, &a, "--max-channel-delta", "300"], "300"),
+        (vec!["compare", &a, &g, "--diff", &g], "own"),
+    ];
+    for (args, needle) in cases {
+        let out = so3anim(&args);
+        let stderr = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr:?} lacks {needle:?}");
+        assert!(
+            !stderr.contains("panicked") && !stderr.contains("internal error"),
+            "{stderr}"
+        );
+        assert!(out.stdout.is_empty(), "{args:?} printed a report");
+    }
+    // The refused --diff left the input alone.
+    assert_eq!(std::fs::read(&garbage).unwrap(), b"not a png at all");
+    let _ = std::fs::remove_dir_all(&dir);
+}
