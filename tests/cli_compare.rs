@@ -104,6 +104,17 @@ fn a_changed_band_exits_1_and_the_diff_shows_expected_difference_actual() {
     assert_eq!(loose.status.code(), Some(0), "{}", text(&loose.stdout));
     let loose = so3anim(&["compare", &a, &b, "--max-differing-fraction", "0.07"]);
     assert_eq!(loose.status.code(), Some(0), "{}", text(&loose.stdout));
+    // As 8x8 block averages the band (rows 10..14, half of the blocks of rows 8..16) differs by
+    // 20: over a channel delta of 8 in 12 of 96 blocks, within one of 24.
+    let blocks = so3anim(&["compare", &a, &b, "--block", "8"]);
+    let stdout = text(&blocks.stdout);
+    assert_eq!(blocks.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("8x8-pixel blocks") && stdout.contains("12 of 96"),
+        "{stdout}"
+    );
+    let blocks = so3anim(&["compare", &a, &b, "--block", "8", "--max-channel-delta", "24"]);
+    assert_eq!(blocks.status.code(), Some(0), "{}", text(&blocks.stdout));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -149,7 +160,7 @@ fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
     let garbage = dir.join("garbage.png");
     std::fs::write(&garbage, b"not a png at all").unwrap();
     let g = garbage.to_string_lossy().into_owned();
-    let cases: [(Vec<&str>, &str); 6] = [
+    let cases: [(Vec<&str>, &str); 7] = [
         (vec!["compare", &missing, &a], "missing.png"),
         (vec!["compare", &a, &g], "garbage.png"),
         (
@@ -158,6 +169,7 @@ fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
         ),
         (vec!["compare", &a, &a, "--flip-mean", "-1"], "--flip-mean"),
         (vec!["compare", &a, &a, "--max-channel-delta", "300"], "300"),
+        (vec!["compare", &a, &a, "--block", "0"], "--block"),
         (vec!["compare", &a, &g, "--diff", &g], "own"),
     ];
     for (args, needle) in cases {

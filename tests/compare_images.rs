@@ -223,3 +223,59 @@ fn golden_harness_missing_update_match_and_fail() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A disc of radius 40 centred at (cx, 90) on a light background, with a soft one-pixel rim whose
+/// shade depends on `rim` (a stand-in for two rasterisers' antialiasing of the same edge).
+fn disc(cx: f32, rim: u8) -> RgbaImage {
+    RgbaImage::from_fn(320, 180, |x, y| {
+        let d = ((x as f32 - cx).powi(2) + (y as f32 - 90.0).powi(2)).sqrt();
+        if d < 39.5 {
+            Rgba([200, 40, 40, 255])
+        } else if d < 40.5 {
+            Rgba([230, rim, rim, 255])
+        } else {
+            Rgba([245, 245, 240, 255])
+        }
+    })
+}
+
+#[test]
+fn block_comparison_ignores_edge_shading_but_not_a_moved_object() {
+    let expected = disc(160.0, 120);
+    // The same disc with its rim shaded differently: every rim pixel differs by 80.
+    let other_rim = disc(160.0, 200);
+    let pixelwise = compare(&expected, &other_rim, &Tolerance::default());
+    assert!(!pixelwise.passed(), "{pixelwise}");
+    let coarse = Tolerance {
+        max_channel_delta: 36,
+        max_differing_fraction: 0.001,
+        block: 8,
+        ..Tolerance::default()
+    };
+    let blocks = compare(&expected, &other_rim, &coarse);
+    assert!(blocks.passed(), "{blocks}");
+    let d = blocks.differences.unwrap();
+    assert_eq!(d.total_pixels, 40 * 23, "blocks of 8x8 (the last row partial)");
+    assert!(blocks.to_string().contains("8x8-pixel blocks"), "{blocks}");
+    // The disc moved by 6 pixels: whole blocks change, and the worst one is reported at its
+    // top-left pixel (a multiple of 8).
+    let moved = compare(&expected, &disc(166.0, 120), &coarse);
+    assert!(!moved.passed(), "{moved}");
+    let (x, y) = moved.differences.unwrap().worst_pixel;
+    assert!(x % 8 == 0 && y % 8 == 0 && (112..=216).contains(&x), "({x}, {y})");
+    assert!(
+        moved.failures()[0].contains("of blocks"),
+        "{:?}",
+        moved.failures()
+    );
+    // The diff image marks whole blocks: both pixels of a block share one heat colour.
+    let diff = diff_image(&expected, &disc(166.0, 120), &coarse);
+    let middle = |x: u32, y: u32| diff.get_pixel(324 + x, y).0;
+    assert_eq!(middle(x, y), middle(x + 7, y + 7));
+    assert!(middle(x, y)[0] > 100, "{:?}", middle(x, y));
+    // Block sizes out of range are refused.
+    for block in [0, 65] {
+        let bad = Tolerance { block, ..coarse };
+        assert!(bad.validate().unwrap_err().to_string().contains("--block"));
+    }
+}

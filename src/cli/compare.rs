@@ -11,6 +11,7 @@ const DEFAULT_TOLERANCE: Tolerance = Tolerance {
     max_channel_delta: 8,
     max_differing_fraction: 0.002,
     flip_mean: None,
+    block: 1,
 };
 
 /// Compare two images under a tolerance: exit 0 within it, 1 outside it, 2 when an input cannot
@@ -20,8 +21,9 @@ const DEFAULT_TOLERANCE: Tolerance = Tolerance {
     after_help = "A pixel differs when any of its R, G, B, A channels differs by more than \
                   --max-channel-delta; the images match when their sizes agree, at most \
                   --max-differing-fraction of the pixels differ and, if --flip-mean is given, the \
-                  mean FLIP error (perceptual, 0 = identical, 1 = opposite) is at most that. The \
-                  report gives every measure and the 99th percentile of FLIP."
+                  mean FLIP error (perceptual, 0 = identical, 1 = opposite) is at most that. With \
+                  --block N every measure is taken on the averages of NxN-pixel blocks. The report \
+                  gives every measure and the 99th percentile of FLIP."
 )]
 pub struct CompareArgs {
     /// The reference image (PNG, or another format the image crate reads).
@@ -41,6 +43,10 @@ pub struct CompareArgs {
     /// Largest allowed mean FLIP error, in [0, 1]; without it FLIP is reported, not gated.
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub flip_mean: Option<f32>,
+    /// Compare averages of NxN-pixel blocks instead of pixels (1-64): blind to antialiasing
+    /// differences between GPUs, not to moved or missing objects.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_TOLERANCE.block)]
+    pub block: u32,
 }
 
 /// A validated comparison: two input paths, an optional diff path that is neither input, and a
@@ -71,6 +77,7 @@ impl CompareArgs {
             max_channel_delta: self.max_channel_delta,
             max_differing_fraction: self.max_differing_fraction,
             flip_mean: self.flip_mean,
+            block: self.block,
         };
         tolerance.validate()?;
         if let Some(diff) = &self.diff {
@@ -105,6 +112,7 @@ mod tests {
             max_channel_delta: 8,
             max_differing_fraction: 0.002,
             flip_mean: None,
+            block: 1,
         }
     }
 
@@ -126,5 +134,8 @@ mod tests {
         let err = args(Some("b.png")).into_job().unwrap_err();
         assert!(err.to_string().contains("ACTUAL"), "{err}");
         assert!(args(Some("d.png")).into_job().is_ok());
+        let mut bad = args(None);
+        bad.block = 0;
+        assert!(bad.into_job().unwrap_err().to_string().contains("--block"));
     }
 }

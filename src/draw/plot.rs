@@ -331,7 +331,8 @@ fn check_range(range: (f64, f64), log: bool, which: &str) -> Result<()> {
     Ok(())
 }
 
-/// A linear axis over `range` or, without one, over the data widened to ticks.
+/// A linear axis over `range` or, without one, over the data widened to ticks; at least two
+/// ticks fall inside it (the step is refined until they do).
 fn linear_axis(range: Option<(f64, f64)>, data: Option<(f64, f64)>, target: usize, pad: bool) -> Axis {
     let (lo, hi) = match (range, data) {
         (Some(r), _) => r,
@@ -365,7 +366,15 @@ fn linear_axis(range: Option<(f64, f64)>, data: Option<(f64, f64)>, target: usiz
             }
         }
     };
-    let step = nice_step(hi - lo, target);
+    // At least two labelled ticks, so that the scale can be read: a finer step when the range
+    // holds fewer.
+    let mut step = nice_step(hi - lo, target);
+    for finer in target + 1..=4 * target.max(1) {
+        if ticks_in(lo, hi, step).len() >= 2 {
+            break;
+        }
+        step = nice_step(hi - lo, finer);
+    }
     let ticks = ticks_in(lo, hi, step)
         .into_iter()
         .map(|v| (v, format_tick(v, step)))
@@ -1472,6 +1481,18 @@ mod tests {
         let (text, size) = fit_text("Angular speed", 16.0, Weight::Bold, 100.0);
         assert_eq!(text, "Angular speed");
         assert!(size < 16.0 && measure(&text, size, Weight::Bold)[0] <= 100.0);
+    }
+
+    #[test]
+    fn a_short_axis_still_gets_two_labelled_ticks() {
+        // The winding speed plot: two flat curves at 2.09 and 8.38 in a short panel. A target of
+        // two intervals gives a step of 5, which only 5 itself fits; the step is refined to 2.
+        let axis = linear_axis(None, Some((2.09, 8.38)), 2, true);
+        let values: Vec<f64> = axis.ticks.iter().map(|t| t.0).collect();
+        assert!(values.len() >= 2, "{values:?}");
+        assert!(values.iter().all(|v| (axis.lo..=axis.hi).contains(v)));
+        let explicit = linear_axis(Some((0.3, 0.9)), None, 2, false);
+        assert!(explicit.ticks.len() >= 2, "{:?}", explicit.ticks);
     }
 
     #[test]

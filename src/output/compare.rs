@@ -9,6 +9,11 @@
 //!
 //! The images pass a [`Tolerance`] when their sizes agree, the differing fraction is at most
 //! `max_differing_fraction`, and (when it is set) the FLIP mean is at most `flip_mean`.
+//!
+//! With `block` > 1 both images are first averaged over blocks of `block` x `block` pixels
+//! ([`box_downsample`]) and every measure is taken on the blocks: a coarse comparison that ignores
+//! antialiasing and rasterisation differences of a pixel or two (another GPU adapter) but not an
+//! object that moved or vanished.
 
 use super::png::{read_rgba, write_png_atomic};
 use crate::{Error, Result};
@@ -25,7 +30,13 @@ pub struct Tolerance {
     pub max_differing_fraction: f64,
     /// The largest allowed FLIP mean, in [0, 1]; `None` reports FLIP without gating on it.
     pub flip_mean: Option<f32>,
+    /// Compare blocks of `block` x `block` pixels (their averages) instead of pixels; 1 = pixel
+    /// by pixel. 1 to [`MAX_BLOCK`].
+    pub block: u32,
 }
+
+/// The largest [`Tolerance::block`].
+pub const MAX_BLOCK: u32 = 64;
 
 impl Default for Tolerance {
     /// `max_channel_delta` 8 (about 3 % of the range: absorbs rounding and dithering differences
@@ -36,6 +47,7 @@ impl Default for Tolerance {
             max_channel_delta: 8,
             max_differing_fraction: 0.002,
             flip_mean: None,
+            block: 1,
         }
     }
 }
@@ -46,10 +58,11 @@ impl Tolerance {
         max_channel_delta: 0,
         max_differing_fraction: 0.0,
         flip_mean: None,
+        block: 1,
     };
 
-    /// Checks the ranges: the fraction in [0, 1], the FLIP mean in [0, 1]; otherwise
-    /// [`Error::Input`] saying which option is wrong.
+    /// Checks the ranges: the fraction in [0, 1], the FLIP mean in [0, 1], the block in
+    /// 1..=[`MAX_BLOCK`]; otherwise [`Error::Input`] saying which option is wrong.
     pub fn validate(&self) -> Result<()> {
         let f = self.max_differing_fraction;
         if !(0.0..=1.0).contains(&f) {
@@ -62,6 +75,12 @@ impl Tolerance {
         {
             return Err(Error::input(format!("--flip-mean must be in [0, 1], got {m}")));
         }
+        if !(1..=MAX_BLOCK).contains(&self.block) {
+            return Err(Error::input(format!(
+                "--block must be a block size in pixels from 1 (pixel by pixel) to {MAX_BLOCK}, got {}",
+                self.block
+            )));
+        }
         Ok(())
     }
 }
@@ -71,11 +90,13 @@ impl Tolerance {
 pub struct Differences {
     /// The largest per-channel difference over all pixels and channels.
     pub max_channel_delta: u8,
-    /// Where that largest difference is (x, y), the first such pixel in row order.
+    /// Where that largest difference is (x, y), the first such pixel in row order (with blocks:
+    /// the top-left pixel of the first such block).
     pub worst_pixel: (u32, u32),
-    /// Pixels whose per-channel difference exceeds the tolerance's `max_channel_delta`.
+    /// Pixels (with blocks: blocks) whose per-channel difference exceeds the tolerance's
+    /// `max_channel_delta`.
     pub differing_pixels: u64,
-    /// All pixels compared (width x height).
+    /// All pixels (with blocks: blocks) compared.
     pub total_pixels: u64,
     /// FLIP mean over the image, in [0, 1].
     pub flip_mean: f32,
@@ -120,8 +141,9 @@ impl Comparison {
         let mut out = Vec::new();
         if d.differing_fraction() > tol.max_differing_fraction {
             out.push(format!(
-                "{:.4} % of pixels differ by more than {} in some channel (allowed {:.4} %)",
+                "{:.4} % of {} differ by more than {} in some channel (allowed {:.4} %)",
                 100.0 * d.differing_fraction(),
+                units(tol.block),
                 tol.max_channel_delta,
                 100.0 * tol.max_differing_fraction
             ));
@@ -144,8 +166,13 @@ impl fmt::Display for Comparison {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let verdict = if self.passed() { "PASS" } else { "FAIL" };
         let (w, h) = self.expected_size;
-        writeln!(f, "{verdict}: images {w}x{h}")?;
         let tol = &self.tolerance;
+        let scale = if tol.block > 1 {
+            format!(", compared as averages of {0}x{0}-pixel blocks", tol.block)
+        } else {
+            String::new()
+        };
+        writeln!(f, "{verdict}: images {w}x{h}{scale}")?;
         match &self.differences {
             None => {
                 let (aw, ah) = self.actual_size;
@@ -160,7 +187,8 @@ impl fmt::Display for Comparison {
                 )?;
                 writeln!(
                     f,
-                    "  pixels differing by more than {}: {} of {} = {:.4} % (allowed {:.4} %)",
+                    "  {} differing by more than {}: {} of {} = {:.4} % (allowed {:.4} %)",
+                    units(tol.block),
                     tol.max_channel_delta,
                     d.differing_pixels,
                     d.total_pixels,
@@ -237,7 +265,39 @@ fn mean_and_quantile(mut values: Vec<f32>, q: f64) -> (f32, f32) {
     (mean, *nth)
 }
 
-/// Compares `actual` with `expected` under `tol` (see the module docs for the measures).
+/// The image averaged over blocks of `factor` x `factor` pixels (a box filter; the last row and
+/// column of blocks average the pixels they have), each channel rounded to the nearest integer.
+/// Comparing two images at a coarser scale makes a comparison blind to antialiasing and
+/// rasterisation differences of a pixel or two (different adapters) while an object that moved by
+/// a block or more still shows. `factor` 0 or 1 returns a copy.
+pub fn box_downsample(img: &RgbaImage, factor: u32) -> RgbaImage {
+    if factor <= 1 {
+        return img.clone();
+    }
+    let (w, h) = img.dimensions();
+    RgbaImage::from_fn(w.div_ceil(factor), h.div_ceil(factor), |bx, by| {
+        let (x0, y0) = (bx * factor, by * factor);
+        let (x1, y1) = ((x0 + factor).min(w), (y0 + factor).min(h));
+        let mut sum = [0u32; 4];
+        for y in y0..y1 {
+            for x in x0..x1 {
+                for (s, c) in sum.iter_mut().zip(img.get_pixel(x, y).0) {
+                    *s += u32::from(c);
+                }
+            }
+        }
+        let n = (x1 - x0) * (y1 - y0);
+        Rgba(sum.map(|s| ((s + n / 2) / n) as u8))
+    })
+}
+
+/// What the counts of a comparison count: pixels, or blocks of pixels.
+fn units(block: u32) -> &'static str {
+    if block > 1 { "blocks" } else { "pixels" }
+}
+
+/// Compares `actual` with `expected` under `tol` (see the module docs for the measures; with
+/// `tol.block` > 1 on the [`box_downsample`]d images).
 pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> Comparison {
     let mut comparison = Comparison {
         expected_size: expected.dimensions(),
@@ -248,6 +308,20 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> Com
     if expected.dimensions() != actual.dimensions() {
         return comparison;
     }
+    let block = tol.block.max(1);
+    if block > 1 {
+        let (e, a) = (box_downsample(expected, block), box_downsample(actual, block));
+        let mut d = compare_pixels(&e, &a, tol.max_channel_delta);
+        d.worst_pixel = (d.worst_pixel.0 * block, d.worst_pixel.1 * block);
+        comparison.differences = Some(d);
+    } else {
+        comparison.differences = Some(compare_pixels(expected, actual, tol.max_channel_delta));
+    }
+    comparison
+}
+
+/// The measures of two images of the same size, pixel by pixel.
+fn compare_pixels(expected: &RgbaImage, actual: &RgbaImage, max_channel_delta: u8) -> Differences {
     let (w, h) = expected.dimensions();
     let mut max_delta = 0u8;
     let mut worst_pixel = (0, 0);
@@ -258,7 +332,7 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> Com
             max_delta = d;
             worst_pixel = (x, y);
         }
-        if d > tol.max_channel_delta {
+        if d > max_channel_delta {
             differing_pixels += 1;
         }
     }
@@ -268,15 +342,14 @@ pub fn compare(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> Com
     } else {
         mean_and_quantile(flip_error_map(expected, actual), 0.99)
     };
-    comparison.differences = Some(Differences {
+    Differences {
         max_channel_delta: max_delta,
         worst_pixel,
         differing_pixels,
         total_pixels,
         flip_mean,
         flip_p99,
-    });
-    comparison
+    }
 }
 
 /// Gap between the panels of a diff image, in pixels, and its colour.
@@ -307,11 +380,21 @@ fn heat(expected: &Rgba<u8>, delta: u8, max_channel_delta: u8) -> Rgba<u8> {
 
 /// Expected | difference | actual, side by side with 4-pixel grey gaps. The middle panel covers the
 /// overlap of the two images and shows the per-channel difference as a heat map (see `heat`:
-/// dimmed grey where within `tol.max_channel_delta`, dark red to white above it). Where the sizes
-/// differ, the part of the middle panel that only one image covers is magenta.
+/// dimmed grey where within `tol.max_channel_delta`, dark red to white above it); with
+/// `tol.block` > 1 every pixel shows the difference of its block's averages, as compared. Where
+/// the sizes differ, the part of the middle panel that only one image covers is magenta.
 pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> RgbaImage {
     let (ew, eh) = expected.dimensions();
     let (aw, ah) = actual.dimensions();
+    let block = tol.block.max(1);
+    let blocks = (block > 1).then(|| (box_downsample(expected, block), box_downsample(actual, block)));
+    let delta_at = |x: u32, y: u32| match &blocks {
+        Some((e, a)) => pixel_delta(
+            e.get_pixel(x / block, y / block),
+            a.get_pixel(x / block, y / block),
+        ),
+        None => pixel_delta(expected.get_pixel(x, y), actual.get_pixel(x, y)),
+    };
     let (mw, mh) = (ew.max(aw), eh.max(ah));
     let width = ew + mw + aw + 2 * DIFF_GAP;
     let mut out = RgbaImage::from_pixel(width, mh, DIFF_GAP_COLOR);
@@ -320,8 +403,7 @@ pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> 
     for y in 0..mh {
         for x in 0..mw {
             let pixel = if x < ew.min(aw) && y < eh.min(ah) {
-                let e = expected.get_pixel(x, y);
-                heat(e, pixel_delta(e, actual.get_pixel(x, y)), tol.max_channel_delta)
+                heat(expected.get_pixel(x, y), delta_at(x, y), tol.max_channel_delta)
             } else {
                 NO_OVERLAP_COLOR
             };
@@ -376,6 +458,18 @@ mod tests {
         assert_eq!(p99, 0.99);
         assert_eq!(mean_and_quantile(vec![f32::NAN, 0.0], 0.99), (0.5, 1.0));
         assert_eq!(mean_and_quantile(Vec::new(), 0.99), (0.0, 0.0));
+    }
+
+    #[test]
+    fn box_downsample_averages_blocks_and_keeps_partial_ones() {
+        let img = RgbaImage::from_fn(5, 3, |x, y| Rgba([(10 * x) as u8, (100 * y) as u8, 7, 255]));
+        let small = box_downsample(&img, 2);
+        assert_eq!(small.dimensions(), (3, 2));
+        // Block (0, 0): x 0..2, y 0..2 -> red (0 + 10 + 0 + 10) / 4 = 5, green (0 + 0 + 100 + 100) / 4.
+        assert_eq!(small.get_pixel(0, 0).0, [5, 50, 7, 255]);
+        // The partial corner block holds the single pixel (4, 2).
+        assert_eq!(small.get_pixel(2, 1).0, [40, 200, 7, 255]);
+        assert_eq!(box_downsample(&img, 1), img);
     }
 
     #[test]

@@ -10,12 +10,13 @@
 //! - Reference missing: fails, saying how to create it (`UPDATE_GOLDEN=1 cargo test ...`).
 //! - `UPDATE_GOLDEN=1`: the reference and its adapter record are (re)written instead.
 //!
-//! Adapter policy: references are made on one adapter (lavapipe in this project). On another
-//! adapter the same tolerance still applies; every message then says that the adapters differ, so
-//! a failure can be told apart from a regression.
+//! Adapters: the record's first line names the adapter (the rest is driver detail). When it differs
+//! from the adapter in use, every message says so, so that a failure can be told apart from a
+//! regression. Which tolerance to apply on another adapter is the caller's policy (so3anim's own
+//! tests apply a coarser one there, see tests/golden_support/mod.rs).
 
 use super::compare::{Comparison, Tolerance, compare, diff_image};
-use super::png::{read_rgba, write_png_atomic};
+use super::png::{PngSettings, read_rgba, write_png_atomic, write_png_atomic_with};
 use super::write_atomic;
 use crate::{Error, Result};
 use image::RgbaImage;
@@ -101,14 +102,15 @@ pub fn recorded_adapter(golden_dir: &Path, name: &str) -> Option<String> {
         .filter(|l| !l.is_empty())
 }
 
-/// A sentence on the adapters when the recorded one differs from the current one (or is unknown).
+/// A sentence on the adapters when the recorded one (the first line of the record) differs from
+/// the current one (the first line of `current`), or is unknown.
 fn adapter_note(recorded: Option<&str>, current: &str) -> Option<String> {
+    let current = current.lines().next().unwrap_or("").trim();
     match recorded {
-        Some(r) if r == current.trim() => None,
+        Some(r) if r == current => None,
         Some(r) => Some(format!(
-            "note: the reference was made on adapter \"{r}\" but this run uses \"{current}\"; the \
-             same tolerance applies across adapters, so a failure may come from the adapter rather \
-             than from the code"
+            "note: the reference was made on adapter \"{r}\" but this run uses \"{current}\"; a \
+             failure may come from the adapter rather than from the code"
         )),
         None => Some(format!(
             "note: no adapter is recorded for the reference; this run uses \"{current}\""
@@ -152,8 +154,9 @@ pub fn check_golden(
 }
 
 /// The golden check with an explicit mode:
-/// - [`GoldenMode::Update`]: writes the reference and `NAME.adapter.txt` (containing
-///   `adapter_description`), removes stale `OUT_DIR/NAME.{actual,diff}.png`.
+/// - [`GoldenMode::Update`]: writes the reference (with [`PngSettings::SMALLEST`]) and
+///   `NAME.adapter.txt` (containing `adapter_description`), removes stale
+///   `OUT_DIR/NAME.{actual,diff}.png`.
 /// - [`GoldenMode::Compare`]: a missing reference is [`Error::CheckFailed`] that says how to make
 ///   it (and `OUT_DIR/NAME.actual.png` is written to look at); an unreadable one is
 ///   [`Error::Input`]; a comparison outside `tol` writes `OUT_DIR/NAME.actual.png` and
@@ -176,7 +179,7 @@ pub fn check_golden_in(
 
     if mode == GoldenMode::Update {
         super::ensure_writable_dir(golden_dir)?;
-        write_png_atomic(&reference, actual)?;
+        write_png_atomic_with(&reference, actual, PngSettings::SMALLEST)?;
         let record = adapter_record_path(golden_dir, name);
         write_atomic(&record, |w| {
             writeln!(w, "{}", adapter_description.trim()).map_err(|e| Error::io(&record, e))
@@ -245,6 +248,14 @@ mod tests {
     fn adapter_notes_only_when_adapters_differ() {
         assert_eq!(
             adapter_note(Some("llvmpipe (LLVM 19)"), "llvmpipe (LLVM 19)\n"),
+            None
+        );
+        // Only the first lines are compared: the rest of a record is driver detail.
+        assert_eq!(
+            adapter_note(
+                Some("Vulkan: llvmpipe"),
+                "Vulkan: llvmpipe\ndriver: Mesa 25\nmsaa: 4\n"
+            ),
             None
         );
         let note = adapter_note(Some("llvmpipe"), "NVIDIA H100").unwrap();

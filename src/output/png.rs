@@ -39,6 +39,17 @@ impl PngSettings {
     };
 }
 
+impl PngSettings {
+    /// For files that are kept and committed (golden references): the best deflate effort, slower
+    /// to encode; about 30 % smaller than [`PngSettings::FAST`] on the interp frame at 640x360
+    /// (85 KB against 123 KB).
+    pub const SMALLEST: PngSettings = PngSettings {
+        compression: CompressionType::Best,
+        filter: FilterType::Adaptive,
+        rgb_when_opaque: true,
+    };
+}
+
 impl Default for PngSettings {
     fn default() -> Self {
         PngSettings::FAST

@@ -1,0 +1,185 @@
+//! Golden images of one frame of every animation mode, drawn through the library exactly as the
+//! binary draws it (scene -> draw::*::draw_frame -> renderer), compared with the references in
+//! tests/golden/ (see tests/golden_support/mod.rs for the adapter policy and UPDATE_GOLDEN=1).
+//!
+//! Adding a mode (IK, rotation averaging): write a `fn NAME_frame(width, height) -> Result<DrawList>`
+//! below and add one line `NAME: NAME_frame, (W, H), TOLERANCE;` to `golden_modes!`; then create
+//! its reference with `UPDATE_GOLDEN=1 cargo test --test golden_modes NAME`, look at it, and commit
+//! tests/golden/NAME_WxH.png with its .adapter.txt.
+
+mod golden_support;
+
+use golden_support::{Policy, cross_adapter, render, renderer};
+use nalgebra::{Rotation3, Unit, Vector3};
+use so3anim::Result;
+use so3anim::draw::DrawList;
+use so3anim::output::compare::{Comparison, Tolerance, compare};
+use so3anim::output::golden::default_golden_dir;
+use so3anim::output::png::read_rgba;
+use so3anim::scene::interp::InterpScene;
+use so3anim::so3::euler::from_euler_xyz_degrees;
+use so3anim::so3::interp::Method;
+
+/// The tolerance of every mode frame: a pixel differs when a channel moves by more than 8 (3 % of
+/// the range: rounding of blending and of sRGB encoding between lavapipe builds), and at most
+/// 0.1 % of the pixels (230 of a 640x360 frame, the antialiased rim of a few thin lines or glyphs)
+/// may differ. Tighter than `Tolerance::default` because the frames are larger; a 0.5 degree
+/// change of one rotation differs in well over 1 % of the pixels (see
+/// `half_a_degree_on_one_rotation_fails_the_interp_tolerance`), so this catches it.
+const MODE_TOLERANCE: Tolerance = Tolerance {
+    max_channel_delta: 8,
+    max_differing_fraction: 0.001,
+    flip_mean: None,
+    block: 1,
+};
+
+/// The interp comparison of the CLI's example (`so3anim interp --from euler:10,20,30 --to
+/// euler:150,-60,120`, all five default methods), frame 5 of 12 (l = 5/11): every method visibly
+/// apart, the plots with their cursor, the matrix method's determinant line.
+const INTERP_FROM: [f64; 3] = [10.0, 20.0, 30.0];
+const INTERP_TO: [f64; 3] = [150.0, -60.0, 120.0];
+const INTERP_FRAMES: usize = 12;
+const INTERP_FRAME: usize = 5;
+
+fn interp_scene(to: Rotation3<f64>) -> InterpScene {
+    let [a, b, g] = INTERP_FROM;
+    let methods = [
+        Method::Slerp,
+        Method::Euler,
+        Method::AxisAngle,
+        Method::Matrix,
+        Method::Nlerp,
+    ];
+    InterpScene::new(from_euler_xyz_degrees(a, b, g), to, &methods, INTERP_FRAMES)
+}
+
+fn interp_to() -> Rotation3<f64> {
+    let [a, b, g] = INTERP_TO;
+    from_euler_xyz_degrees(a, b, g)
+}
+
+fn interp_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME, width, height)
+}
+
+/// The winding animation of the gallery (identity to Rz(120 deg), one extra turn), frame 15 of 24:
+/// past the first pass through R2, so the pass counters and the long trail show.
+fn winding_frame(width: u32, height: u32) -> Result<DrawList> {
+    let methods = [Method::Slerp, Method::Winding { turns: 1 }];
+    let scene = InterpScene::new(
+        Rotation3::identity(),
+        from_euler_xyz_degrees(0.0, 0.0, 120.0),
+        &methods,
+        24,
+    );
+    so3anim::draw::interp::draw_frame(&scene, 15, width, height)
+}
+
+/// One golden test per mode. 640x360 rather than 320x180: at 180 pixels the layout's own panel
+/// text is 3-6 px high and the check would judge unreadable smudges.
+macro_rules! golden_modes {
+    ($($name:ident: $draw:ident, ($w:expr, $h:expr), $tol:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            let mut r = renderer();
+            let list = $draw($w, $h).unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
+            let image = render(&mut r, &list);
+            golden_support::check(&r, &format!("{}_{}x{}", stringify!($name), $w, $h), &image, &$tol);
+        }
+    )*};
+}
+
+golden_modes! {
+    interp: interp_frame, (640, 360), MODE_TOLERANCE;
+    winding: winding_frame, (640, 360), MODE_TOLERANCE;
+}
+
+/// `r` turned further by `degrees` about a fixed oblique axis.
+fn turned(r: &Rotation3<f64>, degrees: f64) -> Rotation3<f64> {
+    let axis = Unit::new_normalize(Vector3::new(1.0, -2.0, 0.5));
+    Rotation3::from_axis_angle(&axis, degrees.to_radians()) * r
+}
+
+fn report(what: &str, c: &Comparison) {
+    eprintln!("{what}:\n{c}");
+}
+
+/// Proof that the golden check can fail: the interp frame with its end rotation R2 turned by
+/// 0.5 degrees, compared under the interp test's own tolerance, is reported as different, both
+/// against a fresh render of the unchanged frame (same adapter, so always meaningful) and against
+/// the committed reference when this run is on the reference adapter family.
+#[test]
+fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
+    let mut r = renderer();
+    let (w, h) = (640, 360);
+    let unchanged = render(&mut r, &interp_frame(w, h).unwrap());
+    let moved_list =
+        so3anim::draw::interp::draw_frame(&interp_scene(turned(&interp_to(), 0.5)), INTERP_FRAME, w, h)
+            .unwrap();
+    let moved = render(&mut r, &moved_list);
+    let fresh = compare(&unchanged, &moved, &MODE_TOLERANCE);
+    report("unchanged vs R2 turned by 0.5 deg", &fresh);
+    assert!(!fresh.passed(), "a 0.5 degree change went unnoticed:\n{fresh}");
+    let d = fresh.differences.expect("same size");
+    assert!(
+        d.differing_fraction() > 5.0 * MODE_TOLERANCE.max_differing_fraction,
+        "the change should be far outside the tolerance, not at its edge:\n{fresh}"
+    );
+    // The unchanged frame itself is reproducible: rendering it again passes exactly.
+    let again = render(&mut r, &interp_frame(w, h).unwrap());
+    assert!(compare(&unchanged, &again, &Tolerance::EXACT).passed());
+
+    let golden_dir = default_golden_dir();
+    let name = "interp_640x360";
+    let reference = so3anim::output::golden::reference_path(&golden_dir, name);
+    let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
+    let description = golden_support::adapter_description(&r);
+    if reference.exists()
+        && golden_support::policy(recorded.as_deref(), &description, false) == Policy::Reference
+    {
+        let expected = read_rgba(&reference).unwrap();
+        let against_reference = compare(&expected, &moved, &MODE_TOLERANCE);
+        report("reference vs R2 turned by 0.5 deg", &against_reference);
+        assert!(!against_reference.passed(), "{against_reference}");
+    } else {
+        eprintln!(
+            "golden: not on the reference adapter (or no reference yet): the 0.5 degree change was \
+             checked against a fresh render only"
+        );
+    }
+}
+
+/// What the coarse cross-adapter policy still catches and what it lets through, measured on this
+/// adapter: rendering without MSAA (the nearest stand-in for another rasteriser available on one
+/// machine) passes it, while the tight tolerance fails it; the next frame of the animation and a
+/// frame with a missing 3D panel fail it.
+#[test]
+fn coarse_policy_still_catches_a_wrong_picture() {
+    let coarse = cross_adapter(&MODE_TOLERANCE);
+    let (w, h) = (640, 360);
+    let mut r = renderer();
+    let base = render(&mut r, &interp_frame(w, h).unwrap());
+    let mut no_msaa = so3anim::render::Renderer::new(&so3anim::render::RendererOptions {
+        adapter: Some(r.adapter().name.clone()),
+        msaa: Some(1),
+    })
+    .unwrap();
+    let aliased = render(&mut no_msaa, &interp_frame(w, h).unwrap());
+    let c = compare(&base, &aliased, &coarse);
+    report("MSAA 4 vs 1 under the coarse policy", &c);
+    assert!(c.passed(), "{c}");
+    let tight = compare(&base, &aliased, &MODE_TOLERANCE);
+    report("MSAA 4 vs 1 under the tight tolerance", &tight);
+    assert!(!tight.passed(), "without MSAA the tight tolerance should fail");
+
+    let next = so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME + 1, w, h).unwrap();
+    let c = compare(&base, &render(&mut r, &next), &coarse);
+    report("frame 5 vs frame 6 under the coarse policy", &c);
+    assert!(!c.passed(), "{c}");
+
+    let mut missing = interp_frame(w, h).unwrap();
+    missing.scenes.remove(2);
+    let c = compare(&base, &render(&mut r, &missing), &coarse);
+    report("a missing 3D panel under the coarse policy", &c);
+    assert!(!c.passed(), "{c}");
+}
