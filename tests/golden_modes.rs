@@ -183,3 +183,74 @@ fn coarse_policy_still_catches_a_wrong_picture() {
     report("a missing 3D panel under the coarse policy", &c);
     assert!(!c.passed(), "{c}");
 }
+
+/// The binary draws the same picture as the library: `so3anim interp` with the interp case's
+/// arguments writes a frame 5 that `so3anim compare` finds within the interp tolerance of the
+/// reference (the coarse policy's on another adapter).
+#[test]
+fn the_binary_renders_the_interp_reference_and_compare_accepts_it() {
+    let r = renderer();
+    let golden_dir = default_golden_dir();
+    let name = "interp_640x360";
+    let reference = so3anim::output::golden::reference_path(&golden_dir, name);
+    assert!(
+        reference.exists(),
+        "no reference {}: run the interp test with UPDATE_GOLDEN=1",
+        reference.display()
+    );
+    let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
+    let description = golden_support::adapter_description(&r);
+    let tol = match golden_support::policy(recorded.as_deref(), &description, false) {
+        Policy::Reference => MODE_TOLERANCE,
+        Policy::CrossAdapter => cross_adapter(&MODE_TOLERANCE),
+    };
+    let dir = std::env::temp_dir().join(format!("so3anim-golden-cli-{}", std::process::id()));
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_so3anim"))
+            .args(args)
+            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+            .env("SO3ANIM_ADAPTER", r.adapter().name.clone())
+            .output()
+            .expect("the binary runs")
+    };
+    let euler = |e: [f64; 3]| format!("euler:{},{},{}", e[0], e[1], e[2]);
+    let (from, to) = (euler(INTERP_FROM), euler(INTERP_TO));
+    let frames = INTERP_FRAMES.to_string();
+    let out_dir = dir.to_string_lossy().into_owned();
+    let rendered = run(&[
+        "interp", "--from", &from, "--to", &to, "--frames", &frames, "--size", "640x360", "--out", &out_dir,
+        "--quiet",
+    ]);
+    assert_eq!(
+        rendered.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&rendered.stderr)
+    );
+    let frame = so3anim::output::png::frame_path(&dir, INTERP_FRAME);
+    let (delta, fraction, block) = (
+        tol.max_channel_delta.to_string(),
+        tol.max_differing_fraction.to_string(),
+        tol.block.to_string(),
+    );
+    let compared = run(&[
+        "compare",
+        &reference.to_string_lossy(),
+        &frame.to_string_lossy(),
+        "--max-channel-delta",
+        &delta,
+        "--max-differing-fraction",
+        &fraction,
+        "--block",
+        &block,
+    ]);
+    let report = String::from_utf8_lossy(&compared.stdout);
+    assert_eq!(
+        compared.status.code(),
+        Some(0),
+        "{report}{}",
+        String::from_utf8_lossy(&compared.stderr)
+    );
+    assert!(report.contains("PASS"), "{report}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
