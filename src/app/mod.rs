@@ -23,7 +23,7 @@ pub struct Session {
 
 impl Session {
     /// The renderer for `out`, opened on first use; checks the image size against the adapter.
-    fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
+    pub fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
         if self.renderer.is_none() {
             let opts = RendererOptions {
                 adapter: out.adapter.clone(),
