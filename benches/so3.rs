@@ -1,5 +1,5 @@
 //! Timings of the rotation core: `cargo bench --bench so3` (release). Prints ns per call for
-//! each operation, averaged over many calls on 1024 varied inputs; nalgebra's own routines are
+//! each operation, the best of 7 rounds over 1024 varied inputs; nalgebra's own routines are
 //! timed next to ours where they exist. Also prints, for the record, the round-trip error of
 //! nalgebra's log near pi, which is why so3::maps::log exists.
 
@@ -32,18 +32,22 @@ impl Numbers {
     }
 }
 
-/// Runs `f` over the inputs until ~0.2 s have passed and prints ns per call.
+/// Runs `f` over the inputs in 7 rounds of ~30 ms each and prints the fastest round's ns per
+/// call (the minimum is the figure least disturbed by other processes on a shared machine).
 fn time<T, R>(name: &str, inputs: &[T], mut f: impl FnMut(&T) -> R) {
-    let mut calls = 0u64;
-    let start = Instant::now();
-    while start.elapsed().as_secs_f64() < 0.2 {
-        for input in inputs {
-            black_box(f(black_box(input)));
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let mut calls = 0u64;
+        let start = Instant::now();
+        while start.elapsed().as_secs_f64() < 0.03 {
+            for input in inputs {
+                black_box(f(black_box(input)));
+            }
+            calls += inputs.len() as u64;
         }
-        calls += inputs.len() as u64;
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / calls as f64);
     }
-    let ns = start.elapsed().as_secs_f64() * 1e9 / calls as f64;
-    println!("{name:<40} {ns:>9.1} ns/op");
+    println!("{name:<46} {best:>8.1} ns/op");
 }
 
 fn main() {

@@ -38,12 +38,38 @@ pub fn sinc(x: f64) -> f64 {
     }
 }
 
-/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula. The second is computed
-/// as sinc(t / 2)^2 / 2 = 2 sin^2(t / 2) / t^2, which has no cancellation at any t (1 - cos t
-/// loses all digits as t -> 0).
+/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula, from one sin_cos of
+/// t / 2: sin t = 2 sin(t/2) cos(t/2) and 1 - cos t = 2 sin^2(t/2), so neither has the
+/// cancellation of 1 - cos t as t -> 0; Taylor series below [`SMALL_ANGLE`].
 fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
-    let half = sinc(0.5 * theta);
-    (sinc(theta), 0.5 * half * half)
+    if theta < SMALL_ANGLE {
+        let t2 = theta * theta;
+        (
+            1.0 - t2 / 6.0 * (1.0 - t2 / 20.0),
+            0.5 - t2 / 24.0 * (1.0 - t2 / 30.0),
+        )
+    } else {
+        let (s, c) = (0.5 * theta).sin_cos();
+        (2.0 * s * c / theta, 2.0 * s * s / (theta * theta))
+    }
+}
+
+/// I + a hat(w) + b hat(w)^2, written out with hat(w)^2 = w w^T - |w|^2 I (no matrix product):
+/// the shape shared by exp, the Jacobians and the inverse Jacobian.
+fn identity_plus_hat_terms(w: &Vector3<f64>, a: f64, b: f64) -> Matrix3<f64> {
+    let (x, y, z) = (w.x, w.y, w.z);
+    let (bxy, bxz, byz) = (b * x * y, b * x * z, b * y * z);
+    Matrix3::new(
+        1.0 - b * (y * y + z * z),
+        bxy - a * z,
+        bxz + a * y,
+        bxy + a * z,
+        1.0 - b * (x * x + z * z),
+        byz - a * x,
+        bxz - a * y,
+        byz + a * x,
+        1.0 - b * (x * x + y * y),
+    )
 }
 
 /// exp: so(3) -> SO(3) by Rodrigues' formula, for an angle-axis vector `w` (|w| = angle, rad):
@@ -56,8 +82,7 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
 /// Any |w| is accepted (angles beyond pi wrap around, exp is not injective).
 pub fn exp(w: &Vector3<f64>) -> Rotation3<f64> {
     let (a, b) = rodrigues_coefficients(w.norm());
-    let k = hat(w);
-    Rotation3::from_matrix_unchecked(Matrix3::identity() + k * a + k * k * b)
+    Rotation3::from_matrix_unchecked(identity_plus_hat_terms(w, a, b))
 }
 
 /// The rotation angle theta in [0, pi] of `r`, from both the trace and the skew part,
@@ -148,11 +173,11 @@ pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
     n * theta
 }
 
-/// The coefficients ((1 - cos t) / t^2, (t - sin t) / t^3) shared by the Jacobians, the first
-/// without cancellation (as in [`exp`]), the second by its series below 1e-2 where the closed
-/// form loses digits (relative error ~6 eps / t^2).
+/// The coefficients ((1 - cos t) / t^2, (t - sin t) / t^3) of the Jacobians, the first without
+/// cancellation (as in [`exp`]), the second by its series below 1e-2 where the closed form loses
+/// digits (relative error ~6 eps / t^2).
 fn jacobian_coefficients(theta: f64) -> (f64, f64) {
-    let half = sinc(0.5 * theta);
+    let (_, a) = rodrigues_coefficients(theta);
     let t2 = theta * theta;
     let b = if theta < 1e-2 {
         // (t - sin t) / t^3 = 1/6 - t^2/120 + t^4/5040 - t^6/362880
@@ -160,7 +185,7 @@ fn jacobian_coefficients(theta: f64) -> (f64, f64) {
     } else {
         (theta - theta.sin()) / (t2 * theta)
     };
-    (0.5 * half * half, b)
+    (a, b)
 }
 
 /// The left Jacobian of SO(3), with exp(w + d) ~ exp(J_l(w) d) exp(w) for small d:
@@ -172,8 +197,7 @@ fn jacobian_coefficients(theta: f64) -> (f64, f64) {
 /// It is also the matrix V of the SE(3) exponential ([`crate::se3::exp`]).
 pub fn left_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
     let (a, b) = jacobian_coefficients(w.norm());
-    let k = hat(w);
-    Matrix3::identity() + k * a + k * k * b
+    identity_plus_hat_terms(w, a, b)
 }
 
 /// The right Jacobian of SO(3), with exp(w + d) ~ exp(w) exp(J_r(w) d) for small d:
@@ -199,8 +223,7 @@ pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
         let half = 0.5 * theta;
         (1.0 - half * half.cos() / half.sin()) / (theta * theta)
     };
-    let k = hat(w);
-    Matrix3::identity() - k * 0.5 + k * k * c
+    identity_plus_hat_terms(w, -0.5, c)
 }
 
 /// The inverse of the right Jacobian: J_r(w)^-1 = J_l(-w)^-1.

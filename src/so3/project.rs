@@ -24,8 +24,7 @@ pub enum ProjectionChoice {
     /// smallest rotation taking v1 to u1 (about v1 x u1; a half turn about the axis
     /// perpendicular to v1 with the largest component if u1 = -v1).
     RankOne,
-    /// M = 0 (or every singular value below the tolerance): every rotation is equally near;
-    /// the identity is returned.
+    /// M = 0: every rotation is equally near; the identity is returned.
     RankZero,
     /// M has a NaN or infinite entry: nothing is nearest; the identity is returned and
     /// `degenerate` is set so that callers can refuse it.
@@ -66,23 +65,40 @@ pub fn project_to_so3(m: &Matrix3<f64>) -> Projection {
             choice: ProjectionChoice::NotFinite,
         };
     }
-    let determinant = m.determinant();
-    let svd = m.svd(true, true);
-    let s = svd.singular_values;
+    // The projection does not depend on the scale of M; work on M / max|m_ij| so that huge or
+    // subnormal entries neither overflow nor underflow, and scale the reported numbers back.
+    let magnitude = m.amax();
+    if magnitude == 0.0 {
+        return Projection {
+            rotation: Rotation3::identity(),
+            singular_values: Vector3::zeros(),
+            determinant: 0.0,
+            degenerate: true,
+            choice: ProjectionChoice::RankZero,
+        };
+    }
+    let normalised = m / magnitude;
+    let unit_determinant = normalised.determinant();
+    // det(M) = det(M / c) c^3 (may overflow to infinity for entries beyond ~1e100, never NaN).
+    let determinant = if unit_determinant == 0.0 {
+        0.0
+    } else {
+        unit_determinant * magnitude.powi(3)
+    };
+    let svd = normalised.svd(true, true);
+    let s = svd.singular_values * magnitude;
     let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        // nalgebra always returns U and V^T when asked; keep a defined answer regardless.
+        // Unreachable: nalgebra returns U and V^T when asked. Keep a defined, flagged answer.
         return Projection {
             rotation: Rotation3::identity(),
             singular_values: s,
             determinant,
             degenerate: true,
-            choice: ProjectionChoice::RankZero,
+            choice: ProjectionChoice::NotFinite,
         };
     };
-    let scale = s[0];
-    let (rotation, choice) = if scale <= f64::MIN_POSITIVE || s[0] == 0.0 {
-        (Rotation3::identity(), ProjectionChoice::RankZero)
-    } else if s[1] <= RANK_TOLERANCE * scale {
+    let unit_s = svd.singular_values; // s / max|m_ij|, with unit_s[0] >= 1
+    let (rotation, choice) = if unit_s[1] <= RANK_TOLERANCE * unit_s[0] {
         let u1 = u.column(0).into_owned();
         let v1 = v_t.row(0).transpose();
         (smallest_rotation_between(&v1, &u1), ProjectionChoice::RankOne)
@@ -95,7 +111,7 @@ pub fn project_to_so3(m: &Matrix3<f64>) -> Projection {
         let r = Rotation3::from_matrix_unchecked(u * d * v_t);
         let choice = if !reflection {
             ProjectionChoice::Unique
-        } else if s[1] - s[2] <= RANK_TOLERANCE * scale {
+        } else if unit_s[1] - unit_s[2] <= RANK_TOLERANCE * unit_s[0] {
             ProjectionChoice::ReflectionTie
         } else {
             ProjectionChoice::ReflectionFixed
@@ -166,5 +182,21 @@ mod tests {
         let p = project_to_so3(&Matrix3::from_element(f64::NAN));
         assert!(p.degenerate && p.rotation == Rotation3::identity());
         assert!(project_to_so3(&Matrix3::zeros()).degenerate);
+    }
+
+    #[test]
+    fn huge_and_tiny_scales_neither_overflow_nor_underflow() {
+        let r = exp(&Vector3::new(1.0, -0.5, 0.25));
+        for scale in [1e-300, 1e-200, 1e150, 1e300] {
+            let p = project_to_so3(&(r.matrix() * scale));
+            assert!(
+                (p.rotation.matrix() - r.matrix()).norm() < 1e-14,
+                "scale {scale:e}"
+            );
+            assert!(!p.determinant.is_nan() && p.choice == ProjectionChoice::Unique);
+        }
+        // Subnormal entries carry fewer digits, but the answer is still the nearest rotation.
+        let p = project_to_so3(&(r.matrix() * 1e-310));
+        assert!((p.rotation.matrix() - r.matrix()).norm() < 1e-10);
     }
 }
