@@ -13,7 +13,7 @@ use crate::{Error, Result};
 /// q = (cos(theta/2), sin(theta/2) n) from the principal logarithm theta n = [`log`]`(r)`, so
 /// w = cos(theta/2) >= 0 always, and the tie w = 0 (a half turn) follows log's rule: the vector
 /// part's component of largest magnitude is positive
-/// ([`canonical_half_turn_axis`](super::maps::canonical_half_turn_axis)).
+/// ([`canonical_half_turn_axis`]).
 pub fn to_quaternion(r: &Rotation3<f64>) -> UnitQuaternion<f64> {
     quaternion_from_rotvec(&log(r))
 }
