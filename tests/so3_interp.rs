@@ -105,6 +105,25 @@ proptest! {
     }
 }
 
+proptest! {
+    /// At a half turn q1 . q2 = 0: the quaternion path must still pick SLERP's axis (log's
+    /// documented choice), not the other half-turn direction.
+    #[test]
+    fn half_turn_quaternion_slerp_follows_the_geodesic_axis(w1 in rotvec(), n in rotvec()) {
+        prop_assume!(n.norm() > 1e-3);
+        let r1 = exp(&w1);
+        let r2 = r1 * exp(&(n.normalize() * PI));
+        let slerp = Interpolation::new(Method::Slerp, r1, r2);
+        let quat = Interpolation::new(Method::QuatSlerp, r1, r2);
+        let nlerp = Interpolation::new(Method::Nlerp, r1, r2);
+        for l in lambdas(8) {
+            prop_assert!(distance(&quat.at(l), &slerp.at(l)) < 1e-12);
+            // Nlerp shares the path: same axis, so it deviates only in speed (< pi / 2 apart).
+            prop_assert!(nlerp.deviation_from_geodesic(l) < 0.5);
+        }
+    }
+}
+
 #[test]
 fn quaternion_slerp_equals_geodesic_slerp_at_the_edges() {
     for (r1, r2) in edge_pairs() {

@@ -28,7 +28,7 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use super::euler::{from_euler_xyz, to_euler_xyz};
 use super::maps::{angle, exp, log};
 use super::project::project_to_so3;
-use super::quat::{quaternion_from_rotvec, quaternion_nlerp, quaternion_slerp, to_quaternion};
+use super::quat::{great_arc, normalised_blend, quaternion_from_rotvec, to_quaternion};
 use crate::{Error, Result};
 
 /// The step h of the finite difference in [`Interpolation::angular_speed`]. The central
@@ -316,10 +316,11 @@ impl Interpolation {
         match &self.curve {
             Curve::Geodesic { tangent } => self.r1 * exp(&(tangent * l)),
             Curve::Quaternion { q1, q2 } => {
+                // q2 is already the representative with q1 . q2 = cos(theta / 2) >= 0.
                 let q = if self.method == Method::Nlerp {
-                    quaternion_nlerp(q1, q2, l)
+                    normalised_blend(q1, q2, l)
                 } else {
-                    quaternion_slerp(q1, q2, l)
+                    great_arc(q1, q2, l)
                 };
                 q.to_rotation_matrix()
             }

@@ -103,11 +103,16 @@ pub fn same_rotation(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>, tolerance
 /// coefficients use sin(aW)/sin(W) = a (1 + (1 - a^2) W^2 / 6). l = 0 gives q1, l = 1 gives q2
 /// (aligned). The rotation curve equals the geodesic R1 exp(l log(R1^T R2)).
 pub fn quaternion_slerp(q1: &UnitQuaternion<f64>, q2: &UnitQuaternion<f64>, l: f64) -> UnitQuaternion<f64> {
-    let q2 = aligned_to(q2, q1);
+    great_arc(q1, &aligned_to(q2, q1), l)
+}
+
+/// The slerp formula of [`quaternion_slerp`] on q1 and q2 exactly as given (no sign
+/// alignment): for callers that have already chosen q2's sign, e.g. at a half turn, where
+/// q1 . q2 = 0 up to rounding and re-aligning could flip the direction.
+pub(crate) fn great_arc(q1: &UnitQuaternion<f64>, q2: &UnitQuaternion<f64>, l: f64) -> UnitQuaternion<f64> {
     let (a, b) = slerp_coefficients(&q1.coords, &q2.coords, l);
-    let blended = q1.coords * a + q2.coords * b;
     // Renormalise: the coefficients are exact in theory, this removes the rounding.
-    UnitQuaternion::new_normalize(Quaternion::from(blended))
+    UnitQuaternion::new_normalize(Quaternion::from(q1.coords * a + q2.coords * b))
 }
 
 /// The two slerp weights (sin((1 - l) W) / sin W, sin(l W) / sin W) for unit 4-vectors p, q.
@@ -127,7 +132,17 @@ fn slerp_coefficients(p: &nalgebra::Vector4<f64>, q: &nalgebra::Vector4<f64>, l:
 /// q1 . q2 >= 0. The blend has norm >= 1/sqrt(2), so the normalisation is always defined. Same
 /// path as [`quaternion_slerp`] but not at constant speed (faster in the middle).
 pub fn quaternion_nlerp(q1: &UnitQuaternion<f64>, q2: &UnitQuaternion<f64>, l: f64) -> UnitQuaternion<f64> {
-    let q2 = aligned_to(q2, q1);
+    normalised_blend(q1, &aligned_to(q2, q1), l)
+}
+
+/// normalise((1 - l) q1 + l q2) on q1 and q2 exactly as given (no sign alignment; see
+/// [`great_arc`]). Callers must pass q1 . q2 >= 0 (up to rounding): then the blend has norm
+/// >= 1/sqrt(2); for q2 = -q1 at l = 1/2 it would be 0, hence crate-private.
+pub(crate) fn normalised_blend(
+    q1: &UnitQuaternion<f64>,
+    q2: &UnitQuaternion<f64>,
+    l: f64,
+) -> UnitQuaternion<f64> {
     UnitQuaternion::new_normalize(Quaternion::from(q1.coords * (1.0 - l) + q2.coords * l))
 }
 
