@@ -156,6 +156,11 @@ pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
     let diagonal = sym.diagonal();
     let k = largest_magnitude_index(&diagonal);
     let nk = (sym[(k, k)] / one_minus_c).max(0.0).sqrt();
+    if nk < 1e-8 || !nk.is_finite() {
+        // Only for a matrix that is not a rotation (a rotation's largest diagonal entry here is
+        // at least (1 - c) / 3): fall back to the skew formula rather than divide by ~0.
+        return skew * (theta / s.max(f64::MIN_POSITIVE));
+    }
     let mut n = Vector3::zeros();
     for i in 0..3 {
         n[i] = if i == k {
