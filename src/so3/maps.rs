@@ -14,12 +14,14 @@ pub const SMALL_ANGLE: f64 = 1e-4;
 /// hat(w) = [  wz   0  -wx ]
 ///          [ -wy  wx    0 ]
 /// ```
+#[inline]
 pub fn hat(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
 
 /// vee: so(3) -> R^3, the inverse of [`hat`]. For a matrix that is not exactly skew it returns
 /// the vector of its skew part, vee((M - M^T) / 2).
+#[inline]
 pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(
         0.5 * (m[(2, 1)] - m[(1, 2)]),
@@ -29,6 +31,7 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
 }
 
 /// sin(x) / x, by its Taylor series below [`SMALL_ANGLE`] (where the quotient loses digits).
+#[inline]
 pub fn sinc(x: f64) -> f64 {
     if x.abs() < SMALL_ANGLE {
         let x2 = x * x;
@@ -80,6 +83,7 @@ fn identity_plus_hat_terms(w: &Vector3<f64>, a: f64, b: f64) -> Matrix3<f64> {
 ///
 /// Accurate to machine precision for every `w`, including `w = 0` (series below [`SMALL_ANGLE`]).
 /// Any |w| is accepted (angles beyond pi wrap around, exp is not injective).
+#[inline]
 pub fn exp(w: &Vector3<f64>) -> Rotation3<f64> {
     let (a, b) = rodrigues_coefficients(w.norm());
     Rotation3::from_matrix_unchecked(identity_plus_hat_terms(w, a, b))
@@ -88,6 +92,7 @@ pub fn exp(w: &Vector3<f64>) -> Rotation3<f64> {
 /// The rotation angle theta in [0, pi] of `r`, from both the trace and the skew part,
 /// theta = atan2(|vee(R - R^T)|, trace(R) - 1), which is accurate at 0 and at pi alike
 /// (arccos((trace - 1) / 2) loses half the digits at both ends).
+#[inline]
 pub fn angle(r: &Rotation3<f64>) -> f64 {
     let m = r.matrix();
     let s = vee(m).norm(); // = sin(theta)
@@ -136,6 +141,7 @@ fn largest_magnitude_index(v: &Vector3<f64>) -> usize {
 /// Accuracy: |log(exp(w)) - w| ~ 1e-16 for |w| away from pi; at |w| = pi - d the axis is
 /// recovered to ~1e-16 and the angle to ~1e-16 as well (atan2 of both parts), so the round trip
 /// stays below 1e-12 down to d ~ 1e-15.
+#[inline]
 pub fn log(r: &Rotation3<f64>) -> Vector3<f64> {
     let m = r.matrix();
     let skew = vee(m); // sin(theta) n
@@ -200,6 +206,7 @@ fn jacobian_coefficients(theta: f64) -> (f64, f64) {
 /// ```
 ///
 /// It is also the matrix V of the SE(3) exponential ([`crate::se3::exp`]).
+#[inline]
 pub fn left_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
     let (a, b) = jacobian_coefficients(w.norm());
     identity_plus_hat_terms(w, a, b)
