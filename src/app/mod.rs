@@ -1,7 +1,7 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
 //! stages together; each function here reads as the recipe of one command.
 
-use crate::cli::{InterpJob, Job, OutputOptions};
+use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
 use crate::output::contact_sheet::ContactSheetBuilder;
 use crate::output::manifest::write_json_atomic;
@@ -133,7 +133,26 @@ pub fn run(job: Job) -> Result<()> {
         Job::Gallery(out) => gallery(&mut session, &out),
         Job::Interp(job) => interp(&mut session, &job, "interp"),
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
+        Job::Bench(job) => bench(&job),
     }
+}
+
+/// Runs a benchmark and prints its report on stdout.
+pub fn bench(job: &BenchJob) -> Result<()> {
+    match job.what {
+        BenchTarget::Render => {
+            let peer = job.peer.as_ref().map(|(python, dir)| crate::bench::render::Peer {
+                python: python.clone(),
+                script: dir.join("peer_matplotlib_interp.py"),
+                frames: 30,
+            });
+            let report =
+                crate::bench::render::run(job.count, &job.scratch, job.adapter.clone(), peer.as_ref())?;
+            println!("{report}");
+        }
+        BenchTarget::Mean => println!("{}", crate::bench::mean::run(job.count, 42)?),
+    }
+    Ok(())
 }
 
 /// An interpolation comparison or a winding animation.
@@ -156,8 +175,8 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians())
     };
     let comparison = InterpJob {
-        from: e(0.0, 0.0, 0.0),
-        to: e(20.0, 80.0, 130.0),
+        from: e(10.0, 20.0, 30.0),
+        to: e(150.0, -60.0, 120.0),
         methods: vec![
             Method::Slerp,
             Method::Euler,

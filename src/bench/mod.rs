@@ -1,3 +1,4 @@
 //! Benchmarks behind so3anim bench
 
 pub mod mean;
+pub mod render;

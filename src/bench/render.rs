@@ -39,12 +39,20 @@ impl RenderBenchReport {
 
 impl fmt::Display for RenderBenchReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "bench render: {} frames of the 5-method interp comparison at {}x{} on {}", self.frames, self.width, self.height, self.adapter)?;
+        writeln!(
+            f,
+            "bench render: {} frames of the 5-method interp comparison at {}x{} on {}",
+            self.frames, self.width, self.height, self.adapter
+        )?;
         writeln!(f, "render-only: {:.1} fps", self.render_only_fps)?;
         writeln!(f, "end-to-end: {:.1} fps", self.end_to_end_fps)?;
         write!(f, "efficiency: {:.2}", self.efficiency())?;
         if let Some(peer) = self.peer_fps {
-            write!(f, "\npeer (matplotlib + pytransform3d): {peer:.2} fps\nratio end-to-end / peer: {:.1}x", self.end_to_end_fps / peer)?;
+            write!(
+                f,
+                "\npeer (matplotlib + pytransform3d): {peer:.2} fps\nratio end-to-end / peer: {:.1}x",
+                self.end_to_end_fps / peer
+            )?;
         }
         Ok(())
     }
@@ -59,13 +67,32 @@ pub struct Peer {
 }
 
 /// Runs the benchmark writing into `scratch` (emptied of frames first; left with the output).
-pub fn run(frames: usize, scratch: &Path, adapter: Option<String>, peer: Option<&Peer>) -> Result<RenderBenchReport> {
+pub fn run(
+    frames: usize,
+    scratch: &Path,
+    adapter: Option<String>,
+    peer: Option<&Peer>,
+) -> Result<RenderBenchReport> {
     let (width, height) = (1280, 720);
-    let out = OutputOptions { dir: scratch.to_path_buf(), frames, width, height, data_only: false, quiet: true, adapter };
+    let out = OutputOptions {
+        dir: scratch.to_path_buf(),
+        frames,
+        width,
+        height,
+        data_only: false,
+        quiet: true,
+        adapter,
+    };
     let scene = InterpScene::new(
         from_euler_xyz_degrees(10.0, 20.0, 30.0),
         from_euler_xyz_degrees(150.0, -60.0, 120.0),
-        &[Method::Slerp, Method::Euler, Method::AxisAngle, Method::Matrix, Method::Nlerp],
+        &[
+            Method::Slerp,
+            Method::Euler,
+            Method::AxisAngle,
+            Method::Matrix,
+            Method::Nlerp,
+        ],
         frames,
     );
     let draw = |i: usize| draw_frame(&scene, i, width, height);
@@ -84,7 +111,15 @@ pub fn run(frames: usize, scratch: &Path, adapter: Option<String>, peer: Option<
     let end_to_end_fps = frames as f64 / t.elapsed().as_secs_f64();
 
     let peer_fps = peer.map(|p| run_peer(p, &scratch.join("peer"))).transpose()?;
-    Ok(RenderBenchReport { adapter, frames, width, height, render_only_fps, end_to_end_fps, peer_fps })
+    Ok(RenderBenchReport {
+        adapter,
+        frames,
+        width,
+        height,
+        render_only_fps,
+        end_to_end_fps,
+        peer_fps,
+    })
 }
 
 /// Runs the peer script (`python script OUTDIR N`) and reads the fps from its last line
@@ -107,6 +142,10 @@ fn run_peer(peer: &Peer, dir: &Path) -> Result<f64> {
     stdout
         .lines()
         .rev()
-        .find_map(|l| l.strip_suffix(" fps").and_then(|l| l.rsplit(' ').next()).and_then(|v| v.parse::<f64>().ok()))
+        .find_map(|l| {
+            l.strip_suffix(" fps")
+                .and_then(|l| l.rsplit(' ').next())
+                .and_then(|v| v.parse::<f64>().ok())
+        })
         .ok_or_else(|| Error::env(format!("the peer printed no 'N fps' line: {stdout}")))
 }

@@ -82,6 +82,38 @@ pub enum Command {
     },
     /// Render the default gallery (the same as no command).
     Gallery,
+    /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
+    /// 1,000 rotations).
+    Bench {
+        #[arg(value_enum)]
+        what: BenchTarget,
+        /// The peer's Python (`../shared/peers/setup.sh` prints it): runs the peer in the same run.
+        #[arg(long)]
+        peer: Option<PathBuf>,
+        /// Folder of the peer scripts.
+        #[arg(long, default_value = "../shared/peers")]
+        peer_dir: PathBuf,
+    },
+}
+
+/// What `so3anim bench` measures.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchTarget {
+    Render,
+    Mean,
+}
+
+/// A validated benchmark run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchJob {
+    pub what: BenchTarget,
+    /// Frames (render), samples (mean) or targets (ik).
+    pub count: usize,
+    /// Where the render benchmark writes its frames.
+    pub scratch: PathBuf,
+    pub adapter: Option<String>,
+    /// The peer's Python and the folder of its scripts.
+    pub peer: Option<(PathBuf, PathBuf)>,
 }
 
 /// Where and how an animation is written.
@@ -111,6 +143,7 @@ pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
     Winding { job: InterpJob, turns: u32 },
+    Bench(BenchJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -134,6 +167,20 @@ impl Cli {
                 methods: parse_methods(&methods)?,
                 output: output("out/interp")?,
             })),
+            Some(Command::Bench { what, peer, peer_dir }) => {
+                let out = output("out/bench")?;
+                let count = common.frames.unwrap_or(match what {
+                    BenchTarget::Render => 120,
+                    BenchTarget::Mean => 1000,
+                });
+                Ok(Job::Bench(BenchJob {
+                    what,
+                    count,
+                    scratch: out.dir,
+                    adapter: out.adapter,
+                    peer: peer.map(|p| (p, peer_dir)),
+                }))
+            }
             Some(Command::Winding {
                 from,
                 to,
