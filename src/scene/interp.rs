@@ -107,7 +107,7 @@ impl InterpScene {
     /// tips R(l) e_axis on the unit sphere for the dense samples below `lambda`, then R(lambda) e_axis.
     pub fn trail(&self, curve: usize, axis: usize, lambda: f64) -> Vec<Vector3<f64>> {
         let c = &self.curves[curve];
-        let below = ((lambda * DENSE_SAMPLES as f64).ceil() as usize).min(DENSE_SAMPLES + 1);
+        let below = ((lambda * DENSE_SAMPLES as f64).ceil() as usize).min(DENSE_SAMPLES);
         let mut pts: Vec<Vector3<f64>> = c.dense_rotations[..below]
             .iter()
             .map(|r| r.matrix().column(axis).into_owned())
