@@ -116,7 +116,11 @@ fn trails_grow_with_lambda_and_end_at_the_current_axis_tips() {
                 }
             }
         }
-        assert_eq!(last, DENSE_SAMPLES + 1, "at l = 1 every sample below 1, then R(1)");
+        assert_eq!(
+            last,
+            DENSE_SAMPLES + 1,
+            "at l = 1 every sample below 1, then R(1)"
+        );
     }
 }
 

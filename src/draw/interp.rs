@@ -88,59 +88,95 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
     let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let speed_plot = plot_of(
-        scene,
-        &frame,
-        Rect::new(s.margin, plot_top, plot_w, plot_h),
-        PlotKind::Speed,
-    );
-    let deviation_plot = plot_of(
-        scene,
-        &frame,
-        Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h),
-        PlotKind::Deviation,
-    );
-    speed_plot.draw(&mut list.overlay)?;
-    deviation_plot.draw(&mut list.overlay)?;
+    let kinds = if winding {
+        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    } else {
+        [PlotKind::Speed, PlotKind::Deviation]
+    };
+    for (k, kind) in kinds.into_iter().enumerate() {
+        let rect = Rect::new(
+            s.margin + k as f32 * (plot_w + s.margin),
+            plot_top,
+            plot_w,
+            plot_h,
+        );
+        plot_of(scene, &frame, rect, kind).draw(&mut list.overlay)?;
+    }
     Ok(list)
 }
 
+/// The two plots under the panels: speed and deviation for a comparison; angle turned and
+/// distance to the end rotations for winding, whose dips to zero are the passes.
 #[derive(Clone, Copy, PartialEq)]
 enum PlotKind {
     Speed,
     Deviation,
+    AngleTurned,
+    DistanceToEnds,
+}
+
+/// `values` (dense samples over l in [0, 1]) as plot points, scaled by `scale`.
+fn dense_points(values: &[f64], scale: f64) -> Vec<[f64; 2]> {
+    let n = (values.len().max(2) - 1) as f64;
+    values
+        .iter()
+        .enumerate()
+        .map(|(k, v)| [k as f64 / n, v * scale])
+        .collect()
 }
 
 fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind) -> Plot {
-    let n = crate::scene::interp::DENSE_SAMPLES;
-    let series = scene
-        .curves
-        .iter()
-        .map(|c| {
-            let values = match kind {
-                PlotKind::Speed => &c.dense_speed,
-                PlotKind::Deviation => &c.dense_deviation,
-            };
-            let points = values
-                .iter()
-                .enumerate()
-                .map(|(k, v)| {
+    let deg = 180.0 / std::f64::consts::PI;
+    let per_method =
+        |values: fn(&crate::scene::interp::MethodCurve) -> &Vec<f64>, scale: f64| -> Vec<Series> {
+            (scene.curves.iter())
+                .map(|c| {
+                    Series::new(
+                        c.method.label(),
+                        method_color(c.method),
+                        dense_points(values(c), scale),
+                    )
+                })
+                .collect()
+        };
+    let (title, y_label, series) = match kind {
+        PlotKind::Speed => (
+            "Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h",
+            "rad per unit λ",
+            per_method(|c| &c.dense_speed, 1.0),
+        ),
+        PlotKind::Deviation => (
+            "Distance from the geodesic d(R(λ), SLERP(λ))",
+            "degrees",
+            per_method(|c| &c.dense_deviation, deg),
+        ),
+        PlotKind::AngleTurned => (
+            "Angle turned since R₁",
+            "degrees",
+            per_method(|c| &c.dense_angle_turned, deg),
+        ),
+        PlotKind::DistanceToEnds => {
+            let series = (scene.curves.iter())
+                .filter(|c| matches!(c.method, Method::Winding { .. }))
+                .flat_map(|c| {
+                    let color = method_color(c.method);
                     [
-                        k as f64 / n as f64,
-                        if kind == PlotKind::Deviation {
-                            v.to_degrees()
-                        } else {
-                            *v
-                        },
+                        Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
+                        Series::new(
+                            "to R₁",
+                            lighten(color, 0.35),
+                            dense_points(&c.dense_distance_to_ends[0], deg),
+                        )
+                        .dashed(),
                     ]
                 })
                 .collect();
-            Series::new(c.method.label(), method_color(c.method), points)
-        })
-        .collect();
-    let (title, y_label) = match kind {
-        PlotKind::Speed => ("Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h", "rad per unit λ"),
-        PlotKind::Deviation => ("Distance from the geodesic d(R(λ), SLERP(λ))", "degrees"),
+            (
+                "Winding: distance to R₁ and R₂ (zero at each pass)",
+                "degrees",
+                series,
+            )
+        }
     };
     let mut plot = Plot::new(rect, title);
     plot.x_label = "λ".into();

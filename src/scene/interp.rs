@@ -23,6 +23,10 @@ pub struct MethodCurve {
     pub dense_speed: Vec<f64>,
     /// Geodesic angle to SLERP(l) (rad) at the same samples.
     pub dense_deviation: Vec<f64>,
+    /// Angle turned since l = 0 (rad): the trapezoid integral of the angular speed.
+    pub dense_angle_turned: Vec<f64>,
+    /// Geodesic angle (rad) from R(l) to R1 and to R2 at the same samples.
+    pub dense_distance_to_ends: [Vec<f64>; 2],
 }
 
 /// What one method shows at one frame.
@@ -61,11 +65,28 @@ impl InterpScene {
             .map(|&method| {
                 let interpolation = Interpolation::new(method, from, to);
                 let ls = (0..=DENSE_SAMPLES).map(|k| k as f64 / DENSE_SAMPLES as f64);
+                let dense_rotations: Vec<Rotation3<f64>> = ls.clone().map(|l| interpolation.at(l)).collect();
+                let dense_speed: Vec<f64> = ls.clone().map(|l| interpolation.angular_speed(l)).collect();
+                let step = 1.0 / DENSE_SAMPLES as f64;
+                let dense_angle_turned = std::iter::once(0.0)
+                    .chain(dense_speed.windows(2).scan(0.0, |acc, w| {
+                        *acc += 0.5 * (w[0] + w[1]) * step;
+                        Some(*acc)
+                    }))
+                    .collect();
+                let distance_to = |end: &Rotation3<f64>| -> Vec<f64> {
+                    dense_rotations
+                        .iter()
+                        .map(|r| crate::so3::angle(&(r.inverse() * end)))
+                        .collect()
+                };
                 MethodCurve {
                     method,
-                    dense_rotations: ls.clone().map(|l| interpolation.at(l)).collect(),
-                    dense_speed: ls.clone().map(|l| interpolation.angular_speed(l)).collect(),
                     dense_deviation: ls.map(|l| interpolation.deviation_from_geodesic(l)).collect(),
+                    dense_distance_to_ends: [distance_to(&from), distance_to(&to)],
+                    dense_rotations,
+                    dense_speed,
+                    dense_angle_turned,
                     interpolation,
                 }
             })
