@@ -1,1 +1,24 @@
 //! Kinematic chains, forward kinematics, Jacobians and IK solvers with traces.
+//!
+//! The lecture's model: a chain is an ordered set of rigid transformations given by twists
+//! xi_0 = (omega_0, T_0), xi_i = (omega_i, (l_i, 0, 0)), xi_n = (0, (l_n, 0, 0)), bones along the local
+//! x axis, and the end effector at e^(hat xi_0) ... e^(hat xi_n) (0, 0, 0, 1)^T.
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`model`] | [`Chain`] (joint kinds, which parameters are free), [`Configuration`], parameter vectors, steps |
+//! | [`fk`] | forward kinematics ([`Pose`]: every joint's world frame) and geodesic interpolation between configurations |
+//! | [`jacobian`] | the Jacobian of the end effector: the lecture's, the exact one, central differences, on the manifold |
+//! | [`solvers`] | Newton, Jacobian transpose, damped least squares, CCD, FABRIK, with a trace of every iteration |
+//! | [`file`] | chains from TOML files |
+
+pub mod file;
+pub mod fk;
+pub mod jacobian;
+pub mod model;
+pub mod solvers;
+
+pub use fk::Pose;
+pub use jacobian::JacobianKind;
+pub use model::{Chain, Configuration, JointKind, Parameterisation};
+pub use solvers::{Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target, TransposeStep, solve};

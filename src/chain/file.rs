@@ -1,0 +1,1 @@
+//! Chains from TOML files.

@@ -1,0 +1,122 @@
+//! Forward kinematics: the world frame of every joint, and the geodesic interpolation between two
+//! configurations used to draw smooth in-between frames.
+//!
+//! With G_i = [R_i, t_i; 0, 1] = e^(hat xi_i) (the lecture's twist map, R_i = exp(hat omega_i)),
+//! joint k's world frame is G_0 G_1 ... G_k, so with W_k = R_0 R_1 ... R_k:
+//!
+//! ```text
+//! p_0 = T_0,   p_{k+1} = p_k + W_k (l_k, 0, 0)^T,   frame of joint k = (W_k, p_k)
+//! ```
+//!
+//! and the end effector (joint n) has position p_n and orientation W_{n-1} ("the orientation of
+//! the end effector is the same as the last bone").
+
+use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::chain::model::{Chain, Configuration, relative_rotation};
+use crate::error::Result;
+use crate::so3::maps::exp;
+
+/// Where every joint of a chain is: world positions and orientations of joints 0 .. n (n = the end
+/// effector).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// p_0 (the base) .. p_n (the end effector), world coordinates.
+    pub joint_positions: Vec<Vector3<f64>>,
+    /// W_0 .. W_{n-1}, and W_{n-1} again for the end effector: the world orientation of each joint's
+    /// frame (its x axis is the direction of the bone that starts there).
+    pub joint_frames: Vec<Rotation3<f64>>,
+}
+
+impl Pose {
+    /// p_n, the end effector position.
+    pub fn end_effector(&self) -> Vector3<f64> {
+        self.joint_positions[self.joint_positions.len() - 1]
+    }
+
+    /// W_{n-1}, the end effector orientation.
+    pub fn end_orientation(&self) -> Rotation3<f64> {
+        self.joint_frames[self.joint_frames.len() - 1]
+    }
+
+    /// Joint k's world frame as a rigid transform x -> W_k x + p_k.
+    pub fn frame(&self, k: usize) -> Isometry3<f64> {
+        Isometry3::from_parts(
+            Translation3::from(self.joint_positions[k]),
+            UnitQuaternion::from_rotation_matrix(&self.joint_frames[k]),
+        )
+    }
+}
+
+/// Forward kinematics of a configuration (no checks; see [`Chain::forward_kinematics`]).
+pub(crate) fn pose_of(config: &Configuration) -> Pose {
+    let n = config.joint_rotations.len();
+    let mut joint_positions = Vec::with_capacity(n + 1);
+    let mut joint_frames = Vec::with_capacity(n + 1);
+    let mut position = config.base_translation;
+    let mut frame = Rotation3::identity();
+    for (w, &l) in config.joint_rotations.iter().zip(&config.bone_lengths) {
+        frame *= exp(w);
+        joint_positions.push(position);
+        joint_frames.push(frame);
+        position += frame.matrix().column(0) * l;
+    }
+    joint_positions.push(position);
+    joint_frames.push(frame);
+    Pose { joint_positions, joint_frames }
+}
+
+impl Chain {
+    /// Forward kinematics: every joint's world frame and the end effector, after checking that
+    /// `config` fits this chain ([`Chain::check_configuration`]).
+    pub fn forward_kinematics(&self, config: &Configuration) -> Result<Pose> {
+        self.check_configuration(config)?;
+        Ok(pose_of(config))
+    }
+
+    /// The configuration a fraction `s` in [0, 1] of the way from `a` to `b`, joint by joint along
+    /// the geodesic of SO(3):
+    ///
+    /// ```text
+    /// R_i(s) = R_a exp(s log(R_a^T R_b)),   l_i(s) = (1 - s) l_a + s l_b,   T_0(s) likewise
+    /// ```
+    ///
+    /// A hinge stays on its axis (log of a rotation about the axis is along the axis). `s` outside
+    /// [0, 1] is clamped. Both configurations must fit this chain.
+    pub fn interpolate_configuration(
+        &self,
+        a: &Configuration,
+        b: &Configuration,
+        s: f64,
+    ) -> Result<Configuration> {
+        self.check_configuration(a)?;
+        self.check_configuration(b)?;
+        let s = if s.is_finite() { s.clamp(0.0, 1.0) } else { 0.0 };
+        let joint_rotations = a
+            .joint_rotations
+            .iter()
+            .zip(&b.joint_rotations)
+            .map(|(wa, wb)| {
+                let step = relative_rotation(wa, wb) * s;
+                crate::so3::maps::log(&(exp(wa) * exp(&step)))
+            })
+            .collect();
+        let bone_lengths = a
+            .bone_lengths
+            .iter()
+            .zip(&b.bone_lengths)
+            .map(|(la, lb)| (1.0 - s) * la + s * lb)
+            .collect();
+        Ok(Configuration {
+            base_translation: a.base_translation * (1.0 - s) + b.base_translation * s,
+            joint_rotations,
+            bone_lengths,
+        })
+    }
+
+    /// The pose (joint world positions and frames) a fraction `s` of the way from `a` to `b` along
+    /// [`Chain::interpolate_configuration`]; for `--substeps` frames between solver iterations.
+    pub fn interpolate_pose(&self, a: &Configuration, b: &Configuration, s: f64) -> Result<Pose> {
+        Ok(pose_of(&self.interpolate_configuration(a, b, s)?))
+    }
+}
