@@ -66,7 +66,13 @@ fn matches_the_product_of_twists_on_random_configurations() {
     let mut rng = StdRng::seed_from_u64(7);
     let chain = Chain::new(&[0.7, 1.3, 0.4, 0.9]).unwrap();
     for _ in 0..50 {
-        let mut v = || Vector3::new(rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0));
+        let mut v = || {
+            Vector3::new(
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+                rng.random_range(-3.0..3.0),
+            )
+        };
         let config = Configuration {
             base_translation: v(),
             joint_rotations: (0..4).map(|_| v()).collect(),
@@ -79,7 +85,11 @@ fn matches_the_product_of_twists_on_random_configurations() {
         for k in 0..=4 {
             let origin = g * Vector4::new(0.0, 0.0, 0.0, 1.0);
             assert!(close(&pose.joint_positions[k], &origin.xyz(), 1e-12), "joint {k}");
-            let w = if k + 1 < 4 { config.joint_rotations[k + 1] } else { Vector3::zeros() };
+            let w = if k + 1 < 4 {
+                config.joint_rotations[k + 1]
+            } else {
+                Vector3::zeros()
+            };
             if k < 4 {
                 let frame = pose.joint_frames[k].matrix();
                 assert!((frame - g.fixed_view::<3, 3>(0, 0)).norm() < 1e-12, "frame {k}");
@@ -112,7 +122,13 @@ fn bad_bone_lengths_are_rejected_with_the_bone_named() {
 
 #[test]
 fn hinge_rotations_off_the_axis_are_rejected() {
-    let chain = arm().with_joints(vec![JointKind::Ball, JointKind::hinge(Vector3::z()).unwrap(), JointKind::Ball]).unwrap();
+    let chain = arm()
+        .with_joints(vec![
+            JointKind::Ball,
+            JointKind::hinge(Vector3::z()).unwrap(),
+            JointKind::Ball,
+        ])
+        .unwrap();
     let mut config = chain.rest_configuration();
     config.joint_rotations[1] = Vector3::new(0.0, 0.0, 0.5);
     assert!(chain.forward_kinematics(&config).is_ok());
@@ -132,12 +148,20 @@ fn interpolation_follows_the_geodesic_joint_by_joint() {
     let p0 = chain.interpolate_pose(&a, &b, 0.0).unwrap();
     let p1 = chain.interpolate_pose(&a, &b, 1.0).unwrap();
     assert_eq!(p0, chain.forward_kinematics(&a).unwrap());
-    for (p, q) in p1.joint_positions.iter().zip(&chain.forward_kinematics(&b).unwrap().joint_positions) {
+    for (p, q) in p1
+        .joint_positions
+        .iter()
+        .zip(&chain.forward_kinematics(&b).unwrap().joint_positions)
+    {
         assert!(close(p, q, 1e-12));
     }
     // Halfway, the base has turned half the angle about the same axis.
     let half = chain.interpolate_configuration(&a, &b, 0.5).unwrap();
-    assert!(close(&half.joint_rotations[0], &Vector3::new(0.0, 0.0, 0.6), 1e-12));
+    assert!(close(
+        &half.joint_rotations[0],
+        &Vector3::new(0.0, 0.0, 0.6),
+        1e-12
+    ));
     // Bones keep their length all along.
     for s in [0.1, 0.33, 0.77] {
         let pose = chain.interpolate_pose(&a, &b, s).unwrap();
@@ -153,8 +177,18 @@ fn interpolation_between_far_rotations_takes_the_short_way() {
     // From 170 degrees to -170 degrees about z the geodesic passes through 180, not through 0.
     let chain = Chain::new(&[1.0]).unwrap();
     let deg = std::f64::consts::PI / 180.0;
-    let a = Configuration { joint_rotations: vec![Vector3::new(0.0, 0.0, 170.0 * deg)], ..chain.rest_configuration() };
-    let b = Configuration { joint_rotations: vec![Vector3::new(0.0, 0.0, -170.0 * deg)], ..chain.rest_configuration() };
+    let a = Configuration {
+        joint_rotations: vec![Vector3::new(0.0, 0.0, 170.0 * deg)],
+        ..chain.rest_configuration()
+    };
+    let b = Configuration {
+        joint_rotations: vec![Vector3::new(0.0, 0.0, -170.0 * deg)],
+        ..chain.rest_configuration()
+    };
     let mid = chain.interpolate_pose(&a, &b, 0.5).unwrap();
-    assert!(close(&mid.end_effector(), &Vector3::new(-1.0, 0.0, 0.0), 1e-12), "{}", mid.end_effector());
+    assert!(
+        close(&mid.end_effector(), &Vector3::new(-1.0, 0.0, 0.0), 1e-12),
+        "{}",
+        mid.end_effector()
+    );
 }

@@ -6,7 +6,11 @@ use rand::{Rng, SeedableRng, rngs::StdRng};
 use so3anim::chain::{Chain, Configuration, JacobianKind, JointKind, Parameterisation};
 
 fn random_vector(rng: &mut StdRng, scale: f64) -> Vector3<f64> {
-    Vector3::new(rng.random_range(-scale..scale), rng.random_range(-scale..scale), rng.random_range(-scale..scale))
+    Vector3::new(
+        rng.random_range(-scale..scale),
+        rng.random_range(-scale..scale),
+        rng.random_range(-scale..scale),
+    )
 }
 
 /// Ball, hinge, extensible bones and a movable base all at once, so every column kind is covered.
@@ -50,7 +54,9 @@ fn exact_matches_central_differences_within_1e_7() {
     for _ in 0..40 {
         let config = random_configuration(&chain, &mut rng);
         let exact = chain.end_effector_jacobian(&config, JacobianKind::Exact).unwrap();
-        let numeric = chain.end_effector_jacobian(&config, JacobianKind::CentralDifference).unwrap();
+        let numeric = chain
+            .end_effector_jacobian(&config, JacobianKind::CentralDifference)
+            .unwrap();
         assert_eq!(exact.shape(), (6, chain.parameter_count()));
         let err = max_abs(&(&exact - &numeric));
         assert!(err < 1e-7, "max |exact - central| = {err:e}");
@@ -91,13 +97,17 @@ fn lecture_jacobian_is_exact_at_zero_rotation() {
             *w = Vector3::zeros();
         }
     }
-    let lecture = chain.end_effector_jacobian(&config, JacobianKind::Lecture).unwrap();
+    let lecture = chain
+        .end_effector_jacobian(&config, JacobianKind::Lecture)
+        .unwrap();
     let exact = chain.end_effector_jacobian(&config, JacobianKind::Exact).unwrap();
     assert!(max_abs(&(&lecture - &exact)) < 1e-14);
     // The rest pose too, with the rest lengths.
     let rest = chain.rest_configuration();
     let lecture = chain.position_jacobian(&rest, JacobianKind::Lecture).unwrap();
-    let numeric = chain.position_jacobian(&rest, JacobianKind::CentralDifference).unwrap();
+    let numeric = chain
+        .position_jacobian(&rest, JacobianKind::CentralDifference)
+        .unwrap();
     assert!(max_abs(&(&lecture - &numeric)) < 1e-8);
 }
 
@@ -109,7 +119,9 @@ fn lecture_jacobian_is_exact_along_omega_and_wrong_across_it_at_one_radian() {
     config.joint_rotations[1] = axis; // a 1 rad rotation
     let lecture = chain.position_jacobian(&config, JacobianKind::Lecture).unwrap();
     let exact = chain.position_jacobian(&config, JacobianKind::Exact).unwrap();
-    let numeric = chain.position_jacobian(&config, JacobianKind::CentralDifference).unwrap();
+    let numeric = chain
+        .position_jacobian(&config, JacobianKind::CentralDifference)
+        .unwrap();
     let block = |j: &DMatrix<f64>| j.fixed_view::<3, 3>(0, 3).into_owned();
     // Along omega_1 both agree: J_l(w) w = w.
     let along = block(&lecture) * axis - block(&numeric) * axis;

@@ -63,7 +63,10 @@ pub(crate) fn pose_of(config: &Configuration) -> Pose {
     }
     joint_positions.push(position);
     joint_frames.push(frame);
-    Pose { joint_positions, joint_frames }
+    Pose {
+        joint_positions,
+        joint_frames,
+    }
 }
 
 impl Chain {

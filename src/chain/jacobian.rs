@@ -109,16 +109,20 @@ impl Chain {
                         JacobianKind::Exact => right_jacobian(w),
                         _ => exp(w).matrix().transpose(),
                     };
-                    jac.fixed_view_mut::<3, 3>(0, k).copy_from(&(position_block * to_tangent));
+                    jac.fixed_view_mut::<3, 3>(0, k)
+                        .copy_from(&(position_block * to_tangent));
                     if with_orientation {
-                        jac.fixed_view_mut::<3, 3>(3, k).copy_from(&(orientation_block * to_tangent));
+                        jac.fixed_view_mut::<3, 3>(3, k)
+                            .copy_from(&(orientation_block * to_tangent));
                     }
                     k += 3;
                 }
                 JointKind::Hinge { axis } => {
-                    jac.fixed_view_mut::<3, 1>(0, k).copy_from(&(position_block * axis.into_inner()));
+                    jac.fixed_view_mut::<3, 1>(0, k)
+                        .copy_from(&(position_block * axis.into_inner()));
                     if with_orientation {
-                        jac.fixed_view_mut::<3, 1>(3, k).copy_from(&(orientation_block * axis.into_inner()));
+                        jac.fixed_view_mut::<3, 1>(3, k)
+                            .copy_from(&(orientation_block * axis.into_inner()));
                     }
                     k += 1;
                 }
@@ -126,7 +130,8 @@ impl Chain {
         }
         if self.extensible_bones() {
             for b in 0..self.bone_count() {
-                jac.fixed_view_mut::<3, 1>(0, k).copy_from(&pose.joint_frames[b].matrix().column(0));
+                jac.fixed_view_mut::<3, 1>(0, k)
+                    .copy_from(&pose.joint_frames[b].matrix().column(0));
                 k += 1;
             }
         }
@@ -160,9 +165,11 @@ impl Chain {
             minus[k] -= h;
             let (p_plus, o_plus) = evaluate(&plus);
             let (p_minus, o_minus) = evaluate(&minus);
-            jac.fixed_view_mut::<3, 1>(0, k).copy_from(&((p_plus - p_minus) / (2.0 * h)));
+            jac.fixed_view_mut::<3, 1>(0, k)
+                .copy_from(&((p_plus - p_minus) / (2.0 * h)));
             if with_orientation {
-                jac.fixed_view_mut::<3, 1>(3, k).copy_from(&((o_plus - o_minus) / (2.0 * h)));
+                jac.fixed_view_mut::<3, 1>(3, k)
+                    .copy_from(&((o_plus - o_minus) / (2.0 * h)));
             }
         }
         jac

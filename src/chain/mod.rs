@@ -21,4 +21,6 @@ pub mod solvers;
 pub use fk::Pose;
 pub use jacobian::JacobianKind;
 pub use model::{Chain, Configuration, JointKind, Parameterisation};
-pub use solvers::{Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target, TransposeStep, solve};
+pub use solvers::{
+    Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target, TransposeStep, solve,
+};

@@ -41,7 +41,9 @@ impl JointKind {
                 "hinge axis {axis:?} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]"
             )));
         }
-        Ok(JointKind::Hinge { axis: Unit::new_unchecked(axis / norm) })
+        Ok(JointKind::Hinge {
+            axis: Unit::new_unchecked(axis / norm),
+        })
     }
 
     /// The number of free parameters of this joint: 3 (ball) or 1 (hinge).
@@ -191,7 +193,11 @@ impl Chain {
     /// The number of free parameters: sum of joint DOFs, + n if extensible, + 3 if movable base.
     pub fn parameter_count(&self) -> usize {
         self.joint_parameter_count()
-            + if self.extensible_bones { self.bone_count() } else { 0 }
+            + if self.extensible_bones {
+                self.bone_count()
+            } else {
+                0
+            }
             + if self.movable_base { 3 } else { 0 }
     }
 
@@ -361,7 +367,8 @@ impl Chain {
             }
         }
         if self.movable_base {
-            d.fixed_rows_mut::<3>(k).copy_from(&(b.base_translation - a.base_translation));
+            d.fixed_rows_mut::<3>(k)
+                .copy_from(&(b.base_translation - a.base_translation));
         }
         d
     }
@@ -388,7 +395,11 @@ pub(crate) fn relative_rotation(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f
 /// An angle-axis vector of the same rotation with |omega| <= pi (log(exp(omega)), done only when
 /// |omega| > pi so that ordinary vectors pass through bit-for-bit).
 fn wrap_angle_axis(w: &Vector3<f64>) -> Vector3<f64> {
-    if w.norm() > std::f64::consts::PI { log(&exp(w)) } else { *w }
+    if w.norm() > std::f64::consts::PI {
+        log(&exp(w))
+    } else {
+        *w
+    }
 }
 
 impl Configuration {

@@ -22,7 +22,14 @@ const TINY: f64 = 1e-12;
 
 /// Turns joint `j` of `config` (whose pose is `pose`) so that the world direction `from` points
 /// along `to`, as far as the joint allows (see the module docs).
-fn turn_joint(chain: &Chain, config: &mut Configuration, pose: &Pose, j: usize, from: Vector3<f64>, to: Vector3<f64>) {
+fn turn_joint(
+    chain: &Chain,
+    config: &mut Configuration,
+    pose: &Pose,
+    j: usize,
+    from: Vector3<f64>,
+    to: Vector3<f64>,
+) {
     let frame = pose.joint_frames[j];
     let w = &mut config.joint_rotations[j];
     match &chain.joints()[j] {
@@ -42,7 +49,11 @@ fn turn_joint(chain: &Chain, config: &mut Configuration, pose: &Pose, j: usize, 
                 // (or y) made normal to it, so the choice is deterministic.
                 let f = from / nf;
                 let z = frame * Vector3::z();
-                let candidate = if (z - f * f.dot(&z)).norm() > 1e-6 { z } else { frame * Vector3::y() };
+                let candidate = if (z - f * f.dot(&z)).norm() > 1e-6 {
+                    z
+                } else {
+                    frame * Vector3::y()
+                };
                 let normal = candidate - f * f.dot(&candidate);
                 normal / normal.norm()
             };
@@ -65,7 +76,11 @@ fn turn_joint(chain: &Chain, config: &mut Configuration, pose: &Pose, j: usize, 
 /// The proposal for a new configuration: none if it moved less than [`NO_STEP`].
 fn proposal_if_moved(state: &SolverState<'_>, next: Configuration) -> Proposal {
     let moved = state.chain.tangent_difference(&state.config, &next).norm();
-    Proposal { config: (moved >= NO_STEP).then_some(next), smallest_singular_value: None, damping: None }
+    Proposal {
+        config: (moved >= NO_STEP).then_some(next),
+        smallest_singular_value: None,
+        damping: None,
+    }
 }
 
 /// One CCD sweep: for j = n-1 down to 0, turn joint j so that the direction to the end effector
@@ -125,7 +140,14 @@ pub(super) fn fabrik_step(state: &mut SolverState<'_>) -> Proposal {
     for j in 0..n {
         let pose = pose_of(&config);
         let from = pose.joint_frames[j] * Vector3::x();
-        turn_joint(state.chain, &mut config, &pose, j, from, points[j + 1] - points[j]);
+        turn_joint(
+            state.chain,
+            &mut config,
+            &pose,
+            j,
+            from,
+            points[j + 1] - points[j],
+        );
     }
     proposal_if_moved(state, config)
 }

@@ -61,8 +61,13 @@ pub enum SolverKind {
 
 impl SolverKind {
     /// Every solver, in the order they are listed and drawn.
-    pub const ALL: [SolverKind; 5] =
-        [SolverKind::Newton, SolverKind::Transpose, SolverKind::Dls, SolverKind::Ccd, SolverKind::Fabrik];
+    pub const ALL: [SolverKind; 5] = [
+        SolverKind::Newton,
+        SolverKind::Transpose,
+        SolverKind::Dls,
+        SolverKind::Ccd,
+        SolverKind::Fabrik,
+    ];
 
     /// The command-line name: newton, transpose, dls, ccd or fabrik.
     pub fn name(self) -> &'static str {
@@ -94,10 +99,16 @@ impl FromStr for SolverKind {
     /// Parses a solver name (case-insensitive); the error lists the valid names.
     fn from_str(s: &str) -> Result<Self> {
         let wanted = s.trim().to_ascii_lowercase();
-        SolverKind::ALL.into_iter().find(|k| k.name() == wanted).ok_or_else(|| {
-            let names: Vec<&str> = SolverKind::ALL.iter().map(|k| k.name()).collect();
-            Error::input(format!("unknown IK solver '{s}': valid solvers are {}", names.join(", ")))
-        })
+        SolverKind::ALL
+            .into_iter()
+            .find(|k| k.name() == wanted)
+            .ok_or_else(|| {
+                let names: Vec<&str> = SolverKind::ALL.iter().map(|k| k.name()).collect();
+                Error::input(format!(
+                    "unknown IK solver '{s}': valid solvers are {}",
+                    names.join(", ")
+                ))
+            })
     }
 }
 
@@ -114,12 +125,18 @@ pub struct Target {
 impl Target {
     /// A position-only target.
     pub fn position(q: Vector3<f64>) -> Self {
-        Target { position: q, orientation: None }
+        Target {
+            position: q,
+            orientation: None,
+        }
     }
 
     /// A position and orientation target.
     pub fn pose(q: Vector3<f64>, orientation: Rotation3<f64>) -> Self {
-        Target { position: q, orientation: Some(orientation) }
+        Target {
+            position: q,
+            orientation: Some(orientation),
+        }
     }
 }
 
@@ -311,9 +328,11 @@ impl fmt::Display for Solution {
                 "{}: target unreachable, closest distance {closest_distance:.6} m after {} iterations",
                 self.solver, self.iterations
             )?,
-            Outcome::IterationCap => {
-                write!(f, "{}: stopped at the iteration cap {} without converging", self.solver, self.iterations)?
-            }
+            Outcome::IterationCap => write!(
+                f,
+                "{}: stopped at the iteration cap {} without converging",
+                self.solver, self.iterations
+            )?,
         }
         write!(f, " (position residual {:.3e} m", self.position_residual)?;
         if let Some(r) = self.rotation_residual {
@@ -338,13 +357,23 @@ impl Residual {
     pub(crate) fn of(target: &Target, pose: &Pose, orientation_weight: f64) -> Residual {
         let dp = pose.end_effector() - target.position;
         match &target.orientation {
-            None => Residual { vector: DVector::from_column_slice(dp.as_slice()), position: dp.norm(), rotation: None },
+            None => Residual {
+                vector: DVector::from_column_slice(dp.as_slice()),
+                position: dp.norm(),
+                rotation: None,
+            },
             Some(goal) => {
                 let dr = log(&(goal.transpose() * pose.end_orientation()));
                 let mut vector = DVector::zeros(6);
                 vector.fixed_rows_mut::<3>(0).copy_from(&dp);
-                vector.fixed_rows_mut::<3>(3).copy_from(&(dr * orientation_weight));
-                Residual { vector, position: dp.norm(), rotation: Some(dr) }
+                vector
+                    .fixed_rows_mut::<3>(3)
+                    .copy_from(&(dr * orientation_weight));
+                Residual {
+                    vector,
+                    position: dp.norm(),
+                    rotation: Some(dr),
+                }
             }
         }
     }
@@ -391,7 +420,10 @@ impl<'a> SolverState<'a> {
     pub fn new(chain: &'a Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Self> {
         options.check()?;
         if !target.position.iter().all(|c| c.is_finite()) {
-            return Err(Error::input(format!("target {:?} has a non-finite coordinate", target.position)));
+            return Err(Error::input(format!(
+                "target {:?} has a non-finite coordinate",
+                target.position
+            )));
         }
         if let Some(r) = &target.orientation
             && !r.matrix().iter().all(|c| c.is_finite())
@@ -412,7 +444,11 @@ impl<'a> SolverState<'a> {
         };
         let pose = pose_of(&config);
         let residual = Residual::of(target, &pose, options.orientation_weight);
-        let reach = if target.orientation.is_none() { chain.reach(&config) } else { None };
+        let reach = if target.orientation.is_none() {
+            chain.reach(&config)
+        } else {
+            None
+        };
         let mut state = SolverState {
             chain,
             target: target.clone(),
@@ -476,7 +512,9 @@ impl<'a> SolverState<'a> {
             Some(next) => (next, false),
             None => {
                 if self.kicks_used >= MAX_KICKS || self.outside_reach() {
-                    self.outcome = Some(Outcome::Unreachable { closest_distance: self.residual.position });
+                    self.outcome = Some(Outcome::Unreachable {
+                        closest_distance: self.residual.position,
+                    });
                     return self.outcome;
                 }
                 self.kicks_used += 1;
@@ -488,10 +526,15 @@ impl<'a> SolverState<'a> {
         self.pose = pose_of(&next);
         self.config = next;
         self.residual = Residual::of(&self.target, &self.pose, self.options.orientation_weight);
-        self.record(step_length, proposal.smallest_singular_value, proposal.damping, kicked);
-        self.outcome = self.finished_by_residual().or_else(|| {
-            (self.iterations >= self.options.max_iterations).then_some(Outcome::IterationCap)
-        });
+        self.record(
+            step_length,
+            proposal.smallest_singular_value,
+            proposal.damping,
+            kicked,
+        );
+        self.outcome = self
+            .finished_by_residual()
+            .or_else(|| (self.iterations >= self.options.max_iterations).then_some(Outcome::IterationCap));
         self.outcome
     }
 
@@ -521,13 +564,19 @@ impl<'a> SolverState<'a> {
 
     /// Converged, or (for a chain with a known reach) as close as any configuration can get.
     fn finished_by_residual(&self) -> Option<Outcome> {
-        let rotation_ok = self.residual.rotation.is_none_or(|r| r.norm() <= self.options.rotation_tolerance);
+        let rotation_ok = self
+            .residual
+            .rotation
+            .is_none_or(|r| r.norm() <= self.options.rotation_tolerance);
         if self.residual.position <= self.options.tolerance && rotation_ok {
             return Some(Outcome::Converged);
         }
         let closest = self.closest_possible_distance()?;
-        (closest > 0.0 && self.residual.position - closest <= self.options.tolerance)
-            .then_some(Outcome::Unreachable { closest_distance: self.residual.position })
+        (closest > 0.0 && self.residual.position - closest <= self.options.tolerance).then_some(
+            Outcome::Unreachable {
+                closest_distance: self.residual.position,
+            },
+        )
     }
 
     /// The distance from the target to the reachable shell r_min <= |p_n - p_0| <= r_max, when known.
@@ -539,7 +588,8 @@ impl<'a> SolverState<'a> {
 
     /// Whether the target is provably out of reach.
     fn outside_reach(&self) -> bool {
-        self.closest_possible_distance().is_some_and(|d| d > self.options.tolerance)
+        self.closest_possible_distance()
+            .is_some_and(|d| d > self.options.tolerance)
     }
 
     /// The current configuration bent by [`KICK_ANGLE`] at every joint, alternating in sign: about
@@ -560,7 +610,8 @@ impl<'a> SolverState<'a> {
                 }
             }
         }
-        self.chain.retract(&self.config, &dx, crate::chain::model::Parameterisation::Manifold)
+        self.chain
+            .retract(&self.config, &dx, crate::chain::model::Parameterisation::Manifold)
     }
 
     fn record(&mut self, step_length: f64, sigma: Option<f64>, damping: Option<f64>, kicked: bool) {
@@ -572,7 +623,13 @@ impl<'a> SolverState<'a> {
         }
     }
 
-    fn iteration_now(&self, step_length: f64, sigma: Option<f64>, damping: Option<f64>, kicked: bool) -> Iteration {
+    fn iteration_now(
+        &self,
+        step_length: f64,
+        sigma: Option<f64>,
+        damping: Option<f64>,
+        kicked: bool,
+    ) -> Iteration {
         Iteration {
             index: self.iterations,
             configuration: self.config.clone(),
