@@ -24,6 +24,7 @@
 //! quaternions (w, x, y, z); matrices in files row-major.
 
 pub mod app;
+pub mod bench;
 pub mod chain;
 pub mod cli;
 pub mod draw;

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 
 use crate::chain::fk::{Pose, pose_of};
 use crate::chain::model::{Chain, Configuration, JointKind};
-use crate::chain::solvers::{Proposal, SolverState};
+use crate::chain::solvers::{Candidate, Proposal, SolverState};
 use crate::so3::maps::{exp, log};
 
 /// A sweep that moves the configuration less than this (tangent norm) is no progress.
@@ -75,9 +75,9 @@ fn turn_joint(
 
 /// The proposal for a new configuration: none if it moved less than [`NO_STEP`].
 fn proposal_if_moved(state: &SolverState<'_>, next: Configuration) -> Proposal {
-    let moved = state.chain.tangent_difference(&state.config, &next).norm();
+    let next = Candidate::new(state, next, None);
     Proposal {
-        config: (moved >= NO_STEP).then_some(next),
+        next: (next.step_length >= NO_STEP).then_some(next),
         smallest_singular_value: None,
         damping: None,
     }

@@ -4,11 +4,10 @@
 //! the position rows are the forward-kinematics Jacobian, the orientation rows (with an orientation
 //! target) w J_r(log(R_t^T R_e))^-1 J_o, because log(R_t^T R_e exp(hat d)) ~ log(R_t^T R_e) + J_r^-1 d.
 
-use nalgebra::{DMatrix, DVector, Matrix3, SVD};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, SVD};
 
-use crate::chain::fk::pose_of;
-use crate::chain::model::Configuration;
-use crate::chain::solvers::{Proposal, Residual, SolverState, TransposeStep};
+use crate::chain::model::Parameterisation;
+use crate::chain::solvers::{Candidate, Proposal, SolverState, TransposeStep};
 use crate::so3::maps::right_jacobian_inverse;
 
 /// A step shorter than this (in parameter units) counts as no step: the state is stationary.
@@ -49,6 +48,36 @@ fn residual_jacobian(state: &SolverState<'_>) -> DMatrix<f64> {
     jac
 }
 
+/// The thin SVD J = U S V^T of the Jacobian. For the usual 3 x P position Jacobian (P >= 3) it goes
+/// through the Householder QR J^T = Q R and the SVD of the 3 x 3 factor R (the "R-SVD"):
+///
+/// ```text
+/// R = U_R S V_R^T   =>   J = R^T Q^T = V_R S (Q U_R)^T,   so U = V_R and V = Q U_R
+/// ```
+///
+/// which is as accurate as a direct SVD (both steps are backward stable) and several times cheaper,
+/// since only a fixed-size 3 x 3 matrix is diagonalised. Other shapes use the direct SVD.
+fn jacobian_svd(jac: DMatrix<f64>) -> SVD<f64, Dyn, Dyn> {
+    let (rows, cols) = jac.shape();
+    if rows != 3 || cols < 3 {
+        return jac.svd_unordered(true, true);
+    }
+    let qr = jac.transpose().qr();
+    let q = qr.q();
+    let r = Matrix3::from_iterator(qr.r().iter().copied());
+    let small = r.svd_unordered(true, true);
+    let (Some(u_r), Some(v_t_r)) = (small.u, small.v_t) else {
+        unreachable!("svd_unordered(true, true) computes both factors");
+    };
+    let u = DMatrix::from_iterator(3, 3, v_t_r.transpose().iter().copied());
+    let v_t = (q * DMatrix::from_iterator(3, 3, u_r.iter().copied())).transpose();
+    SVD {
+        u: Some(u),
+        v_t: Some(v_t),
+        singular_values: DVector::from_iterator(3, small.singular_values.iter().copied()),
+    }
+}
+
 /// sum_i f(sigma_i) (u_i . e) v_i over the singular triplets of J: with f(s) = 1/s the pseudo-inverse
 /// J^+ e, with f(s) = s / (s^2 + lambda^2) the damped solution J^T (J J^T + lambda^2 I)^-1 e.
 fn filtered_solve(
@@ -63,7 +92,9 @@ fn filtered_solve(
     for (i, &sigma) in svd.singular_values.iter().enumerate() {
         let weight = f(sigma) * u.column(i).dot(e);
         if weight != 0.0 {
-            dx += v_t.row(i).transpose() * weight;
+            for (d, v) in dx.iter_mut().zip(v_t.row(i).iter()) {
+                *d += weight * v;
+            }
         }
     }
     dx
@@ -77,12 +108,13 @@ fn extreme_singular_values(singular_values: &DVector<f64>) -> (f64, f64) {
 }
 
 /// The configuration after `dx` and its residual norm ||e||.
-fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> (Configuration, f64) {
-    let config = state
-        .chain
-        .retract(&state.config, dx, state.options.jacobian.parameterisation());
-    let norm = Residual::of(&state.target, &pose_of(&config), state.options.orientation_weight).norm();
-    (config, norm)
+fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
+    let parameterisation = state.options.jacobian.parameterisation();
+    let config = state.chain.retract(&state.config, dx, parameterisation);
+    // On the manifold the step's tangent norm is ||dx|| itself (|delta_i| <= 1 < pi), unless an
+    // extensible length was projected.
+    let exact_length = parameterisation == Parameterisation::Manifold && !state.chain.extensible_bones();
+    Candidate::new(state, config, exact_length.then(|| dx.norm()))
 }
 
 /// Gauss-Newton: dx = -J^+ e with the SVD pseudo-inverse, singular values below
@@ -94,7 +126,7 @@ fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> (Configuration, f64) {
 /// which keeps its quadratic convergence.
 pub(super) fn newton_step(state: &mut SolverState<'_>) -> Proposal {
     let jac = residual_jacobian(state);
-    let svd = jac.clone().svd_unordered(true, true);
+    let svd = jacobian_svd(jac.clone());
     let (sigma_min, sigma_max) = extreme_singular_values(&svd.singular_values);
     let cutoff = state.options.singular_value_cutoff * sigma_max;
     let e = &state.residual.vector;
@@ -102,26 +134,30 @@ pub(super) fn newton_step(state: &mut SolverState<'_>) -> Proposal {
         state,
         -filtered_solve(&svd, e, |s| if s > cutoff && s > 0.0 { 1.0 / s } else { 0.0 }),
     );
-    let config = match newton {
-        Some((_, norm)) if norm <= 0.5 * state.residual.norm() => newton,
+    let next = match newton {
+        Some(ref c) if c.residual.norm() <= 0.5 * state.residual.norm() => newton,
         _ => {
             let gradient = line_search(state, transpose_direction(&jac, e, TransposeStep::Optimal));
             match (newton, gradient) {
-                (Some(a), Some(b)) => Some(if b.1 < a.1 { b } else { a }),
+                (Some(a), Some(b)) => Some(if b.residual.norm() < a.residual.norm() {
+                    b
+                } else {
+                    a
+                }),
                 (a, b) => a.or(b),
             }
         }
     };
     Proposal {
-        config: config.map(|(c, _)| c),
+        next,
         smallest_singular_value: Some(sigma_min),
         damping: None,
     }
 }
 
 /// The first of dx, dx/2, dx/4, ... (after scaling dx to at most [`MAX_NEWTON_STEP`]) that lowers
-/// ||e||, with its ||e||; or `None`.
-fn line_search(state: &SolverState<'_>, mut dx: DVector<f64>) -> Option<(Configuration, f64)> {
+/// ||e||, or `None`.
+fn line_search(state: &SolverState<'_>, mut dx: DVector<f64>) -> Option<Candidate> {
     let length = dx.norm();
     if length.is_nan() || length < NO_STEP {
         return None;
@@ -131,9 +167,9 @@ fn line_search(state: &SolverState<'_>, mut dx: DVector<f64>) -> Option<(Configu
     }
     let current = state.residual.norm();
     for _ in 0..LINE_SEARCH_HALVINGS {
-        let (candidate, norm) = trial(state, &dx);
-        if norm < current {
-            return Some((candidate, norm));
+        let candidate = trial(state, &dx);
+        if candidate.residual.norm() < current {
+            return Some(candidate);
         }
         dx *= 0.5;
     }
@@ -162,15 +198,10 @@ fn transpose_direction(jac: &DMatrix<f64>, e: &DVector<f64>, step: TransposeStep
 /// ||e - beta J J^T e||). No line search: this is the lecture's cheap approximation of J^+.
 pub(super) fn transpose_step(state: &mut SolverState<'_>) -> Proposal {
     let jac = residual_jacobian(state);
-    let (sigma_min, _) = extreme_singular_values(&jac.singular_values_unordered());
+    let (sigma_min, _) = extreme_singular_values(&jacobian_svd(jac.clone()).singular_values);
     let dx = transpose_direction(&jac, &state.residual.vector, state.options.transpose_step);
-    let config = (dx.norm() >= NO_STEP).then(|| {
-        state
-            .chain
-            .retract(&state.config, &dx, state.options.jacobian.parameterisation())
-    });
     Proposal {
-        config,
+        next: (dx.norm() >= NO_STEP).then(|| trial(state, &dx)),
         smallest_singular_value: Some(sigma_min),
         damping: None,
     }
@@ -180,7 +211,7 @@ pub(super) fn transpose_step(state: &mut SolverState<'_>) -> Proposal {
 /// A trial that lowers ||e|| is accepted and lambda divided by 3 (down to 1e-12); otherwise lambda is
 /// multiplied by 4 and the trial repeated, up to lambda = 1e6.
 pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
-    let svd = residual_jacobian(state).svd_unordered(true, true);
+    let svd = jacobian_svd(residual_jacobian(state));
     let (sigma_min, _) = extreme_singular_values(&svd.singular_values);
     let current = state.residual.norm();
     let mut lambda = state.damping;
@@ -190,11 +221,11 @@ pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
         if dx.norm() < NO_STEP {
             break;
         }
-        let (candidate, norm) = trial(state, &dx);
-        if norm < current {
+        let candidate = trial(state, &dx);
+        if candidate.residual.norm() < current {
             state.damping = (lambda / 3.0).max(MIN_DAMPING);
             return Proposal {
-                config: Some(candidate),
+                next: Some(candidate),
                 smallest_singular_value: Some(sigma_min),
                 damping: Some(lambda),
             };
@@ -203,8 +234,36 @@ pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
     }
     state.damping = state.options.initial_damping;
     Proposal {
-        config: None,
+        next: None,
         smallest_singular_value: Some(sigma_min),
         damping: Some(lambda),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn r_svd_reconstructs_the_jacobian_with_orthonormal_factors() {
+        // A 3 x 9 matrix with a nearly dependent row, like a nearly straight chain.
+        let mut jac = DMatrix::from_fn(3, 9, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
+        let row = jac.row(0) * 2.0 + jac.row(1) * 1e-9;
+        jac.set_row(2, &row);
+        let svd = jacobian_svd(jac.clone());
+        let (u, v_t) = (svd.u.clone().unwrap(), svd.v_t.clone().unwrap());
+        let rebuilt = &u * DMatrix::from_diagonal(&svd.singular_values) * &v_t;
+        assert!((rebuilt - &jac).amax() < 1e-14);
+        assert!((u.transpose() * &u - DMatrix::identity(3, 3)).amax() < 1e-14);
+        assert!((&v_t * v_t.transpose() - DMatrix::identity(3, 3)).amax() < 1e-14);
+        // The same singular values as the direct SVD, the tiny one included.
+        let mut direct: Vec<f64> = jac.singular_values().iter().copied().collect();
+        let mut ours: Vec<f64> = svd.singular_values.iter().copied().collect();
+        direct.sort_by(f64::total_cmp);
+        ours.sort_by(f64::total_cmp);
+        for (a, b) in direct.iter().zip(&ours) {
+            assert!((a - b).abs() < 1e-14 * direct[2], "{a} vs {b}");
+        }
+        assert!(ours[0] < 1e-8);
     }
 }

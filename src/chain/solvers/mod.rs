@@ -384,10 +384,36 @@ impl Residual {
     }
 }
 
+/// A configuration a step leads to, with what the state needs of it (computed once).
+pub(crate) struct Candidate {
+    pub config: Configuration,
+    pub pose: Pose,
+    pub residual: Residual,
+    /// The tangent norm of the step from the current configuration.
+    pub step_length: f64,
+}
+
+impl Candidate {
+    /// The candidate `config`, reached from the state's configuration by a step whose tangent norm is
+    /// `step_length` if known (it is ||dx|| for a manifold step), else measured.
+    pub(crate) fn new(state: &SolverState<'_>, config: Configuration, step_length: Option<f64>) -> Candidate {
+        let pose = pose_of(&config);
+        let residual = Residual::of(&state.target, &pose, state.options.orientation_weight);
+        let step_length =
+            step_length.unwrap_or_else(|| state.chain.tangent_difference(&state.config, &config).norm());
+        Candidate {
+            config,
+            pose,
+            residual,
+            step_length,
+        }
+    }
+}
+
 /// What one solver step proposes.
 pub(crate) struct Proposal {
     /// The next configuration; `None` if no step makes progress (a stationary point).
-    pub config: Option<Configuration>,
+    pub next: Option<Candidate>,
     pub smallest_singular_value: Option<f64>,
     pub damping: Option<f64>,
 }
@@ -508,7 +534,7 @@ impl<'a> SolverState<'a> {
             SolverKind::Ccd => geometric::ccd_step(self),
             SolverKind::Fabrik => geometric::fabrik_step(self),
         };
-        let (next, kicked) = match proposal.config {
+        let (next, kicked) = match proposal.next {
             Some(next) => (next, false),
             None => {
                 if self.kicks_used >= MAX_KICKS || self.outside_reach() {
@@ -518,16 +544,15 @@ impl<'a> SolverState<'a> {
                     return self.outcome;
                 }
                 self.kicks_used += 1;
-                (self.kicked_configuration(), true)
+                (Candidate::new(self, self.kicked_configuration(), None), true)
             }
         };
-        let step_length = self.chain.tangent_difference(&self.config, &next).norm();
         self.iterations += 1;
-        self.pose = pose_of(&next);
-        self.config = next;
-        self.residual = Residual::of(&self.target, &self.pose, self.options.orientation_weight);
+        self.pose = next.pose;
+        self.config = next.config;
+        self.residual = next.residual;
         self.record(
-            step_length,
+            next.step_length,
             proposal.smallest_singular_value,
             proposal.damping,
             kicked,

@@ -1,0 +1,148 @@
+//! `so3anim bench ik`: every IK solver on the fixed problem of the ikpy peer
+//! (`shared/peers/peer_ikpy.py`): bones 1.0, 0.8, 0.6 with ball joints, base fixed at the origin,
+//! position targets uniform in the shell 0.3 < |q| < 2.2 (rejection from the cube [-2.2, 2.2]^3),
+//! each solved from the rest pose.
+//!
+//! A target counts as solved when the solver reports convergence and forward kinematics of the
+//! returned configuration puts the end effector within [`TOLERANCE`] of it (the peer counts
+//! errors below 1e-3). The time per solve is the median over repeated passes over all targets
+//! (passes continue until [`MIN_BENCH_SECONDS`] have elapsed, at least 3 and at most 100).
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng, rngs::StdRng};
+
+use crate::chain::{Chain, SolverKind, SolverOptions, Target, solve};
+use crate::error::{Error, Result};
+
+/// The bone lengths of the benchmark chain (the peer's).
+pub const BONES: [f64; 3] = [1.0, 0.8, 0.6];
+
+/// The position tolerance every solve must meet (metres).
+pub const TOLERANCE: f64 = 1e-9;
+
+/// The iteration cap of every solve.
+pub const MAX_ITERATIONS: usize = 500;
+
+/// Each solver is timed over passes until this much time has gone by.
+pub const MIN_BENCH_SECONDS: f64 = 0.3;
+
+/// One solver's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkBenchRow {
+    /// The solver.
+    pub solver: SolverKind,
+    /// Median over passes of the mean wall time per solve (microseconds).
+    pub micros_per_solve: f64,
+    /// How many targets were solved (converged and checked by forward kinematics).
+    pub solved: usize,
+    /// The mean number of iterations per solve.
+    pub mean_iterations: f64,
+    /// How many passes over all targets were timed.
+    pub passes: usize,
+}
+
+/// The benchmark result: the problem and one row per solver.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkBenchReport {
+    /// The number of targets.
+    pub targets: usize,
+    /// The seed they were drawn from.
+    pub seed: u64,
+    /// One row per solver, in [`SolverKind::ALL`] order.
+    pub rows: Vec<IkBenchRow>,
+}
+
+impl IkBenchReport {
+    /// The row of `solver`.
+    pub fn row(&self, solver: SolverKind) -> Option<&IkBenchRow> {
+        self.rows.iter().find(|r| r.solver == solver)
+    }
+}
+
+impl fmt::Display for IkBenchReport {
+    /// One line per solver, `<solver>: <X> us/solve, <k>/<n> solved`, after a line naming the problem.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "ik: bones 1.0,0.8,0.6 (ball joints), {} targets in 0.3 < r < 2.2 (seed {}), from the rest pose, tolerance {TOLERANCE:e} m, cap {MAX_ITERATIONS}",
+            self.targets, self.seed
+        )?;
+        for row in &self.rows {
+            writeln!(
+                f,
+                "{}: {:.2} us/solve, {}/{} solved ({:.1} iterations on average, median of {} passes)",
+                row.solver, row.micros_per_solve, row.solved, self.targets, row.mean_iterations, row.passes
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// `n` targets uniform in the shell 0.3 < |q| < 2.2, by rejection from the cube [-2.2, 2.2]^3 with a
+/// [`StdRng`] seeded by `seed` (the peer's distribution; numpy's generator differs, so the points do).
+pub fn random_reachable_targets(n: usize, seed: u64) -> Vec<Vector3<f64>> {
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut targets = Vec::with_capacity(n);
+    while targets.len() < n {
+        let q = Vector3::new(
+            rng.random_range(-2.2..2.2),
+            rng.random_range(-2.2..2.2),
+            rng.random_range(-2.2..2.2),
+        );
+        let r = q.norm();
+        if 0.3 < r && r < 2.2 {
+            targets.push(q);
+        }
+    }
+    targets
+}
+
+/// Runs every solver on `targets` random targets drawn from `seed`.
+pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
+    if targets == 0 {
+        return Err(Error::input("bench ik needs at least 1 target"));
+    }
+    let chain = Chain::new(&BONES)?;
+    let points = random_reachable_targets(targets, seed);
+    let options = SolverOptions {
+        tolerance: TOLERANCE,
+        max_iterations: MAX_ITERATIONS,
+        ..SolverOptions::default()
+    };
+    let mut rows = Vec::new();
+    for solver in SolverKind::ALL {
+        let mut pass_times = Vec::new();
+        let mut solved = 0;
+        let mut iterations = 0;
+        let started = Instant::now();
+        while pass_times.len() < 3
+            || (started.elapsed() < Duration::from_secs_f64(MIN_BENCH_SECONDS) && pass_times.len() < 100)
+        {
+            solved = 0;
+            iterations = 0;
+            let pass = Instant::now();
+            for q in &points {
+                let solution = solve(&chain, &Target::position(*q), solver, &options)?;
+                iterations += solution.iterations;
+                let tip = solution.pose.end_effector();
+                if solution.converged() && (tip - q).norm() <= TOLERANCE {
+                    solved += 1;
+                }
+            }
+            pass_times.push(pass.elapsed().as_secs_f64());
+        }
+        pass_times.sort_by(f64::total_cmp);
+        let median = pass_times[pass_times.len() / 2];
+        rows.push(IkBenchRow {
+            solver,
+            micros_per_solve: median * 1e6 / targets as f64,
+            solved,
+            mean_iterations: iterations as f64 / targets as f64,
+            passes: pass_times.len(),
+        });
+    }
+    Ok(IkBenchReport { targets, seed, rows })
+}

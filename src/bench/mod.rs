@@ -1,0 +1,3 @@
+//! Benchmarks behind `so3anim bench`.
+
+pub mod ik;
