@@ -111,9 +111,11 @@ fn extreme_singular_values(singular_values: &DVector<f64>) -> (f64, f64) {
 fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
     let parameterisation = state.options.jacobian.parameterisation();
     let config = state.chain.retract(&state.config, dx, parameterisation);
-    // On the manifold the step's tangent norm is ||dx|| itself (|delta_i| <= 1 < pi), unless an
-    // extensible length was projected.
-    let exact_length = parameterisation == Parameterisation::Manifold && !state.chain.extensible_bones();
+    // On the manifold the step's tangent norm is ||dx|| itself while every |delta_i| < pi (log
+    // returns delta_i), unless an extensible length was projected.
+    let exact_length = parameterisation == Parameterisation::Manifold
+        && !state.chain.extensible_bones()
+        && dx.norm() < 3.0;
     Candidate::new(state, config, exact_length.then(|| dx.norm()))
 }
 
