@@ -113,9 +113,8 @@ fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
     let config = state.chain.retract(&state.config, dx, parameterisation);
     // On the manifold the step's tangent norm is ||dx|| itself while every |delta_i| < pi (log
     // returns delta_i), unless an extensible length was projected.
-    let exact_length = parameterisation == Parameterisation::Manifold
-        && !state.chain.extensible_bones()
-        && dx.norm() < 3.0;
+    let exact_length =
+        parameterisation == Parameterisation::Manifold && !state.chain.extensible_bones() && dx.norm() < 3.0;
     Candidate::new(state, config, exact_length.then(|| dx.norm()))
 }
 
