@@ -49,37 +49,3 @@ fn print_the_benchmark() {
         .unwrap_or(200);
     println!("{}", ik::run(n, 1).unwrap());
 }
-
-#[test]
-#[ignore]
-fn profile_newton_only() {
-    let chain = so3anim::chain::Chain::new(&ik::BONES).unwrap();
-    let options = so3anim::chain::SolverOptions {
-        tolerance: 1e-9,
-        max_iterations: 500,
-        record_trace: std::env::var("NOTRACE").is_err(),
-        ..Default::default()
-    };
-    let targets = random_reachable_targets(200, 1);
-    let started = std::time::Instant::now();
-    let reps: usize = std::env::var("IK_PROFILE_REPS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(200);
-    for _ in 0..reps {
-        for q in &targets {
-            let s = so3anim::chain::solve(
-                &chain,
-                &so3anim::chain::Target::position(*q),
-                SolverKind::Newton,
-                &options,
-            )
-            .unwrap();
-            assert!(s.converged());
-        }
-    }
-    println!(
-        "{:.2} us/solve",
-        started.elapsed().as_secs_f64() * 1e6 / (200 * reps) as f64
-    );
-}

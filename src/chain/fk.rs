@@ -50,13 +50,18 @@ impl Pose {
 
 /// Forward kinematics of a configuration (no checks; see [`Chain::forward_kinematics`]).
 pub(crate) fn pose_of(config: &Configuration) -> Pose {
-    let n = config.joint_rotations.len();
+    pose_from_rotations(config, &config.local_rotations())
+}
+
+/// Forward kinematics of `config` given its local rotations R_i = exp(hat(omega_i)).
+pub(crate) fn pose_from_rotations(config: &Configuration, rotations: &[Rotation3<f64>]) -> Pose {
+    let n = rotations.len();
     let mut joint_positions = Vec::with_capacity(n + 1);
     let mut joint_frames = Vec::with_capacity(n + 1);
     let mut position = config.base_translation;
     let mut frame = Rotation3::identity();
-    for (w, &l) in config.joint_rotations.iter().zip(&config.bone_lengths) {
-        frame *= exp(w);
+    for (r, &l) in rotations.iter().zip(&config.bone_lengths) {
+        frame *= r;
         joint_positions.push(position);
         joint_frames.push(frame);
         position += frame.matrix().column(0) * l;

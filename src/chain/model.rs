@@ -312,20 +312,44 @@ impl Chain {
         dx: &DVector<f64>,
         parameterisation: Parameterisation,
     ) -> Configuration {
+        self.retract_with_rotations(config, &config.local_rotations(), dx, parameterisation)
+            .0
+    }
+
+    /// [`Chain::retract`] given the local rotations R_i = exp(hat(omega_i)) of `config`, returning the
+    /// new configuration and its local rotations. On the manifold the new rotation is the product
+    /// R_i exp(hat(delta_i)) itself (equal to exp(hat(log(...))) up to rounding), which saves the
+    /// solvers one exp per joint and step.
+    pub(crate) fn retract_with_rotations(
+        &self,
+        config: &Configuration,
+        rotations: &[Rotation3<f64>],
+        dx: &DVector<f64>,
+        parameterisation: Parameterisation,
+    ) -> (Configuration, Vec<Rotation3<f64>>) {
         let mut out = config.clone();
+        let mut new_rotations = Vec::with_capacity(rotations.len());
         let mut k = 0;
-        for (w, kind) in out.joint_rotations.iter_mut().zip(&self.joints) {
+        for ((w, kind), r) in out.joint_rotations.iter_mut().zip(&self.joints).zip(rotations) {
             match kind {
                 JointKind::Ball => {
                     let d = dx.fixed_rows::<3>(k).into_owned();
-                    *w = match parameterisation {
-                        Parameterisation::AngleAxis => wrap_angle_axis(&(*w + d)),
-                        Parameterisation::Manifold => log(&(exp(w) * exp(&d))),
-                    };
+                    match parameterisation {
+                        Parameterisation::AngleAxis => {
+                            *w = wrap_angle_axis(&(*w + d));
+                            new_rotations.push(exp(w));
+                        }
+                        Parameterisation::Manifold => {
+                            let moved = r * exp(&d);
+                            *w = log(&moved);
+                            new_rotations.push(moved);
+                        }
+                    }
                     k += 3;
                 }
                 JointKind::Hinge { axis } => {
                     *w += axis.into_inner() * dx[k];
+                    new_rotations.push(exp(w));
                     k += 1;
                 }
             }
@@ -339,7 +363,7 @@ impl Chain {
         if self.movable_base {
             out.base_translation += dx.fixed_rows::<3>(k);
         }
-        out
+        (out, new_rotations)
     }
 
     /// The tangent difference b - a in parameter space, the step that takes a to b on the manifold:

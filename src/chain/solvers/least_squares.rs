@@ -49,33 +49,84 @@ fn residual_jacobian(state: &SolverState<'_>) -> DMatrix<f64> {
 }
 
 /// The thin SVD J = U S V^T of the Jacobian. For the usual 3 x P position Jacobian (P >= 3) it goes
-/// through the Householder QR J^T = Q R and the SVD of the 3 x 3 factor R (the "R-SVD"):
+/// through the factorisation J = L Q^T (L 3 x 3 lower triangular, the columns of Q orthonormal, by
+/// Gram-Schmidt on the three rows of J, each orthogonalised twice) and the SVD of the small factor:
 ///
 /// ```text
-/// R = U_R S V_R^T   =>   J = R^T Q^T = V_R S (Q U_R)^T,   so U = V_R and V = Q U_R
+/// L = U_L S V_L^T   =>   J = U_L S (Q V_L)^T,   so U = U_L and V = Q V_L
 /// ```
 ///
-/// which is as accurate as a direct SVD (both steps are backward stable) and several times cheaper,
-/// since only a fixed-size 3 x 3 matrix is diagonalised. Other shapes use the direct SVD.
+/// Both steps are backward stable ("twice is enough" for Gram-Schmidt), so this is as accurate as a
+/// direct SVD of J and several times cheaper: only a fixed-size 3 x 3 matrix is diagonalised. Other
+/// shapes use the direct SVD.
 fn jacobian_svd(jac: DMatrix<f64>) -> SVD<f64, Dyn, Dyn> {
     let (rows, cols) = jac.shape();
     if rows != 3 || cols < 3 {
         return jac.svd_unordered(true, true);
     }
-    let qr = jac.transpose().qr();
-    let q = qr.q();
-    let r = Matrix3::from_iterator(qr.r().iter().copied());
-    let small = r.svd_unordered(true, true);
-    let (Some(u_r), Some(v_t_r)) = (small.u, small.v_t) else {
-        unreachable!("svd_unordered(true, true) computes both factors");
+    let (l, q) = lq_of_rows(&jac);
+    let small = l.svd_unordered(true, true);
+    let (Some(u_l), Some(v_t_l)) = (small.u, small.v_t) else {
+        return jac.svd_unordered(true, true);
     };
-    let u = DMatrix::from_iterator(3, 3, v_t_r.transpose().iter().copied());
-    let v_t = (q * DMatrix::from_iterator(3, 3, u_r.iter().copied())).transpose();
+    let u = DMatrix::from_iterator(3, 3, u_l.iter().copied());
+    let v_t = (q * DMatrix::from_iterator(3, 3, v_t_l.transpose().iter().copied())).transpose();
     SVD {
         u: Some(u),
         v_t: Some(v_t),
         singular_values: DVector::from_iterator(3, small.singular_values.iter().copied()),
     }
+}
+
+/// Removes from column `k` of `q` its components along columns 0 .. k-1 (twice), adding the
+/// coefficients to row `k` of `l` when given.
+fn orthogonalise_column(q: &mut DMatrix<f64>, k: usize, mut l: Option<&mut Matrix3<f64>>) {
+    for _ in 0..2 {
+        for j in 0..k {
+            let c = q.column(j).dot(&q.column(k));
+            if let Some(l) = l.as_deref_mut() {
+                l[(k, j)] += c;
+            }
+            for i in 0..q.nrows() {
+                let t = q[(i, j)];
+                q[(i, k)] -= c * t;
+            }
+        }
+    }
+}
+
+/// J = L Q^T for a 3 x P matrix J (P >= 3): L lower triangular, Q with 3 orthonormal columns. A row
+/// that depends on the earlier ones (to 1e-13 of the largest entry) gets L_kk = 0 and a unit vector
+/// orthogonal to the earlier columns as its column of Q, so Q stays orthonormal.
+fn lq_of_rows(jac: &DMatrix<f64>) -> (Matrix3<f64>, DMatrix<f64>) {
+    let p = jac.ncols();
+    let negligible = 1e-13 * jac.amax();
+    let mut q = DMatrix::zeros(p, 3);
+    let mut l = Matrix3::zeros();
+    for k in 0..3 {
+        for i in 0..p {
+            q[(i, k)] = jac[(k, i)];
+        }
+        orthogonalise_column(&mut q, k, Some(&mut l));
+        let mut norm = q.column(k).norm();
+        if norm > negligible && norm > 0.0 {
+            l[(k, k)] = norm;
+        } else {
+            // Complete the basis with the coordinate axis farthest from the earlier columns.
+            let axis = (0..p)
+                .max_by(|&a, &b| {
+                    let off = |i: usize| 1.0 - (0..k).map(|j| q[(i, j)] * q[(i, j)]).sum::<f64>();
+                    off(a).total_cmp(&off(b))
+                })
+                .unwrap_or(0);
+            q.column_mut(k).fill(0.0);
+            q[(axis, k)] = 1.0;
+            orthogonalise_column(&mut q, k, None);
+            norm = q.column(k).norm();
+        }
+        q.column_mut(k).unscale_mut(norm);
+    }
+    (l, q)
 }
 
 /// sum_i f(sigma_i) (u_i . e) v_i over the singular triplets of J: with f(s) = 1/s the pseudo-inverse
@@ -110,12 +161,15 @@ fn extreme_singular_values(singular_values: &DVector<f64>) -> (f64, f64) {
 /// The configuration after `dx` and its residual norm ||e||.
 fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
     let parameterisation = state.options.jacobian.parameterisation();
-    let config = state.chain.retract(&state.config, dx, parameterisation);
+    let (config, rotations) =
+        state
+            .chain
+            .retract_with_rotations(&state.config, &state.rotations, dx, parameterisation);
     // On the manifold the step's tangent norm is ||dx|| itself while every |delta_i| < pi (log
     // returns delta_i), unless an extensible length was projected.
     let exact_length =
         parameterisation == Parameterisation::Manifold && !state.chain.extensible_bones() && dx.norm() < 3.0;
-    Candidate::new(state, config, exact_length.then(|| dx.norm()))
+    Candidate::with_rotations(state, config, rotations, exact_length.then(|| dx.norm()))
 }
 
 /// Gauss-Newton: dx = -J^+ e with the SVD pseudo-inverse, singular values below
@@ -246,7 +300,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn r_svd_reconstructs_the_jacobian_with_orthonormal_factors() {
+    fn small_svd_reconstructs_the_jacobian_with_orthonormal_factors() {
         // A 3 x 9 matrix with a nearly dependent row, like a nearly straight chain.
         let mut jac = DMatrix::from_fn(3, 9, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
         let row = jac.row(0) * 2.0 + jac.row(1) * 1e-9;
@@ -266,5 +320,25 @@ mod tests {
             assert!((a - b).abs() < 1e-14 * direct[2], "{a} vs {b}");
         }
         assert!(ours[0] < 1e-8);
+    }
+}
+
+#[cfg(test)]
+mod singular_tests {
+    use super::*;
+
+    #[test]
+    fn exactly_singular_jacobians_keep_orthonormal_factors() {
+        // The rest pose: the x row of J is exactly zero, and a row may repeat another.
+        let mut jac = DMatrix::from_fn(3, 9, |i, j| ((i * 5 + j * 2) as f64 * 0.41).cos());
+        jac.row_mut(0).fill(0.0);
+        let copy = jac.row(1).into_owned();
+        jac.set_row(2, &copy);
+        let svd = jacobian_svd(jac.clone());
+        let (u, v_t) = (svd.u.clone().unwrap(), svd.v_t.clone().unwrap());
+        assert!((&u * DMatrix::from_diagonal(&svd.singular_values) * &v_t - &jac).amax() < 1e-14);
+        assert!((&v_t * v_t.transpose() - DMatrix::identity(3, 3)).amax() < 1e-14);
+        let zeros = svd.singular_values.iter().filter(|&&s| s < 1e-14).count();
+        assert_eq!(zeros, 2, "{}", svd.singular_values);
     }
 }

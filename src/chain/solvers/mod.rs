@@ -31,7 +31,7 @@ use std::str::FromStr;
 
 use nalgebra::{DVector, Rotation3, Vector3};
 
-use crate::chain::fk::{Pose, pose_of};
+use crate::chain::fk::{Pose, pose_from_rotations};
 use crate::chain::jacobian::JacobianKind;
 use crate::chain::model::{Chain, Configuration, JointKind};
 use crate::error::{Error, Result};
@@ -387,6 +387,8 @@ impl Residual {
 /// A configuration a step leads to, with what the state needs of it (computed once).
 pub(crate) struct Candidate {
     pub config: Configuration,
+    /// R_i = exp(hat(omega_i)) of `config` (up to rounding).
+    pub rotations: Vec<Rotation3<f64>>,
     pub pose: Pose,
     pub residual: Residual,
     /// The tangent norm of the step from the current configuration.
@@ -397,12 +399,24 @@ impl Candidate {
     /// The candidate `config`, reached from the state's configuration by a step whose tangent norm is
     /// `step_length` if known (it is ||dx|| for a manifold step), else measured.
     pub(crate) fn new(state: &SolverState<'_>, config: Configuration, step_length: Option<f64>) -> Candidate {
-        let pose = pose_of(&config);
+        let rotations = config.local_rotations();
+        Candidate::with_rotations(state, config, rotations, step_length)
+    }
+
+    /// [`Candidate::new`] when the local rotations of `config` are known already.
+    pub(crate) fn with_rotations(
+        state: &SolverState<'_>,
+        config: Configuration,
+        rotations: Vec<Rotation3<f64>>,
+        step_length: Option<f64>,
+    ) -> Candidate {
+        let pose = pose_from_rotations(&config, &rotations);
         let residual = Residual::of(&state.target, &pose, state.options.orientation_weight);
         let step_length =
             step_length.unwrap_or_else(|| state.chain.tangent_difference(&state.config, &config).norm());
         Candidate {
             config,
+            rotations,
             pose,
             residual,
             step_length,
@@ -426,6 +440,8 @@ pub struct SolverState<'a> {
     kind: SolverKind,
     options: SolverOptions,
     config: Configuration,
+    /// R_i = exp(hat(omega_i)) of `config`, kept to spare an exp per joint and step.
+    rotations: Vec<Rotation3<f64>>,
     pose: Pose,
     residual: Residual,
     damping: f64,
@@ -468,7 +484,8 @@ impl<'a> SolverState<'a> {
             }
             None => chain.rest_configuration(),
         };
-        let pose = pose_of(&config);
+        let rotations = config.local_rotations();
+        let pose = pose_from_rotations(&config, &rotations);
         let residual = Residual::of(target, &pose, options.orientation_weight);
         let reach = if target.orientation.is_none() {
             chain.reach(&config)
@@ -481,6 +498,7 @@ impl<'a> SolverState<'a> {
             kind,
             options: options.clone(),
             config,
+            rotations,
             pose,
             residual,
             damping: options.initial_damping,
@@ -550,6 +568,7 @@ impl<'a> SolverState<'a> {
         self.iterations += 1;
         self.pose = next.pose;
         self.config = next.config;
+        self.rotations = next.rotations;
         self.residual = next.residual;
         self.record(
             next.step_length,
