@@ -77,7 +77,7 @@ fn manifold_jacobian_matches_differences_of_the_retraction() {
             let mut step = DVector::zeros(n);
             step[k] = h;
             let tip = |s: &DVector<f64>| {
-                let moved = chain.retract(&config, s, Parameterisation::Manifold);
+                let moved = chain.retract(&config, s, Parameterisation::Manifold).unwrap();
                 chain.forward_kinematics(&moved).unwrap().end_effector()
             };
             let numeric = (tip(&step) - tip(&-step.clone())) / (2.0 * h);
@@ -154,4 +154,23 @@ fn exact_jacobian_is_manifold_jacobian_times_right_jacobian() {
     let by_hand = (w1 * Vector3::z()).cross(&bone);
     assert!(by_hand.norm() > 0.5);
     assert!((manifold.fixed_view::<3, 1>(0, 5) - by_hand).norm() < 1e-14);
+}
+
+#[test]
+fn parameter_vectors_of_the_wrong_size_are_rejected() {
+    let chain = Chain::new(&[1.0, 0.8]).unwrap();
+    let rest = chain.rest_configuration();
+    let x = chain.parameters(&rest);
+    assert_eq!(x.len(), 6);
+    assert_eq!(chain.with_parameters(&rest, &x).unwrap(), rest);
+    for bad in [DVector::zeros(5), DVector::from_element(6, f64::NAN)] {
+        assert!(matches!(
+            chain.with_parameters(&rest, &bad),
+            Err(so3anim::Error::Input(_))
+        ));
+        assert!(matches!(
+            chain.retract(&rest, &bad, Parameterisation::AngleAxis),
+            Err(so3anim::Error::Input(_))
+        ));
+    }
 }

@@ -155,7 +155,7 @@ impl Chain {
         let end_t = pose.end_orientation().transpose();
         let mut jac = DMatrix::zeros(rows, x.len());
         let evaluate = |xk: &nalgebra::DVector<f64>| {
-            let p = pose_of(&self.with_parameters(config, xk));
+            let p = pose_of(&self.with_parameters_unchecked(config, xk));
             (p.end_effector(), log(&(end_t * p.end_orientation())))
         };
         for k in 0..x.len() {

@@ -10,7 +10,7 @@
 //! | [`fk`] | forward kinematics ([`Pose`]: every joint's world frame) and geodesic interpolation between configurations |
 //! | [`jacobian`] | the Jacobian of the end effector: the lecture's, the exact one, central differences, on the manifold |
 //! | [`solvers`] | Newton, Jacobian transpose, damped least squares, CCD, FABRIK, with a trace of every iteration |
-//! | [`file`] | chains from TOML files |
+//! | [`file`](mod@file) | chains from TOML files ([`file::parse_chain_toml`], [`file::read_chain_file`]) |
 
 pub mod file;
 pub mod fk;

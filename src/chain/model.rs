@@ -245,7 +245,8 @@ impl Chain {
     }
 
     /// The free parameters x of `config` in the documented order (angle-axis components for ball
-    /// joints, theta = axis . omega for hinges, then lengths, then T_0).
+    /// joints, theta = axis . omega for hinges, then lengths, then T_0). Entries a configuration that
+    /// does not fit the chain ([`Chain::check_configuration`]) lacks are left 0.
     pub fn parameters(&self, config: &Configuration) -> DVector<f64> {
         let mut x = DVector::zeros(self.parameter_count());
         let mut k = 0;
@@ -262,7 +263,7 @@ impl Chain {
             }
         }
         if self.extensible_bones {
-            for &l in &config.bone_lengths {
+            for &l in config.bone_lengths.iter().take(self.bone_count()) {
                 x[k] = l;
                 k += 1;
             }
@@ -274,8 +275,30 @@ impl Chain {
     }
 
     /// The configuration with free parameters `x` (the inverse of [`Chain::parameters`]); the fixed
-    /// values are taken from `fixed`. `x` must have [`Chain::parameter_count`] entries.
-    pub fn with_parameters(&self, fixed: &Configuration, x: &DVector<f64>) -> Configuration {
+    /// values are taken from `fixed`. Fails if `x` does not have [`Chain::parameter_count`] entries or
+    /// `fixed` does not fit the chain.
+    pub fn with_parameters(&self, fixed: &Configuration, x: &DVector<f64>) -> Result<Configuration> {
+        self.check_configuration(fixed)?;
+        self.check_parameter_vector(x, "parameter vector")?;
+        Ok(self.with_parameters_unchecked(fixed, x))
+    }
+
+    fn check_parameter_vector(&self, x: &DVector<f64>, what: &str) -> Result<()> {
+        if x.len() != self.parameter_count() {
+            return Err(Error::input(format!(
+                "{what} has {} entries, the chain has {} free parameters",
+                x.len(),
+                self.parameter_count()
+            )));
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return Err(Error::input(format!("{what} has a non-finite entry")));
+        }
+        Ok(())
+    }
+
+    /// [`Chain::with_parameters`] without the checks.
+    pub(crate) fn with_parameters_unchecked(&self, fixed: &Configuration, x: &DVector<f64>) -> Configuration {
         let mut config = fixed.clone();
         let mut k = 0;
         for (w, kind) in config.joint_rotations.iter_mut().zip(&self.joints) {
@@ -306,14 +329,18 @@ impl Chain {
     /// or R_i exp(hat(delta_i)) on the manifold; either way omega is kept with |omega| <= pi by
     /// re-taking log, which leaves the rotation unchanged); hinges add d theta; lengths and T_0
     /// add. Extensible lengths are projected to stay >= 1e-9 (a bone cannot pass through zero).
+    /// Fails if `dx` does not have [`Chain::parameter_count`] finite entries or `config` does not fit.
     pub fn retract(
         &self,
         config: &Configuration,
         dx: &DVector<f64>,
         parameterisation: Parameterisation,
-    ) -> Configuration {
-        self.retract_with_rotations(config, &config.local_rotations(), dx, parameterisation)
-            .0
+    ) -> Result<Configuration> {
+        self.check_configuration(config)?;
+        self.check_parameter_vector(dx, "step")?;
+        Ok(self
+            .retract_with_rotations(config, &config.local_rotations(), dx, parameterisation)
+            .0)
     }
 
     /// [`Chain::retract`] given the local rotations R_i = exp(hat(omega_i)) of `config`, returning the

@@ -33,7 +33,7 @@ use nalgebra::{DVector, Rotation3, Vector3};
 
 use crate::chain::fk::{Pose, pose_from_rotations};
 use crate::chain::jacobian::JacobianKind;
-use crate::chain::model::{Chain, Configuration, JointKind};
+use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
 use crate::error::{Error, Result};
 use crate::so3::maps::log;
 
@@ -158,7 +158,8 @@ pub struct SolverOptions {
     pub rotation_tolerance: f64,
     /// The most iterations (steps) before the outcome is [`Outcome::IterationCap`].
     pub max_iterations: usize,
-    /// The start configuration; the chain's rest pose if `None`.
+    /// The start configuration; the chain's rest pose if `None`. Its base position and bone lengths
+    /// stay as given unless the chain frees them.
     pub start: Option<Configuration>,
     /// The Jacobian the Jacobian solvers use; [`JacobianKind::Manifold`] by default.
     pub jacobian: JacobianKind,
@@ -655,7 +656,8 @@ impl<'a> SolverState<'a> {
             }
         }
         self.chain
-            .retract(&self.config, &dx, crate::chain::model::Parameterisation::Manifold)
+            .retract_with_rotations(&self.config, &self.rotations, &dx, Parameterisation::Manifold)
+            .0
     }
 
     fn record(&mut self, step_length: f64, sigma: Option<f64>, damping: Option<f64>, kicked: bool) {
