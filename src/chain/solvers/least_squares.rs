@@ -59,18 +59,19 @@ fn residual_jacobian(state: &SolverState<'_>) -> DMatrix<f64> {
 /// Both steps are backward stable ("twice is enough" for Gram-Schmidt), so this is as accurate as a
 /// direct SVD of J and several times cheaper: only a fixed-size 3 x 3 matrix is diagonalised. Other
 /// shapes use the direct SVD.
-fn jacobian_svd(jac: DMatrix<f64>) -> SVD<f64, Dyn, Dyn> {
+fn jacobian_svd(jac: &DMatrix<f64>) -> SVD<f64, Dyn, Dyn> {
     let (rows, cols) = jac.shape();
     if rows != 3 || cols < 3 {
-        return jac.svd_unordered(true, true);
+        return jac.clone().svd_unordered(true, true);
     }
-    let (l, q) = lq_of_rows(&jac);
+    let (l, q) = lq_of_rows(jac);
     let small = l.svd_unordered(true, true);
     let (Some(u_l), Some(v_t_l)) = (small.u, small.v_t) else {
-        return jac.svd_unordered(true, true);
+        return jac.clone().svd_unordered(true, true);
     };
     let u = DMatrix::from_iterator(3, 3, u_l.iter().copied());
-    let v_t = (q * DMatrix::from_iterator(3, 3, v_t_l.transpose().iter().copied())).transpose();
+    // V^T = (Q V_L)^T = V_L^T Q^T, row i: sum_k (V_L^T)_ik q_k.
+    let v_t = DMatrix::from_fn(3, cols, |i, j| (0..3).map(|k| v_t_l[(i, k)] * q[(j, k)]).sum());
     SVD {
         u: Some(u),
         v_t: Some(v_t),
@@ -181,7 +182,7 @@ fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
 /// which keeps its quadratic convergence.
 pub(super) fn newton_step(state: &mut SolverState<'_>) -> Proposal {
     let jac = residual_jacobian(state);
-    let svd = jacobian_svd(jac.clone());
+    let svd = jacobian_svd(&jac);
     let (sigma_min, sigma_max) = extreme_singular_values(&svd.singular_values);
     let cutoff = state.options.singular_value_cutoff * sigma_max;
     let e = &state.residual.vector;
@@ -253,7 +254,7 @@ fn transpose_direction(jac: &DMatrix<f64>, e: &DVector<f64>, step: TransposeStep
 /// ||e - beta J J^T e||). No line search: this is the lecture's cheap approximation of J^+.
 pub(super) fn transpose_step(state: &mut SolverState<'_>) -> Proposal {
     let jac = residual_jacobian(state);
-    let (sigma_min, _) = extreme_singular_values(&jacobian_svd(jac.clone()).singular_values);
+    let (sigma_min, _) = extreme_singular_values(&jacobian_svd(&jac).singular_values);
     let dx = transpose_direction(&jac, &state.residual.vector, state.options.transpose_step);
     Proposal {
         next: (dx.norm() >= NO_STEP).then(|| trial(state, &dx)),
@@ -266,7 +267,7 @@ pub(super) fn transpose_step(state: &mut SolverState<'_>) -> Proposal {
 /// A trial that lowers ||e|| is accepted and lambda divided by 3 (down to 1e-12); otherwise lambda is
 /// multiplied by 4 and the trial repeated, up to lambda = 1e6.
 pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
-    let svd = jacobian_svd(residual_jacobian(state));
+    let svd = jacobian_svd(&residual_jacobian(state));
     let (sigma_min, _) = extreme_singular_values(&svd.singular_values);
     let current = state.residual.norm();
     let mut lambda = state.damping;
@@ -305,7 +306,7 @@ mod tests {
         let mut jac = DMatrix::from_fn(3, 9, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
         let row = jac.row(0) * 2.0 + jac.row(1) * 1e-9;
         jac.set_row(2, &row);
-        let svd = jacobian_svd(jac.clone());
+        let svd = jacobian_svd(&jac);
         let (u, v_t) = (svd.u.clone().unwrap(), svd.v_t.clone().unwrap());
         let rebuilt = &u * DMatrix::from_diagonal(&svd.singular_values) * &v_t;
         assert!((rebuilt - &jac).amax() < 1e-14);
@@ -334,7 +335,7 @@ mod singular_tests {
         jac.row_mut(0).fill(0.0);
         let copy = jac.row(1).into_owned();
         jac.set_row(2, &copy);
-        let svd = jacobian_svd(jac.clone());
+        let svd = jacobian_svd(&jac);
         let (u, v_t) = (svd.u.clone().unwrap(), svd.v_t.clone().unwrap());
         assert!((&u * DMatrix::from_diagonal(&svd.singular_values) * &v_t - &jac).amax() < 1e-14);
         assert!((&v_t * v_t.transpose() - DMatrix::identity(3, 3)).amax() < 1e-14);
