@@ -192,3 +192,138 @@ fn interpolation_between_far_rotations_takes_the_short_way() {
         mid.end_effector()
     );
 }
+
+/// (joint angles about x, y, z of each of the three ball joints, end effector position) from
+/// ikpy 4.2.1's forward kinematics of the peer chain, an independent implementation; made by this
+/// script (run with the python of shared/peers/setup.sh):
+///
+/// ```text
+/// # Reference end-effector positions from ikpy's forward kinematics (an independent implementation):
+/// # the peer's chain (bones 1.0, 0.8, 0.6, each ball joint as revolute links about x, y, z), at
+/// # joint angles drawn with numpy seed 5. Prints Rust array literals for tests/chain_fk.rs.
+/// import numpy as np
+/// from ikpy.chain import Chain
+/// from ikpy.link import OriginLink, URDFLink
+/// lengths = [1.0, 0.8, 0.6]
+/// links = [OriginLink()]
+/// for b, L in enumerate(lengths):
+///     for k, ax in enumerate(([1, 0, 0], [0, 1, 0], [0, 0, 1])):
+///         off = [lengths[b - 1], 0, 0] if (k == 0 and b > 0) else [0, 0, 0]
+///         links.append(URDFLink(name=f"j{b}{k}", origin_translation=off, origin_orientation=[0, 0, 0], rotation=ax))
+/// links.append(URDFLink(name="tip", origin_translation=[lengths[-1], 0, 0], origin_orientation=[0, 0, 0], rotation=None, joint_type="fixed"))
+/// chain = Chain(links, active_links_mask=[False] + [True] * 9 + [False])
+/// rng = np.random.default_rng(5)
+/// for _ in range(6):
+///     q = rng.uniform(-2.0, 2.0, 9)
+///     tip = chain.forward_kinematics([0.0] + list(q) + [0.0])[:3, 3]
+///     print("    ([" + ", ".join(repr(float(v)) for v in q) + "], [" + ", ".join(repr(float(v)) for v in tip) + "]),")
+/// ```
+const IKPY_REFERENCE: [([f64; 9], [f64; 3]); 6] = [
+    (
+        [
+            1.2200116949815207,
+            1.231763158945975,
+            0.061302244168568,
+            -0.8567944796474336,
+            -1.7842771904733743,
+            -0.4665244768579271,
+            -0.3661071783200054,
+            -1.8188992243902193,
+            -1.8049691570913278,
+        ],
+        [1.1994186607903128, 0.36140152999975916, -0.34756032276160165],
+    ),
+    (
+        [
+            1.9967044602602857,
+            0.6094764463519509,
+            -1.0619591933207042,
+            -0.2602097910994319,
+            1.8967447730370215,
+            1.5907104324341952,
+            1.3769241504349639,
+            -0.43038134266088734,
+            -0.027907925073029638,
+        ],
+        [0.9557368147333246, 1.3248174379542719, 0.34874626779255397],
+    ),
+    (
+        [
+            0.7067574073242642,
+            -1.7567891481677758,
+            0.22238446768289366,
+            -0.9141935818795939,
+            1.5186046933396886,
+            -1.743142250751236,
+            0.7167261320854599,
+            1.4803540093100134,
+            -1.0907258993563675,
+        ],
+        [-0.8856910132797383, -0.28303073541961865, 0.15587541183101988],
+    ),
+    (
+        [
+            1.581792957656504,
+            1.48878187209734,
+            -1.925931129319157,
+            0.8299822693487093,
+            -1.9952012656526854,
+            0.013455862214657888,
+            -0.25333179129738914,
+            -1.1869886555417408,
+            -0.7002294216975757,
+        ],
+        [0.2141516686671809, -0.6989607943209081, 0.1000073387234468],
+    ),
+    (
+        [
+            1.2248613241081743,
+            -0.7341916503820394,
+            -1.4038456658657767,
+            0.7940479612732432,
+            -0.20582359695849517,
+            1.195757963852536,
+            -1.0579341707753143,
+            -0.7208613827268548,
+            1.1995181042198135,
+        ],
+        [0.5767540700289089, -1.3654534070356243, -0.44499639857939766],
+    ),
+    (
+        [
+            0.028272555693565238,
+            0.025540005686283784,
+            -1.055223486416546,
+            -1.941854878544747,
+            1.7328956009017347,
+            -1.65669683565268,
+            1.37970720589444,
+            -0.5284770443539331,
+            1.8040919247831977,
+        ],
+        [0.8229757027598342, -1.3253165908481004, 0.6638386711895151],
+    ),
+];
+
+#[test]
+fn matches_ikpy_forward_kinematics_of_the_peer_chain() {
+    // Each ikpy ball joint is three revolute links about x, y, z: R = Rx(a) Ry(b) Rz(c), which is
+    // the angle-axis rotation log(Rx(a) Ry(b) Rz(c)) here.
+    let chain = arm();
+    for (angles, tip) in IKPY_REFERENCE {
+        let mut config = chain.rest_configuration();
+        for (b, w) in config.joint_rotations.iter_mut().enumerate() {
+            let [a, bb, c] = [angles[3 * b], angles[3 * b + 1], angles[3 * b + 2]];
+            let r = exp(&Vector3::new(a, 0.0, 0.0))
+                * exp(&Vector3::new(0.0, bb, 0.0))
+                * exp(&Vector3::new(0.0, 0.0, c));
+            *w = so3anim::so3::log(&r);
+        }
+        let pose = chain.forward_kinematics(&config).unwrap();
+        assert!(
+            close(&pose.end_effector(), &Vector3::from(tip), 1e-12),
+            "{} vs {tip:?}",
+            pose.end_effector()
+        );
+    }
+}
