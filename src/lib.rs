@@ -16,9 +16,9 @@
 //! | [`draw`]   | frame state -> [`draw::DrawList`] (plain data: meshes, tubes, labels, plots); no GPU |
 //! | [`render`] | headless wgpu device, pipelines, offscreen targets, readback: the only GPU code |
 //! | [`output`] | PNG writing, manifest, contact sheet, image comparison |
+//! | [`cli`]    | command-line arguments -> validated jobs (plain data) |
 //! | [`app`]    | runs a validated job: scene -> draw -> render -> output |
-//! | [`cli`]    | command-line arguments -> validated jobs |
-//! | [`bench`](mod@bench)  | benchmarks behind `so3anim bench` |
+//! | [`bench`](mod@bench) | benchmarks behind `so3anim bench`: the app's pipelines, timed |
 //!
 //! Conventions: right-handed frames, axis colours x red, y green, z blue; Euler angles are
 //! R = Rx(alpha) Ry(beta) Rz(gamma) (intrinsic X-Y-Z); angle-axis vectors in radians;
