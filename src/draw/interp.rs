@@ -9,7 +9,7 @@ use super::plot::{Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Shape, Tube, Weight};
+use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
@@ -238,7 +238,7 @@ fn method_panel(
                 .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
         }
     }
-    for axis in 0..3 {
+    for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
         let points: Vec<Point3<f32>> = scene
             .trail(m, axis, frame.lambda)
             .iter()
@@ -247,17 +247,16 @@ fn method_panel(
         scene3d.tubes.push(Tube {
             points,
             radius: 0.014,
-            color: lighten(AXIS_COLORS[axis], 0.15),
+            color: lighten(axis_color, 0.15),
         });
         let tip = Point3::from(r.column(axis).into_owned());
-        scene3d.meshes.push(sphere(tip, 0.035, AXIS_COLORS[axis]));
+        scene3d.meshes.push(sphere(tip, 0.035, axis_color));
     }
     scene3d
         .meshes
         .extend(oriented_body(origin, &r, 0.62, style::BODY));
     scene3d.meshes.extend(triad(origin, &r, 1.0, 0.024, 1.0));
     scene3d.meshes.push(sphere(origin, 0.05, style::INK));
-    debug_assert!(scene3d.meshes.iter().all(|mi| mi.shape != Shape::Bone));
     list.scenes.push(scene3d);
 
     let mut lines = vec![format!(

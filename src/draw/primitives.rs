@@ -16,7 +16,7 @@ fn z_onto(d: &Vector3<f32>) -> Rotation3<f32> {
 pub fn along(from: Point3<f32>, to: Point3<f32>, radius: f32) -> Option<Matrix4<f32>> {
     let d = to - from;
     let len = d.norm();
-    if !(len > 1e-9) {
+    if len.is_nan() || len <= 1e-9 {
         return None;
     }
     let rot = z_onto(&d);
@@ -37,7 +37,7 @@ pub fn along_with_side(
 ) -> Option<Matrix4<f32>> {
     let d = to - from;
     let len = d.norm();
-    if !(len > 1e-9) {
+    if len.is_nan() || len <= 1e-9 {
         return None;
     }
     let z = d / len;
@@ -80,7 +80,7 @@ pub fn cylinder(from: Point3<f32>, to: Point3<f32>, radius: f32, color: Color) -
 pub fn arrow(from: Point3<f32>, to: Point3<f32>, radius: f32, color: Color) -> Vec<MeshInstance> {
     let d = to - from;
     let len = d.norm();
-    if !(len > 1e-9) {
+    if len.is_nan() || len <= 1e-9 {
         return Vec::new();
     }
     let head_len = (5.0 * radius).min(0.4 * len);
