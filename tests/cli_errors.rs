@@ -162,3 +162,33 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
     assert!(stderr.contains("--out"), "{stderr}");
     let _ = std::fs::remove_file(&file);
 }
+
+#[test]
+fn an_adapter_that_does_not_exist_is_an_environment_error_naming_what_to_install() {
+    let dir = scratch("adapter");
+    let d = dir.to_string_lossy().to_string();
+    let out = so3anim(&[
+        "interp",
+        "--from",
+        "euler:0,0,0",
+        "--to",
+        "euler:0,0,90",
+        "--frames",
+        "2",
+        "--size",
+        "640x360",
+        "--adapter",
+        "no-such-gpu-anywhere",
+        "--out",
+        &d,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("no-such-gpu-anywhere"), "{stderr}");
+    assert!(
+        stderr.contains("mesa-vulkan-drivers"),
+        "the message should say what to install: {stderr}"
+    );
+    assert!(!dir.join("frame_0000.png").exists() && !dir.join("manifest.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
