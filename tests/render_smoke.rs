@@ -35,22 +35,34 @@ fn panel(viewport: Rect, l: f32, index: usize) -> Scene3d {
     s.background = Some([0.97, 0.97, 0.98, 1.0]);
     let r = rotation(l, index);
     s.meshes.extend(triad(Point3::origin(), &r, 1.0, 0.025, 1.0));
-    s.meshes.extend(triad(Point3::origin(), &rotation(0.0, index), 1.0, 0.018, 0.3));
-    s.meshes.extend(triad(Point3::origin(), &rotation(1.0, index), 1.0, 0.018, 0.3));
+    s.meshes
+        .extend(triad(Point3::origin(), &rotation(0.0, index), 1.0, 0.018, 0.3));
+    s.meshes
+        .extend(triad(Point3::origin(), &rotation(1.0, index), 1.0, 0.018, 0.3));
     // The body: a box, a bone along its x axis and a fin, all turned by r.
     let body = |m: nalgebra::Matrix4<f32>, shape: Shape, color: [f32; 4]| {
         let mut rot4 = nalgebra::Matrix4::identity();
         rot4.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-        MeshInstance { shape, transform: rot4 * m, color }
+        MeshInstance {
+            shape,
+            transform: rot4 * m,
+            color,
+        }
     };
     let scale = |x: f32, y: f32, z: f32| nalgebra::Matrix4::new_nonuniform_scaling(&Vector3::new(x, y, z));
-    s.meshes.push(body(scale(0.35, 0.2, 0.1), Shape::Cube, [0.93, 0.68, 0.25, 1.0]));
+    s.meshes
+        .push(body(scale(0.35, 0.2, 0.1), Shape::Cube, [0.93, 0.68, 0.25, 1.0]));
     s.meshes.push(body(
-        nalgebra::Matrix4::new_rotation(Vector3::new(0.0, std::f32::consts::FRAC_PI_2, 0.0)) * scale(0.12, 0.12, 0.6),
+        nalgebra::Matrix4::new_rotation(Vector3::new(0.0, std::f32::consts::FRAC_PI_2, 0.0))
+            * scale(0.12, 0.12, 0.6),
         Shape::Bone,
         [0.55, 0.35, 0.75, 1.0],
     ));
-    s.meshes.push(body(nalgebra::Matrix4::new_translation(&Vector3::new(0.0, 0.0, 0.1)) * scale(0.08, 0.08, 0.3), Shape::Cone, [0.3, 0.6, 0.6, 1.0]));
+    s.meshes.push(body(
+        nalgebra::Matrix4::new_translation(&Vector3::new(0.0, 0.0, 0.1)) * scale(0.08, 0.08, 0.3),
+        Shape::Cone,
+        [0.3, 0.6, 0.6, 1.0],
+    ));
     // Tip markers and joints: enough spheres and cylinders for ~60 instances.
     for k in 0..24 {
         let t = k as f32 / 23.0;
@@ -59,11 +71,23 @@ fn panel(viewport: Rect, l: f32, index: usize) -> Scene3d {
     }
     for k in 0..6 {
         let a = Point3::new(-1.3 + 0.5 * k as f32, -1.3, -1.0);
-        s.meshes.extend(cylinder(a, a + Vector3::new(0.0, 0.0, 0.2), 0.02, [0.4, 0.4, 0.4, 1.0]));
+        s.meshes.extend(cylinder(
+            a,
+            a + Vector3::new(0.0, 0.0, 0.2),
+            0.02,
+            [0.4, 0.4, 0.4, 1.0],
+        ));
     }
-    s.meshes.extend(arrow(Point3::new(0.0, 0.0, -1.2), Point3::new(0.0, 0.0, -0.6), 0.02, [0.2, 0.2, 0.2, 1.0]));
-    s.meshes.push(sphere(Point3::origin(), 1.0, [0.55, 0.65, 0.85, 0.12]));
-    s.tubes.extend(wire_sphere(1.0, 5, 6, 0.004, [0.45, 0.5, 0.6, 0.45]));
+    s.meshes.extend(arrow(
+        Point3::new(0.0, 0.0, -1.2),
+        Point3::new(0.0, 0.0, -0.6),
+        0.02,
+        [0.2, 0.2, 0.2, 1.0],
+    ));
+    s.meshes
+        .push(sphere(Point3::origin(), 1.0, [0.55, 0.65, 0.85, 0.12]));
+    s.tubes
+        .extend(wire_sphere(1.0, 5, 6, 0.004, [0.45, 0.5, 0.6, 0.45]));
     for axis in 0..3 {
         let steps = 100;
         let upto = ((steps as f32) * l).max(1.0) as usize;
@@ -72,7 +96,11 @@ fn panel(viewport: Rect, l: f32, index: usize) -> Scene3d {
             .collect();
         let mut color = so3anim::draw::AXIS_COLORS[axis];
         color[3] = 1.0;
-        s.tubes.push(Tube { points, radius: 0.012, color });
+        s.tubes.push(Tube {
+            points,
+            radius: 0.012,
+            color,
+        });
     }
     s
 }
@@ -87,8 +115,19 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
     let ph = 0.58 * h;
     let sz = h / 720.0;
     for (i, name) in names.iter().enumerate() {
-        list.scenes.push(panel(Rect::new(i as f32 * pw + 2.0, 30.0 * sz, pw - 4.0, ph), l, i));
-        list.overlay.text(*name, [i as f32 * pw + pw / 2.0, 6.0 * sz], Anchor::TopCenter, 18.0 * sz, Weight::Bold, [0.1, 0.1, 0.12, 1.0]);
+        list.scenes.push(panel(
+            Rect::new(i as f32 * pw + 2.0, 30.0 * sz, pw - 4.0, ph),
+            l,
+            i,
+        ));
+        list.overlay.text(
+            *name,
+            [i as f32 * pw + pw / 2.0, 6.0 * sz],
+            Anchor::TopCenter,
+            18.0 * sz,
+            Weight::Bold,
+            [0.1, 0.1, 0.12, 1.0],
+        );
         list.overlay.text(
             format!("θ = {:.1}°", 126.0 * l),
             [i as f32 * pw + pw / 2.0, 30.0 * sz + ph - 4.0],
@@ -99,37 +138,92 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
         );
     }
     // The plot panel: frame, axes, ticks, curves, legend, cursor.
-    let (x0, y0, x1, y1) = (70.0 * sz, 30.0 * sz + ph + 30.0 * sz, w - 30.0 * sz, h - 40.0 * sz);
-    list.overlay.rects.push((Rect::new(x0, y0, x1 - x0, y1 - y0), [0.96, 0.96, 0.97, 1.0]));
-    list.overlay.line(vec![[x0, y0], [x0, y1], [x1, y1]], 1.5, [0.15, 0.15, 0.15, 1.0]);
+    let (x0, y0, x1, y1) = (
+        70.0 * sz,
+        30.0 * sz + ph + 30.0 * sz,
+        w - 30.0 * sz,
+        h - 40.0 * sz,
+    );
+    list.overlay
+        .rects
+        .push((Rect::new(x0, y0, x1 - x0, y1 - y0), [0.96, 0.96, 0.97, 1.0]));
+    list.overlay
+        .line(vec![[x0, y0], [x0, y1], [x1, y1]], 1.5, [0.15, 0.15, 0.15, 1.0]);
     for k in 0..=10 {
         let x = x0 + (x1 - x0) * k as f32 / 10.0;
-        list.overlay.line(vec![[x, y1], [x, y1 + 5.0]], 1.0, [0.15, 0.15, 0.15, 1.0]);
-        list.overlay.text(format!("{:.1}", k as f32 / 10.0), [x, y1 + 7.0], Anchor::TopCenter, 12.0 * sz, Weight::Regular, [0.2, 0.2, 0.2, 1.0]);
+        list.overlay
+            .line(vec![[x, y1], [x, y1 + 5.0]], 1.0, [0.15, 0.15, 0.15, 1.0]);
+        list.overlay.text(
+            format!("{:.1}", k as f32 / 10.0),
+            [x, y1 + 7.0],
+            Anchor::TopCenter,
+            12.0 * sz,
+            Weight::Regular,
+            [0.2, 0.2, 0.2, 1.0],
+        );
     }
     for k in 0..=4 {
         let y = y1 - (y1 - y0) * k as f32 / 4.0;
-        list.overlay.line(vec![[x0 - 5.0, y], [x0, y]], 1.0, [0.15, 0.15, 0.15, 1.0]);
-        list.overlay.text(format!("{:.1}", 0.5 * k as f32), [x0 - 8.0, y], Anchor::CenterRight, 12.0 * sz, Weight::Regular, [0.2, 0.2, 0.2, 1.0]);
+        list.overlay
+            .line(vec![[x0 - 5.0, y], [x0, y]], 1.0, [0.15, 0.15, 0.15, 1.0]);
+        list.overlay.text(
+            format!("{:.1}", 0.5 * k as f32),
+            [x0 - 8.0, y],
+            Anchor::CenterRight,
+            12.0 * sz,
+            Weight::Regular,
+            [0.2, 0.2, 0.2, 1.0],
+        );
     }
-    let colors = [[0.12, 0.47, 0.71, 1.0], [0.85, 0.37, 0.01, 1.0], [0.17, 0.63, 0.17, 1.0], [0.84, 0.15, 0.16, 1.0], [0.58, 0.4, 0.74, 1.0]];
+    let colors = [
+        [0.12, 0.47, 0.71, 1.0],
+        [0.85, 0.37, 0.01, 1.0],
+        [0.17, 0.63, 0.17, 1.0],
+        [0.84, 0.15, 0.16, 1.0],
+        [0.58, 0.4, 0.74, 1.0],
+    ];
     for (m, c) in colors.iter().enumerate() {
         let curve: Vec<[f32; 2]> = (0..=200)
             .map(|k| {
                 let t = k as f32 / 200.0;
-                let v = 0.5 + 0.35 * (m as f32 * 0.3) * (std::f32::consts::PI * t * (1.0 + m as f32)).sin() + 0.08 * m as f32;
+                let v = 0.5
+                    + 0.35 * (m as f32 * 0.3) * (std::f32::consts::PI * t * (1.0 + m as f32)).sin()
+                    + 0.08 * m as f32;
                 [x0 + (x1 - x0) * t, y1 - (y1 - y0) * v.clamp(0.0, 1.0)]
             })
             .collect();
         list.overlay.line(curve, 2.0, *c);
         let ly = y0 + 10.0 + 16.0 * m as f32 * sz;
-        list.overlay.line(vec![[x1 - 150.0 * sz, ly], [x1 - 125.0 * sz, ly]], 3.0, *c);
-        list.overlay.text(names[m], [x1 - 118.0 * sz, ly], Anchor::CenterLeft, 12.0 * sz, Weight::Regular, [0.1, 0.1, 0.1, 1.0]);
+        list.overlay
+            .line(vec![[x1 - 150.0 * sz, ly], [x1 - 125.0 * sz, ly]], 3.0, *c);
+        list.overlay.text(
+            names[m],
+            [x1 - 118.0 * sz, ly],
+            Anchor::CenterLeft,
+            12.0 * sz,
+            Weight::Regular,
+            [0.1, 0.1, 0.1, 1.0],
+        );
     }
     let cx = x0 + (x1 - x0) * l;
-    list.overlay.line(vec![[cx, y0], [cx, y1]], 1.5, [0.1, 0.1, 0.1, 0.6]);
-    list.overlay.text("λ", [x1, y1 + 22.0 * sz], Anchor::TopRight, 14.0 * sz, Weight::Bold, [0.1, 0.1, 0.1, 1.0]);
-    list.overlay.text("angular speed ‖ω‖ (rad per unit λ)", [x0, y0 - 4.0], Anchor::BottomLeft, 13.0 * sz, Weight::Regular, [0.1, 0.1, 0.1, 1.0]);
+    list.overlay
+        .line(vec![[cx, y0], [cx, y1]], 1.5, [0.1, 0.1, 0.1, 0.6]);
+    list.overlay.text(
+        "λ",
+        [x1, y1 + 22.0 * sz],
+        Anchor::TopRight,
+        14.0 * sz,
+        Weight::Bold,
+        [0.1, 0.1, 0.1, 1.0],
+    );
+    list.overlay.text(
+        "angular speed ‖ω‖ (rad per unit λ)",
+        [x0, y0 - 4.0],
+        Anchor::BottomLeft,
+        13.0 * sz,
+        Weight::Regular,
+        [0.1, 0.1, 0.1, 1.0],
+    );
     list
 }
 
@@ -146,8 +240,15 @@ fn a_small_frame_is_drawn_deterministically_and_follows_its_input() {
     assert_eq!(a.dimensions(), (w, h));
     // Not blank: many colours, and the scene background, the axis colours and dark text appear.
     let distinct: std::collections::HashSet<[u8; 4]> = a.pixels().map(|p| p.0).collect();
-    assert!(distinct.len() > 200, "only {} colours: the frame looks blank", distinct.len());
-    let reddish = a.pixels().filter(|p| p[0] > 150 && p[1] < 90 && p[2] < 90).count();
+    assert!(
+        distinct.len() > 200,
+        "only {} colours: the frame looks blank",
+        distinct.len()
+    );
+    let reddish = a
+        .pixels()
+        .filter(|p| p[0] > 150 && p[1] < 90 && p[2] < 90)
+        .count();
     let dark = a.pixels().filter(|p| p[0] < 60 && p[1] < 60 && p[2] < 60).count();
     assert!(reddish > 50 && dark > 50, "red {reddish}, dark {dark}");
     assert!(a.pixels().all(|p| p[3] == 255), "the frame must be opaque");
@@ -165,19 +266,33 @@ fn a_small_frame_is_drawn_deterministically_and_follows_its_input() {
 fn sequences_match_single_renders_and_arrive_in_order() {
     let mut r = renderer();
     let (w, h) = (200, 120);
-    let singles: Vec<_> = (0..5).map(|k| r.render(&interp_frame(k as f32 / 4.0, w, h)).unwrap()).collect();
+    let singles: Vec<_> = (0..5)
+        .map(|k| r.render(&interp_frame(k as f32 / 4.0, w, h)).unwrap())
+        .collect();
     let mut got = Vec::new();
-    r.render_sequence(5, |k| interp_frame(k as f32 / 4.0, w, h), |k, img| {
-        got.push((k, img));
-        Ok(())
-    })
+    r.render_sequence(
+        5,
+        |k| interp_frame(k as f32 / 4.0, w, h),
+        |k, img| {
+            got.push((k, img));
+            Ok(())
+        },
+    )
     .unwrap();
     assert_eq!(got.iter().map(|g| g.0).collect::<Vec<_>>(), vec![0, 1, 2, 3, 4]);
     for (k, img) in got {
-        assert_eq!(img.as_raw(), singles[k].as_raw(), "frame {k} of the sequence differs");
+        assert_eq!(
+            img.as_raw(),
+            singles[k].as_raw(),
+            "frame {k} of the sequence differs"
+        );
     }
     // A sink error stops the sequence and comes back.
-    let e = r.render_sequence(3, |k| interp_frame(k as f32 / 2.0, w, h), |_, _| Err(so3anim::Error::env("disk full")));
+    let e = r.render_sequence(
+        3,
+        |k| interp_frame(k as f32 / 2.0, w, h),
+        |_, _| Err(so3anim::Error::env("disk full")),
+    );
     assert!(e.is_err());
 }
 
@@ -189,36 +304,109 @@ fn translucent_and_overlay_layers_compose_in_order() {
     let mut s = Scene3d::new(Rect::new(0.0, 0.0, 64.0, 64.0), cam);
     s.background = Some([0.0, 0.0, 0.0, 1.0]);
     s.meshes.push(sphere(Point3::origin(), 0.8, [1.0, 0.0, 0.0, 1.0]));
-    s.meshes.push(sphere(Point3::new(1.0, 0.0, 0.0), 0.5, [0.0, 0.0, 1.0, 0.5]));
+    s.meshes
+        .push(sphere(Point3::new(1.0, 0.0, 0.0), 0.5, [0.0, 0.0, 1.0, 0.5]));
     list.scenes.push(s);
-    list.overlay.rects.push((Rect::new(0.0, 0.0, 10.0, 10.0), [0.0, 1.0, 0.0, 1.0]));
+    list.overlay
+        .rects
+        .push((Rect::new(0.0, 0.0, 10.0, 10.0), [0.0, 1.0, 0.0, 1.0]));
     let img = r.render(&list).unwrap();
     let c = img.get_pixel(32, 32);
     // The red sphere is behind the translucent blue one (the camera is on +x): both show.
     assert!(c[0] > 40 && c[2] > 80, "centre {c:?}");
-    assert_eq!(img.get_pixel(3, 3).0, [0, 255, 0, 255], "the overlay rect is on top");
-    assert_eq!(img.get_pixel(60, 3).0, [0, 0, 0, 255], "the viewport background fills its corner");
+    assert_eq!(
+        img.get_pixel(3, 3).0,
+        [0, 255, 0, 255],
+        "the overlay rect is on top"
+    );
+    assert_eq!(
+        img.get_pixel(60, 3).0,
+        [0, 0, 0, 255],
+        "the viewport background fills its corner"
+    );
     // Bad sizes are errors, not panics.
     assert!(r.render(&DrawList::new(0, 10, [1.0; 4])).is_err());
-    assert!(r.render(&DrawList::new(r.max_image_size() + 1, 10, [1.0; 4])).is_err());
+    assert!(
+        r.render(&DrawList::new(r.max_image_size() + 1, 10, [1.0; 4]))
+            .is_err()
+    );
 }
 
 #[test]
 #[ignore = "timing: run with --release --ignored --nocapture"]
 fn render_only_throughput_of_the_five_panel_frame() {
-    let mut r = renderer();
+    let msaa = std::env::var("BENCH_MSAA").ok().and_then(|v| v.parse().ok());
+    let mut r = Renderer::new(&RendererOptions { adapter: None, msaa }).unwrap();
+    let variant = std::env::var("BENCH_VARIANT").unwrap_or_default();
     let (w, h) = (1280, 720);
     let img = r.render(&interp_frame(0.45, w, h)).unwrap();
     let out = std::env::temp_dir().join("so3anim_render_bench.png");
     img.save(&out).unwrap();
     let frames = 60;
-    let lists: Vec<DrawList> = (0..frames).map(|k| interp_frame(k as f32 / (frames - 1) as f32, w, h)).collect();
+    let mut lists: Vec<DrawList> = (0..frames)
+        .map(|k| interp_frame(k as f32 / (frames - 1) as f32, w, h))
+        .collect();
+    for l in &mut lists {
+        if variant.contains("notubes") {
+            for s in &mut l.scenes {
+                s.tubes.clear();
+            }
+        }
+        if variant.contains("nomesh") {
+            for s in &mut l.scenes {
+                s.meshes.clear();
+            }
+        }
+        if variant.contains("noscene") {
+            l.scenes.clear();
+        }
+        if variant.contains("nooverlay") {
+            l.overlay = Default::default();
+        }
+        if variant.contains("ghostopaque") {
+            for s in &mut l.scenes {
+                for m in &mut s.meshes {
+                    if m.color[3] < 0.5 {
+                        m.color[3] = 1.0;
+                    }
+                }
+            }
+        }
+        if variant.contains("wireopaque") {
+            for s in &mut l.scenes {
+                for m in &mut s.tubes {
+                    m.color[3] = 1.0;
+                }
+            }
+        }
+        if variant.contains("nobig") {
+            for s in &mut l.scenes {
+                s.meshes.retain(|m| m.color[3] != 0.12);
+            }
+        }
+        if variant.contains("nobg") {
+            for s in &mut l.scenes {
+                s.background = None;
+            }
+        }
+        if variant.contains("notrans") {
+            for s in &mut l.scenes {
+                s.meshes.retain(|m| m.color[3] >= 1.0);
+                s.tubes.retain(|m| m.color[3] >= 1.0);
+            }
+        }
+    }
+    println!("adapter {:?}", r.adapter());
     let start = std::time::Instant::now();
     let mut bytes = 0usize;
-    r.render_sequence(frames, |k| lists[k].clone(), |_, img| {
-        bytes += img.as_raw().len();
-        Ok(())
-    })
+    r.render_sequence(
+        frames,
+        |k| lists[k].clone(),
+        |_, img| {
+            bytes += img.as_raw().len();
+            Ok(())
+        },
+    )
     .unwrap();
     let secs = start.elapsed().as_secs_f64();
     println!(

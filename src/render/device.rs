@@ -81,7 +81,11 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
             format!("{} ({:?}, {:?})", i.name, i.backend, i.device_type)
         })
         .collect();
-    let seen_text = if seen.is_empty() { "none".to_owned() } else { seen.join("; ") };
+    let seen_text = if seen.is_empty() {
+        "none".to_owned()
+    } else {
+        seen.join("; ")
+    };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
     let chosen = adapters
         .into_iter()
@@ -96,8 +100,10 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
     })
 }
 
-/// The MSAA sample count: the requested one if colour and depth formats support it, else the
-/// default 4 where supported, else 1.
+/// The MSAA sample count: the requested one if colour and depth formats support it; by default
+/// 4 on a GPU that supports it, else 1. CPU rasterisers (lavapipe, llvmpipe) default to 1: they
+/// shade every sample, so 4x MSAA costs them about 3x the frame time (measured 10 vs 26-41 fps
+/// for the five-panel 1280x720 frame); ask for `Some(4)` to get it anyway.
 pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<u32> {
     let ok = |n: u32| {
         let color = adapter.get_texture_format_features(COLOR_FORMAT);
@@ -105,16 +111,24 @@ pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
         n == 1
             || (color.flags.sample_count_supported(n)
                 && depth.flags.sample_count_supported(n)
-                && color.flags.contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
+                && color
+                    .flags
+                    .contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
     };
     match requested {
         Some(n) if ok(n) => Ok(n),
         Some(n) => Err(Error::input(format!(
             "the adapter {:?} cannot render with {n}x MSAA; use one of {:?}",
             adapter.get_info().name,
-            [1, 2, 4, 8, 16].into_iter().filter(|&k| ok(k)).collect::<Vec<_>>()
+            [1, 2, 4, 8, 16]
+                .into_iter()
+                .filter(|&k| ok(k))
+                .collect::<Vec<_>>()
         ))),
-        None => Ok(if ok(4) { 4 } else { 1 }),
+        None => {
+            let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+            Ok(if ok(4) && !cpu { 4 } else { 1 })
+        }
     }
 }
 
@@ -126,6 +140,9 @@ pub fn open_device(adapter: &wgpu::Adapter) -> crate::Result<(wgpu::Device, wgpu
         ..Default::default()
     };
     pollster::block_on(adapter.request_device(&desc)).map_err(|e| {
-        Error::env(format!("the adapter {:?} refused to open a device: {e}", adapter.get_info().name))
+        Error::env(format!(
+            "the adapter {:?} refused to open a device: {e}",
+            adapter.get_info().name
+        ))
     })
 }

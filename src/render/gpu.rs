@@ -20,24 +20,13 @@ pub struct SceneUniform {
     pub pad: [[f32; 4]; 10],
 }
 
-/// One instance of a unit mesh: the rows of its 3x4 affine transform and its linear colour
-/// with straight alpha. Keep in sync with `InstanceMesh` in shaders/scene.wgsl.
+/// A vertex of the lit 3D geometry, built on the CPU (placed meshes and swept tubes): world position, outward normal, linear colour
+/// with straight alpha. Keep in sync with `VertexLit` in shaders/scene.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct MeshInstanceGpu {
-    pub rows: [[f32; 4]; 3],
-    pub color: [f32; 4],
-}
-
-/// One ring of a tube: centre and radius, tangent (w = 1 marks the last ring of a run), the
-/// ring's reference side vector, and the linear colour. Keep in sync with `TubeEnds` in
-/// shaders/scene.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct TubePointGpu {
-    pub pos_radius: [f32; 4],
-    pub tangent_end: [f32; 4],
-    pub side: [f32; 4],
+pub struct LitVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
     pub color: [f32; 4],
 }
 
@@ -65,12 +54,21 @@ pub struct OverlayUniform {
 /// sRGB-encoded channel value -> linear light (IEC 61966-2-1).
 pub fn srgb_to_linear(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// An sRGB colour with straight alpha -> linear colour with the same alpha.
 pub fn linear_color(c: [f32; 4]) -> [f32; 4] {
-    [srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3].clamp(0.0, 1.0)]
+    [
+        srgb_to_linear(c[0]),
+        srgb_to_linear(c[1]),
+        srgb_to_linear(c[2]),
+        c[3].clamp(0.0, 1.0),
+    ]
 }
 
 #[cfg(test)]
@@ -80,8 +78,7 @@ mod tests {
     #[test]
     fn layouts_match_the_shaders() {
         assert_eq!(std::mem::size_of::<SceneUniform>() as u64, SCENE_UNIFORM_STRIDE);
-        assert_eq!(std::mem::size_of::<MeshInstanceGpu>(), 64);
-        assert_eq!(std::mem::size_of::<TubePointGpu>(), 64);
+        assert_eq!(std::mem::size_of::<LitVertex>(), 40);
         assert_eq!(std::mem::size_of::<OverlayVertex>(), 36);
     }
 

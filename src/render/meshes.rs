@@ -1,18 +1,31 @@
-//! The unit meshes the renderer instances: the five public [`Shape`]s, a low-poly hemisphere
-//! (round tube caps) and the unit tube segment, all built once on the CPU.
+//! The unit meshes the renderer instances: the five public [`Shape`]s and a low-poly hemisphere
+//! (round tube caps), all built once on the CPU.
 //!
 //! Every triangle winds counter-clockwise seen from outside (front face = CCW), and vertex
 //! normals point outwards; `tests` check both.
 
+use super::gpu::LitVertex;
 use crate::draw::Shape;
 use bytemuck::{Pod, Zeroable};
 use std::f32::consts::{PI, TAU};
 
-/// Tessellation of the round shapes: slices around the z axis.
+/// Tessellation of the round shapes at the finest level of detail: slices around the z axis.
 pub const ROUND_SLICES: usize = 16;
-/// Stacks (latitude bands) of the unit sphere.
+/// Stacks (latitude bands) of the unit sphere at the finest level of detail.
 pub const SPHERE_STACKS: usize = 12;
-/// Sides of a tube segment and of its hemispherical caps.
+/// Levels of detail of the round shapes: (slices, sphere stacks), coarse to fine.
+pub const LODS: [(usize, usize); 3] = [(8, 6), (12, 8), (ROUND_SLICES, SPHERE_STACKS)];
+/// A round shape whose radius on screen is below `LOD_BELOW_PX[k]` pixels uses level `k`.
+pub const LOD_BELOW_PX: [f32; 2] = [4.0, 12.0];
+
+/// The level of detail for a shape of `radius_px` pixels on screen.
+pub fn lod_for(radius_px: f32) -> usize {
+    LOD_BELOW_PX
+        .iter()
+        .position(|&limit| radius_px < limit)
+        .unwrap_or(LODS.len() - 1)
+}
+/// Sides of a swept tube and of its hemispherical caps.
 pub const TUBE_SIDES: usize = 8;
 /// Latitude bands of a tube cap hemisphere.
 pub const CAP_STACKS: usize = 3;
@@ -50,16 +63,16 @@ impl Mesh {
     }
 
     /// A disk of radius 1 in the plane z = `z` facing `+z` (`up`) or `-z`.
-    fn disk(&mut self, z: f32, up: bool) {
+    fn disk(&mut self, z: f32, up: bool, slices: usize) {
         let n = [0.0, 0.0, if up { 1.0 } else { -1.0 }];
         let centre = self.vertex([0.0, 0.0, z], n);
         let first = self.vertices.len() as u32;
-        for k in 0..ROUND_SLICES {
-            let t = k as f32 / ROUND_SLICES as f32 * TAU;
+        for k in 0..slices {
+            let t = k as f32 / slices as f32 * TAU;
             self.vertex([t.cos(), t.sin(), z], n);
         }
-        for k in 0..ROUND_SLICES as u32 {
-            let (a, b) = (first + k, first + (k + 1) % ROUND_SLICES as u32);
+        for k in 0..slices as u32 {
+            let (a, b) = (first + k, first + (k + 1) % slices as u32);
             if up {
                 self.triangle(centre, a, b);
             } else {
@@ -103,7 +116,11 @@ fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
 }
 
 fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 
 fn normalize(a: [f32; 3]) -> [f32; 3] {
@@ -165,36 +182,43 @@ impl MeshKind {
         }
     }
 
-    /// Builds the unit mesh.
+    /// Builds the unit mesh at the finest level of detail.
     pub fn build(self) -> Mesh {
+        self.build_lod(LODS.len() - 1)
+    }
+
+    /// Builds the unit mesh at level of detail `lod` (an index into [`LODS`]; shapes with flat
+    /// faces and the tube cap ignore it).
+    pub fn build_lod(self, lod: usize) -> Mesh {
+        let (slices, stacks) = LODS[lod.min(LODS.len() - 1)];
         let mut m = Mesh::default();
         match self {
-            MeshKind::Sphere => m.sphere_patch(ROUND_SLICES, SPHERE_STACKS, 0.0, PI),
+            MeshKind::Sphere => m.sphere_patch(slices, stacks, 0.0, PI),
             MeshKind::Cap => m.sphere_patch(TUBE_SIDES, CAP_STACKS, 0.0, PI / 2.0),
             MeshKind::Cylinder => {
                 let first = m.vertices.len() as u32;
-                for k in 0..=ROUND_SLICES {
-                    let t = k as f32 / ROUND_SLICES as f32 * TAU;
+                for k in 0..=slices {
+                    let t = k as f32 / slices as f32 * TAU;
                     let n = [t.cos(), t.sin(), 0.0];
                     m.vertex([n[0], n[1], 0.0], n);
                     m.vertex([n[0], n[1], 1.0], n);
                 }
-                for k in 0..ROUND_SLICES as u32 {
+                for k in 0..slices as u32 {
                     let a = first + 2 * k;
                     m.triangle(a, a + 2, a + 3);
                     m.triangle(a, a + 3, a + 1);
                 }
-                m.disk(0.0, false);
-                m.disk(1.0, true);
+                m.disk(0.0, false, slices);
+                m.disk(1.0, true, slices);
             }
             MeshKind::Cone => {
                 // Side normals of the cone r = 1 - z are (cos t, sin t, 1) / sqrt 2; the apex is
                 // duplicated per slice with the normal of the slice's middle.
                 let s = std::f32::consts::FRAC_1_SQRT_2;
-                for k in 0..ROUND_SLICES {
+                for k in 0..slices {
                     let (t0, t1) = (
-                        k as f32 / ROUND_SLICES as f32 * TAU,
-                        (k + 1) as f32 / ROUND_SLICES as f32 * TAU,
+                        k as f32 / slices as f32 * TAU,
+                        (k + 1) as f32 / slices as f32 * TAU,
                     );
                     let tm = 0.5 * (t0 + t1);
                     let a = m.vertex([t0.cos(), t0.sin(), 0.0], [s * t0.cos(), s * t0.sin(), s]);
@@ -202,7 +226,7 @@ impl MeshKind {
                     let apex = m.vertex([0.0, 0.0, 1.0], [s * tm.cos(), s * tm.sin(), s]);
                     m.triangle(a, b, apex);
                 }
-                m.disk(0.0, false);
+                m.disk(0.0, false, slices);
             }
             MeshKind::Cube => {
                 for axis in 0..3 {
@@ -216,8 +240,12 @@ impl MeshKind {
                             p[v] = b;
                             p
                         };
-                        let (p0, p1, p2, p3) =
-                            (corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0));
+                        let (p0, p1, p2, p3) = (
+                            corner(-1.0, -1.0),
+                            corner(1.0, -1.0),
+                            corner(1.0, 1.0),
+                            corner(-1.0, 1.0),
+                        );
                         m.flat_triangle(p0, p1, p2);
                         m.flat_triangle(p0, p2, p3);
                     }
@@ -226,7 +254,12 @@ impl MeshKind {
             MeshKind::Bone => {
                 // The octahedral bone of `Shape::Bone`: tail at the origin, head at z = 1, the
                 // square section's corners on the x and y axes at z = 0.2.
-                let ring = [[1.0, 0.0, 0.2], [0.0, 1.0, 0.2], [-1.0, 0.0, 0.2], [0.0, -1.0, 0.2]];
+                let ring = [
+                    [1.0, 0.0, 0.2],
+                    [0.0, 1.0, 0.2],
+                    [-1.0, 0.0, 0.2],
+                    [0.0, -1.0, 0.2],
+                ];
                 for k in 0..4 {
                     let (a, b) = (ring[k], ring[(k + 1) % 4]);
                     m.flat_triangle(a, b, [0.0, 0.0, 1.0]);
@@ -238,56 +271,99 @@ impl MeshKind {
     }
 }
 
-/// One vertex of the unit tube segment: the ring direction `(cos t, sin t)` and which end of the
-/// segment (0 start, 1 end). Keep in sync with `VertexTube` in shaders/scene.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct TubeVertex {
-    pub ring: [f32; 3],
+/// A unit mesh placed in the world: the rows of its 3x4 affine transform and its linear colour
+/// with straight alpha.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedMesh {
+    pub rows: [[f32; 4]; 3],
+    pub color: [f32; 4],
 }
 
-/// The unit tube segment: an open cylinder of [`TUBE_SIDES`] sides whose two rings the vertex
-/// shader places at consecutive points of a tube.
-pub fn tube_segment() -> (Vec<TubeVertex>, Vec<u32>) {
-    let mut vertices = Vec::with_capacity(2 * TUBE_SIDES);
-    for k in 0..TUBE_SIDES {
-        let t = k as f32 / TUBE_SIDES as f32 * TAU;
-        vertices.push(TubeVertex { ring: [t.cos(), t.sin(), 0.0] });
-        vertices.push(TubeVertex { ring: [t.cos(), t.sin(), 1.0] });
-    }
-    let n = TUBE_SIDES as u32;
-    let mut indices = Vec::with_capacity(6 * TUBE_SIDES);
-    for k in 0..n {
-        let (a, b) = (2 * k, 2 * ((k + 1) % n));
-        indices.extend_from_slice(&[a, b, b + 1, a, b + 1, a + 1]);
-    }
-    (vertices, indices)
-}
-
-/// All meshes concatenated into one vertex and one index buffer, with each kind's ranges.
+/// All meshes concatenated into one vertex and one index list, with each kind's ranges.
 pub struct MeshPool {
     pub vertices: Vec<MeshVertex>,
     pub indices: Vec<u32>,
-    /// Per [`MeshKind::ALL`] entry: (first index, index count, base vertex).
-    pub ranges: Vec<(u32, u32, i32)>,
+    /// Per [`MeshKind::ALL`] entry and level of detail: (first index, index count, base vertex).
+    pub ranges: Vec<[(u32, u32, i32); LODS.len()]>,
 }
 
 impl MeshPool {
     /// Builds every unit mesh into one pool.
     pub fn build() -> MeshPool {
-        let mut pool = MeshPool { vertices: Vec::new(), indices: Vec::new(), ranges: Vec::new() };
+        let mut pool = MeshPool {
+            vertices: Vec::new(),
+            indices: Vec::new(),
+            ranges: Vec::new(),
+        };
         for kind in MeshKind::ALL {
-            let m = kind.build();
-            pool.ranges.push((pool.indices.len() as u32, m.indices.len() as u32, pool.vertices.len() as i32));
-            pool.vertices.extend_from_slice(&m.vertices);
-            pool.indices.extend_from_slice(&m.indices);
+            let mut ranges = [(0, 0, 0); LODS.len()];
+            for (lod, range) in ranges.iter_mut().enumerate() {
+                let m = kind.build_lod(lod);
+                *range = (
+                    pool.indices.len() as u32,
+                    m.indices.len() as u32,
+                    pool.vertices.len() as i32,
+                );
+                pool.vertices.extend_from_slice(&m.vertices);
+                pool.indices.extend_from_slice(&m.indices);
+            }
+            pool.ranges.push(ranges);
         }
         pool
     }
 
-    /// (first index, index count, base vertex) of a kind.
-    pub fn range(&self, kind: MeshKind) -> (u32, u32, i32) {
-        self.ranges[kind as usize]
+    /// (first index, index count, base vertex) of a kind at a level of detail.
+    pub fn range(&self, kind: MeshKind, lod: usize) -> (u32, u32, i32) {
+        self.ranges[kind as usize][lod.min(LODS.len() - 1)]
+    }
+
+    /// Appends the unit mesh `kind` placed by `m` as world-space vertices and absolute indices.
+    /// Normals map by the cofactor matrix det(A) A^-T = [b x c, c x a, a x b] of the linear part
+    /// A = [a b c], times sign(det A); a mirrored placement (det A < 0) has its triangles
+    /// reversed so they still wind counter-clockwise seen from outside.
+    ///
+    /// CPU rasterisers run their whole vertex pipeline once per instance, so expanding the few
+    /// hundred placed meshes of a frame here and drawing them in one call is several times
+    /// faster on lavapipe than instancing, and costs a GPU nothing noticeable.
+    pub fn expand(
+        &self,
+        kind: MeshKind,
+        lod: usize,
+        m: &PlacedMesh,
+        vertices: &mut Vec<LitVertex>,
+        indices: &mut Vec<u32>,
+    ) {
+        let (first, count, base) = self.range(kind, lod);
+        let r = &m.rows;
+        let a = [r[0][0], r[1][0], r[2][0]];
+        let b = [r[0][1], r[1][1], r[2][1]];
+        let c = [r[0][2], r[1][2], r[2][2]];
+        let (bc, ca, ab) = (cross(b, c), cross(c, a), cross(a, b));
+        let det = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+        let sign = if det < 0.0 { -1.0 } else { 1.0 };
+        let tris = &self.indices[first as usize..(first + count) as usize];
+        let lo = base as u32 + tris.iter().copied().min().unwrap_or(0);
+        let hi = base as u32 + tris.iter().copied().max().map_or(0, |v| v + 1);
+        let offset = vertices.len() as u32;
+        for v in &self.vertices[lo as usize..hi as usize] {
+            let [x, y, z] = v.position;
+            let [nx, ny, nz] = v.normal;
+            let p = [0, 1, 2].map(|i| r[i][0] * x + r[i][1] * y + r[i][2] * z + r[i][3]);
+            let n = [0, 1, 2].map(|i| sign * (bc[i] * nx + ca[i] * ny + ab[i] * nz));
+            vertices.push(LitVertex {
+                position: p,
+                normal: n,
+                color: m.color,
+            });
+        }
+        let shift = |i: u32| i + base as u32 - lo + offset;
+        for t in tris.chunks(3) {
+            if det < 0.0 {
+                indices.extend_from_slice(&[shift(t[0]), shift(t[2]), shift(t[1])]);
+            } else {
+                indices.extend_from_slice(&[shift(t[0]), shift(t[1]), shift(t[2])]);
+            }
+        }
     }
 }
 
@@ -301,8 +377,11 @@ mod tests {
 
     #[test]
     fn every_triangle_winds_ccw_from_outside_and_normals_are_unit() {
-        for kind in MeshKind::ALL {
-            let m = kind.build();
+        for (kind, lod) in MeshKind::ALL
+            .into_iter()
+            .flat_map(|k| (0..LODS.len()).map(move |l| (k, l)))
+        {
+            let m = kind.build_lod(lod);
             assert!(!m.indices.is_empty() && m.indices.len() % 3 == 0, "{kind:?}");
             for t in m.indices.chunks(3) {
                 let [a, b, c] = [t[0], t[1], t[2]].map(|i| m.vertices[i as usize]);
@@ -316,6 +395,59 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn expanded_placements_keep_outward_winding_even_when_mirrored() {
+        let pool = MeshPool::build();
+        for det_sign in [1.0f32, -1.0] {
+            let m = PlacedMesh {
+                rows: [
+                    [2.0 * det_sign, 0.0, 0.0, 1.0],
+                    [0.0, 0.5, 0.0, 2.0],
+                    [0.0, 0.0, 1.0, 3.0],
+                ],
+                color: [1.0; 4],
+            };
+            let (mut v, mut idx) = (
+                vec![LitVertex {
+                    position: [9.0; 3],
+                    normal: [0.0; 3],
+                    color: [0.0; 4],
+                }],
+                Vec::new(),
+            );
+            pool.expand(MeshKind::Sphere, 1, &m, &mut v, &mut idx);
+            assert_eq!(
+                idx.iter().min(),
+                Some(&1),
+                "indices are absolute, after the existing vertex"
+            );
+            for t in idx.chunks(3) {
+                let [p, q, r] = [t[0], t[1], t[2]].map(|i| v[i as usize].position);
+                let face = cross(sub(q, p), sub(r, p));
+                let centre = [1.0, 2.0, 3.0];
+                let out = sub(
+                    [
+                        (p[0] + q[0] + r[0]) / 3.0,
+                        (p[1] + q[1] + r[1]) / 3.0,
+                        (p[2] + q[2] + r[2]) / 3.0,
+                    ],
+                    centre,
+                );
+                assert!(dot(face, out) > 0.0, "det sign {det_sign}");
+                let n = v[t[0] as usize].normal;
+                assert!(dot(n, sub(p, centre)) > 0.0, "normals point outwards");
+            }
+        }
+    }
+
+    #[test]
+    fn coarser_levels_have_fewer_triangles_and_are_picked_for_small_shapes() {
+        let tris = |lod| MeshKind::Sphere.build_lod(lod).indices.len() / 3;
+        assert!(tris(0) < tris(1) && tris(1) < tris(2));
+        assert_eq!(tris(2), 2 * ROUND_SLICES * (SPHERE_STACKS - 1));
+        assert_eq!((lod_for(2.0), lod_for(8.0), lod_for(50.0)), (0, 1, 2));
     }
 
     #[test]
@@ -341,19 +473,10 @@ mod tests {
         ];
         for (kind, expected, tol) in cases {
             let v = volume(&kind.build());
-            assert!((v - expected).abs() < tol * expected.max(1.0), "{kind:?}: {v} vs {expected}");
-        }
-    }
-
-    #[test]
-    fn tube_segment_faces_outwards() {
-        let (v, idx) = tube_segment();
-        assert_eq!(idx.len(), 6 * TUBE_SIDES);
-        for t in idx.chunks(3) {
-            let p = [t[0], t[1], t[2]].map(|i| v[i as usize].ring);
-            let face = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            let outward = [p[0][0] + p[1][0] + p[2][0], p[0][1] + p[1][1] + p[2][1], 0.0];
-            assert!(dot(face, outward) > 0.0);
+            assert!(
+                (v - expected).abs() < tol * expected.max(1.0),
+                "{kind:?}: {v} vs {expected}"
+            );
         }
     }
 }

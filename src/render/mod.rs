@@ -1,18 +1,19 @@
 //! The headless wgpu renderer: the only module that touches the GPU.
 //!
 //! A [`Renderer`] is long-lived: the device, pipelines, unit meshes, glyph atlas and buffers are
-//! made once and reused; each frame only rebuilds its [`prepare::FramePlan`] from the
-//! [`DrawList`] and uploads it. One render pass draws everything: each scene's background, then
-//! per scene (own viewport, scissor, camera and depth slice) opaque meshes, opaque tubes and
-//! translucent shapes back to front without depth writes, then the 2D overlay (rects and lines,
-//! then text). The multisampled colour target (sRGB) is resolved and copied into a staging
+//! made once and reused (buffers grow when a frame needs more); each frame only rebuilds its
+//! [`prepare::FramePlan`] from the [`DrawList`] and uploads it. One render pass draws
+//! everything: each scene's background, then per scene (own viewport, scissor, camera and depth
+//! slice) one draw of the opaque meshes and tubes and one of the translucent ones, back to front
+//! without depth writes, then the 2D overlay (rects and lines, then text): about a dozen draw
+//! calls for a five-panel frame. The multisampled colour target (sRGB) is resolved and copied into a staging
 //! buffer with rows padded to 256 bytes, then read back.
 //!
 //! | file | content |
 //! |------|---------|
 //! | [`device`] | adapter choice, MSAA support, device creation |
-//! | [`meshes`] | unit meshes and the unit tube segment |
-//! | [`tubes`] | thick 3D polylines -> ring records and caps |
+//! | [`meshes`] | unit meshes, placed on the CPU into world-space vertices |
+//! | [`tubes`] | thick 3D polylines -> swept circles or camera-facing ribbons, round caps |
 //! | [`overlay`] | 2D rects, round-capped polylines and glyph quads as triangles |
 //! | [`text_atlas`] | glyphs rasterised with ab_glyph into a cached atlas |
 //! | [`prepare`] | DrawList -> frame plan (uploads + draw calls), depth layout |
@@ -35,12 +36,11 @@ use crate::draw::DrawList;
 use gpu::SCENE_UNIFORM_STRIDE;
 use meshes::MeshPool;
 use pipelines::Pipelines;
-use prepare::{FramePlan, SceneDraw};
+use prepare::FramePlan;
 use readback::Targets;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 use text_atlas::GlyphAtlas;
-use wgpu::util::DeviceExt;
 
 /// How to open the renderer.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -48,7 +48,8 @@ pub struct RendererOptions {
     /// A case-insensitive substring of the adapter's name; when `None` the environment variable
     /// `SO3ANIM_ADAPTER` is read, and when that is unset the preferred adapter is used.
     pub adapter: Option<String>,
-    /// MSAA samples; `None` = 4 where the adapter supports it, else 1.
+    /// MSAA samples; `None` = 4 on a GPU that supports it, else 1 (CPU rasterisers default to
+    /// 1 for speed, see [`device::sample_count`]).
     pub msaa: Option<u32>,
 }
 
@@ -74,7 +75,12 @@ struct GrowBuffer {
 impl GrowBuffer {
     fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, size: u64) -> GrowBuffer {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false });
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size,
+            usage,
+            mapped_at_creation: false,
+        });
         GrowBuffer { buffer, usage, label }
     }
 
@@ -108,13 +114,8 @@ pub struct Renderer {
     errors: Arc<Mutex<Vec<String>>>,
     pipelines: Pipelines,
     pool: MeshPool,
-    mesh_vertices: wgpu::Buffer,
-    mesh_indices: wgpu::Buffer,
-    tube_vertices: wgpu::Buffer,
-    tube_indices: wgpu::Buffer,
-    tube_index_count: u32,
-    instances: GrowBuffer,
-    tube_points: GrowBuffer,
+    lit_vertices: GrowBuffer,
+    lit_indices: GrowBuffer,
     solid: GrowBuffer,
     text: GrowBuffer,
     scene_uniforms: GrowBuffer,
@@ -145,7 +146,11 @@ fn scene_bind_group(device: &wgpu::Device, p: &Pipelines, buffer: &wgpu::Buffer)
 fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("glyph atlas"),
-        size: wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: size[0],
+            height: size[1],
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
@@ -155,14 +160,25 @@ fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     })
 }
 
-fn overlay_bind_group(device: &wgpu::Device, p: &Pipelines, uniform: &wgpu::Buffer, atlas: &wgpu::Texture) -> wgpu::BindGroup {
+fn overlay_bind_group(
+    device: &wgpu::Device,
+    p: &Pipelines,
+    uniform: &wgpu::Buffer,
+    atlas: &wgpu::Texture,
+) -> wgpu::BindGroup {
     let view = atlas.create_view(&Default::default());
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("overlay"),
         layout: &p.overlay_layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&view) },
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
         ],
     })
 }
@@ -186,16 +202,13 @@ impl Renderer {
         let max_size = device.limits().max_texture_dimension_2d;
         let pipelines = Pipelines::new(&device, samples);
         let pool = MeshPool::build();
-        let init = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents, usage })
-        };
-        let mesh_vertices = init("mesh vertices", bytemuck::cast_slice(&pool.vertices), wgpu::BufferUsages::VERTEX);
-        let mesh_indices = init("mesh indices", bytemuck::cast_slice(&pool.indices), wgpu::BufferUsages::INDEX);
-        let (tv, ti) = meshes::tube_segment();
-        let tube_vertices = init("tube vertices", bytemuck::cast_slice(&tv), wgpu::BufferUsages::VERTEX);
-        let tube_indices = init("tube indices", bytemuck::cast_slice(&ti), wgpu::BufferUsages::INDEX);
         let vertex = wgpu::BufferUsages::VERTEX;
-        let scene_uniforms = GrowBuffer::new(&device, "scene uniforms", wgpu::BufferUsages::UNIFORM, 8 * SCENE_UNIFORM_STRIDE);
+        let scene_uniforms = GrowBuffer::new(
+            &device,
+            "scene uniforms",
+            wgpu::BufferUsages::UNIFORM,
+            8 * SCENE_UNIFORM_STRIDE,
+        );
         let scene_bind_group = scene_bind_group(&device, &pipelines, &scene_uniforms.buffer);
         let overlay_uniform = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("overlay uniform"),
@@ -207,11 +220,10 @@ impl Renderer {
         let atlas_tex = atlas_texture(&device, atlas.size());
         let overlay_bind_group = overlay_bind_group(&device, &pipelines, &overlay_uniform, &atlas_tex);
         Ok(Renderer {
-            instances: GrowBuffer::new(&device, "mesh instances", vertex, 1 << 16),
-            tube_points: GrowBuffer::new(&device, "tube rings", vertex, 1 << 18),
+            lit_vertices: GrowBuffer::new(&device, "lit vertices", vertex, 1 << 22),
+            lit_indices: GrowBuffer::new(&device, "lit indices", wgpu::BufferUsages::INDEX, 1 << 21),
             solid: GrowBuffer::new(&device, "overlay solids", vertex, 1 << 18),
             text: GrowBuffer::new(&device, "overlay text", vertex, 1 << 16),
-            tube_index_count: ti.len() as u32,
             device,
             queue,
             summary,
@@ -220,10 +232,6 @@ impl Renderer {
             errors,
             pipelines,
             pool,
-            mesh_vertices,
-            mesh_indices,
-            tube_vertices,
-            tube_indices,
             scene_uniforms,
             scene_bind_group,
             overlay_uniform,
@@ -274,7 +282,9 @@ impl Renderer {
             let index = self.submit(&list, slot)?;
             in_flight.push_back((k, slot, index));
             while in_flight.len() >= STAGING_RING - 1 {
-                let Some((frame, slot, index)) = in_flight.pop_front() else { break };
+                let Some((frame, slot, index)) = in_flight.pop_front() else {
+                    break;
+                };
                 let image = self.read(slot, index)?;
                 sink(frame, image)?;
             }
@@ -287,7 +297,10 @@ impl Renderer {
     }
 
     fn take_errors(&self) -> crate::Result<()> {
-        let mut errors = self.errors.lock().map_err(|_| Error::env("the GPU error log was poisoned"))?;
+        let mut errors = self
+            .errors
+            .lock()
+            .map_err(|_| Error::env("the GPU error log was poisoned"))?;
         if errors.is_empty() {
             return Ok(());
         }
@@ -309,7 +322,7 @@ impl Renderer {
             self.targets = Some(Targets::new(&self.device, w, h, self.samples, STAGING_RING));
         }
         let mut plan = std::mem::take(&mut self.plan);
-        let built = plan.build(list, &mut self.atlas);
+        let built = plan.build(list, &self.pool, &mut self.atlas);
         let result = built.and_then(|()| self.encode(&plan, slot));
         self.plan = plan;
         result
@@ -320,8 +333,12 @@ impl Renderer {
         let tex_size = [self.atlas_texture.width(), self.atlas_texture.height()];
         let rows = if size != tex_size {
             self.atlas_texture = atlas_texture(&self.device, size);
-            self.overlay_bind_group =
-                overlay_bind_group(&self.device, &self.pipelines, &self.overlay_uniform, &self.atlas_texture);
+            self.overlay_bind_group = overlay_bind_group(
+                &self.device,
+                &self.pipelines,
+                &self.overlay_uniform,
+                &self.atlas_texture,
+            );
             self.atlas.take_dirty_rows();
             Some((0, size[1]))
         } else {
@@ -338,8 +355,16 @@ impl Renderer {
                     aspect: wgpu::TextureAspect::All,
                 },
                 &self.atlas.pixels()[start..end],
-                wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(size[0]), rows_per_image: Some(y1 - y0) },
-                wgpu::Extent3d { width: size[0], height: y1 - y0, depth_or_array_layers: 1 },
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(size[0]),
+                    rows_per_image: Some(y1 - y0),
+                },
+                wgpu::Extent3d {
+                    width: size[0],
+                    height: y1 - y0,
+                    depth_or_array_layers: 1,
+                },
             );
         }
     }
@@ -347,17 +372,30 @@ impl Renderer {
     fn encode(&mut self, plan: &FramePlan, slot: usize) -> crate::Result<wgpu::SubmissionIndex> {
         self.sync_atlas();
         let (device, queue) = (&self.device, &self.queue);
-        if self.scene_uniforms.write(device, queue, bytemuck::cast_slice(&plan.uniforms)) {
+        if self
+            .scene_uniforms
+            .write(device, queue, bytemuck::cast_slice(&plan.uniforms))
+        {
             self.scene_bind_group = scene_bind_group(device, &self.pipelines, &self.scene_uniforms.buffer);
         }
-        self.instances.write(device, queue, bytemuck::cast_slice(&plan.instances));
-        self.tube_points.write(device, queue, bytemuck::cast_slice(&plan.tube_points));
+        self.lit_vertices
+            .write(device, queue, bytemuck::cast_slice(&plan.lit_vertices));
+        self.lit_indices
+            .write(device, queue, bytemuck::cast_slice(&plan.lit_indices));
         self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
         self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
-        queue.write_buffer(&self.overlay_uniform, 0, bytemuck::bytes_of(&plan.overlay_uniform));
+        queue.write_buffer(
+            &self.overlay_uniform,
+            0,
+            bytemuck::bytes_of(&plan.overlay_uniform),
+        );
 
-        let targets = self.targets.as_ref().ok_or_else(|| Error::env("render targets missing"))?;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        let targets = self
+            .targets
+            .as_ref()
+            .ok_or_else(|| Error::env("render targets missing"))?;
+        let mut encoder =
+            device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
             let (view, resolve) = match &targets.msaa_view {
                 Some(m) => (m, Some(&targets.resolve_view)),
@@ -372,12 +410,19 @@ impl Renderer {
                     resolve_target: resolve,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: if resolve.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                        store: if resolve.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -405,8 +450,6 @@ impl Renderer {
             pass.set_pipeline(&p.overlay_solid);
             pass.draw(0..plan.background_vertices, 0..1);
         }
-        let mesh_stride = std::mem::size_of::<gpu::MeshInstanceGpu>() as u64;
-        let ring_stride = std::mem::size_of::<gpu::TubePointGpu>() as u64;
         for scene in &plan.scenes {
             let [x, y, vw, vh] = scene.viewport;
             pass.set_viewport(x, y, vw, vh, scene.depth_range[0], scene.depth_range[1]);
@@ -414,28 +457,11 @@ impl Renderer {
             pass.set_scissor_rect(sx, sy, sw, sh);
             let offset = scene.uniform_index * SCENE_UNIFORM_STRIDE as u32;
             pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
-            for draw in &scene.draws {
-                match *draw {
-                    SceneDraw::Meshes { kind, first, count, translucent, mirrored } => {
-                        pass.set_pipeline(&p.mesh[2 * translucent as usize + mirrored as usize]);
-                        pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
-                        pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
-                        let start = first as u64 * mesh_stride;
-                        pass.set_vertex_buffer(1, self.instances.buffer.slice(start..start + count as u64 * mesh_stride));
-                        let (first_index, index_count, base_vertex) = self.pool.range(kind);
-                        pass.draw_indexed(first_index..first_index + index_count, base_vertex, 0..count);
-                    }
-                    SceneDraw::Tube { first, segments, translucent } => {
-                        pass.set_pipeline(&p.tube[translucent as usize]);
-                        pass.set_vertex_buffer(0, self.tube_vertices.slice(..));
-                        pass.set_index_buffer(self.tube_indices.slice(..), wgpu::IndexFormat::Uint32);
-                        let a = first as u64 * ring_stride;
-                        let len = segments as u64 * ring_stride;
-                        pass.set_vertex_buffer(1, self.tube_points.buffer.slice(a..a + len));
-                        pass.set_vertex_buffer(2, self.tube_points.buffer.slice(a + ring_stride..a + ring_stride + len));
-                        pass.draw_indexed(0..self.tube_index_count, 0, 0..segments);
-                    }
-                }
+            pass.set_vertex_buffer(0, self.lit_vertices.buffer.slice(..));
+            pass.set_index_buffer(self.lit_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+            for d in &scene.draws {
+                pass.set_pipeline(&p.lit[d.translucent as usize]);
+                pass.draw_indexed(d.first..d.first + d.count, 0, 0..1);
             }
         }
         // The overlay over the whole image.
@@ -458,9 +484,15 @@ impl Renderer {
     /// Waits for submission `index`, then copies staging slot `slot` into an image.
     fn read(&mut self, slot: usize, index: wgpu::SubmissionIndex) -> crate::Result<image::RgbaImage> {
         self.device
-            .poll(wgpu::PollType::Wait { submission_index: Some(index), timeout: None })
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
             .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))?;
-        let targets = self.targets.as_mut().ok_or_else(|| Error::env("render targets missing"))?;
+        let targets = self
+            .targets
+            .as_mut()
+            .ok_or_else(|| Error::env("render targets missing"))?;
         let image = targets.read_staging(&self.device, slot)?;
         self.take_errors()?;
         Ok(image)

@@ -12,8 +12,20 @@ use super::text_atlas::GlyphQuad;
 const JOIN_GAP_PX: f32 = 0.2;
 
 /// Appends the two triangles of an axis-aligned quad.
-pub fn push_quad(out: &mut Vec<OverlayVertex>, min: [f32; 2], max: [f32; 2], uv: [[f32; 2]; 2], z: f32, color: [f32; 4]) {
-    let v = |x: f32, y: f32, u: f32, w: f32| OverlayVertex { pos: [x, y], uv: [u, w], z, color };
+pub fn push_quad(
+    out: &mut Vec<OverlayVertex>,
+    min: [f32; 2],
+    max: [f32; 2],
+    uv: [[f32; 2]; 2],
+    z: f32,
+    color: [f32; 4],
+) {
+    let v = |x: f32, y: f32, u: f32, w: f32| OverlayVertex {
+        pos: [x, y],
+        uv: [u, w],
+        z,
+        color,
+    };
     let (a, b, c, d) = (
         v(min[0], min[1], uv[0][0], uv[0][1]),
         v(max[0], min[1], uv[1][0], uv[0][1]),
@@ -37,7 +49,12 @@ pub fn disc_sides(r: f32) -> usize {
 
 fn push_disc(out: &mut Vec<OverlayVertex>, c: [f32; 2], r: f32, z: f32, color: [f32; 4]) {
     let n = disc_sides(r);
-    let v = |x: f32, y: f32| OverlayVertex { pos: [x, y], uv: [0.0; 2], z, color };
+    let v = |x: f32, y: f32| OverlayVertex {
+        pos: [x, y],
+        uv: [0.0; 2],
+        z,
+        color,
+    };
     let at = |k: usize| {
         let t = k as f32 / n as f32 * std::f32::consts::TAU;
         v(c[0] + r * t.cos(), c[1] + r * t.sin())
@@ -59,7 +76,12 @@ pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f
     }
     let Some(&first) = pts.first() else { return };
     push_disc(out, first, r, z, color);
-    let v = |x: f32, y: f32| OverlayVertex { pos: [x, y], uv: [0.0; 2], z, color };
+    let v = |x: f32, y: f32| OverlayVertex {
+        pos: [x, y],
+        uv: [0.0; 2],
+        z,
+        color,
+    };
     let mut prev_dir: Option<[f32; 2]> = None;
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -67,7 +89,9 @@ pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f
         let d = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
         if let Some(pd) = prev_dir {
             // Round join where the quads leave a visible wedge open on the outer side.
-            let turn = (pd[0] * d[1] - pd[1] * d[0]).atan2(pd[0] * d[0] + pd[1] * d[1]).abs();
+            let turn = (pd[0] * d[1] - pd[1] * d[0])
+                .atan2(pd[0] * d[0] + pd[1] * d[1])
+                .abs();
             if r * turn > JOIN_GAP_PX {
                 push_disc(out, a, r, z, color);
             }
@@ -95,7 +119,11 @@ mod tests {
     fn covered_area(tris: &[OverlayVertex], min: [f32; 2], max: [f32; 2], step: f32) -> f32 {
         let inside = |p: [f32; 2], t: &[OverlayVertex]| {
             let s = |a: [f32; 2], b: [f32; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-            let (d0, d1, d2) = (s(t[0].pos, t[1].pos), s(t[1].pos, t[2].pos), s(t[2].pos, t[0].pos));
+            let (d0, d1, d2) = (
+                s(t[0].pos, t[1].pos),
+                s(t[1].pos, t[2].pos),
+                s(t[2].pos, t[0].pos),
+            );
             (d0 >= 0.0 && d1 >= 0.0 && d2 >= 0.0) || (d0 <= 0.0 && d1 <= 0.0 && d2 <= 0.0)
         };
         let mut count = 0;
@@ -125,7 +153,13 @@ mod tests {
     #[test]
     fn a_right_angle_gets_a_round_join_and_single_points_a_dot() {
         let mut out = Vec::new();
-        push_polyline(&mut out, &[[0.0, 0.0], [20.0, 0.0], [20.0, 20.0]], 6.0, 0.5, [1.0; 4]);
+        push_polyline(
+            &mut out,
+            &[[0.0, 0.0], [20.0, 0.0], [20.0, 20.0]],
+            6.0,
+            0.5,
+            [1.0; 4],
+        );
         // Two capsules of length 20 and radius 3 sharing one disc.
         let expected = 2.0 * 20.0 * 6.0 + std::f32::consts::PI * 9.0;
         let area = covered_area(&out, [-5.0, -5.0], [25.0, 25.0], 0.05);

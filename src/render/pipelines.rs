@@ -1,8 +1,7 @@
 //! Shader modules, bind group layouts and the render pipelines, created once per renderer.
 
 use super::device::{COLOR_FORMAT, DEPTH_FORMAT};
-use super::gpu::{MeshInstanceGpu, OverlayUniform, OverlayVertex, SCENE_UNIFORM_STRIDE, TubePointGpu};
-use super::meshes::{MeshVertex, TubeVertex};
+use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SCENE_UNIFORM_STRIDE};
 use std::num::NonZeroU64;
 
 /// The WGSL of the lit 3D pass.
@@ -14,26 +13,21 @@ pub const OVERLAY_WGSL: &str = include_str!("../../shaders/overlay.wgsl");
 pub struct Pipelines {
     pub scene_layout: wgpu::BindGroupLayout,
     pub overlay_layout: wgpu::BindGroupLayout,
-    /// Indexed by `2 * translucent + mirrored`.
-    pub mesh: [wgpu::RenderPipeline; 4],
-    /// Indexed by `translucent`.
-    pub tube: [wgpu::RenderPipeline; 2],
+    /// The lit 3D geometry, indexed by `translucent`.
+    pub lit: [wgpu::RenderPipeline; 2],
     pub overlay_solid: wgpu::RenderPipeline,
     pub overlay_text: wgpu::RenderPipeline,
 }
 
-const MESH_VERTEX: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-const MESH_INSTANCE: [wgpu::VertexAttribute; 4] =
-    wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4];
-const TUBE_VERTEX: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x3];
-const TUBE_A: [wgpu::VertexAttribute; 4] =
-    wgpu::vertex_attr_array![1 => Float32x4, 2 => Float32x4, 3 => Float32x4, 4 => Float32x4];
-const TUBE_B: [wgpu::VertexAttribute; 4] =
-    wgpu::vertex_attr_array![5 => Float32x4, 6 => Float32x4, 7 => Float32x4, 8 => Float32x4];
+const LIT_VERTEX: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
 const OVERLAY_VERTEX: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4];
 
-fn layout<'a, T>(step_mode: wgpu::VertexStepMode, attributes: &'a [wgpu::VertexAttribute]) -> Option<wgpu::VertexBufferLayout<'a>> {
+fn layout<'a, T>(
+    step_mode: wgpu::VertexStepMode,
+    attributes: &'a [wgpu::VertexAttribute],
+) -> Option<wgpu::VertexBufferLayout<'a>> {
     Some(wgpu::VertexBufferLayout {
         array_stride: std::mem::size_of::<T>() as u64,
         step_mode,
@@ -79,7 +73,11 @@ fn pipeline(device: &wgpu::Device, v: Variant, samples: u32) -> wgpu::RenderPipe
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        },
         fragment: Some(wgpu::FragmentState {
             module: v.module,
             entry_point: Some(v.fragment_entry),
@@ -154,29 +152,24 @@ impl Pipelines {
             bind_group_layouts: &[Some(&overlay_layout)],
             immediate_size: 0,
         });
-        let mesh_buffers = [
-            layout::<MeshVertex>(wgpu::VertexStepMode::Vertex, &MESH_VERTEX),
-            layout::<MeshInstanceGpu>(wgpu::VertexStepMode::Instance, &MESH_INSTANCE),
-        ];
-        let tube_buffers = [
-            layout::<TubeVertex>(wgpu::VertexStepMode::Vertex, &TUBE_VERTEX),
-            layout::<TubePointGpu>(wgpu::VertexStepMode::Instance, &TUBE_A),
-            layout::<TubePointGpu>(wgpu::VertexStepMode::Instance, &TUBE_B),
-        ];
-        let overlay_buffers = [layout::<OverlayVertex>(wgpu::VertexStepMode::Vertex, &OVERLAY_VERTEX)];
-        let lit = |label, vertex_entry, buffers, translucent: bool, mirrored: bool| {
+        let lit_buffers = [layout::<LitVertex>(wgpu::VertexStepMode::Vertex, &LIT_VERTEX)];
+        let overlay_buffers = [layout::<OverlayVertex>(
+            wgpu::VertexStepMode::Vertex,
+            &OVERLAY_VERTEX,
+        )];
+        let lit = |label, translucent: bool| {
             let v = Variant {
                 label,
                 module: &scene_module,
-                vertex_entry,
+                vertex_entry: "vs_lit",
                 fragment_entry: "fs_lit",
-                buffers,
+                buffers: &lit_buffers,
                 layout: &scene_pl,
                 blend: translucent,
                 depth_write: !translucent,
                 depth_compare: wgpu::CompareFunction::Less,
                 cull: Some(wgpu::Face::Back),
-                front_face: if mirrored { wgpu::FrontFace::Cw } else { wgpu::FrontFace::Ccw },
+                front_face: wgpu::FrontFace::Ccw,
             };
             pipeline(device, v, samples)
         };
@@ -190,23 +183,18 @@ impl Pipelines {
                 layout: &overlay_pl,
                 blend: true,
                 depth_write: !text,
-                depth_compare: if text { wgpu::CompareFunction::Always } else { wgpu::CompareFunction::Less },
+                depth_compare: if text {
+                    wgpu::CompareFunction::Always
+                } else {
+                    wgpu::CompareFunction::Less
+                },
                 cull: None,
                 front_face: wgpu::FrontFace::Ccw,
             };
             pipeline(device, v, samples)
         };
         Pipelines {
-            mesh: [
-                lit("mesh opaque", "vs_mesh", &mesh_buffers, false, false),
-                lit("mesh opaque mirrored", "vs_mesh", &mesh_buffers, false, true),
-                lit("mesh translucent", "vs_mesh", &mesh_buffers, true, false),
-                lit("mesh translucent mirrored", "vs_mesh", &mesh_buffers, true, true),
-            ],
-            tube: [
-                lit("tube opaque", "vs_tube", &tube_buffers, false, false),
-                lit("tube translucent", "vs_tube", &tube_buffers, true, false),
-            ],
+            lit: [lit("lit opaque", false), lit("lit translucent", true)],
             overlay_solid: flat("overlay solid", "fs_solid", false),
             overlay_text: flat("overlay text", "fs_text", true),
             scene_layout,

@@ -6,11 +6,11 @@
 //! earlier ones the way a painter would, with no depth clears between them. Each scene's
 //! background quad sits at the far end of its slice.
 
-use super::gpu::{MeshInstanceGpu, OverlayUniform, OverlayVertex, SceneUniform, TubePointGpu, linear_color};
-use super::meshes::MeshKind;
+use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SceneUniform, linear_color};
+use super::meshes::{LODS, MeshKind, MeshPool, PlacedMesh, lod_for};
 use super::overlay::{push_glyph, push_polyline, push_quad};
 use super::text_atlas::GlyphAtlas;
-use super::tubes::push_tube;
+use super::tubes::{RIBBON_BELOW_PX, TubePointGpu, push_tube, sweep, sweep_ribbon};
 use crate::Error;
 use crate::draw::{Camera, DrawList, MeshInstance, Rect, Scene3d, Tube, text};
 use nalgebra::{Matrix4, Point3, Vector3};
@@ -20,14 +20,14 @@ pub const OVERLAY_DEPTH: f32 = 0.1;
 /// Largest label size accepted, in pixels.
 pub const MAX_LABEL_PX: f32 = 512.0;
 
-/// One draw call inside a scene's viewport.
+/// One draw call inside a scene's viewport: `count` indices of the lit geometry from index
+/// `first`, opaque (depth writes) or translucent (blended, no depth writes, already in back to
+/// front order).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum SceneDraw {
-    /// `count` instances of a unit mesh starting at instance `first`; `mirrored` instances have
-    /// a negative determinant and so wind the other way.
-    Meshes { kind: MeshKind, first: u32, count: u32, translucent: bool, mirrored: bool },
-    /// `segments` tube segments: segment i joins ring records `first + i` and `first + i + 1`.
-    Tube { first: u32, segments: u32, translucent: bool },
+pub struct SceneDraw {
+    pub first: u32,
+    pub count: u32,
+    pub translucent: bool,
 }
 
 /// One scene's viewport, scissor, depth slice and draws.
@@ -53,8 +53,11 @@ pub struct FramePlan {
     pub clear: [f64; 4],
     pub uniforms: Vec<SceneUniform>,
     pub overlay_uniform: OverlayUniform,
-    pub instances: Vec<MeshInstanceGpu>,
-    pub tube_points: Vec<TubePointGpu>,
+    /// World-space vertices of every placed mesh and tube of the frame.
+    pub lit_vertices: Vec<LitVertex>,
+    pub lit_indices: Vec<u32>,
+    /// Scratch: the ring records of the tubes being swept.
+    rings: Vec<TubePointGpu>,
     /// Scene backgrounds first ([`FramePlan::background_vertices`] of them), then rects and lines.
     pub solid: Vec<OverlayVertex>,
     pub background_vertices: u32,
@@ -68,7 +71,9 @@ fn finite(values: &[f32]) -> bool {
 }
 
 fn check_camera(c: &Camera, i: usize) -> crate::Result<()> {
-    let ok = finite(&[c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z]);
+    let ok = finite(&[
+        c.eye.x, c.eye.y, c.eye.z, c.target.x, c.target.y, c.target.z, c.up.x, c.up.y, c.up.z,
+    ]);
     if !ok || (c.eye - c.target).norm() < 1e-9 {
         return Err(Error::input(format!(
             "scene {i}: the camera needs finite eye, target and up with eye != target (got eye {:?}, target {:?})",
@@ -104,7 +109,9 @@ fn bounds(scene: &Scene3d) -> Option<(Point3<f32>, f32)> {
         let kind = MeshKind::of(m.shape);
         let c = kind.centre();
         let centre = m.transform.transform_point(&Point3::new(c[0], c[1], c[2]));
-        let scale = (0..3).map(|j| m.transform.fixed_view::<3, 1>(0, j).norm()).fold(0.0, f32::max);
+        let scale = (0..3)
+            .map(|j| m.transform.fixed_view::<3, 1>(0, j).norm())
+            .fold(0.0, f32::max);
         add(centre.coords, scale * kind.bounding_radius());
     }
     for t in &scene.tubes {
@@ -124,7 +131,11 @@ pub fn scene_uniform(camera: &Camera, aspect: f32, bounds: Option<(Point3<f32>, 
     let forward = (camera.target - camera.eye).normalize();
     let mut up = camera.up.try_normalize(1e-9).unwrap_or(Vector3::z());
     if forward.cross(&up).norm() < 1e-4 {
-        up = if forward.z.abs() < 0.9 { Vector3::z() } else { Vector3::y() };
+        up = if forward.z.abs() < 0.9 {
+            Vector3::z()
+        } else {
+            Vector3::y()
+        };
     }
     let view = Matrix4::look_at_rh(&camera.eye, &camera.target, &up);
     let (near, far) = match bounds {
@@ -163,13 +174,14 @@ pub fn scene_uniform(camera: &Camera, aspect: f32, bounds: Option<(Point3<f32>, 
     }
 }
 
-/// The GPU instance of a mesh: the rows of its 3x4 affine part, its linear colour, and whether
-/// its determinant is negative.
-fn mesh_gpu(m: &MeshInstance) -> (MeshInstanceGpu, bool) {
+/// A mesh instance as rows of its 3x4 affine part and its linear colour.
+fn placed(m: &MeshInstance) -> PlacedMesh {
     let t = &m.transform;
     let rows = [0, 1, 2].map(|r| [t[(r, 0)], t[(r, 1)], t[(r, 2)], t[(r, 3)]]);
-    let det = t.fixed_view::<3, 3>(0, 0).determinant();
-    (MeshInstanceGpu { rows, color: linear_color(m.color) }, det < 0.0)
+    PlacedMesh {
+        rows,
+        color: linear_color(m.color),
+    }
 }
 
 fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32 {
@@ -177,24 +189,27 @@ fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32
 }
 
 enum Translucent<'a> {
-    Mesh(MeshInstanceGpu, MeshKind, bool),
+    Mesh(PlacedMesh, MeshKind, usize),
     Tube(&'a Tube),
 }
 
 impl FramePlan {
     /// Fills the plan from `list`, rasterising new glyphs into `atlas`.
-    pub fn build(&mut self, list: &DrawList, atlas: &mut GlyphAtlas) -> crate::Result<()> {
+    pub fn build(&mut self, list: &DrawList, pool: &MeshPool, atlas: &mut GlyphAtlas) -> crate::Result<()> {
         self.width = list.width;
         self.height = list.height;
         let bg = linear_color(list.background);
         self.clear = [bg[0] as f64, bg[1] as f64, bg[2] as f64, 1.0];
         self.uniforms.clear();
-        self.instances.clear();
-        self.tube_points.clear();
+        self.lit_vertices.clear();
+        self.lit_indices.clear();
         self.solid.clear();
         self.text.clear();
         self.scenes.clear();
-        self.overlay_uniform = OverlayUniform { target_size: [list.width as f32, list.height as f32], pad: [0.0; 2] };
+        self.overlay_uniform = OverlayUniform {
+            target_size: [list.width as f32, list.height as f32],
+            pad: [0.0; 2],
+        };
 
         let n = list.scenes.len().max(1) as f32;
         let slice = (1.0 - OVERLAY_DEPTH) / n;
@@ -202,7 +217,9 @@ impl FramePlan {
             check_camera(&scene.camera, i)?;
             let v = &scene.viewport;
             if !finite(&[v.x, v.y, v.w, v.h]) {
-                return Err(Error::input(format!("scene {i}: the viewport {v:?} has a non-finite value")));
+                return Err(Error::input(format!(
+                    "scene {i}: the viewport {v:?} has a non-finite value"
+                )));
             }
             // wgpu needs the viewport inside the target; a scene partly outside the image would
             // need an off-centre projection, which no layout here asks for.
@@ -213,18 +230,28 @@ impl FramePlan {
                     list.width, list.height
                 )));
             }
-            let Some(sc) = scissor(v, list.width, list.height) else { continue };
+            let Some(sc) = scissor(v, list.width, list.height) else {
+                continue;
+            };
             let (vx0, vy0) = (v.x.max(0.0), v.y.max(0.0));
             let (vx1, vy1) = ((v.x + v.w).min(w), (v.y + v.h).min(h));
             let hi = 1.0 - i as f32 * slice;
             let lo = hi - slice;
             let far_end = hi - 1e-6;
             if let Some(c) = scene.background {
-                push_quad(&mut self.solid, [sc[0] as f32, sc[1] as f32], [(sc[0] + sc[2]) as f32, (sc[1] + sc[3]) as f32], [[0.0; 2]; 2], far_end, linear_color(c));
+                push_quad(
+                    &mut self.solid,
+                    [sc[0] as f32, sc[1] as f32],
+                    [(sc[0] + sc[2]) as f32, (sc[1] + sc[3]) as f32],
+                    [[0.0; 2]; 2],
+                    far_end,
+                    linear_color(c),
+                );
             }
             let uniform_index = self.uniforms.len() as u32;
-            self.uniforms.push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
-            let draws = self.build_scene(scene, i)?;
+            self.uniforms
+                .push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
+            let draws = self.build_scene(scene, i, pool)?;
             self.scenes.push(ScenePlan {
                 viewport: [vx0, vy0, vx1 - vx0, vy1 - vy0],
                 scissor: sc,
@@ -240,22 +267,40 @@ impl FramePlan {
         let z = |k: usize| OVERLAY_DEPTH * (1.0 - (k as f32 + 1.0) / (items + 2.0));
         for (k, (r, c)) in o.rects.iter().enumerate() {
             if !finite(&[r.x, r.y, r.w, r.h]) {
-                return Err(Error::input(format!("overlay rect {k} {r:?} has a non-finite value")));
+                return Err(Error::input(format!(
+                    "overlay rect {k} {r:?} has a non-finite value"
+                )));
             }
             if r.w > 0.0 && r.h > 0.0 {
-                push_quad(&mut self.solid, [r.x, r.y], [r.x + r.w, r.y + r.h], [[0.0; 2]; 2], z(k), linear_color(*c));
+                push_quad(
+                    &mut self.solid,
+                    [r.x, r.y],
+                    [r.x + r.w, r.y + r.h],
+                    [[0.0; 2]; 2],
+                    z(k),
+                    linear_color(*c),
+                );
             }
         }
         for (k, l) in o.lines.iter().enumerate() {
             if !finite(&[l.width]) || !l.points.iter().all(|p| finite(p)) {
-                return Err(Error::input(format!("overlay line {k} has a non-finite point or width")));
+                return Err(Error::input(format!(
+                    "overlay line {k} has a non-finite point or width"
+                )));
             }
             if l.width > 0.0 {
-                push_polyline(&mut self.solid, &l.points, l.width, z(o.rects.len() + k), linear_color(l.color));
+                push_polyline(
+                    &mut self.solid,
+                    &l.points,
+                    l.width,
+                    z(o.rects.len() + k),
+                    linear_color(l.color),
+                );
             }
         }
         for (k, label) in o.labels.iter().enumerate() {
-            if !(label.size_px > 0.0 && label.size_px <= MAX_LABEL_PX) || !finite(&label.pos) {
+            let size_ok = label.size_px > 0.0 && label.size_px <= MAX_LABEL_PX;
+            if !size_ok || !finite(&label.pos) {
                 return Err(Error::input(format!(
                     "label {k} ({:?}) needs a finite position and a size in (0, {MAX_LABEL_PX}] px, got {} px",
                     label.text, label.size_px
@@ -271,94 +316,130 @@ impl FramePlan {
         Ok(())
     }
 
-    /// Instances and tube rings of one scene, opaque first (grouped by mesh), then translucent
-    /// ones back to front.
-    fn build_scene(&mut self, scene: &Scene3d, index: usize) -> crate::Result<Vec<SceneDraw>> {
+    /// The lit geometry of one scene: one opaque draw, then one translucent draw with the
+    /// translucent meshes and tubes back to front (by the view depth of their centres).
+    fn build_scene(
+        &mut self,
+        scene: &Scene3d,
+        index: usize,
+        pool: &MeshPool,
+    ) -> crate::Result<Vec<SceneDraw>> {
         let eye = scene.camera.eye;
         let forward = (scene.camera.target - eye).normalize();
-        let mut draws = Vec::new();
-        // Buckets of opaque instances per (mesh, mirrored).
-        let mut buckets: Vec<Vec<MeshInstanceGpu>> = vec![Vec::new(); 2 * MeshKind::ALL.len()];
         let mut translucent: Vec<(f32, Translucent)> = Vec::new();
+        let opaque_first = self.lit_indices.len() as u32;
+        // Pixels per world unit at unit view depth.
+        let px_per_unit = 0.5 * scene.viewport.h / (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
         for (k, m) in scene.meshes.iter().enumerate() {
             if !m.transform.iter().all(|v| v.is_finite()) {
-                return Err(Error::input(format!("scene {index}: mesh {k} has a non-finite transform")));
+                return Err(Error::input(format!(
+                    "scene {index}: mesh {k} has a non-finite transform"
+                )));
             }
             let kind = MeshKind::of(m.shape);
-            let (gpu, mirrored) = mesh_gpu(m);
-            if m.color[3] < 1.0 {
-                let c = kind.centre();
-                let centre = m.transform.transform_point(&Point3::new(c[0], c[1], c[2]));
-                translucent.push((view_depth(&eye, &forward, &centre), Translucent::Mesh(gpu, kind, mirrored)));
+            let c = kind.centre();
+            let centre = m.transform.transform_point(&Point3::new(c[0], c[1], c[2]));
+            let depth = view_depth(&eye, &forward, &centre);
+            // Level of detail from the on-screen radius of the round cross-section (x and y).
+            let radius = (0..2)
+                .map(|j| m.transform.fixed_view::<3, 1>(0, j).norm())
+                .fold(0.0, f32::max);
+            let near = depth - radius * kind.bounding_radius();
+            let lod = if near > 1e-6 {
+                lod_for(radius * px_per_unit / near)
             } else {
-                buckets[2 * kind as usize + mirrored as usize].push(gpu);
+                LODS.len() - 1
+            };
+            if m.color[3] < 1.0 {
+                translucent.push((depth, Translucent::Mesh(placed(m), kind, lod)));
+            } else {
+                pool.expand(
+                    kind,
+                    lod,
+                    &placed(m),
+                    &mut self.lit_vertices,
+                    &mut self.lit_indices,
+                );
             }
         }
-        let tube_first = self.tube_points.len() as u32;
+        let thin = |t: &Tube| {
+            let nearest = t
+                .points
+                .iter()
+                .map(|p| view_depth(&eye, &forward, p))
+                .fold(f32::INFINITY, f32::min);
+            t.radius * px_per_unit / nearest.max(1e-6) < RIBBON_BELOW_PX
+        };
+        let mut caps = Vec::new();
         for (k, t) in scene.tubes.iter().enumerate() {
             if !finite(&[t.radius]) || !t.points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
-                return Err(Error::input(format!("scene {index}: tube {k} has a non-finite point or radius")));
+                return Err(Error::input(format!(
+                    "scene {index}: tube {k} has a non-finite point or radius"
+                )));
             }
-            if !(t.radius > 0.0) || t.points.is_empty() {
+            // The radius is finite here, so this also skips no NaN.
+            if t.radius <= 0.0 || t.points.is_empty() {
                 continue;
             }
             if t.color[3] < 1.0 {
                 let c = t.points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / t.points.len() as f32;
                 translucent.push((view_depth(&eye, &forward, &Point3::from(c)), Translucent::Tube(t)));
             } else {
-                let caps = &mut buckets[2 * MeshKind::Cap as usize];
-                push_tube(t, linear_color(t.color), &mut self.tube_points, caps);
+                self.push_tube_geometry(t, thin(t), &eye, pool, &mut caps);
             }
         }
-        let tube_count = self.tube_points.len() as u32 - tube_first;
-        for kind in MeshKind::ALL {
-            for mirrored in [false, true] {
-                let bucket = &buckets[2 * kind as usize + mirrored as usize];
-                if !bucket.is_empty() {
-                    let first = self.instances.len() as u32;
-                    self.instances.extend_from_slice(bucket);
-                    draws.push(SceneDraw::Meshes { kind, first, count: bucket.len() as u32, translucent: false, mirrored });
-                }
-            }
-        }
-        if tube_count > 1 {
-            draws.push(SceneDraw::Tube { first: tube_first, segments: tube_count - 1, translucent: false });
+        let mut draws = Vec::new();
+        let opaque_count = self.lit_indices.len() as u32 - opaque_first;
+        if opaque_count > 0 {
+            draws.push(SceneDraw {
+                first: opaque_first,
+                count: opaque_count,
+                translucent: false,
+            });
         }
         // Back to front; the stable sort keeps the list order for equal depths.
         translucent.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut caps = Vec::new();
+        let translucent_first = self.lit_indices.len() as u32;
         for (_, item) in translucent {
             match item {
-                Translucent::Mesh(gpu, kind, mirrored) => {
-                    let first = self.instances.len() as u32;
-                    self.instances.push(gpu);
-                    match draws.last_mut() {
-                        Some(SceneDraw::Meshes { kind: k, first: f, count, translucent: true, mirrored: m })
-                            if *k == kind && *m == mirrored && *f + *count == first =>
-                        {
-                            *count += 1
-                        }
-                        _ => draws.push(SceneDraw::Meshes { kind, first, count: 1, translucent: true, mirrored }),
-                    }
+                Translucent::Mesh(m, kind, lod) => {
+                    pool.expand(kind, lod, &m, &mut self.lit_vertices, &mut self.lit_indices)
                 }
-                Translucent::Tube(t) => {
-                    let first = self.tube_points.len() as u32;
-                    caps.clear();
-                    push_tube(t, linear_color(t.color), &mut self.tube_points, &mut caps);
-                    let rings = self.tube_points.len() as u32 - first;
-                    if rings > 1 {
-                        draws.push(SceneDraw::Tube { first, segments: rings - 1, translucent: true });
-                    }
-                    if !caps.is_empty() {
-                        let first = self.instances.len() as u32;
-                        self.instances.extend_from_slice(&caps);
-                        let count = caps.len() as u32;
-                        draws.push(SceneDraw::Meshes { kind: MeshKind::Cap, first, count, translucent: true, mirrored: false });
-                    }
-                }
+                Translucent::Tube(t) => self.push_tube_geometry(t, thin(t), &eye, pool, &mut caps),
             }
         }
+        let translucent_count = self.lit_indices.len() as u32 - translucent_first;
+        if translucent_count > 0 {
+            draws.push(SceneDraw {
+                first: translucent_first,
+                count: translucent_count,
+                translucent: true,
+            });
+        }
         Ok(draws)
+    }
+
+    /// Appends a tube: a ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a
+    /// swept circle with hemispherical caps.
+    fn push_tube_geometry(
+        &mut self,
+        t: &Tube,
+        thin: bool,
+        eye: &Point3<f32>,
+        pool: &MeshPool,
+        caps: &mut Vec<PlacedMesh>,
+    ) {
+        self.rings.clear();
+        caps.clear();
+        push_tube(t, linear_color(t.color), &mut self.rings, caps);
+        if thin {
+            sweep_ribbon(&self.rings, eye, &mut self.lit_vertices, &mut self.lit_indices);
+        } else {
+            sweep(&self.rings, &mut self.lit_vertices, &mut self.lit_indices);
+            for c in caps.iter() {
+                pool.expand(MeshKind::Cap, 0, c, &mut self.lit_vertices, &mut self.lit_indices);
+            }
+        }
     }
 }
 
@@ -374,47 +455,50 @@ mod tests {
         let cam = Camera::orbit(Point3::origin(), 4.0, 30.0, 20.0, 35.0);
         let mut s = Scene3d::new(Rect::new(0.0, 0.0, 160.0, 180.0), cam);
         s.background = Some([0.9, 0.9, 0.9, 1.0]);
-        s.meshes.extend(triad(Point3::origin(), &Matrix3::identity(), 1.0, 0.03, 1.0));
-        s.meshes.push(sphere(Point3::new(0.0, 0.0, 1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
-        s.meshes.push(sphere(Point3::new(0.0, 0.0, -1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
+        s.meshes
+            .extend(triad(Point3::origin(), &Matrix3::identity(), 1.0, 0.03, 1.0));
+        s.meshes
+            .push(sphere(Point3::new(0.0, 0.0, 1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
+        s.meshes
+            .push(sphere(Point3::new(0.0, 0.0, -1.0), 0.2, [0.2, 0.3, 0.9, 0.4]));
         s.tubes.extend(wire_sphere(1.0, 3, 4, 0.01, [0.5, 0.5, 0.5, 0.3]));
         l.scenes.push(s.clone());
         s.viewport = Rect::new(160.0, 0.0, 160.0, 180.0);
         l.scenes.push(s);
-        l.overlay.text("slerp", [10.0, 10.0], Anchor::TopLeft, 14.0, Weight::Bold, [0.0, 0.0, 0.0, 1.0]);
-        l.overlay.line(vec![[0.0, 170.0], [300.0, 170.0]], 2.0, [0.0, 0.0, 0.0, 1.0]);
+        l.overlay.text(
+            "slerp",
+            [10.0, 10.0],
+            Anchor::TopLeft,
+            14.0,
+            Weight::Bold,
+            [0.0, 0.0, 0.0, 1.0],
+        );
+        l.overlay
+            .line(vec![[0.0, 170.0], [300.0, 170.0]], 2.0, [0.0, 0.0, 0.0, 1.0]);
         l
     }
 
     #[test]
     fn translucent_draws_come_after_opaque_ones_sorted_back_to_front() {
         let mut plan = FramePlan::default();
-        plan.build(&list(), &mut GlyphAtlas::new(2048)).unwrap();
+        plan.build(&list(), &MeshPool::build(), &mut GlyphAtlas::new(2048))
+            .unwrap();
         assert_eq!(plan.scenes.len(), 2);
         let draws = &plan.scenes[0].draws;
-        let first_translucent = draws
-            .iter()
-            .position(|d| matches!(d, SceneDraw::Meshes { translucent: true, .. } | SceneDraw::Tube { translucent: true, .. }))
-            .unwrap();
-        assert!(draws[first_translucent..].iter().all(|d| matches!(
-            d,
-            SceneDraw::Meshes { translucent: true, .. } | SceneDraw::Tube { translucent: true, .. }
-        )));
-        // The camera is above the equator: the sphere at z = -1 is further and drawn first.
-        let eye = Camera::orbit(Point3::origin(), 4.0, 30.0, 20.0, 35.0).eye;
-        let spheres: Vec<f32> = draws
-            .iter()
-            .filter_map(|d| match d {
-                SceneDraw::Meshes { kind: MeshKind::Sphere, first, translucent: true, .. } => Some(*first),
-                _ => None,
-            })
-            .map(|f| {
-                let r = plan.instances[f as usize].rows;
-                (Point3::new(r[0][3], r[1][3], r[2][3]) - eye).norm()
-            })
-            .collect();
-        assert_eq!(spheres.len(), 2);
-        assert!(spheres[0] > spheres[1]);
+        assert_eq!(draws.len(), 2);
+        assert!(!draws[0].translucent && draws[1].translucent);
+        assert_eq!(draws[0].first + draws[0].count, draws[1].first);
+        // The camera is above the equator: the translucent sphere at z = -1 is further, so its
+        // vertices come before those of the sphere at z = +1 in the translucent draw.
+        let translucent =
+            &plan.lit_indices[draws[1].first as usize..(draws[1].first + draws[1].count) as usize];
+        let blue = |i: &&u32| plan.lit_vertices[**i as usize].color[3] == 0.4;
+        let first_blue = plan.lit_vertices[*translucent.iter().find(blue).unwrap() as usize].position;
+        let last_blue = plan.lit_vertices[*translucent.iter().rfind(blue).unwrap() as usize].position;
+        assert!(
+            first_blue[2] < -0.5 && last_blue[2] > 0.5,
+            "{first_blue:?} then {last_blue:?}"
+        );
         // Later scenes get nearer depth slices; backgrounds sit at the far end of theirs.
         let (a, b) = (plan.scenes[0].depth_range, plan.scenes[1].depth_range);
         assert!(b[1] < a[0] && a[0] < a[1] && b[0] > OVERLAY_DEPTH);
@@ -428,7 +512,12 @@ mod tests {
         let s = &l.scenes[0];
         let u = scene_uniform(&s.camera, 160.0 / 180.0, bounds(s));
         let vp = Matrix4::from_fn(|i, j| u.view_proj[j][i]);
-        for p in [Point3::new(1.0, 0.0, 0.0), Point3::new(-1.0, 0.0, 0.0), Point3::new(0.0, 0.0, 1.0), Point3::origin()] {
+        for p in [
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(-1.0, 0.0, 0.0),
+            Point3::new(0.0, 0.0, 1.0),
+            Point3::origin(),
+        ] {
             let c = vp * p.to_homogeneous();
             let z = c.z / c.w;
             assert!(z > 0.0 && z < 1.0, "{p:?} -> depth {z}");
@@ -442,12 +531,24 @@ mod tests {
     fn bad_input_is_an_error_not_a_panic() {
         let mut l = list();
         l.scenes[0].camera.fov_y_deg = 0.0;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &MeshPool::build(), &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
         let mut l = list();
         l.scenes[0].meshes[0].transform[(0, 0)] = f32::NAN;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &MeshPool::build(), &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
         let mut l = list();
         l.overlay.labels[0].size_px = -3.0;
-        assert!(FramePlan::default().build(&l, &mut GlyphAtlas::new(2048)).is_err());
+        assert!(
+            FramePlan::default()
+                .build(&l, &MeshPool::build(), &mut GlyphAtlas::new(2048))
+                .is_err()
+        );
     }
 }

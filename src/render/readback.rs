@@ -44,10 +44,22 @@ pub struct Targets {
     staging: Vec<Staging>,
 }
 
-fn texture(device: &wgpu::Device, label: &str, w: u32, h: u32, samples: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> wgpu::Texture {
+fn texture(
+    device: &wgpu::Device,
+    label: &str,
+    w: u32,
+    h: u32,
+    samples: u32,
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some(label),
-        size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        size: wgpu::Extent3d {
+            width: w,
+            height: h,
+            depth_or_array_layers: 1,
+        },
         mip_level_count: 1,
         sample_count: samples,
         dimension: wgpu::TextureDimension::D2,
@@ -61,11 +73,30 @@ impl Targets {
     /// Targets for `width` x `height` with `samples`-fold MSAA and `ring` staging buffers.
     pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, ring: usize) -> Targets {
         let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let msaa_view = (samples > 1)
-            .then(|| texture(device, "msaa colour", width, height, samples, COLOR_FORMAT, attach).create_view(&Default::default()));
-        let resolve = texture(device, "resolved colour", width, height, 1, COLOR_FORMAT, attach | wgpu::TextureUsages::COPY_SRC);
+        let msaa_view = (samples > 1).then(|| {
+            texture(
+                device,
+                "msaa colour",
+                width,
+                height,
+                samples,
+                COLOR_FORMAT,
+                attach,
+            )
+            .create_view(&Default::default())
+        });
+        let resolve = texture(
+            device,
+            "resolved colour",
+            width,
+            height,
+            1,
+            COLOR_FORMAT,
+            attach | wgpu::TextureUsages::COPY_SRC,
+        );
         let resolve_view = resolve.create_view(&Default::default());
-        let depth_view = texture(device, "depth", width, height, samples, DEPTH_FORMAT, attach).create_view(&Default::default());
+        let depth_view = texture(device, "depth", width, height, samples, DEPTH_FORMAT, attach)
+            .create_view(&Default::default());
         let padded = padded_row(width);
         let staging = (0..ring)
             .map(|_| Staging {
@@ -78,7 +109,16 @@ impl Targets {
                 pending: None,
             })
             .collect();
-        Targets { width, height, padded, msaa_view, resolve, resolve_view, depth_view, staging }
+        Targets {
+            width,
+            height,
+            padded,
+            msaa_view,
+            resolve,
+            resolve_view,
+            depth_view,
+            staging,
+        }
     }
 
     /// Width and height in pixels.
@@ -97,9 +137,17 @@ impl Targets {
             },
             wgpu::TexelCopyBufferInfo {
                 buffer: &self.staging[slot].buffer,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.padded), rows_per_image: Some(self.height) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded),
+                    rows_per_image: Some(self.height),
+                },
             },
-            wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 },
+            wgpu::Extent3d {
+                width: self.width,
+                height: self.height,
+                depth_or_array_layers: 1,
+            },
         );
     }
 
@@ -116,7 +164,10 @@ impl Targets {
     /// Copies the (already waited-for) staging buffer `slot` into an image and unmaps it.
     pub fn read_staging(&mut self, device: &wgpu::Device, slot: usize) -> crate::Result<image::RgbaImage> {
         let s = &mut self.staging[slot];
-        let rx = s.pending.take().ok_or_else(|| Error::env("read back a staging buffer that was never mapped"))?;
+        let rx = s
+            .pending
+            .take()
+            .ok_or_else(|| Error::env("read back a staging buffer that was never mapped"))?;
         let outcome = match rx.try_recv() {
             Ok(r) => r,
             Err(_) => {

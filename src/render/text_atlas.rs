@@ -96,7 +96,12 @@ impl GlyphAtlas {
 
     /// The quad of a placed glyph of `weight` at `size_px`, rasterising the glyph on first use;
     /// `None` for glyphs with no ink.
-    pub fn quad(&mut self, g: &PlacedGlyph, weight: Weight, size_px: f32) -> crate::Result<Option<GlyphQuad>> {
+    pub fn quad(
+        &mut self,
+        g: &PlacedGlyph,
+        weight: Weight,
+        size_px: f32,
+    ) -> crate::Result<Option<GlyphQuad>> {
         let x = g.origin[0];
         let mut pen_x = x.floor();
         let mut subpixel = ((x - pen_x) * SUBPIXEL_STEPS as f32).round() as u32;
@@ -105,7 +110,12 @@ impl GlyphAtlas {
             pen_x += 1.0;
         }
         let pen_y = g.origin[1].round();
-        let key = GlyphKey { weight, id: g.id, size_64: (size_px * 64.0).round() as u32, subpixel };
+        let key = GlyphKey {
+            weight,
+            id: g.id,
+            size_64: (size_px * 64.0).round() as u32,
+            subpixel,
+        };
         let slot = match self.slots.get(&key) {
             Some(s) => *s,
             None => {
@@ -132,7 +142,11 @@ impl GlyphAtlas {
             position: point(key.subpixel as f32 / SUBPIXEL_STEPS as f32, 0.0),
         };
         let Some(outlined) = font(key.weight).outline_glyph(glyph) else {
-            return Ok(GlyphSlot { atlas: [0, 0], size: [0, 0], offset: [0, 0] });
+            return Ok(GlyphSlot {
+                atlas: [0, 0],
+                size: [0, 0],
+                offset: [0, 0],
+            });
         };
         let b = outlined.px_bounds();
         let (w, h) = (b.width() as u32, b.height() as u32);
@@ -148,7 +162,11 @@ impl GlyphAtlas {
             Some((a, b)) => (a.min(rows.0), b.max(rows.1)),
             None => rows,
         });
-        Ok(GlyphSlot { atlas: [ax, ay], size: [w, h], offset: [b.min.x as i32, b.min.y as i32] })
+        Ok(GlyphSlot {
+            atlas: [ax, ay],
+            size: [w, h],
+            offset: [b.min.x as i32, b.min.y as i32],
+        })
     }
 
     /// A free w x h area (shelf packing), growing the atlas downwards when it is full.
@@ -202,8 +220,10 @@ mod tests {
     fn glyphs_are_rasterised_once_and_placed_on_whole_pixels() {
         let mut atlas = GlyphAtlas::new(4096);
         let glyphs = layout(&label("aa a", 3.3));
-        let quads: Vec<_> =
-            glyphs.iter().map(|g| atlas.quad(g, Weight::Regular, 16.0).unwrap()).collect();
+        let quads: Vec<_> = glyphs
+            .iter()
+            .map(|g| atlas.quad(g, Weight::Regular, 16.0).unwrap())
+            .collect();
         assert!(quads[2].is_none(), "a space has no ink");
         let (a0, a1) = (quads[0].unwrap(), quads[1].unwrap());
         assert_eq!(a0.size, a1.size);
@@ -214,7 +234,9 @@ mod tests {
         let [w, _] = atlas.size();
         let ink: u32 = (0..a0.size[1] as u32)
             .flat_map(|y| (0..a0.size[0] as u32).map(move |x| (x, y)))
-            .map(|(x, y)| atlas.pixels()[((a0.atlas[1] as u32 + y) * w + a0.atlas[0] as u32 + x) as usize] as u32)
+            .map(|(x, y)| {
+                atlas.pixels()[((a0.atlas[1] as u32 + y) * w + a0.atlas[0] as u32 + x) as usize] as u32
+            })
             .sum();
         assert!(ink > 255 * 10);
         assert!(atlas.take_dirty_rows().is_some());
@@ -228,13 +250,19 @@ mod tests {
     fn the_atlas_grows_when_full_and_refuses_beyond_its_limit() {
         let mut atlas = GlyphAtlas::new(512);
         for size in [100.0, 110.0, 120.0] {
-            let big = Label { size_px: size, ..label("WMQ@#&%ABCDEFGH", 0.0) };
+            let big = Label {
+                size_px: size,
+                ..label("WMQ@#&%ABCDEFGH", 0.0)
+            };
             for g in layout(&big) {
                 atlas.quad(&g, Weight::Bold, size).unwrap();
             }
         }
         assert!(atlas.size()[1] > 256);
-        let huge = Label { size_px: 900.0, ..label("W", 0.0) };
+        let huge = Label {
+            size_px: 900.0,
+            ..label("W", 0.0)
+        };
         let err = atlas.quad(&layout(&huge)[0], Weight::Bold, 900.0);
         assert!(err.is_err());
     }

@@ -1,18 +1,110 @@
-//! Thick 3D polylines ([`Tube`]) as geometry: each polyline becomes runs of ring records that the
-//! tube vertex shader sweeps a circle through (one instanced unit segment per pair of consecutive
-//! records), with hemispherical caps at the ends of every run.
+//! Thick 3D polylines ([`Tube`]) as geometry: each polyline becomes runs of ring records, a
+//! circle of [`TUBE_SIDES`] vertices is swept through them ([`sweep`], one indexed triangle
+//! list for all tubes of a draw: CPU rasterisers handle few large batches far better than many
+//! tiny instances), with hemispherical caps at the ends of every run.
 //!
 //! A run breaks at a corner sharper than [`SHARP_TURN_DEG`]; the two caps meeting there form the
 //! round join. Closed polylines (last point = first) without sharp corners become seamless loops.
 //! The ring frame (`side` vector) is carried along by parallel transport so the rings do not
 //! twist; a loop spreads its holonomy evenly so that the last ring equals the first.
 
-use super::gpu::{MeshInstanceGpu, TubePointGpu};
+use super::gpu::LitVertex;
+use super::meshes::{PlacedMesh, TUBE_SIDES};
 use crate::draw::Tube;
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
 
 /// Corners turning by more than this (degrees) split a tube into runs joined by round caps.
 pub const SHARP_TURN_DEG: f32 = 25.0;
+
+/// One ring of a tube: centre and radius, tangent (w = 1 marks the last ring of a run), the
+/// ring's reference side vector, and the linear colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TubePointGpu {
+    pub pos_radius: [f32; 4],
+    pub tangent_end: [f32; 4],
+    pub side: [f32; 4],
+    pub color: [f32; 4],
+}
+
+/// Sweeps a circle through ring records: [`TUBE_SIDES`] vertices per ring, and the quads
+/// between each ring and the next unless the ring ends a run. Indices are absolute in
+/// `vertices`; triangles wind counter-clockwise seen from outside.
+pub fn sweep(rings: &[TubePointGpu], vertices: &mut Vec<LitVertex>, indices: &mut Vec<u32>) {
+    let n = TUBE_SIDES;
+    let table: Vec<(f32, f32)> = (0..n)
+        .map(|k| {
+            let t = k as f32 / n as f32 * std::f32::consts::TAU;
+            (t.cos(), t.sin())
+        })
+        .collect();
+    for (i, r) in rings.iter().enumerate() {
+        let c = Vector3::new(r.pos_radius[0], r.pos_radius[1], r.pos_radius[2]);
+        let t = Vector3::new(r.tangent_end[0], r.tangent_end[1], r.tangent_end[2]);
+        let s = Vector3::new(r.side[0], r.side[1], r.side[2]);
+        let o = t.cross(&s);
+        let base = vertices.len() as u32;
+        for &(cs, sn) in &table {
+            let nrm = s * cs + o * sn;
+            let p = c + nrm * r.pos_radius[3];
+            vertices.push(LitVertex {
+                position: [p.x, p.y, p.z],
+                normal: [nrm.x, nrm.y, nrm.z],
+                color: r.color,
+            });
+        }
+        if r.tangent_end[3] == 0.0 && i + 1 < rings.len() {
+            let next = base + n as u32;
+            for k in 0..n as u32 {
+                let k1 = (k + 1) % n as u32;
+                indices.extend_from_slice(&[base + k, base + k1, next + k1, base + k, next + k1, next + k]);
+            }
+        }
+    }
+}
+
+/// Tubes thinner than this on screen (radius in pixels) are drawn as camera-facing ribbons.
+pub const RIBBON_BELOW_PX: f32 = 1.25;
+
+/// Sweeps a camera-facing ribbon of width 2 r through ring records: two vertices per ring on
+/// the line perpendicular to the tangent and the view ray, run ends pushed out by r (a square
+/// cap, indistinguishable from a round one below [`RIBBON_BELOW_PX`]). The normal faces the
+/// eye. This costs 2 triangles per segment instead of 2 x [`TUBE_SIDES`].
+pub fn sweep_ribbon(
+    rings: &[TubePointGpu],
+    eye: &Point3<f32>,
+    vertices: &mut Vec<LitVertex>,
+    indices: &mut Vec<u32>,
+) {
+    for (i, r) in rings.iter().enumerate() {
+        let mut c = Vector3::new(r.pos_radius[0], r.pos_radius[1], r.pos_radius[2]);
+        let t = Vector3::new(r.tangent_end[0], r.tangent_end[1], r.tangent_end[2]);
+        let radius = r.pos_radius[3];
+        let starts_run = i == 0 || rings[i - 1].tangent_end[3] != 0.0;
+        let ends_run = r.tangent_end[3] != 0.0 || i + 1 == rings.len();
+        if starts_run {
+            c -= t * radius;
+        } else if ends_run {
+            c += t * radius;
+        }
+        let to_eye = (eye.coords - c).try_normalize(1e-9).unwrap_or(Vector3::z());
+        let w = t
+            .cross(&to_eye)
+            .try_normalize(1e-6)
+            .unwrap_or_else(|| Vector3::new(r.side[0], r.side[1], r.side[2]));
+        let base = vertices.len() as u32;
+        for sign in [1.0, -1.0] {
+            let p = c + w * (sign * radius);
+            vertices.push(LitVertex {
+                position: [p.x, p.y, p.z],
+                normal: [to_eye.x, to_eye.y, to_eye.z],
+                color: r.color,
+            });
+        }
+        if !ends_run {
+            indices.extend_from_slice(&[base, base + 2, base + 3, base, base + 3, base + 1]);
+        }
+    }
+}
 
 /// Any unit vector perpendicular to the unit vector `t`.
 pub fn perpendicular(t: &Vector3<f32>) -> Vector3<f32> {
@@ -29,11 +121,11 @@ pub fn perpendicular(t: &Vector3<f32>) -> Vector3<f32> {
 
 /// The affine rows of a cap: the half unit sphere z >= 0 scaled by `radius` at `p`, its pole
 /// along the unit vector `dir`.
-pub fn cap_instance(p: &Point3<f32>, dir: &Vector3<f32>, radius: f32, color: [f32; 4]) -> MeshInstanceGpu {
+pub fn cap_instance(p: &Point3<f32>, dir: &Vector3<f32>, radius: f32, color: [f32; 4]) -> PlacedMesh {
     let x = perpendicular(dir);
     let y = dir.cross(&x);
     let cols = [x * radius, y * radius, dir * radius];
-    MeshInstanceGpu {
+    PlacedMesh {
         rows: [0, 1, 2].map(|r| [cols[0][r], cols[1][r], cols[2][r], p[r]]),
         color,
     }
@@ -42,12 +134,7 @@ pub fn cap_instance(p: &Point3<f32>, dir: &Vector3<f32>, radius: f32, color: [f3
 /// Appends the ring records of `tube` (colour already linear) to `points` and its caps to
 /// `caps`. The last record of every run carries the run-end flag, so the segment instance that
 /// starts there is dropped by the vertex shader.
-pub fn push_tube(
-    tube: &Tube,
-    color: [f32; 4],
-    points: &mut Vec<TubePointGpu>,
-    caps: &mut Vec<MeshInstanceGpu>,
-) {
+pub fn push_tube(tube: &Tube, color: [f32; 4], points: &mut Vec<TubePointGpu>, caps: &mut Vec<PlacedMesh>) {
     let r = tube.radius;
     // Drop repeated points: a zero-length segment has no direction.
     let eps = 1e-4 * r;
@@ -72,7 +159,9 @@ pub fn push_tube(
         p.pop();
         let n = p.len();
         let dir = |i: usize| (p[(i + 1) % n] - p[i]).normalize();
-        let sharp: Vec<bool> = (0..n).map(|i| dir((i + n - 1) % n).dot(&dir(i)) < cos_sharp).collect();
+        let sharp: Vec<bool> = (0..n)
+            .map(|i| dir((i + n - 1) % n).dot(&dir(i)) < cos_sharp)
+            .collect();
         match sharp.iter().position(|&s| s) {
             None => {
                 push_loop(&p, r, color, points);
@@ -117,7 +206,9 @@ fn run_tangents(p: &[Point3<f32>]) -> Vec<Vector3<f32>> {
 
 /// Parallel transport of a unit side vector `side` onto the plane perpendicular to `t`.
 fn transport(side: &Vector3<f32>, t: &Vector3<f32>) -> Vector3<f32> {
-    (side - t * t.dot(side)).try_normalize(1e-6).unwrap_or_else(|| perpendicular(t))
+    (side - t * t.dot(side))
+        .try_normalize(1e-6)
+        .unwrap_or_else(|| perpendicular(t))
 }
 
 fn record(p: &Point3<f32>, r: f32, t: &Vector3<f32>, side: &Vector3<f32>, color: [f32; 4]) -> TubePointGpu {
@@ -134,7 +225,7 @@ fn push_run(
     r: f32,
     color: [f32; 4],
     points: &mut Vec<TubePointGpu>,
-    caps: &mut Vec<MeshInstanceGpu>,
+    caps: &mut Vec<PlacedMesh>,
 ) {
     let tangents = run_tangents(p);
     let mut side = perpendicular(&tangents[0]);
@@ -187,7 +278,11 @@ mod tests {
     use crate::draw::primitives::circle;
 
     fn tube(points: Vec<Point3<f32>>) -> Tube {
-        Tube { points, radius: 0.05, color: [1.0; 4] }
+        Tube {
+            points,
+            radius: 0.05,
+            color: [1.0; 4],
+        }
     }
 
     fn v(r: &TubePointGpu, field: fn(&TubePointGpu) -> [f32; 4]) -> Vector3<f32> {
@@ -216,7 +311,11 @@ mod tests {
 
     #[test]
     fn a_sharp_corner_splits_into_capped_runs() {
-        let l = vec![Point3::new(0.0, 0.0, 0.0), Point3::new(1.0, 0.0, 0.0), Point3::new(1.0, 1.0, 0.0)];
+        let l = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+        ];
         let (mut pts, mut caps) = (Vec::new(), Vec::new());
         push_tube(&tube(l), [1.0; 4], &mut pts, &mut caps);
         assert_eq!(pts.len(), 4); // two runs of two records
@@ -226,6 +325,31 @@ mod tests {
         // The end cap of the first run points along +x at the corner.
         let end_cap = &caps[1];
         assert!((end_cap.rows[0][2] - 0.05).abs() < 1e-6 && (end_cap.rows[0][3] - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn swept_quads_face_outwards_and_skip_run_ends() {
+        let l = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+        ];
+        let (mut rings, mut caps) = (Vec::new(), Vec::new());
+        push_tube(&tube(l), [1.0; 4], &mut rings, &mut caps);
+        let (mut verts, mut idx) = (Vec::new(), Vec::new());
+        sweep(&rings, &mut verts, &mut idx);
+        assert_eq!(verts.len(), 4 * TUBE_SIDES);
+        assert_eq!(
+            idx.len(),
+            2 * 6 * TUBE_SIDES,
+            "two segments; none across the run break"
+        );
+        for t in idx.chunks(3) {
+            let p = [t[0], t[1], t[2]].map(|i| Vector3::from(verts[i as usize].position));
+            let n = [t[0], t[1], t[2]].map(|i| Vector3::from(verts[i as usize].normal));
+            let face = (p[1] - p[0]).cross(&(p[2] - p[0]));
+            assert!(face.dot(&(n[0] + n[1] + n[2])) > 0.0);
+        }
     }
 
     #[test]
