@@ -1,4 +1,5 @@
-// The 2D overlay in pixels (origin top-left, y down): solid triangles (fs_solid) and glyph quads
+// The 2D overlay in pixels (origin top-left, y down): solid triangles (fs_solid), antialiased
+// strokes (fs_stroke) and glyph quads
 // that read coverage from the glyph atlas (fs_text). Keep the structs in sync with
 // src/render/gpu.rs.
 
@@ -36,6 +37,27 @@ fn vs_overlay(v: VertexOverlay) -> Flat {
 @fragment
 fn fs_solid(in: Flat) -> @location(0) vec4<f32> {
     return in.color;
+}
+
+struct Stroke {
+    @location(0) color: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+};
+
+// Antialiased strokes: uv = (distance from the centre line, half width) in pixels, coverage
+// clamp(half width + 1/2 - |distance|, 0, 1). A partly covered fragment writes its depth a hair
+// further away so that a fully covered fragment of the same stroke may still replace it, while
+// two fragments of one stroke never both blend where it is solid.
+@fragment
+fn fs_stroke(in: Flat) -> Stroke {
+    let coverage = clamp(in.uv.y + 0.5 - abs(in.uv.x), 0.0, 1.0);
+    if coverage <= 0.0 {
+        discard;
+    }
+    var out: Stroke;
+    out.color = vec4<f32>(in.color.rgb, in.color.a * coverage);
+    out.depth = in.clip.z + select(1e-6, 0.0, coverage >= 1.0);
+    return out;
 }
 
 // Glyph quads map texels 1:1 onto pixels, so the pixel centre's uv names one texel. The coverage

@@ -333,88 +333,127 @@ fn translucent_and_overlay_layers_compose_in_order() {
 }
 
 #[test]
+fn four_times_msaa_draws_the_same_figure_with_smoother_edges() {
+    let one = renderer();
+    let mut four = match Renderer::new(&RendererOptions {
+        adapter: None,
+        msaa: Some(4),
+    }) {
+        Ok(r) => r,
+        Err(e) => {
+            // The adapter says which counts it supports; 1x is then the only path.
+            assert!(e.to_string().contains("MSAA"), "{e}");
+            return;
+        }
+    };
+    let mut one = one;
+    let list = interp_frame(0.4, 320, 180);
+    let (a, b) = (one.render(&list).unwrap(), four.render(&list).unwrap());
+    assert_eq!(four.msaa(), 4);
+    let diff: f64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| (*x as f64 - *y as f64).abs())
+        .sum::<f64>()
+        / a.as_raw().len() as f64;
+    assert!(
+        diff > 0.05 && diff < 6.0,
+        "mean channel difference {diff}: 4x should only soften edges"
+    );
+    // Edges get intermediate shades: 4x has more distinct colours.
+    let colours = |i: &image::RgbaImage| {
+        i.pixels()
+            .map(|p| p.0)
+            .collect::<std::collections::HashSet<_>>()
+            .len()
+    };
+    assert!(colours(&b) > colours(&a), "{} vs {}", colours(&b), colours(&a));
+}
+
+/// Encodes PNGs on `threads` worker threads (image crate, fast compression, Sub filter) and
+/// returns the total bytes written: a stand-in for the output module's encoder pool.
+fn encode_pool(
+    threads: usize,
+) -> (
+    std::sync::mpsc::SyncSender<image::RgbaImage>,
+    Vec<std::thread::JoinHandle<usize>>,
+) {
+    use image::ImageEncoder;
+    let (tx, rx) = std::sync::mpsc::sync_channel::<image::RgbaImage>(threads);
+    let rx = std::sync::Arc::new(std::sync::Mutex::new(rx));
+    let workers = (0..threads)
+        .map(|_| {
+            let rx = rx.clone();
+            std::thread::spawn(move || {
+                let mut total = 0;
+                loop {
+                    let Ok(img) = rx.lock().unwrap().recv() else {
+                        break total;
+                    };
+                    let mut out = Vec::new();
+                    let enc = image::codecs::png::PngEncoder::new_with_quality(
+                        &mut out,
+                        image::codecs::png::CompressionType::Fast,
+                        image::codecs::png::FilterType::Sub,
+                    );
+                    enc.write_image(
+                        img.as_raw(),
+                        img.width(),
+                        img.height(),
+                        image::ExtendedColorType::Rgba8,
+                    )
+                    .unwrap();
+                    total += out.len();
+                }
+            })
+        })
+        .collect();
+    (tx, workers)
+}
+
+#[test]
 #[ignore = "timing: run with --release --ignored --nocapture"]
 fn render_only_throughput_of_the_five_panel_frame() {
+    // BENCH_MSAA=4 measures 4x MSAA (the CPU adapters' default is 1x).
     let msaa = std::env::var("BENCH_MSAA").ok().and_then(|v| v.parse().ok());
     let mut r = Renderer::new(&RendererOptions { adapter: None, msaa }).unwrap();
-    let variant = std::env::var("BENCH_VARIANT").unwrap_or_default();
     let (w, h) = (1280, 720);
     let img = r.render(&interp_frame(0.45, w, h)).unwrap();
     let out = std::env::temp_dir().join("so3anim_render_bench.png");
     img.save(&out).unwrap();
-    let frames = 60;
-    let mut lists: Vec<DrawList> = (0..frames)
-        .map(|k| interp_frame(k as f32 / (frames - 1) as f32, w, h))
-        .collect();
-    for l in &mut lists {
-        if variant.contains("notubes") {
-            for s in &mut l.scenes {
-                s.tubes.clear();
-            }
-        }
-        if variant.contains("nomesh") {
-            for s in &mut l.scenes {
-                s.meshes.clear();
-            }
-        }
-        if variant.contains("noscene") {
-            l.scenes.clear();
-        }
-        if variant.contains("nooverlay") {
-            l.overlay = Default::default();
-        }
-        if variant.contains("ghostopaque") {
-            for s in &mut l.scenes {
-                for m in &mut s.meshes {
-                    if m.color[3] < 0.5 {
-                        m.color[3] = 1.0;
-                    }
-                }
-            }
-        }
-        if variant.contains("wireopaque") {
-            for s in &mut l.scenes {
-                for m in &mut s.tubes {
-                    m.color[3] = 1.0;
-                }
-            }
-        }
-        if variant.contains("nobig") {
-            for s in &mut l.scenes {
-                s.meshes.retain(|m| m.color[3] != 0.12);
-            }
-        }
-        if variant.contains("nobg") {
-            for s in &mut l.scenes {
-                s.background = None;
-            }
-        }
-        if variant.contains("notrans") {
-            for s in &mut l.scenes {
-                s.meshes.retain(|m| m.color[3] >= 1.0);
-                s.tubes.retain(|m| m.color[3] >= 1.0);
-            }
-        }
-    }
-    println!("adapter {:?}", r.adapter());
+    let frames = 90;
+    let lambda = |k: usize| k as f32 / (frames - 1) as f32;
     let start = std::time::Instant::now();
-    let mut bytes = 0usize;
     r.render_sequence(
         frames,
-        |k| lists[k].clone(),
+        |k| interp_frame(lambda(k), w, h),
         |_, img| {
-            bytes += img.as_raw().len();
+            assert_eq!(img.width(), w);
             Ok(())
         },
     )
     .unwrap();
-    let secs = start.elapsed().as_secs_f64();
+    let render_only = frames as f64 / start.elapsed().as_secs_f64();
+    let (tx, workers) = encode_pool(2);
+    let start = std::time::Instant::now();
+    r.render_sequence(
+        frames,
+        |k| interp_frame(lambda(k), w, h),
+        |_, img| tx.send(img).map_err(|_| so3anim::Error::env("encoder gone")),
+    )
+    .unwrap();
+    drop(tx);
+    let png_bytes: usize = workers.into_iter().map(|j| j.join().unwrap()).sum();
+    let with_png = frames as f64 / start.elapsed().as_secs_f64();
     println!(
-        "render-only: {:.1} fps ({frames} frames {w}x{h}, {} MSAA x{}, {:.1} MB read back; frame written to {})",
-        frames as f64 / secs,
+        "render-only: {render_only:.1} fps; with PNG encoding on 2 threads (in memory, {:.0} KB/frame): {with_png:.1} fps; \
+         efficiency {:.2} ({frames} frames {w}x{h} incl. DrawList building, {} {} MSAA x{}; frame at {})",
+        png_bytes as f64 / frames as f64 / 1e3,
+        with_png / render_only,
         r.adapter().name,
+        r.adapter().backend,
         r.msaa(),
-        bytes as f64 / 1e6,
         out.display()
     );
 }

@@ -42,7 +42,10 @@ fn the_entry_points_the_renderer_uses_exist() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let cases = [
         ("scene.wgsl", &["vs_lit", "fs_lit"][..]),
-        ("overlay.wgsl", &["vs_overlay", "fs_solid", "fs_text"][..]),
+        (
+            "overlay.wgsl",
+            &["vs_overlay", "fs_solid", "fs_stroke", "fs_text"][..],
+        ),
     ];
     for (file, entries) in cases {
         let m = validate(&dir.join(file));

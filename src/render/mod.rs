@@ -468,11 +468,15 @@ impl Renderer {
         pass.set_viewport(0.0, 0.0, w, h, 0.0, 1.0);
         pass.set_scissor_rect(0, 0, plan.width, plan.height);
         pass.set_bind_group(0, &self.overlay_bind_group, &[]);
-        let solid_count = plan.solid.len() as u32;
-        if solid_count > plan.background_vertices {
+        pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
+        if plan.stroke_first > plan.background_vertices {
             pass.set_pipeline(&p.overlay_solid);
-            pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
-            pass.draw(plan.background_vertices..solid_count, 0..1);
+            pass.draw(plan.background_vertices..plan.stroke_first, 0..1);
+        }
+        let solid_count = plan.solid.len() as u32;
+        if solid_count > plan.stroke_first {
+            pass.set_pipeline(&p.overlay_stroke);
+            pass.draw(plan.stroke_first..solid_count, 0..1);
         }
         if !plan.text.is_empty() {
             pass.set_pipeline(&p.overlay_text);

@@ -4,6 +4,9 @@
 //! Every solid item carries its own depth `z` and is drawn with depth test `Less` and depth
 //! writes: later items get smaller `z` and cover earlier ones, while the overlapping triangles
 //! of one polyline (joins, caps) are blended only once, so translucent strokes stay even.
+//! Strokes are antialiased analytically (a fringe of [`FRINGE_PX`] whose coverage falls off with
+//! the distance from the centre line); their partly covered fragments write a depth a hair
+//! behind the stroke's own, so a fully covered fragment of the same stroke still wins there.
 
 use super::gpu::OverlayVertex;
 use super::text_atlas::GlyphQuad;
@@ -47,27 +50,45 @@ pub fn disc_sides(r: f32) -> usize {
     ((std::f32::consts::TAU * r / 1.5).ceil() as usize).clamp(8, 96)
 }
 
-fn push_disc(out: &mut Vec<OverlayVertex>, c: [f32; 2], r: f32, z: f32, color: [f32; 4]) {
-    let n = disc_sides(r);
-    let v = |x: f32, y: f32| OverlayVertex {
-        pos: [x, y],
-        uv: [0.0; 2],
+/// How far (pixels) stroke geometry reaches beyond the stroke's edge: the antialiasing fringe.
+pub const FRINGE_PX: f32 = 0.5;
+
+/// A stroke vertex: `uv` = (distance from the stroke's centre line or centre point, half width);
+/// the stroke shader turns it into coverage clamp(half width + 1/2 - |distance|, 0, 1).
+fn stroke_vertex(p: [f32; 2], distance: f32, r: f32, z: f32, color: [f32; 4]) -> OverlayVertex {
+    OverlayVertex {
+        pos: p,
+        uv: [distance, r],
         z,
         color,
-    };
+    }
+}
+
+/// A disc of radius r + [`FRINGE_PX`] around `c` whose distance varying grows from the centre.
+fn push_disc(out: &mut Vec<OverlayVertex>, c: [f32; 2], r: f32, z: f32, color: [f32; 4]) {
+    let outer = r + FRINGE_PX;
+    let n = disc_sides(outer);
     let at = |k: usize| {
         let t = k as f32 / n as f32 * std::f32::consts::TAU;
-        v(c[0] + r * t.cos(), c[1] + r * t.sin())
+        stroke_vertex(
+            [c[0] + outer * t.cos(), c[1] + outer * t.sin()],
+            outer,
+            r,
+            z,
+            color,
+        )
     };
-    let centre = v(c[0], c[1]);
+    let centre = stroke_vertex(c, 0.0, r, z, color);
     for k in 0..n {
         out.extend_from_slice(&[centre, at(k), at(k + 1)]);
     }
 }
 
-/// Appends a polyline of `width` pixels with round caps and joins; nothing for an empty one.
+/// Appends a polyline of `width` pixels with round caps and joins, antialiased by a fringe of
+/// [`FRINGE_PX`]; nothing for an empty one.
 pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f32, z: f32, color: [f32; 4]) {
     let r = 0.5 * width;
+    let outer = r + FRINGE_PX;
     let mut pts: Vec<[f32; 2]> = Vec::with_capacity(points.len());
     for p in points {
         if pts.last().is_none_or(|l| (p[0] - l[0]).hypot(p[1] - l[1]) > 1e-4) {
@@ -76,12 +97,6 @@ pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f
     }
     let Some(&first) = pts.first() else { return };
     push_disc(out, first, r, z, color);
-    let v = |x: f32, y: f32| OverlayVertex {
-        pos: [x, y],
-        uv: [0.0; 2],
-        z,
-        color,
-    };
     let mut prev_dir: Option<[f32; 2]> = None;
     for w in pts.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -96,12 +111,13 @@ pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f
                 push_disc(out, a, r, z, color);
             }
         }
-        let n = [-d[1] * r, d[0] * r];
+        let n = [-d[1] * outer, d[0] * outer];
+        let v = |p: [f32; 2], side: f32| stroke_vertex(p, side * outer, r, z, color);
         let (p0, p1, p2, p3) = (
-            v(a[0] + n[0], a[1] + n[1]),
-            v(b[0] + n[0], b[1] + n[1]),
-            v(b[0] - n[0], b[1] - n[1]),
-            v(a[0] - n[0], a[1] - n[1]),
+            v([a[0] + n[0], a[1] + n[1]], 1.0),
+            v([b[0] + n[0], b[1] + n[1]], 1.0),
+            v([b[0] - n[0], b[1] - n[1]], -1.0),
+            v([a[0] - n[0], a[1] - n[1]], -1.0),
         );
         out.extend_from_slice(&[p0, p1, p2, p0, p2, p3]);
         prev_dir = Some(d);
@@ -146,7 +162,9 @@ mod tests {
         let mut out = Vec::new();
         push_polyline(&mut out, &[[10.0, 10.0], [30.0, 10.0]], 4.0, 0.5, [1.0; 4]);
         let area = covered_area(&out, [0.0, 0.0], [40.0, 20.0], 0.05);
-        let capsule = 20.0 * 4.0 + std::f32::consts::PI * 4.0;
+        // The geometry is the capsule of radius 2 grown by the fringe.
+        let r = 2.0 + FRINGE_PX;
+        let capsule = 20.0 * 2.0 * r + std::f32::consts::PI * r * r;
         assert!((area - capsule).abs() < 0.02 * capsule, "{area} vs {capsule}");
     }
 
@@ -160,13 +178,18 @@ mod tests {
             0.5,
             [1.0; 4],
         );
-        // Two capsules of length 20 and radius 3 sharing one disc.
-        let expected = 2.0 * 20.0 * 6.0 + std::f32::consts::PI * 9.0;
+        // Two capsules of length 20 and radius 3 (+ fringe) sharing one disc.
+        let r = 3.0 + FRINGE_PX;
+        let expected = 2.0 * 20.0 * 2.0 * r + std::f32::consts::PI * r * r;
         let area = covered_area(&out, [-5.0, -5.0], [25.0, 25.0], 0.05);
         assert!((area - expected).abs() < 0.02 * expected, "{area} vs {expected}");
         let mut dot = Vec::new();
         push_polyline(&mut dot, &[[5.0, 5.0], [5.0, 5.0]], 2.0, 0.5, [1.0; 4]);
-        assert_eq!(dot.len(), 3 * disc_sides(1.0));
+        assert_eq!(dot.len(), 3 * disc_sides(1.0 + FRINGE_PX));
+        assert!(
+            dot.iter().all(|v| v.uv[1] == 1.0),
+            "the half width rides along for the coverage"
+        );
         let mut none = Vec::new();
         push_polyline(&mut none, &[], 2.0, 0.5, [1.0; 4]);
         assert!(none.is_empty());

@@ -16,6 +16,7 @@ pub struct Pipelines {
     /// The lit 3D geometry, indexed by `translucent`.
     pub lit: [wgpu::RenderPipeline; 2],
     pub overlay_solid: wgpu::RenderPipeline,
+    pub overlay_stroke: wgpu::RenderPipeline,
     pub overlay_text: wgpu::RenderPipeline,
 }
 
@@ -173,7 +174,7 @@ impl Pipelines {
             };
             pipeline(device, v, samples)
         };
-        let flat = |label, fragment_entry, text: bool| {
+        let flat = |label, fragment_entry: &str, text: bool| {
             let v = Variant {
                 label,
                 module: &overlay_module,
@@ -196,6 +197,7 @@ impl Pipelines {
         Pipelines {
             lit: [lit("lit opaque", false), lit("lit translucent", true)],
             overlay_solid: flat("overlay solid", "fs_solid", false),
+            overlay_stroke: flat("overlay stroke", "fs_stroke", false),
             overlay_text: flat("overlay text", "fs_text", true),
             scene_layout,
             overlay_layout,

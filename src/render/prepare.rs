@@ -58,9 +58,11 @@ pub struct FramePlan {
     pub lit_indices: Vec<u32>,
     /// Scratch: the ring records of the tubes being swept.
     rings: Vec<TubePointGpu>,
-    /// Scene backgrounds first ([`FramePlan::background_vertices`] of them), then rects and lines.
+    /// Scene backgrounds first ([`FramePlan::background_vertices`] of them), then rects, then
+    /// strokes from [`FramePlan::stroke_first`] on.
     pub solid: Vec<OverlayVertex>,
     pub background_vertices: u32,
+    pub stroke_first: u32,
     /// Glyph quads, drawn last without depth test.
     pub text: Vec<OverlayVertex>,
     pub scenes: Vec<ScenePlan>,
@@ -282,6 +284,7 @@ impl FramePlan {
                 );
             }
         }
+        self.stroke_first = self.solid.len() as u32;
         for (k, l) in o.lines.iter().enumerate() {
             if !finite(&[l.width]) || !l.points.iter().all(|p| finite(p)) {
                 return Err(Error::input(format!(
