@@ -66,7 +66,9 @@ pub fn adapter_filter(option: Option<&str>) -> Option<String> {
         .filter(|s| !s.is_empty())
 }
 
-/// Picks the adapter: the first by [`sort_key`] among those whose name contains `filter`.
+/// Picks the adapter: the first by [`sort_key`] among those whose "name backend" (lowercase,
+/// e.g. "llvmpipe (llvm 15.0.6, 256 bits) vulkan") contains `filter`, so that `gl` or `vulkan`
+/// pick a backend when two adapters share a name.
 pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = BACKENDS;
@@ -87,16 +89,21 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
         seen.join("; ")
     };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
-    let chosen = adapters
-        .into_iter()
-        .find(|a| filter.is_none_or(|f| a.get_info().name.to_lowercase().contains(f)));
-    chosen.ok_or_else(|| {
-        Error::env(format!(
+    let chosen = adapters.into_iter().find(|a| {
+        let i = a.get_info();
+        filter.is_none_or(|f| format!("{} {:?}", i.name, i.backend).to_lowercase().contains(f))
+    });
+    chosen.ok_or_else(|| match filter {
+        Some(f) if !seen.is_empty() => Error::env(format!(
+            "no graphics adapter matches {f:?} (from the adapter option or {ADAPTER_ENV}); adapters seen: \
+             {seen_text}. Use part of one of these names, or `vulkan` / `gl` to pick a backend"
+        )),
+        _ => Error::env(format!(
             "no graphics adapter {filter_text}was found (adapters seen: {seen_text}). Install a Vulkan \
              driver: on Debian/Ubuntu without a GPU `apt-get install mesa-vulkan-drivers libvulkan1` \
              (lavapipe, a CPU rasteriser), or your GPU's driver; pick an adapter by name with \
-             {ADAPTER_ENV}=NAME or --adapter NAME"
-        ))
+             {ADAPTER_ENV}=NAME"
+        )),
     })
 }
 
@@ -145,4 +152,35 @@ pub fn open_device(adapter: &wgpu::Adapter) -> crate::Result<(wgpu::Device, wgpu
             adapter.get_info().name
         ))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info(name: &str, device_type: wgpu::DeviceType, backend: wgpu::Backend) -> wgpu::AdapterInfo {
+        wgpu::AdapterInfo {
+            name: name.into(),
+            ..wgpu::AdapterInfo::new(device_type, backend)
+        }
+    }
+
+    #[test]
+    fn gpus_sort_before_cpu_rasterisers_and_vulkan_before_gl_whatever_the_order_seen() {
+        use wgpu::{Backend, DeviceType};
+        let mut seen = vec![
+            info("llvmpipe", DeviceType::Cpu, Backend::Gl),
+            info("llvmpipe", DeviceType::Cpu, Backend::Vulkan),
+            info("Intel Arc", DeviceType::IntegratedGpu, Backend::Vulkan),
+            info("NVIDIA H100", DeviceType::DiscreteGpu, Backend::Gl),
+            info("NVIDIA H100", DeviceType::DiscreteGpu, Backend::Vulkan),
+        ];
+        let expected: Vec<_> = [4, 3, 2, 1, 0].map(|i| seen[i].clone()).into();
+        for rotation in 0..seen.len() {
+            seen.rotate_left(rotation);
+            let mut sorted = seen.clone();
+            sorted.sort_by_cached_key(sort_key);
+            assert_eq!(sorted, expected);
+        }
+    }
 }
