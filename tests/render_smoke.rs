@@ -412,6 +412,17 @@ fn encode_pool(
     (tx, workers)
 }
 
+/// CPU seconds (user + system, all threads, lavapipe's included) this process has used, from
+/// /proc/self/stat (Linux; 0 elsewhere): a figure that other load on the machine barely moves.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after_name = stat.rsplit(')').next().unwrap_or("");
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    // utime and stime are fields 14 and 15 of stat, 12 and 13 after the name; 100 ticks per second.
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 #[test]
 #[ignore = "timing: run with --release --ignored --nocapture"]
 fn render_only_throughput_of_the_five_panel_frame() {
@@ -424,7 +435,7 @@ fn render_only_throughput_of_the_five_panel_frame() {
     img.save(&out).unwrap();
     let frames = 90;
     let lambda = |k: usize| k as f32 / (frames - 1) as f32;
-    let start = std::time::Instant::now();
+    let (start, cpu0) = (std::time::Instant::now(), cpu_seconds());
     r.render_sequence(
         frames,
         |k| interp_frame(lambda(k), w, h),
@@ -435,8 +446,15 @@ fn render_only_throughput_of_the_five_panel_frame() {
     )
     .unwrap();
     let render_only = frames as f64 / start.elapsed().as_secs_f64();
-    let (tx, workers) = encode_pool(2);
+    let render_cpu_ms = (cpu_seconds() - cpu0) * 1e3 / frames as f64;
+    // The same frames one render() at a time, without overlap, for comparison.
     let start = std::time::Instant::now();
+    for k in 0..frames / 3 {
+        r.render(&interp_frame(lambda(3 * k), w, h)).unwrap();
+    }
+    let serial = (frames / 3) as f64 / start.elapsed().as_secs_f64();
+    let (tx, workers) = encode_pool(2);
+    let (start, cpu0) = (std::time::Instant::now(), cpu_seconds());
     r.render_sequence(
         frames,
         |k| interp_frame(lambda(k), w, h),
@@ -446,9 +464,11 @@ fn render_only_throughput_of_the_five_panel_frame() {
     drop(tx);
     let png_bytes: usize = workers.into_iter().map(|j| j.join().unwrap()).sum();
     let with_png = frames as f64 / start.elapsed().as_secs_f64();
+    let png_cpu_ms = (cpu_seconds() - cpu0) * 1e3 / frames as f64;
     println!(
-        "render-only: {render_only:.1} fps; with PNG encoding on 2 threads (in memory, {:.0} KB/frame): {with_png:.1} fps; \
-         efficiency {:.2} ({frames} frames {w}x{h} incl. DrawList building, {} {} MSAA x{}; frame at {})",
+        "render-only: {render_only:.1} fps ({render_cpu_ms:.1} CPU-ms/frame; one render() at a time: {serial:.1} fps); with PNG encoding on 2 threads \
+         (in memory, {:.0} KB/frame): {with_png:.1} fps ({png_cpu_ms:.1} CPU-ms/frame); efficiency {:.2} \
+         ({frames} frames {w}x{h} incl. DrawList building, {} {} MSAA x{}; frame at {})",
         png_bytes as f64 / frames as f64 / 1e3,
         with_png / render_only,
         r.adapter().name,
