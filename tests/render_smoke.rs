@@ -287,6 +287,28 @@ fn sequences_match_single_renders_and_arrive_in_order() {
             "frame {k} of the sequence differs"
         );
     }
+    // Frames of changing sizes come back whole and in order.
+    let sizes = [(200, 120), (200, 120), (160, 90), (160, 90), (200, 120)];
+    let mut got = Vec::new();
+    r.render_sequence(
+        sizes.len(),
+        |k| interp_frame(0.5, sizes[k].0, sizes[k].1),
+        |k, img| {
+            got.push((k, img.dimensions()));
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        got,
+        sizes.iter().enumerate().map(|(k, s)| (k, *s)).collect::<Vec<_>>()
+    );
+    // A fresh renderer (fresh glyph atlas, buffers) gives the same bytes.
+    let mut fresh = renderer();
+    assert_eq!(
+        fresh.render(&interp_frame(0.75, w, h)).unwrap().as_raw(),
+        singles[3].as_raw()
+    );
     // A sink error stops the sequence and comes back.
     let e = r.render_sequence(
         3,

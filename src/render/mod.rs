@@ -277,6 +277,18 @@ impl Renderer {
         let mut in_flight: VecDeque<(usize, usize, wgpu::SubmissionIndex)> = VecDeque::new();
         for k in 0..n {
             let list = make(k);
+            // A new image size replaces the targets and their staging ring: finish the frames
+            // still in flight in the old ones first.
+            if self
+                .targets
+                .as_ref()
+                .is_some_and(|t| t.size() != [list.width, list.height])
+            {
+                while let Some((frame, slot, index)) = in_flight.pop_front() {
+                    let image = self.read(slot, index)?;
+                    sink(frame, image)?;
+                }
+            }
             // The slot of frame k is free: the frame that used it last was read back already.
             let slot = k % STAGING_RING;
             let index = self.submit(&list, slot)?;
