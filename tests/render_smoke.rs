@@ -11,10 +11,6 @@ use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape
 use so3anim::render::{Renderer, RendererOptions};
 
 fn renderer() -> Renderer {
-    // Some Mesa GL/EGL paths want a runtime dir; harmless elsewhere.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
-    }
     match Renderer::new(&RendererOptions::default()) {
         Ok(r) => r,
         Err(e) => panic!("no usable graphics adapter, so the renderer cannot be tested: {e}"),

@@ -8,9 +8,6 @@ use crate::Error;
 /// The environment variable that picks an adapter by (part of) its name.
 pub const ADAPTER_ENV: &str = "SO3ANIM_ADAPTER";
 
-/// The backends searched for adapters.
-pub const BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN.union(wgpu::Backends::GL);
-
 /// The colour format rendered into (and read back): 8-bit sRGB with alpha.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The depth format.
@@ -68,13 +65,26 @@ pub fn adapter_filter(option: Option<&str>) -> Option<String> {
 
 /// Picks the adapter: the first by [`sort_key`] among those whose "name backend" (lowercase,
 /// e.g. "llvmpipe (llvm 15.0.6, 256 bits) vulkan") contains `filter`, so that `gl` or `vulkan`
-/// pick a backend when two adapters share a name.
+/// pick a backend when two adapters share a name. GL adapters are only enumerated when no
+/// Vulkan adapter matches (a GPU with a GL driver but no Vulkan driver loses to lavapipe then;
+/// `gl` in the filter picks it).
 pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
-    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = BACKENDS;
-    desc.flags = wgpu::InstanceFlags::empty();
-    let instance = wgpu::Instance::new(desc);
-    let mut adapters = pollster::block_on(instance.enumerate_adapters(BACKENDS));
+    let enumerate = |backends: wgpu::Backends| {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        desc.flags = wgpu::InstanceFlags::empty();
+        pollster::block_on(wgpu::Instance::new(desc).enumerate_adapters(backends))
+    };
+    let matches = |a: &wgpu::Adapter| {
+        let i = a.get_info();
+        filter.is_none_or(|f| format!("{} {:?}", i.name, i.backend).to_lowercase().contains(f))
+    };
+    // Vulkan first; GL (whose EGL probing is slow and noisy on headless machines) only when no
+    // Vulkan adapter matches.
+    let mut adapters = enumerate(wgpu::Backends::VULKAN);
+    if !adapters.iter().any(matches) {
+        adapters.extend(enumerate(wgpu::Backends::GL));
+    }
     adapters.sort_by_cached_key(|a| sort_key(&a.get_info()));
     let seen: Vec<String> = adapters
         .iter()
@@ -89,10 +99,7 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
         seen.join("; ")
     };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
-    let chosen = adapters.into_iter().find(|a| {
-        let i = a.get_info();
-        filter.is_none_or(|f| format!("{} {:?}", i.name, i.backend).to_lowercase().contains(f))
-    });
+    let chosen = adapters.into_iter().find(matches);
     chosen.ok_or_else(|| match filter {
         Some(f) if !seen.is_empty() => Error::env(format!(
             "no graphics adapter matches {f:?} (from the adapter option or {ADAPTER_ENV}); adapters seen: \

@@ -18,6 +18,10 @@ pub fn padded_row(width: u32) -> u32 {
 pub fn unpad_rows(padded_bytes: &[u8], width: u32, height: u32, padded: u32, out: &mut Vec<u8>) {
     let row = 4 * width as usize;
     out.clear();
+    if padded as usize == row {
+        out.extend_from_slice(&padded_bytes[..row * height as usize]);
+        return;
+    }
     out.reserve(row * height as usize);
     for y in 0..height as usize {
         let start = y * padded as usize;
@@ -214,5 +218,9 @@ mod tests {
         assert_eq!(out.len(), 24);
         assert_eq!(out[12], 10);
         assert_eq!(out[23], 21);
+        // Rows that need no padding are copied whole.
+        let tight: Vec<u8> = (0..=255).collect();
+        unpad_rows(&tight, 64, 1, padded_row(64), &mut out);
+        assert_eq!(out, tight);
     }
 }
