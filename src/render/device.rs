@@ -8,9 +8,6 @@ use crate::Error;
 /// The environment variable that picks an adapter by (part of) its name.
 pub const ADAPTER_ENV: &str = "SO3ANIM_ADAPTER";
 
-/// The backends searched for adapters.
-pub const BACKENDS: wgpu::Backends = wgpu::Backends::VULKAN.union(wgpu::Backends::GL);
-
 /// The colour format rendered into (and read back): 8-bit sRGB with alpha.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The depth format.
@@ -66,13 +63,28 @@ pub fn adapter_filter(option: Option<&str>) -> Option<String> {
         .filter(|s| !s.is_empty())
 }
 
-/// Picks the adapter: the first by [`sort_key`] among those whose name contains `filter`.
+/// Picks the adapter: the first by [`sort_key`] among those whose "name backend" (lowercase,
+/// e.g. "llvmpipe (llvm 15.0.6, 256 bits) vulkan") contains `filter`, so that `gl` or `vulkan`
+/// pick a backend when two adapters share a name. GL adapters are only enumerated when no
+/// Vulkan adapter matches (a GPU with a GL driver but no Vulkan driver loses to lavapipe then;
+/// `gl` in the filter picks it).
 pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
-    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = BACKENDS;
-    desc.flags = wgpu::InstanceFlags::empty();
-    let instance = wgpu::Instance::new(desc);
-    let mut adapters = pollster::block_on(instance.enumerate_adapters(BACKENDS));
+    let enumerate = |backends: wgpu::Backends| {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        desc.flags = wgpu::InstanceFlags::empty();
+        pollster::block_on(wgpu::Instance::new(desc).enumerate_adapters(backends))
+    };
+    let matches = |a: &wgpu::Adapter| {
+        let i = a.get_info();
+        filter.is_none_or(|f| format!("{} {:?}", i.name, i.backend).to_lowercase().contains(f))
+    };
+    // Vulkan first; GL (whose EGL probing is slow and noisy on headless machines) only when no
+    // Vulkan adapter matches.
+    let mut adapters = enumerate(wgpu::Backends::VULKAN);
+    if !adapters.iter().any(matches) {
+        adapters.extend(enumerate(wgpu::Backends::GL));
+    }
     adapters.sort_by_cached_key(|a| sort_key(&a.get_info()));
     let seen: Vec<String> = adapters
         .iter()
@@ -87,21 +99,25 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
         seen.join("; ")
     };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
-    let chosen = adapters
-        .into_iter()
-        .find(|a| filter.is_none_or(|f| a.get_info().name.to_lowercase().contains(f)));
-    chosen.ok_or_else(|| {
-        Error::env(format!(
+    let chosen = adapters.into_iter().find(matches);
+    chosen.ok_or_else(|| match filter {
+        Some(f) if !seen.is_empty() => Error::env(format!(
+            "no graphics adapter matches {f:?} (from the adapter option or {ADAPTER_ENV}); adapters seen: \
+             {seen_text}. Use part of one of these names, or `vulkan` / `gl` to pick a backend"
+        )),
+        _ => Error::env(format!(
             "no graphics adapter {filter_text}was found (adapters seen: {seen_text}). Install a Vulkan \
              driver: on Debian/Ubuntu without a GPU `apt-get install mesa-vulkan-drivers libvulkan1` \
              (lavapipe, a CPU rasteriser), or your GPU's driver; pick an adapter by name with \
-             {ADAPTER_ENV}=NAME or --adapter NAME"
-        ))
+             {ADAPTER_ENV}=NAME"
+        )),
     })
 }
 
-/// The MSAA sample count: the requested one if colour and depth formats support it, else the
-/// default 4 where supported, else 1.
+/// The MSAA sample count: the requested one if colour and depth formats support it; by default
+/// 4 on a GPU that supports it, else 1. CPU rasterisers (lavapipe, llvmpipe) default to 1: they
+/// shade every sample, so 4x MSAA costs them about 3x the frame time (measured 10 vs 26-41 fps
+/// for the five-panel 1280x720 frame); ask for `Some(4)` to get it anyway.
 pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<u32> {
     let ok = |n: u32| {
         let color = adapter.get_texture_format_features(COLOR_FORMAT);
@@ -123,7 +139,10 @@ pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
                 .filter(|&k| ok(k))
                 .collect::<Vec<_>>()
         ))),
-        None => Ok(if ok(4) { 4 } else { 1 }),
+        None => {
+            let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+            Ok(if ok(4) && !cpu { 4 } else { 1 })
+        }
     }
 }
 
@@ -140,4 +159,35 @@ pub fn open_device(adapter: &wgpu::Adapter) -> crate::Result<(wgpu::Device, wgpu
             adapter.get_info().name
         ))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info(name: &str, device_type: wgpu::DeviceType, backend: wgpu::Backend) -> wgpu::AdapterInfo {
+        wgpu::AdapterInfo {
+            name: name.into(),
+            ..wgpu::AdapterInfo::new(device_type, backend)
+        }
+    }
+
+    #[test]
+    fn gpus_sort_before_cpu_rasterisers_and_vulkan_before_gl_whatever_the_order_seen() {
+        use wgpu::{Backend, DeviceType};
+        let mut seen = vec![
+            info("llvmpipe", DeviceType::Cpu, Backend::Gl),
+            info("llvmpipe", DeviceType::Cpu, Backend::Vulkan),
+            info("Intel Arc", DeviceType::IntegratedGpu, Backend::Vulkan),
+            info("NVIDIA H100", DeviceType::DiscreteGpu, Backend::Gl),
+            info("NVIDIA H100", DeviceType::DiscreteGpu, Backend::Vulkan),
+        ];
+        let expected: Vec<_> = [4, 3, 2, 1, 0].map(|i| seen[i].clone()).into();
+        for rotation in 0..seen.len() {
+            seen.rotate_left(rotation);
+            let mut sorted = seen.clone();
+            sorted.sort_by_cached_key(sort_key);
+            assert_eq!(sorted, expected);
+        }
+    }
 }
