@@ -149,28 +149,50 @@ fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
     }
 }
 
-/// What the coarse cross-adapter policy still catches and what it lets through, measured on this
-/// adapter: rendering without MSAA (the nearest stand-in for another rasteriser available on one
-/// machine) passes it, while the tight tolerance fails it; the next frame of the animation and a
-/// frame with a missing 3D panel fail it.
+/// What the coarse cross-adapter policy still catches and what it lets through, measured here:
+/// the same frame from two other rasterisers one machine offers, llvmpipe's GL backend (when it
+/// is installed) and lavapipe with 4x MSAA, passes it while failing the tight tolerance; the next
+/// frame of the animation and a frame with a missing 3D panel fail it.
 #[test]
 fn coarse_policy_still_catches_a_wrong_picture() {
     let coarse = cross_adapter(&MODE_TOLERANCE);
     let (w, h) = (640, 360);
     let mut r = renderer();
     let base = render(&mut r, &interp_frame(w, h).unwrap());
-    let mut no_msaa = so3anim::render::Renderer::new(&so3anim::render::RendererOptions {
-        adapter: Some(r.adapter().name.clone()),
-        msaa: Some(1),
-    })
-    .unwrap();
-    let aliased = render(&mut no_msaa, &interp_frame(w, h).unwrap());
-    let c = compare(&base, &aliased, &coarse);
-    report("MSAA 4 vs 1 under the coarse policy", &c);
-    assert!(c.passed(), "{c}");
-    let tight = compare(&base, &aliased, &MODE_TOLERANCE);
-    report("MSAA 4 vs 1 under the tight tolerance", &tight);
-    assert!(!tight.passed(), "without MSAA the tight tolerance should fail");
+    let others = [("gl", None), (golden_support::REFERENCE_ADAPTER, Some(4))];
+    for (filter, msaa) in others {
+        let options = so3anim::render::RendererOptions {
+            adapter: Some(filter.into()),
+            msaa,
+        };
+        let mut other = match so3anim::render::Renderer::new(&options) {
+            Ok(other) if other.adapter() != r.adapter() || other.msaa() != r.msaa() => other,
+            Ok(_) => {
+                eprintln!("golden: {filter:?} with MSAA {msaa:?} is the reference setup here; skipped");
+                continue;
+            }
+            Err(e) => {
+                eprintln!("golden: no {filter:?} adapter to compare with ({e}); skipped");
+                continue;
+            }
+        };
+        let description = golden_support::adapter_description(&other);
+        let what = format!(
+            "{} (MSAA {})",
+            description.lines().next().unwrap_or(""),
+            other.msaa()
+        );
+        let image = render(&mut other, &interp_frame(w, h).unwrap());
+        let c = compare(&base, &image, &coarse);
+        report(&format!("{what} under the coarse policy"), &c);
+        assert!(c.passed(), "{c}");
+        let tight = compare(&base, &image, &MODE_TOLERANCE);
+        report(&format!("{what} under the tight tolerance"), &tight);
+        assert!(
+            !tight.passed(),
+            "another rasteriser should fail the tight tolerance"
+        );
+    }
 
     let next = so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME + 1, w, h).unwrap();
     let c = compare(&base, &render(&mut r, &next), &coarse);

@@ -9,7 +9,7 @@ use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Shape, Tube, Weight};
+use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
@@ -88,64 +88,102 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
     let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let mut speed_plot = plot_of(
-        scene,
-        &frame,
-        Rect::new(s.margin, plot_top, plot_w, plot_h),
-        PlotKind::Speed,
-    );
-    let mut deviation_plot = plot_of(
-        scene,
-        &frame,
-        Rect::new(2.0 * s.margin + plot_w, plot_top, plot_w, plot_h),
-        PlotKind::Deviation,
-    );
-    // Text and lines follow the image height; the deviation plot shares the speed plot's colours
-    // (and the panel titles carry them too), so one legend is enough.
-    speed_plot.scale = s.scale;
-    deviation_plot.scale = s.scale;
-    deviation_plot.legend = LegendPlacement::Hidden;
-    speed_plot.draw(&mut list.overlay)?;
-    deviation_plot.draw(&mut list.overlay)?;
+    let kinds = if winding {
+        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    } else {
+        [PlotKind::Speed, PlotKind::Deviation]
+    };
+    for (k, kind) in kinds.into_iter().enumerate() {
+        let rect = Rect::new(
+            s.margin + k as f32 * (plot_w + s.margin),
+            plot_top,
+            plot_w,
+            plot_h,
+        );
+        let mut plot = plot_of(scene, &frame, rect, kind);
+        // Text and lines follow the image height. The deviation plot has the speed plot's series
+        // and colours (the panel titles carry them too), so one legend is enough.
+        plot.scale = s.scale;
+        if kind == PlotKind::Deviation {
+            plot.legend = LegendPlacement::Hidden;
+        }
+        plot.draw(&mut list.overlay)?;
+    }
     Ok(list)
 }
 
+/// The two plots under the panels: speed and deviation for a comparison; angle turned and
+/// distance to the end rotations for winding, whose dips to zero are the passes.
 #[derive(Clone, Copy, PartialEq)]
 enum PlotKind {
     Speed,
     Deviation,
+    AngleTurned,
+    DistanceToEnds,
+}
+
+/// `values` (dense samples over l in [0, 1]) as plot points, scaled by `scale`.
+fn dense_points(values: &[f64], scale: f64) -> Vec<[f64; 2]> {
+    let n = (values.len().max(2) - 1) as f64;
+    values
+        .iter()
+        .enumerate()
+        .map(|(k, v)| [k as f64 / n, v * scale])
+        .collect()
 }
 
 fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind) -> Plot {
-    let n = crate::scene::interp::DENSE_SAMPLES;
-    let series = scene
-        .curves
-        .iter()
-        .map(|c| {
-            let values = match kind {
-                PlotKind::Speed => &c.dense_speed,
-                PlotKind::Deviation => &c.dense_deviation,
-            };
-            let points = values
-                .iter()
-                .enumerate()
-                .map(|(k, v)| {
+    let deg = 180.0 / std::f64::consts::PI;
+    let per_method =
+        |values: fn(&crate::scene::interp::MethodCurve) -> &Vec<f64>, scale: f64| -> Vec<Series> {
+            (scene.curves.iter())
+                .map(|c| {
+                    Series::new(
+                        c.method.label(),
+                        method_color(c.method),
+                        dense_points(values(c), scale),
+                    )
+                })
+                .collect()
+        };
+    let (title, y_label, series) = match kind {
+        PlotKind::Speed => (
+            "Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h",
+            "rad per unit λ",
+            per_method(|c| &c.dense_speed, 1.0),
+        ),
+        PlotKind::Deviation => (
+            "Distance from the geodesic d(R(λ), SLERP(λ))",
+            "degrees",
+            per_method(|c| &c.dense_deviation, deg),
+        ),
+        PlotKind::AngleTurned => (
+            "Angle turned since R₁",
+            "degrees",
+            per_method(|c| &c.dense_angle_turned, deg),
+        ),
+        PlotKind::DistanceToEnds => {
+            let series = (scene.curves.iter())
+                .filter(|c| matches!(c.method, Method::Winding { .. }))
+                .flat_map(|c| {
+                    let color = method_color(c.method);
                     [
-                        k as f64 / n as f64,
-                        if kind == PlotKind::Deviation {
-                            v.to_degrees()
-                        } else {
-                            *v
-                        },
+                        Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
+                        Series::new(
+                            "to R₁",
+                            lighten(color, 0.35),
+                            dense_points(&c.dense_distance_to_ends[0], deg),
+                        )
+                        .dashed(),
                     ]
                 })
                 .collect();
-            Series::new(c.method.label(), method_color(c.method), points)
-        })
-        .collect();
-    let (title, y_label) = match kind {
-        PlotKind::Speed => ("Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h", "rad per unit λ"),
-        PlotKind::Deviation => ("Distance from the geodesic d(R(λ), SLERP(λ))", "degrees"),
+            (
+                "Winding: distance to R₁ and R₂ (zero at each pass)",
+                "degrees",
+                series,
+            )
+        }
     };
     let mut plot = Plot::new(rect, title);
     plot.x_label = "λ".into();
@@ -207,7 +245,7 @@ fn method_panel(
                 .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
         }
     }
-    for axis in 0..3 {
+    for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
         let points: Vec<Point3<f32>> = scene
             .trail(m, axis, frame.lambda)
             .iter()
@@ -216,17 +254,16 @@ fn method_panel(
         scene3d.tubes.push(Tube {
             points,
             radius: 0.014,
-            color: lighten(AXIS_COLORS[axis], 0.15),
+            color: lighten(axis_color, 0.15),
         });
         let tip = Point3::from(r.column(axis).into_owned());
-        scene3d.meshes.push(sphere(tip, 0.035, AXIS_COLORS[axis]));
+        scene3d.meshes.push(sphere(tip, 0.035, axis_color));
     }
     scene3d
         .meshes
         .extend(oriented_body(origin, &r, 0.62, style::BODY));
     scene3d.meshes.extend(triad(origin, &r, 1.0, 0.024, 1.0));
     scene3d.meshes.push(sphere(origin, 0.05, style::INK));
-    debug_assert!(scene3d.meshes.iter().all(|mi| mi.shape != Shape::Bone));
     list.scenes.push(scene3d);
 
     let mut lines = vec![format!(

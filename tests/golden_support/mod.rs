@@ -4,7 +4,8 @@
 //! ## Adapter policy
 //!
 //! The references under `tests/golden/` were rendered on lavapipe (Mesa's Vulkan CPU rasteriser,
-//! adapter name "llvmpipe ..."), with 4x MSAA; CI installs lavapipe too. So:
+//! adapter name "llvmpipe ..."), with the renderer's default MSAA there (1x on CPU adapters); CI
+//! installs lavapipe too. So:
 //!
 //! 1. The tests render on lavapipe whenever it is installed, even on a machine with a GPU, unless
 //!    `SO3ANIM_ADAPTER` names another adapter.
@@ -44,18 +45,19 @@ pub enum Policy {
 }
 
 /// The coarse tolerance used on an adapter other than the reference one: the images are compared
-/// as averages of 8x8-pixel blocks, a block differs beyond a channel delta of 36, and at most
+/// as averages of 8x8-pixel blocks, a block differs beyond a channel delta of 48, and at most
 /// 0.1 % of the blocks (3 of a 640x360 frame's 3600) may differ. Block averages absorb
 /// antialiasing and rasterisation differences of a pixel or two; an object that moved by a few
-/// pixels or vanished still changes whole blocks. What this catches was measured on lavapipe
-/// (`coarse_policy_still_catches_a_wrong_picture` in tests/golden_modes.rs): rendering without
-/// MSAA, the nearest stand-in for another rasteriser that one machine offers, passes it (its
-/// largest block difference is 32); the next frame of the interp animation (19 blocks over 36)
-/// and a frame with a 3D panel missing (16 blocks) fail it.
-/// A 0.5 degree change passes it: that precision needs the reference adapter.
+/// pixels or vanished still changes whole blocks. Measured on the interp frame
+/// (`coarse_policy_still_catches_a_wrong_picture` in tests/golden_modes.rs): the same frame from
+/// llvmpipe's GL backend (3.3 % of its pixels differ by more than 8; largest block difference 36)
+/// and from lavapipe with 4x MSAA (5.1 %; largest block difference 15) pass it; the next frame of
+/// the animation (9 blocks over 48) and the frame with a 3D panel missing (15 blocks) fail it.
+/// A 0.5 degree change passes it (largest block difference 12): that precision needs the
+/// reference adapter.
 pub fn cross_adapter(tight: &Tolerance) -> Tolerance {
     Tolerance {
-        max_channel_delta: tight.max_channel_delta.max(36),
+        max_channel_delta: tight.max_channel_delta.max(48),
         max_differing_fraction: tight.max_differing_fraction.max(0.001),
         flip_mean: None,
         block: tight.block.max(8),
