@@ -175,8 +175,11 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians())
     };
     let comparison = InterpJob {
-        from: e(10.0, 20.0, 30.0),
-        to: e(150.0, -60.0, 120.0),
+        // Far apart (170.6 deg) so that every claim of the lecture shows: Euler's detour (106 deg
+        // off the geodesic), angle-axis off the geodesic (24 deg), matrix blending's very uneven
+        // speed (max / min = 147) and nlerp's milder one (1.8). `bench render` uses the peer's pair.
+        from: e(120.0, 20.0, 60.0),
+        to: e(-100.0, -30.0, -120.0),
         methods: vec![
             Method::Slerp,
             Method::Euler,

@@ -98,7 +98,7 @@ pub fn run(
     let draw = |i: usize| draw_frame(&scene, i, width, height);
     let mut session = Session::default();
     let renderer = session.renderer(&out)?;
-    let adapter = renderer.adapter().name.clone();
+    let adapter = format!("{}, MSAA x{}", renderer.adapter(), renderer.msaa());
     renderer.render_sequence(WARM_UP_FRAMES.min(frames), draw, |_, _| Ok(()))?;
 
     let t = Instant::now();

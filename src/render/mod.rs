@@ -62,6 +62,17 @@ pub struct AdapterSummary {
     pub driver_info: String,
 }
 
+impl std::fmt::Display for AdapterSummary {
+    /// "name (backend, driver driver_info)", as reports and golden-image records print it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ({}, {} {})",
+            self.name, self.backend, self.driver, self.driver_info
+        )
+    }
+}
+
 /// Frames in flight at most in [`Renderer::render_sequence`]: the size of the staging ring.
 pub const STAGING_RING: usize = 3;
 
