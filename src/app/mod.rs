@@ -27,7 +27,7 @@ impl Session {
         if self.renderer.is_none() {
             let opts = RendererOptions {
                 adapter: out.adapter.clone(),
-                msaa: None,
+                msaa: out.msaa,
             };
             self.renderer = Some(Renderer::new(&opts)?);
         }

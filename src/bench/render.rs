@@ -82,6 +82,7 @@ pub fn run(
         data_only: false,
         quiet: true,
         adapter,
+        msaa: None,
     };
     let scene = InterpScene::new(
         from_euler_xyz_degrees(10.0, 20.0, 30.0),

@@ -52,6 +52,10 @@ pub struct CommonArgs {
     /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
     #[arg(long, global = true)]
     pub adapter: Option<String>,
+    /// Multisample antialiasing samples, 1 or 4 (default: 4 on a GPU, 1 on a CPU adapter such
+    /// as lavapipe, where 4 costs about three times the frame time).
+    #[arg(long, global = true)]
+    pub msaa: Option<u32>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -126,6 +130,8 @@ pub struct OutputOptions {
     pub data_only: bool,
     pub quiet: bool,
     pub adapter: Option<String>,
+    /// MSAA samples asked for; `None` lets the renderer choose.
+    pub msaa: Option<u32>,
 }
 
 /// An interpolation comparison (also the winding animation, with `winding_turns`).
@@ -227,5 +233,9 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .adapter
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
+        msaa: match common.msaa {
+            None | Some(1) | Some(4) => common.msaa,
+            Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
+        },
     })
 }
