@@ -62,8 +62,10 @@ pub struct CommonArgs {
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.
     Interp {
+        /// The start rotation R1 (l = 0), a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2 (l = 1), a ROT.
         #[arg(long)]
         to: String,
         /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
@@ -75,12 +77,16 @@ pub enum Command {
     },
     /// The geodesic from R1 that passes N times through R2 and R1 before ending in R2.
     Winding {
+        /// The start rotation R1, a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2, a ROT.
         #[arg(long)]
         to: String,
+        /// Extra passes n: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
         #[arg(long, default_value_t = 1)]
         turns: u32,
+        /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
     },
