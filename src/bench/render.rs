@@ -82,6 +82,7 @@ pub fn run(
         data_only: false,
         quiet: true,
         adapter,
+        msaa: None,
     };
     let scene = InterpScene::new(
         from_euler_xyz_degrees(10.0, 20.0, 30.0),
@@ -98,7 +99,7 @@ pub fn run(
     let draw = |i: usize| draw_frame(&scene, i, width, height);
     let mut session = Session::default();
     let renderer = session.renderer(&out)?;
-    let adapter = renderer.adapter().name.clone();
+    let adapter = format!("{}, MSAA x{}", renderer.adapter(), renderer.msaa());
     renderer.render_sequence(WARM_UP_FRAMES.min(frames), draw, |_, _| Ok(()))?;
 
     let t = Instant::now();

@@ -54,14 +54,20 @@ pub struct CommonArgs {
     /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
     #[arg(long, global = true)]
     pub adapter: Option<String>,
+    /// Multisample antialiasing samples, 1 or 4 (default: 4 on a GPU, 1 on a CPU adapter such
+    /// as lavapipe, where 4 costs about three times the frame time).
+    #[arg(long, global = true)]
+    pub msaa: Option<u32>,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.
     Interp {
+        /// The start rotation R1 (l = 0), a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2 (l = 1), a ROT.
         #[arg(long)]
         to: String,
         /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
@@ -73,12 +79,16 @@ pub enum Command {
     },
     /// The geodesic from R1 that passes N times through R2 and R1 before ending in R2.
     Winding {
+        /// The start rotation R1, a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2, a ROT.
         #[arg(long)]
         to: String,
+        /// Extra passes n: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
         #[arg(long, default_value_t = 1)]
         turns: u32,
+        /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
     },
@@ -131,6 +141,8 @@ pub struct OutputOptions {
     pub data_only: bool,
     pub quiet: bool,
     pub adapter: Option<String>,
+    /// MSAA samples asked for; `None` lets the renderer choose.
+    pub msaa: Option<u32>,
 }
 
 /// An interpolation comparison (also the winding animation, with `winding_turns`).
@@ -234,5 +246,9 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .adapter
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
+        msaa: match common.msaa {
+            None | Some(1) | Some(4) => common.msaa,
+            Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
+        },
     })
 }
