@@ -168,7 +168,7 @@ fn coarse_policy_still_catches_a_wrong_picture() {
         let mut other = match so3anim::render::Renderer::new(&options) {
             Ok(other) if other.adapter() != r.adapter() || other.msaa() != r.msaa() => other,
             Ok(_) => {
-                eprintln!("golden: {filter:?} with MSAA {msaa:?} is the reference setup here; skipped");
+                eprintln!("golden: {filter:?} with MSAA {msaa:?} is what this run renders with; skipped");
                 continue;
             }
             Err(e) => {

@@ -138,18 +138,22 @@ pub fn check(renderer: &Renderer, name: &str, image: &RgbaImage, tight: &Toleran
     let golden_dir = default_golden_dir();
     let description = adapter_description(renderer);
     let recorded = recorded_adapter(&golden_dir, name);
-    let tolerance = match policy(recorded.as_deref(), &description, strict_from_env()) {
-        Policy::Reference => *tight,
+    let current = description.lines().next().unwrap_or("");
+    let (tolerance, policy_note) = match policy(recorded.as_deref(), &description, strict_from_env()) {
+        Policy::Reference => (
+            *tight,
+            format!("policy: reference adapter family, the test's tolerance ({current})"),
+        ),
         Policy::CrossAdapter => {
             let coarse = cross_adapter(tight);
-            eprintln!(
-                "golden {name}: this run uses adapter \"{}\", but the reference was made on \"{}\"; \
+            let note = format!(
+                "policy: this run uses adapter \"{current}\", but the reference was made on \"{}\"; \
                  cross-adapter policy: coarse tolerance {coarse:?} instead of the test's {tight:?} \
                  ({STRICT_ENV}=1 applies the test's own)",
-                description.lines().next().unwrap_or(""),
                 recorded.as_deref().unwrap_or("")
             );
-            coarse
+            eprintln!("golden {name}: {note}");
+            (coarse, note)
         }
     };
     if let Err(e) = check_golden(
@@ -160,7 +164,7 @@ pub fn check(renderer: &Renderer, name: &str, image: &RgbaImage, tight: &Toleran
         &default_out_dir(),
         &description,
     ) {
-        panic!("{e}");
+        panic!("{e}\n  {policy_note}");
     }
 }
 
