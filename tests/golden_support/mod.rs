@@ -21,6 +21,10 @@
 //!
 //! No adapter at all is a failure with the renderer's message on what to install: golden tests
 //! never skip silently.
+//!
+//! The cross-adapter path is exercised on one machine with llvmpipe's GL backend:
+//! `SO3ANIM_ADAPTER=gl cargo test --test golden_modes --test golden_primitives -- --nocapture`
+//! prints the policy line for every reference and passes.
 
 #![allow(dead_code)] // each test file uses a part of this module
 
