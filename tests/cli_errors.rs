@@ -164,7 +164,7 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
 }
 
 #[test]
-fn an_adapter_that_does_not_exist_is_an_environment_error_naming_what_to_install() {
+fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() {
     let dir = scratch("adapter");
     let d = dir.to_string_lossy().to_string();
     let out = so3anim(&[
