@@ -186,8 +186,8 @@ fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() 
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("no-such-gpu-anywhere"), "{stderr}");
     assert!(
-        stderr.contains("mesa-vulkan-drivers"),
-        "the message should say what to install: {stderr}"
+        stderr.contains("adapters seen"),
+        "the message should list the adapters to choose from: {stderr}"
     );
     assert!(!dir.join("frame_0000.png").exists() && !dir.join("manifest.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
