@@ -9,6 +9,7 @@ use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
+use super::text::fit_size;
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
@@ -207,7 +208,16 @@ fn method_panel(
 ) {
     let color = method_color(method);
     let title_h = 30.0 * s.scale;
-    let info_h = 44.0 * s.scale;
+    let lines = info_lines(state);
+    let line_h = s.small * 1.2;
+    // Every panel of a frame has the same layout: room for the most lines any method shows.
+    let info_rows = 2 + usize::from(
+        scene
+            .curves
+            .iter()
+            .any(|c| matches!(c.method, Method::Matrix | Method::Winding { .. })),
+    );
+    let info_h = info_rows as f32 * line_h + 8.0 * s.scale;
     // The overlay is drawn over the 3D scenes, so it fills only the strips around the viewport.
     list.overlay.rects.push((
         Rect::new(rect.x, rect.y, rect.w, title_h),
@@ -220,11 +230,12 @@ fn method_panel(
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
+    let title_size = fit_size(method.label(), s.heading, Weight::Bold, rect.w - 8.0 * s.scale);
     list.overlay.text(
         method.label(),
         [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
         Anchor::Center,
-        s.heading,
+        title_size,
         Weight::Bold,
         color,
     );
@@ -266,28 +277,33 @@ fn method_panel(
     scene3d.meshes.push(sphere(origin, 0.05, style::INK));
     list.scenes.push(scene3d);
 
-    let mut lines = vec![format!(
-        "speed {:.2} rad/λ   off geodesic {:.1}°",
-        state.angular_speed,
-        state.deviation.to_degrees()
-    )];
-    if let Some(det) = state.unprojected_determinant {
-        lines.push(format!("det((1-λ)R₁ + λR₂) = {det:.3} before projection"));
-    }
-    if let Some((r1, r2)) = state.passes {
-        lines.push(format!("passes through R₂: {r2}   through R₁: {r1}"));
-    }
     for (k, line) in lines.iter().enumerate() {
+        let size = fit_size(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale);
         list.overlay.text(
             line.clone(),
             [
                 rect.x + rect.w * 0.5,
-                rect.y + rect.h - info_h + (4.0 + 19.0 * k as f32) * s.scale,
+                rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
             ],
             Anchor::TopCenter,
-            s.small,
+            size,
             Weight::Regular,
             style::MUTED_INK,
         );
     }
+}
+
+/// The numbers under a method's panel, one short line each.
+fn info_lines(state: &MethodState) -> Vec<String> {
+    let mut lines = vec![
+        format!("speed {:.2} rad per unit λ", state.angular_speed),
+        format!("{:.1}° off the geodesic", state.deviation.to_degrees()),
+    ];
+    if let Some(det) = state.unprojected_determinant {
+        lines.push(format!("det before projection {det:.3}"));
+    }
+    if let Some((r1, r2)) = state.passes {
+        lines.push(format!("passes: through R₂ {r2}, through R₁ {r1}"));
+    }
+    lines
 }

@@ -129,7 +129,9 @@ pub fn circle(center: Point3<f32>, axis: &Unit<Vector3<f32>>, radius: f32, n: us
 }
 
 /// A wire sphere of `radius` at the origin: `parallels` circles of latitude (equator included
-/// when odd) and `meridians` half-circles of longitude, as tubes of `tube_radius`.
+/// when odd) and `meridians` great circles through the poles, as tubes of `tube_radius`. The
+/// meridians are offset by half a step, so none lies in the x-z or y-z plane, where the trails
+/// of rotations about a coordinate axis run (a trail on a guide would fight it for depth).
 pub fn wire_sphere(
     radius: f32,
     parallels: usize,
@@ -148,7 +150,7 @@ pub fn wire_sphere(
         });
     }
     for k in 0..meridians {
-        let az = std::f32::consts::PI * k as f32 / meridians as f32;
+        let az = std::f32::consts::PI * (k as f32 + 0.5) / meridians as f32;
         let axis = Unit::new_normalize(Vector3::new(-az.sin(), az.cos(), 0.0));
         tubes.push(Tube {
             points: circle(Point3::origin(), &axis, radius, 96),

@@ -15,9 +15,10 @@ pub fn sphere_camera(aspect: f32) -> Camera {
     Camera::orbit(Point3::origin(), 1.22 / half, 32.0, 20.0, fov_y)
 }
 
-/// The unit sphere as a faint translucent shell with a few guide circles.
+/// The unit sphere as a faint translucent shell with a few guide circles: four parallels (no
+/// equator, which is the trail of every rotation about z) and four meridians.
 pub fn unit_sphere_backdrop(scene: &mut Scene3d) {
-    scene.tubes.extend(wire_sphere(1.0, 3, 4, 0.0045, style::GUIDE));
+    scene.tubes.extend(wire_sphere(1.0, 4, 4, 0.0045, style::GUIDE));
     scene.meshes.push(sphere(
         Point3::origin(),
         1.0,

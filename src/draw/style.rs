@@ -28,6 +28,9 @@ pub const PALETTE: [Color; 8] = [
     [0.890, 0.467, 0.761, 1.0],
 ];
 
+/// The smallest line height of any label, in pixels (about 8 px em for DejaVu Sans).
+pub const MIN_TEXT_PX: f32 = 9.5;
+
 /// Pixel sizes for an image of height `h`, scaled from the 720-pixel design.
 #[derive(Clone, Copy, Debug)]
 pub struct Sizes {
@@ -40,14 +43,17 @@ pub struct Sizes {
 }
 
 impl Sizes {
+    /// Text sizes (line heights) never fall below [`MIN_TEXT_PX`], so small frames stay legible;
+    /// everything else scales with the height.
     pub fn for_height(h: u32) -> Self {
         let scale = (h as f32 / 720.0).max(0.25);
+        let text = |px: f32| (px * scale).max(MIN_TEXT_PX);
         Sizes {
             scale,
-            title: 24.0 * scale,
-            heading: 19.0 * scale,
-            body: 16.0 * scale,
-            small: 13.5 * scale,
+            title: text(24.0),
+            heading: text(19.0),
+            body: text(16.0),
+            small: text(13.5),
             margin: 12.0 * scale,
         }
     }

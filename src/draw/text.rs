@@ -42,6 +42,17 @@ pub fn measure(text: &str, size_px: f32, weight: Weight) -> [f32; 2] {
     [w, f.ascent() - f.descent()]
 }
 
+/// The largest size up to `size_px` at which `text` is at most `max_width` pixels wide: text
+/// width is proportional to the size, so this is `size_px * min(1, max_width / width)`.
+pub fn fit_size(text: &str, size_px: f32, weight: Weight, max_width: f32) -> f32 {
+    let width = measure(text, size_px, weight)[0];
+    if width > max_width && width > 0.0 {
+        size_px * (max_width / width).max(0.0)
+    } else {
+        size_px
+    }
+}
+
 /// The glyphs of a label at their pen positions in image pixels, honouring its anchor.
 pub fn layout(label: &Label) -> Vec<PlacedGlyph> {
     let f = font(label.weight).as_scaled(label.size_px);
@@ -79,6 +90,14 @@ pub fn layout(label: &Label) -> Vec<PlacedGlyph> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fitted_text_fits() {
+        let size = fit_size("Linear matrix + projection", 19.0, Weight::Bold, 100.0);
+        assert!(size < 19.0);
+        assert!((measure("Linear matrix + projection", size, Weight::Bold)[0] - 100.0).abs() < 0.5);
+        assert_eq!(fit_size("ok", 19.0, Weight::Bold, 100.0), 19.0);
+    }
 
     #[test]
     fn longer_text_is_wider_and_greek_has_glyphs() {

@@ -186,6 +186,14 @@ fn placed(m: &MeshInstance) -> PlacedMesh {
     }
 }
 
+/// What a ribbon needs of the camera: where it is, where it looks, and the world size of one
+/// pixel at unit depth.
+struct RibbonView {
+    eye: Point3<f32>,
+    forward: Vector3<f32>,
+    units_per_px_at_unit_depth: f32,
+}
+
 fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32 {
     (p - eye).dot(forward)
 }
@@ -373,6 +381,11 @@ impl FramePlan {
                 .fold(f32::INFINITY, f32::min);
             t.radius * px_per_unit / nearest.max(1e-6) < RIBBON_BELOW_PX
         };
+        let view = RibbonView {
+            eye,
+            forward,
+            units_per_px_at_unit_depth: 1.0 / px_per_unit,
+        };
         let mut caps = Vec::new();
         for (k, t) in scene.tubes.iter().enumerate() {
             if !finite(&[t.radius]) || !t.points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
@@ -388,7 +401,7 @@ impl FramePlan {
                 let c = t.points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / t.points.len() as f32;
                 translucent.push((view_depth(&eye, &forward, &Point3::from(c)), Translucent::Tube(t)));
             } else {
-                self.push_tube_geometry(t, thin(t), &eye, pool, &mut caps);
+                self.push_tube_geometry(t, thin(t), &view, pool, &mut caps);
             }
         }
         let mut draws = Vec::new();
@@ -408,7 +421,7 @@ impl FramePlan {
                 Translucent::Mesh(m, kind, lod) => {
                     pool.expand(kind, lod, &m, &mut self.lit_vertices, &mut self.lit_indices)
                 }
-                Translucent::Tube(t) => self.push_tube_geometry(t, thin(t), &eye, pool, &mut caps),
+                Translucent::Tube(t) => self.push_tube_geometry(t, thin(t), &view, pool, &mut caps),
             }
         }
         let translucent_count = self.lit_indices.len() as u32 - translucent_first;
@@ -428,7 +441,7 @@ impl FramePlan {
         &mut self,
         t: &Tube,
         thin: bool,
-        eye: &Point3<f32>,
+        view: &RibbonView,
         pool: &MeshPool,
         caps: &mut Vec<PlacedMesh>,
     ) {
@@ -436,7 +449,14 @@ impl FramePlan {
         caps.clear();
         push_tube(t, linear_color(t.color), &mut self.rings, caps);
         if thin {
-            sweep_ribbon(&self.rings, eye, &mut self.lit_vertices, &mut self.lit_indices);
+            sweep_ribbon(
+                &self.rings,
+                &view.eye,
+                &view.forward,
+                view.units_per_px_at_unit_depth,
+                &mut self.lit_vertices,
+                &mut self.lit_indices,
+            );
         } else {
             sweep(&self.rings, &mut self.lit_vertices, &mut self.lit_indices);
             for c in caps.iter() {

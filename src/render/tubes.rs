@@ -65,20 +65,30 @@ pub fn sweep(rings: &[TubePointGpu], vertices: &mut Vec<LitVertex>, indices: &mu
 /// Tubes thinner than this on screen (radius in pixels) are drawn as camera-facing ribbons.
 pub const RIBBON_BELOW_PX: f32 = 1.25;
 
+/// The smallest on-screen half-width of a ribbon, in pixels. A ribbon at least one pixel wide
+/// covers a pixel centre in every row or column it crosses, so without multisampling a thin
+/// guide line stays continuous instead of breaking into dashes.
+pub const RIBBON_MIN_HALF_WIDTH_PX: f32 = 0.55;
+
 /// Sweeps a camera-facing ribbon of width 2 r through ring records: two vertices per ring on
 /// the line perpendicular to the tangent and the view ray, run ends pushed out by r (a square
 /// cap, indistinguishable from a round one below [`RIBBON_BELOW_PX`]). The normal faces the
-/// eye. This costs 2 triangles per segment instead of 2 x [`TUBE_SIDES`].
+/// eye. This costs 2 triangles per segment instead of 2 x [`TUBE_SIDES`]. The half-width is
+/// at least [`RIBBON_MIN_HALF_WIDTH_PX`]: `units_per_px_at_unit_depth` converts it to world
+/// units at each ring's depth along `forward`.
 pub fn sweep_ribbon(
     rings: &[TubePointGpu],
     eye: &Point3<f32>,
+    forward: &Vector3<f32>,
+    units_per_px_at_unit_depth: f32,
     vertices: &mut Vec<LitVertex>,
     indices: &mut Vec<u32>,
 ) {
     for (i, r) in rings.iter().enumerate() {
         let mut c = Vector3::new(r.pos_radius[0], r.pos_radius[1], r.pos_radius[2]);
         let t = Vector3::new(r.tangent_end[0], r.tangent_end[1], r.tangent_end[2]);
-        let radius = r.pos_radius[3];
+        let depth = (c - eye.coords).dot(forward).max(0.0);
+        let radius = r.pos_radius[3].max(RIBBON_MIN_HALF_WIDTH_PX * units_per_px_at_unit_depth * depth);
         let starts_run = i == 0 || rings[i - 1].tangent_end[3] != 0.0;
         let ends_run = r.tangent_end[3] != 0.0 || i + 1 == rings.len();
         if starts_run {
