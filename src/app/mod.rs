@@ -1,5 +1,11 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
 //! stages together; each function here reads as the recipe of one command.
+//!
+//! | file | commands |
+//! |------|----------|
+//! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
+
+pub mod mean;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
@@ -133,6 +139,8 @@ pub fn run(job: Job) -> Result<()> {
         Job::Gallery(out) => gallery(&mut session, &out),
         Job::Interp(job) => interp(&mut session, &job, "interp"),
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
+        Job::Mean(job) => mean::mean(&mut session, &job),
+        Job::Metrics(job) => mean::metrics(&mut session, &job),
     }
 }
 
@@ -175,5 +183,6 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         output: sub("winding"),
     };
     interp(session, &winding, "winding")?;
+    mean::gallery(session, out)?;
     Ok(())
 }

@@ -5,7 +5,9 @@
 //! | file | content |
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
+//! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
+pub mod mean;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -80,6 +82,11 @@ pub enum Command {
         #[arg(long)]
         project: bool,
     },
+    /// Average N noisy estimates of a rotation by every method; animate the Karcher mean's and
+    /// the median's iterations.
+    Mean(mean::MeanArgs),
+    /// The four distances between two rotations, with heat maps over the angle-axis ball.
+    Metrics(mean::MetricsArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
 }
@@ -111,6 +118,8 @@ pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
     Winding { job: InterpJob, turns: u32 },
+    Mean(mean::MeanJob),
+    Metrics(mean::MetricsJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -153,6 +162,10 @@ impl Cli {
                 };
                 Ok(Job::Winding { job, turns })
             }
+            Some(Command::Mean(args)) => Ok(Job::Mean(args.into_job(output("out/mean")?)?)),
+            Some(Command::Metrics(args)) => Ok(Job::Metrics(
+                args.into_job(output("out/metrics")?, common.frames.is_some())?,
+            )),
         }
     }
 }

@@ -11,10 +11,14 @@
 //! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
 //! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
 //! | [`interp`] | the interpolation comparison layout (also winding) |
+//! | [`mean`] | the rotation-averaging layout and its noise sweep |
+//! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod interp;
+pub mod mean;
+pub mod metrics;
 pub mod plot;
 pub mod primitives;
 pub mod sphere_view;

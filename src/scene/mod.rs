@@ -5,8 +5,12 @@
 //! | file | animation |
 //! |------|-----------|
 //! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
+//! | [`mean`] | rotation averaging: noisy samples, every mean, Karcher and median iterations, noise sweep |
+//! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
 
 pub mod interp;
+pub mod mean;
+pub mod metrics;
 
 use nalgebra::{Matrix3, Rotation3};
 

@@ -1,0 +1,512 @@
+//! The metrics layout: a row of heat maps, one per metric, of the distance from R1 over a slice
+//! of the angle-axis ball |w| <= pi (a viridis-like colour scale with its colour bar, contour
+//! lines by marching squares, the ball's rim, R1 and R2 marked), and below them each metric
+//! along the rotations exp(t n) about R1's axis for t from 0 to 360 degrees, with a cursor at the
+//! frame's angle and a guide where the logarithm wraps (t = 180 degrees).
+//!
+//! The heat maps are overlay rectangles, one per cell, on whole-pixel boundaries (no seams).
+
+use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
+use super::style::{self, Sizes, with_alpha};
+use super::text::measure;
+use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
+use crate::scene::metrics::MetricsScene;
+use crate::so3::metrics::{BallSlice, Metric};
+use crate::{Error, Result};
+
+/// Control points of the colour scale at 0, 1/4, 1/2, 3/4, 1: matplotlib's viridis at those
+/// points (perceptually uniform, readable in grey and by most colour-blind viewers), linearly
+/// interpolated in sRGB in between.
+pub const VIRIDIS: [[f32; 3]; 5] = [
+    [0.267, 0.005, 0.329],
+    [0.231, 0.322, 0.545],
+    [0.129, 0.569, 0.549],
+    [0.369, 0.788, 0.384],
+    [0.992, 0.906, 0.145],
+];
+
+/// The colour of `t` in [0, 1] (clamped) on [`VIRIDIS`].
+pub fn colormap(t: f64) -> Color {
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0) as f32
+    } else {
+        0.0
+    };
+    let x = t * (VIRIDIS.len() - 1) as f32;
+    let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
+    let f = x - i as f32;
+    let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
+    [
+        a[0] + (b[0] - a[0]) * f,
+        a[1] + (b[1] - a[1]) * f,
+        a[2] + (b[2] - a[2]) * f,
+        1.0,
+    ]
+}
+
+/// The colour of a metric in the sweep plot and its heat map's title.
+pub fn metric_color(metric: Metric) -> Color {
+    let index = match metric {
+        Metric::Geodesic => 0,
+        Metric::Hyperbolic => 1,
+        Metric::Frobenius => 2,
+        Metric::Quaternion => 4,
+        Metric::QuaternionLecture => 3,
+    };
+    style::PALETTE[index]
+}
+
+/// The title and formula of a metric.
+pub fn metric_title(metric: Metric) -> (&'static str, &'static str) {
+    match metric {
+        Metric::Geodesic => ("geodesic", "d_R = ‖log(R₁ᵀR)‖ = θ"),
+        Metric::Hyperbolic => ("hyperbolic", "d_H = ‖log R − log R₁‖_F"),
+        Metric::Frobenius => ("Frobenius", "d_F = ‖R − R₁‖_F"),
+        Metric::Quaternion => ("quaternion", "d_Q = min ‖q ∓ q₁‖"),
+        Metric::QuaternionLecture => ("lecture quaternion", "‖q − q₁‖, w ≥ 0"),
+    }
+}
+
+/// One contour segment in grid coordinates (column, row as fractional cell-centre indices).
+pub type Segment = [[f64; 2]; 2];
+
+/// The contour segments of level `level` over a grid of values at cell centres (`None` = no
+/// value), by marching squares: for every square of four neighbouring centres that all have
+/// values, the level's crossings of its edges (linear interpolation) joined in pairs; the
+/// ambiguous saddles (two opposite corners above) are split by the mean of the four corners.
+pub fn marching_squares(
+    values: &dyn Fn(usize, usize) -> Option<f64>,
+    cols: usize,
+    rows: usize,
+    level: f64,
+) -> Vec<Segment> {
+    let mut out = Vec::new();
+    for r in 0..rows.saturating_sub(1) {
+        for c in 0..cols.saturating_sub(1) {
+            // Corners counter-clockwise from (c, r): 0 (c, r), 1 (c+1, r), 2 (c+1, r+1), 3 (c, r+1).
+            let corners = [(c, r), (c + 1, r), (c + 1, r + 1), (c, r + 1)];
+            let v: Option<Vec<f64>> = corners.iter().map(|&(cc, rr)| values(cc, rr)).collect();
+            let Some(v) = v else { continue };
+            let above: Vec<bool> = v.iter().map(|x| *x >= level).collect();
+            let case = above
+                .iter()
+                .enumerate()
+                .fold(0usize, |acc, (i, a)| acc | (usize::from(*a) << i));
+            if case == 0 || case == 15 {
+                continue;
+            }
+            let point = |edge: usize| -> [f64; 2] {
+                let (a, b) = (edge, (edge + 1) % 4);
+                let t = (level - v[a]) / (v[b] - v[a]);
+                let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+                let (pa, pb) = (corners[a], corners[b]);
+                [
+                    pa.0 as f64 + t * (pb.0 as f64 - pa.0 as f64),
+                    pa.1 as f64 + t * (pb.1 as f64 - pa.1 as f64),
+                ]
+            };
+            // The edges whose ends differ, in order 0..4; edge e joins corner e and e + 1.
+            let crossing: Vec<usize> = (0..4).filter(|&e| above[e] != above[(e + 1) % 4]).collect();
+            if crossing.len() == 2 {
+                out.push([point(crossing[0]), point(crossing[1])]);
+            } else {
+                // Saddle: corners 0 and 2 on one side, 1 and 3 on the other.
+                let centre_above = v.iter().sum::<f64>() / 4.0 >= level;
+                if centre_above == above[0] {
+                    // 0 and 2 connect through the centre: cut off corners 1 and 3.
+                    out.push([point(0), point(1)]);
+                    out.push([point(2), point(3)]);
+                } else {
+                    out.push([point(3), point(0)]);
+                    out.push([point(1), point(2)]);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Where the layout put a heat map, for tests.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeatMapLayout {
+    /// The map's square in pixels (cell (row 0, col 0) at the bottom-left: v grows upwards).
+    pub area: Rect,
+    /// Cells drawn (those inside the ball).
+    pub cells: usize,
+    /// Contour segments drawn.
+    pub contour_segments: usize,
+    /// The colour bar's range.
+    pub max: f64,
+}
+
+/// Frame `index` of the metrics picture at `width` x `height`. Errors when the image is too
+/// small for the layout or the scene was computed without its images.
+pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    if scene.slices.is_empty() || scene.sweep.is_empty() {
+        return Err(Error::input(
+            "the metrics scene was computed for --data-only; it has no slices to draw",
+        ));
+    }
+    let s = Sizes::for_height(height);
+    let (w, h) = (width as f32, height as f32);
+    let title_px = s.title.max(13.0);
+    let small = s.small.max(10.0);
+    let mut list = DrawList::new(width, height, style::BACKGROUND);
+    let title = "Metrics on SO(3): distance from R₁";
+    let summary = scene
+        .distances
+        .iter()
+        .filter(|(m, _)| *m != Metric::QuaternionLecture)
+        .map(|(m, d)| format!("{} {d:.3}", metric_title(*m).0))
+        .collect::<Vec<_>>()
+        .join("   ");
+    let summary = format!(
+        "d(R₁, R₂): {summary}   (θ = {:.1}°)",
+        scene.distances[0].1.to_degrees()
+    );
+    // The summary sits right of the title when both fit, else on a second line.
+    let row_h = (40.0 * s.scale).max(title_px + 6.0);
+    let fits = measure(title, title_px, Weight::Bold)[0]
+        + measure(&summary, small, Weight::Regular)[0]
+        + 4.0 * s.margin
+        < w;
+    let header_h = if fits { row_h } else { row_h + small + 2.0 };
+    list.overlay.text(
+        title,
+        [s.margin, row_h * 0.5],
+        Anchor::CenterLeft,
+        title_px,
+        Weight::Bold,
+        style::INK,
+    );
+    let (pos, anchor) = if fits {
+        ([w - s.margin, row_h * 0.5], Anchor::CenterRight)
+    } else {
+        ([s.margin, row_h - 2.0], Anchor::TopLeft)
+    };
+    list.overlay
+        .text(summary, pos, anchor, small, Weight::Regular, style::MUTED_INK);
+
+    let n = scene.slices.len() as f32;
+    let panel_w = (w - s.margin * (n + 1.0)) / n;
+    // The sweep plot's text has a fixed pixel size: leave it at least 170 px.
+    let panel_h = (h * 0.52)
+        .min(panel_w + 4.0 * small + 60.0 * s.scale)
+        .min(h - header_h - 2.0 * s.margin - 170.0);
+    // One picture has no cursor; an animation moves it along the sweep.
+    let t = (scene.frame_count > 1).then(|| scene.sweep_angle(index));
+    for (k, slice) in scene.slices.iter().enumerate() {
+        let rect = Rect::new(
+            s.margin + k as f32 * (panel_w + s.margin),
+            header_h,
+            panel_w,
+            panel_h,
+        );
+        heat_map_panel(&mut list.overlay, scene, slice, rect, t, &s)?;
+    }
+    let plot_rect = Rect::new(
+        s.margin,
+        header_h + panel_h + s.margin,
+        w - 2.0 * s.margin,
+        h - header_h - panel_h - 2.0 * s.margin,
+    );
+    sweep_plot(scene, t, plot_rect).draw(&mut list.overlay)?;
+    Ok(list)
+}
+
+/// The sweep plot: every metric against t in degrees, a cursor at `t` if given.
+fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect) -> Plot {
+    let theta1 = crate::so3::angle(&scene.from).to_degrees();
+    let n = scene.sweep_axis;
+    let mut plot = Plot::new(
+        rect,
+        format!(
+            "Distance from R₁ to exp(t n), n = ({:.2}, {:.2}, {:.2}) the axis of R₁",
+            n.x, n.y, n.z
+        ),
+    );
+    plot.x_label = "t (degrees); past 180° the logarithm wraps to the far side of the ball".into();
+    plot.y_label = "distance".into();
+    plot.x_range = Some((0.0, 360.0));
+    plot.legend = LegendPlacement::Outside;
+    let ymax = scene
+        .sweep
+        .iter()
+        .flat_map(|p| p.distances)
+        .fold(0.0f64, f64::max);
+    for (m, metric) in Metric::all().iter().enumerate() {
+        let points = break_jumps(scene.sweep.iter().map(|p| [p.angle.to_degrees(), p.distances[m]]));
+        let (name, _) = metric_title(*metric);
+        let series = Series::new(name, metric_color(*metric), points);
+        plot.series.push(if *metric == Metric::QuaternionLecture {
+            series.dashed()
+        } else {
+            series
+        });
+    }
+    plot.series.push(
+        Series::new(
+            "t = 180°: log wraps",
+            style::MUTED_INK,
+            vec![[180.0, 0.0], [180.0, ymax * 1.02]],
+        )
+        .dashed(),
+    );
+    plot.markers.push(Marker {
+        at: [theta1, 0.0],
+        color: style::INK,
+        label: Some("R₁".into()),
+    });
+    // R2 is on the sweep when its angle-axis vector is parallel to n.
+    let w2 = crate::so3::log(&scene.to);
+    if w2.cross(&n).norm() < 1e-9 {
+        let t2 = if w2.dot(&n) >= 0.0 {
+            w2.norm()
+        } else {
+            std::f64::consts::TAU - w2.norm()
+        };
+        let d = Metric::Geodesic.distance(&scene.from, &scene.to);
+        plot.markers.push(Marker {
+            at: [t2.to_degrees(), d],
+            color: metric_color(Metric::Geodesic),
+            label: Some("R₂".into()),
+        });
+    }
+    plot.cursor_x = t.map(f64::to_degrees);
+    plot
+}
+
+/// The sweep's (degrees, distance) points with a NaN point (which breaks the drawn curve)
+/// wherever the distance jumps: by more than 2 sqrt(2) times the step in t (radians) between
+/// neighbours, twice the steepest slope any of the metrics has where it is continuous.
+fn break_jumps(points: impl Iterator<Item = [f64; 2]>) -> Vec<[f64; 2]> {
+    let mut out: Vec<[f64; 2]> = Vec::new();
+    for p in points {
+        if let Some(q) = out.last()
+            && (p[1] - q[1]).abs() > 2.0 * std::f64::consts::SQRT_2 * (p[0] - q[0]).abs().to_radians()
+        {
+            out.push([f64::NAN, f64::NAN]);
+        }
+        out.push(p);
+    }
+    out
+}
+
+/// One heat map with its title, axes, colour bar, contours and marks.
+fn heat_map_panel(
+    o: &mut Overlay,
+    scene: &MetricsScene,
+    slice: &BallSlice,
+    rect: Rect,
+    t: Option<f64>,
+    s: &Sizes,
+) -> Result<HeatMapLayout> {
+    let heading = s.heading.max(11.5);
+    let small = s.small.max(10.0);
+    let tick = (12.0 * s.scale).max(9.5);
+    o.rects.push((rect, style::PANEL_BACKGROUND));
+    let (name, formula) = metric_title(slice.metric);
+    let pad = 6.0 * s.scale.max(0.6);
+    o.text(
+        name,
+        [rect.x + rect.w * 0.5, rect.y + pad],
+        Anchor::TopCenter,
+        heading,
+        Weight::Bold,
+        metric_color(slice.metric),
+    );
+    o.text(
+        formula,
+        [rect.x + rect.w * 0.5, rect.y + pad + heading + 2.0],
+        Anchor::TopCenter,
+        small,
+        Weight::Regular,
+        style::MUTED_INK,
+    );
+    let v_label_y = rect.y + pad + heading + small + 6.0 * s.scale.max(0.6);
+    let top = v_label_y + tick + 4.0;
+    let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 4.0;
+    let bar_h = (8.0 * s.scale).max(5.0);
+    let bottom_reserve = tick + 3.0 + small + 4.0 + bar_h + tick + 8.0;
+    let avail_w = rect.w - 2.0 * pad - y_tick_w;
+    let avail_h = rect.y + rect.h - pad - bottom_reserve - top;
+    let side = avail_w.min(avail_h).floor();
+    if side < 24.0 {
+        return Err(Error::input(format!(
+            "the metrics heat maps would be {side:.0} px wide; give a larger --size (at least 480x270)"
+        )));
+    }
+    let x0 = (rect.x + pad + y_tick_w + (avail_w - side) * 0.5).round();
+    let y0 = top.round();
+    let area = Rect::new(x0, y0, side, side);
+    let res = slice.resolution;
+    let max = slice.max().max(1e-12);
+    // Cells on whole-pixel boundaries; row 0 (v = -pi) at the bottom.
+    let edge = |i: usize| (side * i as f32 / res as f32).round();
+    let mut cells = 0;
+    for row in 0..res {
+        for col in 0..res {
+            if let Some(d) = slice.at(row, col) {
+                let (xa, xb) = (x0 + edge(col), x0 + edge(col + 1));
+                let (ya, yb) = (y0 + side - edge(row + 1), y0 + side - edge(row));
+                o.rects
+                    .push((Rect::new(xa, ya, xb - xa, yb - ya), colormap(d / max)));
+                cells += 1;
+            }
+        }
+    }
+    // Grid coordinates (col, row) of cell centres -> pixels.
+    let to_px = |g: [f64; 2]| -> [f32; 2] {
+        let cell = side / res as f32;
+        [
+            x0 + (g[0] as f32 + 0.5) * cell,
+            y0 + side - (g[1] as f32 + 0.5) * cell,
+        ]
+    };
+    let step = nice_step(max, 5);
+    let levels = ticks_in(step, max - 1e-9 * max, step);
+    let mut contour_segments = 0;
+    for level in &levels {
+        for seg in marching_squares(&|c, r| slice.at(r, c), res, res, *level) {
+            o.line(vec![to_px(seg[0]), to_px(seg[1])], 1.0, [1.0, 1.0, 1.0, 0.75]);
+            contour_segments += 1;
+        }
+    }
+    // The ball's rim |w| = pi.
+    let pi = std::f64::consts::PI;
+    let plane_px = |u: f64, v: f64| -> [f32; 2] {
+        [
+            x0 + ((u + pi) / (2.0 * pi)) as f32 * side,
+            y0 + side - ((v + pi) / (2.0 * pi)) as f32 * side,
+        ]
+    };
+    let rim: Vec<[f32; 2]> = (0..=128)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 128.0;
+            plane_px(pi * a.cos(), pi * a.sin())
+        })
+        .collect();
+    o.line(rim, 1.5, style::INK);
+    // Axes: ticks at -pi, 0, pi.
+    let (u_name, v_name) = plane_axis_names(scene);
+    for (value, label) in [(-pi, "−π"), (0.0, "0"), (pi, "π")] {
+        let [x, _] = plane_px(value, 0.0);
+        o.line(vec![[x, y0 + side], [x, y0 + side + 3.0]], 1.0, style::MUTED_INK);
+        o.text(
+            label,
+            [x, y0 + side + 3.0],
+            Anchor::TopCenter,
+            tick,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+        let [_, y] = plane_px(0.0, value);
+        o.line(vec![[x0 - 3.0, y], [x0, y]], 1.0, style::MUTED_INK);
+        o.text(
+            label,
+            [x0 - 4.0, y],
+            Anchor::CenterRight,
+            tick,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+    }
+    o.text(
+        format!("{u_name} (rad) →"),
+        [x0 + side * 0.5, y0 + side + tick + 3.0],
+        Anchor::TopCenter,
+        small,
+        Weight::Regular,
+        style::INK,
+    );
+    o.text(
+        format!("↑ {v_name}"),
+        [x0 - y_tick_w, v_label_y],
+        Anchor::TopLeft,
+        tick,
+        Weight::Regular,
+        style::INK,
+    );
+    // Marks: R1, R2 (projected when off the plane) and the swept rotation.
+    let mark = |o: &mut Overlay, w: &nalgebra::Vector3<f64>, label: &str, color: Color| {
+        let (u, v) = scene.plane_coordinates(w);
+        let p = plane_px(u, v);
+        let in_plane = scene.off_plane(w) < 1e-6;
+        o.line(
+            vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
+            9.0,
+            [1.0, 1.0, 1.0, 1.0],
+        );
+        o.line(
+            vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
+            6.0,
+            if in_plane { color } else { with_alpha(color, 0.5) },
+        );
+        if !label.is_empty() {
+            // Beside the dot, on the side towards the ball's centre.
+            let (pos, anchor) = if u > 0.0 {
+                ([p[0] - 5.0, p[1] - 3.0], Anchor::BottomRight)
+            } else {
+                ([p[0] + 5.0, p[1] - 3.0], Anchor::BottomLeft)
+            };
+            o.text(
+                if in_plane {
+                    label.to_string()
+                } else {
+                    format!("{label}′")
+                },
+                pos,
+                anchor,
+                small,
+                Weight::Bold,
+                [1.0, 1.0, 1.0, 1.0],
+            );
+        }
+    };
+    let w1 = crate::so3::log(&scene.from);
+    let w2 = crate::so3::log(&scene.to);
+    if let Some(t) = t {
+        mark(o, &scene.swept_vector(t), "", [0.85, 0.1, 0.1, 1.0]);
+    }
+    mark(o, &w1, "R₁", style::INK);
+    mark(o, &w2, "R₂", style::INK);
+    // Colour bar under the axis label.
+    let bar_y = y0 + side + tick + small + 8.0;
+    let segments = 48;
+    for k in 0..segments {
+        let xa = (x0 + side * k as f32 / segments as f32).round();
+        let xb = (x0 + side * (k + 1) as f32 / segments as f32).round();
+        o.rects.push((
+            Rect::new(xa, bar_y, xb - xa, bar_h),
+            colormap((k as f64 + 0.5) / segments as f64),
+        ));
+    }
+    let bar_step = nice_step(max, 3);
+    for v in ticks_in(0.0, max, bar_step) {
+        let x = x0 + side * (v / max) as f32;
+        o.text(
+            super::plot::format_tick(v, bar_step),
+            [x, bar_y + bar_h + 1.0],
+            Anchor::TopCenter,
+            tick,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+    }
+    Ok(HeatMapLayout {
+        area,
+        cells,
+        contour_segments,
+        max,
+    })
+}
+
+/// The names of the slice's plane coordinates (u, v).
+fn plane_axis_names(scene: &MetricsScene) -> (&'static str, &'static str) {
+    use crate::so3::metrics::BallPlane;
+    match scene.plane {
+        BallPlane::Xy => ("ω_x", "ω_y"),
+        BallPlane::Yz => ("ω_y", "ω_z"),
+        BallPlane::Zx => ("ω_z", "ω_x"),
+    }
+}
