@@ -265,12 +265,12 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
                 .meshes
                 .extend(triad(origin, &r, 1.0, SAMPLE_RADIUS, SAMPLE_ALPHA));
         }
-        for axis in 0..3 {
+        for (axis, axis_color) in AXIS_COLORS.iter().enumerate() {
             let tip = Point3::from(r.column(axis).into_owned());
             let color = if sample.is_outlier {
                 OUTLIER_COLOR
             } else {
-                with_alpha(lighten(AXIS_COLORS[axis], 0.2), 0.85)
+                with_alpha(lighten(*axis_color, 0.2), 0.85)
             };
             scene3d.meshes.push(sphere(tip, 0.02, color));
         }

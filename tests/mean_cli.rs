@@ -1,0 +1,179 @@
+//! `so3anim mean` and `so3anim metrics` through the binary: bad input exits 2 with the reason,
+//! good input writes the manifest DESIGN.md describes, and metrics prints its distances.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn so3anim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_so3anim"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("so3anim-meancli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn refused(name: &str, args: &[&str], expect: &str) {
+    let dir = scratch(name);
+    let d = dir.to_string_lossy().to_string();
+    let mut full = args.to_vec();
+    full.extend(["--out", &d, "--data-only"]);
+    let out = so3anim(&full);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(stderr.contains(expect), "{args:?}: {stderr:?} lacks {expect:?}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("internal error"),
+        "{stderr}"
+    );
+    assert!(!dir.join("manifest.json").exists());
+}
+
+#[test]
+fn bad_mean_parameters_are_refused_with_the_reason() {
+    let t = ["mean", "--truth", "euler:10,20,30"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        t.iter().copied().chain(extra.iter().copied()).collect()
+    };
+    refused("samples0", &with(&["--samples", "0"]), "--samples 0");
+    refused("noise-1", &with(&["--noise", "-1"]), "--noise -1");
+    refused("noisenan", &with(&["--noise", "nan"]), ">= 0");
+    refused(
+        "outliers",
+        &with(&["--samples", "10", "--outliers", "11"]),
+        "--outliers 11 is more than --samples 10",
+    );
+    refused(
+        "method",
+        &with(&["--methods", "matrix,bogus"]),
+        "unknown averaging method \"bogus\"",
+    );
+    refused("twice", &with(&["--methods", "matrix,matrix"]), "twice");
+    refused("sweep", &with(&["--sweep", "-5"]), "--sweep -5");
+    refused("truth", &["mean", "--truth", "euler:1,2"], "--truth");
+    refused(
+        "plane",
+        &[
+            "metrics",
+            "--from",
+            "euler:0,0,0",
+            "--to",
+            "euler:0,0,90",
+            "--plane",
+            "xz",
+        ],
+        "xy, yz or zx",
+    );
+}
+
+fn manifest(dir: &std::path::Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn mean_data_only_writes_the_manifest_and_the_seed_reproduces_it() {
+    let run = |name: &str, seed: &str| {
+        let dir = scratch(name);
+        let d = dir.to_string_lossy().to_string();
+        let out = so3anim(&[
+            "mean",
+            "--truth",
+            "euler:30,-20,45",
+            "--samples",
+            "25",
+            "--noise",
+            "10",
+            "--outliers",
+            "3",
+            "--seed",
+            seed,
+            "--frames",
+            "20",
+            "--data-only",
+            "--quiet",
+            "--out",
+            &d,
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            !dir.join("frame_0000.png").exists(),
+            "--data-only renders nothing"
+        );
+        let text = std::fs::read_to_string(dir.join("manifest.json")).unwrap();
+        let _ = std::fs::remove_dir_all(&dir);
+        text
+    };
+    let a = run("a", "9");
+    assert_eq!(a, run("b", "9"));
+    assert_ne!(a, run("c", "10"));
+    let json: serde_json::Value = serde_json::from_str(&a).unwrap();
+    assert_eq!(json["samples"].as_array().unwrap().len(), 25);
+    assert_eq!(json["outliers"].as_array().unwrap().len(), 3);
+    for m in ["euler", "axis-angle", "matrix", "quaternion", "karcher", "median"] {
+        assert!(json["means"][m].is_array(), "means.{m}");
+    }
+    assert!(json["karcher_iterations"].as_array().unwrap().len() >= 2);
+    assert_eq!(json["frames"].as_array().unwrap().len(), 20);
+}
+
+#[test]
+fn metrics_prints_every_distance_with_its_unit_and_writes_them() {
+    let dir = scratch("metrics");
+    let d = dir.to_string_lossy().to_string();
+    let out = so3anim(&[
+        "metrics",
+        "--from",
+        "euler:0,0,0",
+        "--to",
+        "axis-angle:0,0,1,90",
+        "--data-only",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let json = manifest(&dir);
+    let theta = std::f64::consts::FRAC_PI_2;
+    let expected = [
+        ("geodesic", theta, "rad"),
+        ("hyperbolic", 2f64.sqrt() * theta, "rad"),
+        ("frobenius", 2.0 * 2f64.sqrt() * (theta / 2.0).sin(), "chord"),
+        ("quaternion", 2.0 * (theta / 4.0).sin(), "chord"),
+        ("quaternion-lecture", 2.0 * (theta / 4.0).sin(), "chord"),
+    ];
+    for (name, value, unit) in expected {
+        let line = stdout
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .unwrap_or_else(|| panic!("no {name} line in {stdout}"));
+        let printed: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+        assert!((printed - value).abs() < 1e-8, "{line}");
+        assert!(line.contains(unit), "{line}");
+        assert!(
+            (json["distances"][name].as_f64().unwrap() - value).abs() < 1e-12,
+            "{name}"
+        );
+    }
+    assert_eq!(
+        json["frame_sweep_angles"].as_array().unwrap().len(),
+        1,
+        "one image by default"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
