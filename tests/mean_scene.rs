@@ -201,9 +201,11 @@ fn the_drawlist_has_one_faint_triad_per_sample_every_mean_and_labels_inside() {
         let texts: Vec<&str> = last.overlay.labels.iter().map(|l| l.text.as_str()).collect();
         assert!(texts.contains(&TRUTH_LABEL));
         for method in METHODS {
-            // Its label near the frame and its row in the bar chart.
+            // Its label near the frame, its row in the bar chart and, on a wide image, its
+            // label in the zoom on the x tips.
             let count = texts.iter().filter(|t| **t == method_label(method)).count();
-            assert_eq!(count, 2, "{}: {texts:?}", method.name());
+            let expected = if size.0 >= 900 { 3 } else { 2 };
+            assert_eq!(count, expected, "{}: {texts:?}", method.name());
         }
         assert_labels_inside(&last);
         // The labels in the 3D view do not overlap one another.
@@ -338,4 +340,22 @@ fn closed_form_means_match_an_independent_computation() {
         * Rotation3::from_axis_angle(&Vector3::y_axis(), angles.y)
         * Rotation3::from_axis_angle(&Vector3::z_axis(), angles.z);
     close(MeanMethod::Euler, &euler, 1e-9);
+}
+
+#[test]
+fn the_zoom_measures_x_tip_deflections_in_degrees_from_the_truths() {
+    use so3anim::draw::mean::x_tip_offset;
+    let truth = from_euler_xyz_degrees(30.0, -20.0, 45.0);
+    let [u, v] = x_tip_offset(&truth, &truth).unwrap();
+    assert!(u.abs() < 1e-12 && v.abs() < 1e-12, "{u} {v}");
+    // Turning by a about the truth's own z axis swings its x tip towards its y axis by a;
+    // about its y axis, away from its z axis.
+    let a = 4.0f64;
+    let about = |axis: Vector3<f64>| truth * so3anim::so3::exp(&(axis * a.to_radians()));
+    let [u, v] = x_tip_offset(&truth, &about(Vector3::z())).unwrap();
+    assert!((u - a).abs() < 1e-12 && v.abs() < 1e-12, "{u} {v}");
+    let [u, v] = x_tip_offset(&truth, &about(Vector3::y())).unwrap();
+    assert!(u.abs() < 1e-12 && (v + a).abs() < 1e-12, "{u} {v}");
+    // The far hemisphere has no place in the zoom.
+    assert!(x_tip_offset(&truth, &(truth * so3anim::so3::exp(&(Vector3::z() * 2.0)))).is_none());
 }

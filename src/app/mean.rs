@@ -32,12 +32,23 @@ pub fn mean(session: &mut Session, job: &MeanJob) -> Result<()> {
 /// Prints the distances between the job's rotations on stdout, writes them to the manifest,
 /// and (unless `--data-only`) renders the heat maps and the sweep.
 pub fn metrics(session: &mut Session, job: &MetricsJob) -> Result<()> {
-    let out = &job.output;
-    let scene = MetricsScene::new(job.from, job.to, job.plane, out.frames, !out.data_only)?;
+    let scene = metrics_scene(job)?;
     print!("{}", scene.report());
+    write_metrics(session, job, &scene)
+}
+
+/// The job's scene; its slices and sweep only when images will be drawn.
+fn metrics_scene(job: &MetricsJob) -> Result<MetricsScene> {
+    let out = &job.output;
+    MetricsScene::new(job.from, job.to, job.plane, out.frames, !out.data_only)
+}
+
+/// The manifest and (unless `--data-only`) the frames of a metrics scene.
+fn write_metrics(session: &mut Session, job: &MetricsJob, scene: &MetricsScene) -> Result<()> {
+    let out = &job.output;
     let manifest = scene.manifest((out.width, out.height));
     session.animate(out, &manifest, |i| {
-        draw::metrics::draw_frame(&scene, i, out.width, out.height)
+        draw::metrics::draw_frame(scene, i, out.width, out.height)
     })
 }
 
@@ -84,16 +95,15 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
             output: sub("mean_sweep"),
         },
     )?;
-    metrics(
-        session,
-        &MetricsJob {
-            from: axis_angle(1.0, 0.0, 0.0, 150.0),
-            to: axis_angle(1.0, 0.0, 0.0, -150.0),
-            plane: BallPlane::Xy,
-            output: OutputOptions {
-                frames: 1,
-                ..sub("metrics")
-            },
+    // The gallery writes files only; the distances are in its manifest.
+    let job = MetricsJob {
+        from: axis_angle(1.0, 0.0, 0.0, 150.0),
+        to: axis_angle(1.0, 0.0, 0.0, -150.0),
+        plane: BallPlane::Xy,
+        output: OutputOptions {
+            frames: 1,
+            ..sub("metrics")
         },
-    )
+    };
+    write_metrics(session, &job, &metrics_scene(&job)?)
 }

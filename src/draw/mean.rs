@@ -108,11 +108,9 @@ pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> R
         .map(|m| m.method)
         .filter(|m| crate::scene::mean::is_iterative(*m))
         .collect();
-    let bars_h = if iterative.is_empty() {
-        right.h
-    } else {
-        (right.h * 0.46).max(bar_rows_min_height(scene.means.len(), &t))
-    };
+    // Right column: the error bars on top; below them the zoom on the x tips (when the image is
+    // wide enough) beside the convergence plot.
+    let bars_h = (right.h * 0.40).max(bar_rows_min_height(scene.means.len(), &t));
     error_bars(
         &mut list,
         scene,
@@ -121,13 +119,39 @@ pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> R
         &s,
         &t,
     );
-    if !iterative.is_empty() {
-        let rect = Rect::new(
-            right.x,
-            right.y + bars_h + s.margin,
-            right.w,
-            right.h - bars_h - s.margin,
+    let bottom = Rect::new(
+        right.x,
+        right.y + bars_h + s.margin,
+        right.w,
+        right.h - bars_h - s.margin,
+    );
+    let zoom_w = if iterative.is_empty() {
+        bottom.w
+    } else {
+        bottom.h.min(bottom.w * 0.5)
+    };
+    let show_zoom = width >= 900 && zoom_w >= 200.0;
+    if show_zoom {
+        x_tip_zoom(
+            &mut list,
+            scene,
+            &frame,
+            Rect::new(bottom.x, bottom.y, zoom_w, bottom.h),
+            &s,
+            &t,
         );
+    }
+    if !iterative.is_empty() {
+        let rect = if show_zoom {
+            Rect::new(
+                bottom.x + zoom_w + s.margin,
+                bottom.y,
+                bottom.w - zoom_w - s.margin,
+                bottom.h,
+            )
+        } else {
+            bottom
+        };
         convergence_plot(scene, &frame, rect).draw(&mut list.overlay)?;
     }
     Ok(list)
@@ -176,7 +200,7 @@ fn header(list: &mut DrawList, title: &str, right_text: &str, s: &Sizes, t: &Tex
 /// The 3D panel (left, about square) and the right column below the header.
 fn columns(w: f32, h: f32, header_h: f32, s: &Sizes) -> (Rect, Rect) {
     let panel_h = h - header_h - s.margin;
-    let panel_w = (w * 0.47).min(panel_h * 1.05);
+    let panel_w = (w * 0.42).min(panel_h * 1.05);
     let left = Rect::new(s.margin, header_h, panel_w, panel_h);
     let right_x = left.x + left.w + s.margin;
     let right = Rect::new(right_x, header_h, w - right_x - s.margin, panel_h);
@@ -284,11 +308,11 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
             m.color = TRUTH_COLOR;
             m
         }));
-    let mut labels = vec![PendingLabel {
-        anchor: Point3::from(truth.column(0).into_owned() * 1.3),
-        text: TRUTH_LABEL.into(),
-        color: TRUTH_COLOR,
-    }];
+    let mut labels = vec![(
+        Point3::from(truth.column(0).into_owned() * 1.3),
+        TRUTH_LABEL.to_string(),
+        TRUTH_COLOR,
+    )];
 
     // The means on screen: bold when current, thin otherwise.
     for mean in &scene.means {
@@ -314,11 +338,7 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
                 (Some(_), Some(k)) => format!("{} k = {k}", method_label(mean.method)),
                 _ => method_label(mean.method).to_string(),
             };
-            labels.push(PendingLabel {
-                anchor: Point3::from(r.column(0).into_owned() * 1.08),
-                text,
-                color,
-            });
+            labels.push((Point3::from(r.column(0).into_owned() * 1.08), text, color));
         }
         // The path of the iterates so far, during the method's own stage.
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
@@ -341,7 +361,17 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
         }
     }
     scene3d.meshes.push(sphere(origin, 0.04, style::INK));
-    place_labels(list, &camera, &viewport, labels, t.small);
+    if let Some(centre) = camera.project(&Point3::origin(), &viewport) {
+        let labels = labels
+            .into_iter()
+            .filter_map(|(p, text, color)| {
+                camera
+                    .project(&p, &viewport)
+                    .map(|anchor| PendingLabel { anchor, text, color })
+            })
+            .collect();
+        place_labels(list, &viewport, centre, labels, t.small);
+    }
     list.scenes.push(scene3d);
 
     let inliers = scene.params.samples - scene.set.outlier_count();
@@ -400,29 +430,31 @@ pub fn camera_for(truth: &Rotation3<f64>, aspect: f32) -> Camera {
     Camera::orbit(base.target, distance, best.0, best.1, base.fov_y_deg)
 }
 
-/// A label to place near the projection of a 3D point.
+/// A label to place beside a point, in pixels.
 struct PendingLabel {
-    anchor: Point3<f32>,
+    anchor: [f32; 2],
     text: String,
     color: Color,
 }
 
-/// Places labels beside their anchors' projections on the side away from the origin's
-/// projection `centre` (right of anchors right of it, left of the others), and moves each away
-/// from the centre vertically (up above it, down below it) until no two overlap, inside the
-/// viewport; labels nearer the centre are placed first. A label moved away from its anchor gets
-/// a thin leader line.
-fn place_labels(list: &mut DrawList, camera: &Camera, viewport: &Rect, labels: Vec<PendingLabel>, size: f32) {
+/// Places labels beside their anchors on the side away from `centre` (right of anchors right
+/// of it, left of the others), and moves each away from the centre vertically (up above it,
+/// down below it) until no two overlap, inside `bounds`; labels nearer the centre are placed
+/// first (inside the viewport `viewport`). A label moved away from its anchor gets a thin leader line.
+fn place_labels(
+    list: &mut DrawList,
+    viewport: &Rect,
+    centre: [f32; 2],
+    labels: Vec<PendingLabel>,
+    size: f32,
+) {
     let line_h = measure("Ag", size, Weight::Bold)[1];
-    let Some(centre) = camera.project(&Point3::origin(), viewport) else {
-        return;
-    };
     let mut placed: Vec<(PendingLabel, [f32; 2], f32)> = labels
         .into_iter()
-        .filter_map(|l| {
-            let p = camera.project(&l.anchor, viewport)?;
+        .map(|l| {
             let w = measure(&l.text, size, Weight::Bold)[0];
-            Some((l, p, w))
+            let anchor = l.anchor;
+            (l, anchor, w)
         })
         .collect();
     placed.sort_by(|a, b| (a.1[1] - centre[1]).abs().total_cmp(&(b.1[1] - centre[1]).abs()));
@@ -478,6 +510,184 @@ fn place_labels(list: &mut DrawList, camera: &Camera, viewport: &Rect, labels: V
             label.color,
         );
     }
+}
+
+/// Where the x tip of `r` lies seen from the truth's x tip, in degrees: the angles
+/// (atan2(p . u, p . t), atan2(p . v, p . t)) of p = R e_x towards u = R_truth e_y and
+/// v = R_truth e_z, t = R_truth e_x. `None` on the far hemisphere (p . t <= 0).
+pub fn x_tip_offset(truth: &Rotation3<f64>, r: &Rotation3<f64>) -> Option<[f64; 2]> {
+    let p = r.matrix().column(0).into_owned();
+    let m = truth.matrix();
+    let depth = p.dot(&m.column(0));
+    (depth > 0.0).then(|| {
+        [
+            p.dot(&m.column(1)).atan2(depth).to_degrees(),
+            p.dot(&m.column(2)).atan2(depth).to_degrees(),
+        ]
+    })
+}
+
+/// The zoom's half-width in degrees: every mean and iterate within 3/4 of it, a 1-2-5 value,
+/// at least 1 degree; fixed for the whole animation.
+fn zoom_half_width(scene: &MeanScene) -> f64 {
+    let truth = &scene.params.truth;
+    let largest = scene
+        .means
+        .iter()
+        .flat_map(|m| {
+            std::iter::once(m.rotation).chain(m.iterations.iter().flat_map(|it| it.iterates.iter().copied()))
+        })
+        .filter_map(|r| x_tip_offset(truth, &r))
+        .map(|o| o[0].abs().max(o[1].abs()))
+        .fold(0.0f64, f64::max);
+    let wanted = (largest / 0.75).max(1.0);
+    let step = nice_step(wanted, 1);
+    (wanted / step).ceil() * step
+}
+
+/// The x tips near the truth's, magnified: samples as dots (outliers grey), the truth as a
+/// cross, the means on screen as labelled dots, and during an iterative stage the path of its
+/// iterates so far.
+fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: Rect, s: &Sizes, t: &Text) {
+    let truth = scene.params.truth;
+    let half = zoom_half_width(scene);
+    let pad = 8.0 * s.scale.max(0.6);
+    let tick_w = measure(&format!("−{}", trim_number(half)), t.small, Weight::Regular)[0] + 6.0;
+    let o = &mut list.overlay;
+    o.rects.push((rect, style::PANEL_BACKGROUND));
+    o.text(
+        "x-axis tips, zoomed on the truth's",
+        [rect.x + rect.w * 0.5, rect.y + pad],
+        Anchor::TopCenter,
+        t.body,
+        Weight::Bold,
+        style::INK,
+    );
+    let top = rect.y + pad + t.body + 8.0;
+    let side = (rect.w - 2.0 * pad - tick_w).min(rect.y + rect.h - pad - 2.0 * t.small - 10.0 - top);
+    let area = Rect::new(
+        rect.x + pad + tick_w + (rect.w - 2.0 * pad - tick_w - side) * 0.5,
+        top,
+        side,
+        side,
+    );
+    let to_px = |d: [f64; 2]| -> [f32; 2] {
+        [
+            area.x + ((d[0] / half + 1.0) * 0.5) as f32 * side,
+            area.y + ((1.0 - d[1] / half) * 0.5) as f32 * side,
+        ]
+    };
+    let inside = |d: &[f64; 2]| d[0].abs() <= half && d[1].abs() <= half;
+    // Grid, frame, ticks.
+    let step = nice_step(half, 2);
+    for k in super::plot::ticks_in(-half, half, step) {
+        let [x, y] = to_px([k, k]);
+        let grid = if k == 0.0 {
+            style::GUIDE
+        } else {
+            [0.92, 0.93, 0.95, 1.0]
+        };
+        o.line(vec![[x, area.y], [x, area.y + side]], 1.0, grid);
+        o.line(vec![[area.x, y], [area.x + side, y]], 1.0, grid);
+        let label = trim_number(k).replace('-', "\u{2212}");
+        o.text(
+            label.clone(),
+            [x, area.y + side + 3.0],
+            Anchor::TopCenter,
+            t.small,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+        o.text(
+            label,
+            [area.x - 4.0, y],
+            Anchor::CenterRight,
+            t.small,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+    }
+    let (x0, y0, x1, y1) = (area.x, area.y, area.x + side, area.y + side);
+    o.line(
+        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]],
+        1.0,
+        style::MUTED_INK,
+    );
+    o.text(
+        "degrees towards the truth's y axis →   (↑ towards z)",
+        [area.x + side * 0.5, area.y + side + t.small + 6.0],
+        Anchor::TopCenter,
+        t.small,
+        Weight::Regular,
+        style::INK,
+    );
+    let dot = |o: &mut super::Overlay, p: [f32; 2], d: f32, c: Color| {
+        o.line(vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]], d, c);
+    };
+    for sample in &scene.set.samples {
+        if let Some(d) = x_tip_offset(&truth, &sample.rotation).filter(inside) {
+            let c = if sample.is_outlier {
+                OUTLIER_COLOR
+            } else {
+                with_alpha(lighten(AXIS_COLORS[0], 0.3), 0.7)
+            };
+            dot(o, to_px(d), 5.0 * s.scale.max(0.7), c);
+        }
+    }
+    let centre = to_px([0.0, 0.0]);
+    let arm = 7.0 * s.scale.max(0.7);
+    o.line(
+        vec![[centre[0] - arm, centre[1]], [centre[0] + arm, centre[1]]],
+        2.5,
+        TRUTH_COLOR,
+    );
+    o.line(
+        vec![[centre[0], centre[1] - arm], [centre[0], centre[1] + arm]],
+        2.5,
+        TRUTH_COLOR,
+    );
+    let active = frame.stage.method();
+    let mut labels = vec![PendingLabel {
+        anchor: [centre[0] + arm * 0.5, centre[1] - arm * 0.5],
+        text: TRUTH_LABEL.into(),
+        color: TRUTH_COLOR,
+    }];
+    for mean in &scene.means {
+        if !scene.shows(mean.method, frame) {
+            continue;
+        }
+        let color = method_color(mean.method);
+        let bold = active.is_none_or(|m| m == mean.method);
+        if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
+            let path: Vec<[f32; 2]> = it.iterates[..=k]
+                .iter()
+                .filter_map(|r| x_tip_offset(&truth, r))
+                .map(to_px)
+                .collect();
+            if path.len() >= 2 {
+                o.line(path.clone(), 1.5, lighten(color, 0.2));
+            }
+            for p in path {
+                dot(o, p, 5.0, lighten(color, 0.2));
+            }
+        }
+        let (rotation, _) = scene.shown_rotation(mean, frame);
+        if let Some(d) = x_tip_offset(&truth, &rotation).filter(inside) {
+            let p = to_px(d);
+            if bold {
+                dot(o, p, 11.0, style::PANEL_BACKGROUND);
+                dot(o, p, 8.0, color);
+                labels.push(PendingLabel {
+                    anchor: p,
+                    text: method_label(mean.method).to_string(),
+                    color,
+                });
+            } else {
+                dot(o, p, 7.0, with_alpha(color, 0.6));
+            }
+        }
+    }
+    place_labels(list, &area, centre, labels, t.small);
 }
 
 /// The height the bar panel needs for `rows` methods at the smallest row height.
