@@ -18,6 +18,12 @@ pub const DEFAULT_MEAN_METHODS: &str = "euler,axis-angle,matrix,quaternion,karch
 
 /// Arguments of `so3anim mean`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Frames: split 2:3:3:2 between the closed-form means (held), Manton's Karcher iterations, \
+                  Weiszfeld's median iterations and every mean at once (held). An iteration stage shows one \
+                  iterate per frame when there are enough frames, else the early steps one by one and the \
+                  tail faster. With --sweep, frame i shows noise level MAXDEG * i / (frames - 1)."
+)]
 pub struct MeanArgs {
     /// The rotation being estimated (ROT).
     #[arg(long)]
@@ -131,6 +137,12 @@ impl MeanArgs {
 
 /// Arguments of `so3anim metrics`.
 #[derive(Args, Debug)]
+#[command(
+    after_help = "Prints d(R1, R2) in every metric on stdout. The image (one frame unless --frames is given) \
+                  shows each metric's distance from R1 over a slice of the angle-axis ball, and each metric \
+                  along exp(t n), n the axis of R1, for t from 0 to 360 degrees; with --frames N a cursor \
+                  moves along t."
+)]
 pub struct MetricsArgs {
     /// R1, also the reference of the heat maps and of the sweep (ROT).
     #[arg(long)]
