@@ -177,3 +177,39 @@ fn metrics_prints_every_distance_with_its_unit_and_writes_them() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn images_too_small_for_the_layouts_are_refused_before_any_gpu_work() {
+    // Without --data-only: the first frame is laid out before the renderer opens.
+    for (name, args, expect) in [
+        (
+            "mean-small",
+            vec!["mean", "--truth", "euler:10,20,30", "--size", "320x180"],
+            "at least 560x300",
+        ),
+        (
+            "metrics-small",
+            vec![
+                "metrics",
+                "--from",
+                "euler:0,0,0",
+                "--to",
+                "euler:0,0,90",
+                "--size",
+                "480x270",
+            ],
+            "at least 600x340",
+        ),
+    ] {
+        let dir = scratch(name);
+        let d = dir.to_string_lossy().to_string();
+        let mut full = args.clone();
+        full.extend(["--out", &d, "--quiet"]);
+        let out = so3anim(&full);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expect), "{stderr}");
+        assert!(!dir.join("manifest.json").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

@@ -31,6 +31,19 @@ pub const SAMPLE_RADIUS: f32 = 0.0055;
 pub const MEAN_RADIUS: f32 = 0.02;
 /// The text of the truth's label.
 pub const TRUTH_LABEL: &str = "truth";
+/// The smallest image (width, height) the averaging layouts fit in.
+pub const MIN_SIZE: (u32, u32) = (560, 300);
+
+/// Refuses an image smaller than [`MIN_SIZE`], naming the size to use.
+fn check_size(width: u32, height: u32) -> Result<()> {
+    if width < MIN_SIZE.0 || height < MIN_SIZE.1 {
+        return Err(crate::Error::input(format!(
+            "--size {width}x{height} is too small for the averaging layout: give at least {}x{}",
+            MIN_SIZE.0, MIN_SIZE.1
+        )));
+    }
+    Ok(())
+}
 
 /// The colour of an averaging method (chosen away from the red, green and blue of the axes
 /// where the palette allows).
@@ -85,8 +98,9 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 
 /// Frame `index` of the averaging animation at `width` x `height`.
 ///
-/// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+/// Errors ([`crate::Error::Input`]) when the image is smaller than [`MIN_SIZE`].
 pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    check_size(width, height)?;
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let t = Text::new(&s);
@@ -847,6 +861,7 @@ pub fn draw_sweep_frame(
     width: u32,
     height: u32,
 ) -> Result<DrawList> {
+    check_size(width, height)?;
     let noise = sweep.noise_at(index, count);
     let mut params = sweep.params.clone();
     params.noise_deg = noise;

@@ -139,9 +139,18 @@ pub struct HeatMapLayout {
     pub max: f64,
 }
 
-/// Frame `index` of the metrics picture at `width` x `height`. Errors when the image is too
-/// small for the layout or the scene was computed without its images.
+/// The smallest image (width, height) the metrics layout fits in.
+pub const MIN_SIZE: (u32, u32) = (600, 340);
+
+/// Frame `index` of the metrics picture at `width` x `height`. Errors when the image is
+/// smaller than [`MIN_SIZE`] or the scene was computed without its images.
 pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    if width < MIN_SIZE.0 || height < MIN_SIZE.1 {
+        return Err(Error::input(format!(
+            "--size {width}x{height} is too small for the metrics layout: give at least {}x{}",
+            MIN_SIZE.0, MIN_SIZE.1
+        )));
+    }
     if scene.slices.is_empty() || scene.sweep.is_empty() {
         return Err(Error::input(
             "the metrics scene was computed for --data-only; it has no slices to draw",
@@ -333,7 +342,7 @@ fn heat_map_panel(
     let side = avail_w.min(avail_h).floor();
     if side < 24.0 {
         return Err(Error::input(format!(
-            "the metrics heat maps would be {side:.0} px wide; give a larger --size (at least 480x270)"
+            "the metrics heat maps would be {side:.0} px wide; give a larger --size"
         )));
     }
     let x0 = (rect.x + pad + y_tick_w + (avail_w - side) * 0.5).round();
