@@ -213,3 +213,83 @@ fn images_too_small_for_the_layouts_are_refused_before_any_gpu_work() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// The two commands end to end on the adapter there is (lavapipe on a machine without a GPU):
+/// frames of the asked size with the picture's colours in them.
+#[test]
+fn mean_and_metrics_render_their_frames() {
+    let dir = scratch("render");
+    let d = dir.to_string_lossy().to_string();
+    let runs: [&[&str]; 3] = [
+        &[
+            "mean",
+            "--truth",
+            "euler:30,-20,45",
+            "--samples",
+            "15",
+            "--outliers",
+            "2",
+            "--frames",
+            "4",
+        ],
+        &[
+            "mean",
+            "--truth",
+            "euler:30,-20,45",
+            "--samples",
+            "10",
+            "--sweep",
+            "20",
+            "--frames",
+            "2",
+        ],
+        &[
+            "metrics",
+            "--from",
+            "axis-angle:1,0,0,150",
+            "--to",
+            "axis-angle:1,0,0,-150",
+        ],
+    ];
+    for (k, args) in runs.iter().enumerate() {
+        let sub = format!("{d}/{k}");
+        let mut full = args.to_vec();
+        full.extend(["--size", "640x360", "--quiet", "--out", &sub]);
+        let out = so3anim(&full);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let frames = if args[0] == "metrics" {
+            1
+        } else {
+            args[args.len() - 1].parse().unwrap()
+        };
+        for i in 0..frames {
+            let path = PathBuf::from(&sub).join(format!("frame_{i:04}.png"));
+            let img = image::open(&path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+                .to_rgba8();
+            assert_eq!(img.dimensions(), (640, 360));
+            let distinct: std::collections::HashSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+            assert!(
+                distinct.len() > 200,
+                "{}: only {} colours",
+                path.display(),
+                distinct.len()
+            );
+        }
+        assert!(PathBuf::from(&sub).join("manifest.json").exists());
+    }
+    // The metrics heat maps are in viridis: its dark purple end is on the image (at R1's
+    // minimum of every map).
+    let img = image::open(format!("{d}/2/frame_0000.png")).unwrap().to_rgba8();
+    let purple = img
+        .pixels()
+        .filter(|p| p.0[0] < 90 && p.0[1] < 30 && p.0[2] > 60 && p.0[2] < 110)
+        .count();
+    assert!(purple > 10, "{purple} viridis-purple pixels");
+    let _ = std::fs::remove_dir_all(&dir);
+}
