@@ -56,9 +56,11 @@ pub struct MeanArgs {
 /// A validated `mean` command.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeanJob {
+    /// The samples and means to draw.
     pub params: MeanParams,
     /// `--sweep MAXDEG`: sweep the noise from 0 to this many degrees instead.
     pub sweep: Option<f64>,
+    /// Where and how the animation is written.
     pub output: OutputOptions,
 }
 
@@ -161,9 +163,13 @@ pub struct MetricsArgs {
 /// A validated `metrics` command.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MetricsJob {
+    /// R1, the reference of the picture.
     pub from: Rotation3<f64>,
+    /// R2.
     pub to: Rotation3<f64>,
+    /// The slice of the angle-axis ball drawn as heat maps.
     pub plane: BallPlane,
+    /// Where and how the picture is written.
     pub output: OutputOptions,
 }
 

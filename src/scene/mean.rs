@@ -37,7 +37,7 @@ pub fn iterative_options(method: MeanMethod) -> IterativeOptions {
     }
 }
 
-/// Every method's name and whether it is iterative (animated by its own stage).
+/// Whether `method` is iterative (Karcher, median): each such method gets its own stage.
 pub fn is_iterative(method: MeanMethod) -> bool {
     matches!(method, MeanMethod::Karcher | MeanMethod::Median)
 }
@@ -62,6 +62,7 @@ pub struct MeanParams {
 /// One method's mean and its geodesic error to the truth.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MethodMean {
+    /// The averaging method.
     pub method: MeanMethod,
     /// The mean (for an iterative method, its converged last iterate).
     pub rotation: Rotation3<f64>,
@@ -108,6 +109,7 @@ impl Stage {
 /// How many frames each stage gets, in order.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Timeline {
+    /// Each stage and its frame count, in playing order.
     pub stages: Vec<(Stage, usize)>,
 }
 
@@ -166,6 +168,7 @@ pub fn iterate_at(j: usize, n: usize, iterates: usize) -> usize {
 /// What one frame shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MeanFrame {
+    /// The stage the frame belongs to.
     pub stage: Stage,
     /// In an iterative stage, the iterate shown (0 = the matrix-mean start).
     pub iteration: Option<usize>,
@@ -174,10 +177,13 @@ pub struct MeanFrame {
 /// The averaging animation: samples, means, iterates, timeline.
 #[derive(Clone, Debug)]
 pub struct MeanScene {
+    /// What was asked for.
     pub params: MeanParams,
+    /// The seeded estimates (and which are outliers).
     pub set: NoisySamples,
     /// One entry per chosen method, in `params.methods` order.
     pub means: Vec<MethodMean>,
+    /// How the frames are spent.
     pub timeline: Timeline,
 }
 
@@ -222,17 +228,10 @@ impl MeanScene {
     /// Samples, means and a timeline of `frames` frames.
     pub fn new(params: MeanParams, frames: usize) -> Result<Self> {
         let (set, means) = compute(&params)?;
-        let mut stages = vec![Stage::Direct];
-        for method in [MeanMethod::Karcher, MeanMethod::Median] {
-            if params.methods.contains(&method) {
-                stages.push(if method == MeanMethod::Karcher {
-                    Stage::Karcher
-                } else {
-                    Stage::Median
-                });
-            }
-        }
-        stages.push(Stage::Final);
+        let stages: Vec<Stage> = [Stage::Direct, Stage::Karcher, Stage::Median, Stage::Final]
+            .into_iter()
+            .filter(|s| s.method().is_none_or(|m| params.methods.contains(&m)))
+            .collect();
         Ok(MeanScene {
             timeline: Timeline::new(&stages, frames),
             params,
@@ -354,18 +353,25 @@ impl MeanScene {
 /// manifest.json of `mean`.
 #[derive(Serialize, Debug)]
 pub struct MeanManifest {
+    /// "mean".
     pub mode: &'static str,
+    /// Image width, pixels.
     pub width: u32,
+    /// Image height, pixels.
     pub height: u32,
+    /// The rotation estimated, row-major.
     pub truth: [[f64; 3]; 3],
     /// Tangent-space standard deviation per axis, degrees.
     pub noise_deg: f64,
+    /// The generator's seed.
     pub seed: u64,
+    /// K, how many estimates are outliers.
     pub outlier_count: usize,
     /// Every estimate, row-major.
     pub samples: Vec<[[f64; 3]; 3]>,
     /// Indices into `samples` of the outliers.
     pub outliers: Vec<usize>,
+    /// The methods drawn, in order.
     pub methods: Vec<String>,
     /// Per method, its mean.
     pub means: BTreeMap<String, [[f64; 3]; 3]>,
@@ -377,12 +383,14 @@ pub struct MeanManifest {
     /// Weiszfeld's iterates, when median was chosen.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub median_iterations: Option<Vec<IterationEntry>>,
+    /// What each frame shows.
     pub frames: Vec<FrameEntry>,
 }
 
 /// One iterate of an iterative mean.
 #[derive(Serialize, Debug)]
 pub struct IterationEntry {
+    /// The iterate, row-major.
     pub rotation: [[f64; 3]; 3],
     /// |r| of the step computed at this iterate, radians.
     pub step_norm: f64,
@@ -393,10 +401,12 @@ pub struct IterationEntry {
 /// What one frame shows.
 #[derive(Serialize, Debug)]
 pub struct FrameEntry {
+    /// The frame number (frame_NNNN.png).
     pub index: usize,
     /// direct, karcher, median or final.
     pub stage: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
+    /// In an iterative stage, the index of the iterate shown.
     pub iteration: Option<usize>,
 }
 
@@ -411,6 +421,7 @@ pub const SWEEP_TRIALS: usize = 8;
 /// where some trial's mean does not exist or does not converge has no value (`None`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct NoiseSweep {
+    /// The samples' parameters (noise_deg is replaced by each level).
     pub params: MeanParams,
     /// sigma_l, degrees.
     pub levels_deg: Vec<f64>,
@@ -497,15 +508,23 @@ impl NoiseSweep {
 /// manifest.json of `mean --sweep`.
 #[derive(Serialize, Debug)]
 pub struct SweepManifest {
+    /// "mean-sweep".
     pub mode: &'static str,
+    /// Image width, pixels.
     pub width: u32,
+    /// Image height, pixels.
     pub height: u32,
+    /// The rotation estimated, row-major.
     pub truth: [[f64; 3]; 3],
+    /// N, estimates per set.
     pub samples: usize,
+    /// K, outliers per set.
     pub outlier_count: usize,
+    /// The seed of the first set.
     pub seed: u64,
     /// Sample sets averaged per level (seeds seed .. seed + trials - 1).
     pub trials: usize,
+    /// The noise levels sigma_l, degrees.
     pub noise_levels_deg: Vec<f64>,
     /// Per method, per level, the mean geodesic error in degrees (null where a mean failed).
     pub errors_deg: BTreeMap<String, Vec<Option<f64>>>,

@@ -26,6 +26,7 @@ pub const SWEEP_MAX_ANGLE: f64 = std::f64::consts::TAU;
 pub struct MetricsScene {
     /// R1, the reference of the heat maps and the sweep.
     pub from: Rotation3<f64>,
+    /// R2, whose distances from R1 are printed and marked.
     pub to: Rotation3<f64>,
     /// d(R1, R2) per metric, in [`Metric::all`] order.
     pub distances: Vec<(Metric, f64)>,
@@ -35,7 +36,9 @@ pub struct MetricsScene {
     pub slices: Vec<BallSlice>,
     /// The unit axis n of the sweep: R1's rotation axis (x when R1 = I).
     pub sweep_axis: Vector3<f64>,
+    /// The distances along exp(t n), t from 0 to 2 pi.
     pub sweep: Vec<SweepPoint>,
+    /// F, the number of frames.
     pub frame_count: usize,
 }
 
@@ -165,14 +168,21 @@ pub fn metric_unit(metric: Metric) -> &'static str {
 /// manifest.json of `metrics`.
 #[derive(Serialize, Debug)]
 pub struct MetricsManifest {
+    /// "metrics".
     pub mode: &'static str,
+    /// Image width, pixels.
     pub width: u32,
+    /// Image height, pixels.
     pub height: u32,
+    /// R1, row-major.
     pub from: [[f64; 3]; 3],
+    /// R2, row-major.
     pub to: [[f64; 3]; 3],
     /// d(R1, R2) per metric.
     pub distances: BTreeMap<String, f64>,
+    /// Per metric, the unit of its distance.
     pub units: BTreeMap<String, &'static str>,
+    /// d_R(R1, R2) in degrees.
     pub geodesic_angle_deg: f64,
     /// The slice of the heat maps: xy, yz or zx.
     pub slice_plane: &'static str,
