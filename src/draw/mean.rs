@@ -223,29 +223,29 @@ fn columns(w: f32, h: f32, header_h: f32, s: &Sizes) -> (Rect, Rect) {
 
 /// What the 3D panel's top strip says at this frame.
 fn stage_caption(scene: &MeanScene, frame: &MeanFrame) -> (String, Option<MeanMethod>) {
-    match (frame.stage, frame.stage.method(), frame.iteration) {
-        (Stage::Direct, _, _) => ("Closed-form means of the estimates".into(), None),
-        (Stage::Final, _, _) => ("Every mean, converged".into(), None),
-        (_, Some(method), Some(k)) => {
-            let it = scene
-                .mean_of(method)
-                .and_then(|m| m.iterations.as_ref())
-                .expect("an iterative stage has its iterates");
+    let iterations = frame
+        .stage
+        .method()
+        .and_then(|m| Some((m, scene.mean_of(m)?.iterations.as_ref()?, frame.iteration?)));
+    match (frame.stage, iterations) {
+        (Stage::Direct, _) => ("Closed-form means of the estimates".into(), None),
+        (_, Some((method, it, k))) => {
             let name = if method == MeanMethod::Karcher {
                 "Karcher"
             } else {
                 "Weiszfeld median"
             };
+            let step = it.step_norms.get(k).copied().unwrap_or(0.0);
             (
                 format!(
                     "{name} iteration {k}/{}, ‖r‖ = {}",
                     it.iterations(),
-                    format_step(it.step_norms[k])
+                    format_step(step)
                 ),
                 Some(method),
             )
         }
-        _ => (String::new(), None),
+        _ => ("Every mean, converged".into(), None),
     }
 }
 

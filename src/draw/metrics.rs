@@ -502,6 +502,27 @@ fn heat_map_panel(
             style::MUTED_INK,
         );
     }
+    // What the marks mean, where there is room below the colour bar.
+    let mut notes = Vec::new();
+    if t.is_some() {
+        notes.push("red: exp(t n) at the cursor");
+    }
+    if scene.off_plane(&w1) >= 1e-6 || scene.off_plane(&w2) >= 1e-6 {
+        notes.push("′: projected onto the slice");
+    }
+    let note_y = bar_y + bar_h + tick + 4.0;
+    if !notes.is_empty() && note_y + tick <= rect.y + rect.h - 2.0 {
+        let note = notes.join("   ");
+        let size = (tick * ((rect.w - 8.0) / measure(&note, tick, Weight::Regular)[0]).min(1.0)).max(7.0);
+        o.text(
+            note,
+            [rect.x + rect.w * 0.5, note_y],
+            Anchor::TopCenter,
+            size,
+            Weight::Regular,
+            style::MUTED_INK,
+        );
+    }
     Ok(HeatMapLayout {
         area,
         cells,

@@ -148,7 +148,8 @@ impl Timeline {
             }
             start += n;
         }
-        let &(stage, n) = self.stages.last().expect("a timeline has a stage");
+        // Past the end (or an empty timeline): the last frame of the last stage.
+        let (stage, n) = self.stages.last().copied().unwrap_or((Stage::Final, 1));
         (stage, n.saturating_sub(1), n)
     }
 }
