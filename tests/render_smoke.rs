@@ -11,10 +11,6 @@ use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape
 use so3anim::render::{Renderer, RendererOptions};
 
 fn renderer() -> Renderer {
-    // Some Mesa GL/EGL paths want a runtime dir; harmless elsewhere.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
-    }
     match Renderer::new(&RendererOptions::default()) {
         Ok(r) => r,
         Err(e) => panic!("no usable graphics adapter, so the renderer cannot be tested: {e}"),
@@ -287,6 +283,28 @@ fn sequences_match_single_renders_and_arrive_in_order() {
             "frame {k} of the sequence differs"
         );
     }
+    // Frames of changing sizes come back whole and in order.
+    let sizes = [(200, 120), (200, 120), (160, 90), (160, 90), (200, 120)];
+    let mut got = Vec::new();
+    r.render_sequence(
+        sizes.len(),
+        |k| Ok(interp_frame(0.5, sizes[k].0, sizes[k].1)),
+        |k, img| {
+            got.push((k, img.dimensions()));
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(
+        got,
+        sizes.iter().enumerate().map(|(k, s)| (k, *s)).collect::<Vec<_>>()
+    );
+    // A fresh renderer (fresh glyph atlas, buffers) gives the same bytes.
+    let mut fresh = renderer();
+    assert_eq!(
+        fresh.render(&interp_frame(0.75, w, h)).unwrap().as_raw(),
+        singles[3].as_raw()
+    );
     // A sink error stops the sequence and comes back.
     let e = r.render_sequence(
         3,
@@ -333,35 +351,147 @@ fn translucent_and_overlay_layers_compose_in_order() {
 }
 
 #[test]
+fn four_times_msaa_draws_the_same_figure_with_smoother_edges() {
+    let one = renderer();
+    let mut four = match Renderer::new(&RendererOptions {
+        adapter: None,
+        msaa: Some(4),
+    }) {
+        Ok(r) => r,
+        Err(e) => {
+            // The adapter says which counts it supports; 1x is then the only path.
+            assert!(e.to_string().contains("MSAA"), "{e}");
+            return;
+        }
+    };
+    let mut one = one;
+    let list = interp_frame(0.4, 320, 180);
+    let (a, b) = (one.render(&list).unwrap(), four.render(&list).unwrap());
+    assert_eq!(four.msaa(), 4);
+    let diff: f64 = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| (*x as f64 - *y as f64).abs())
+        .sum::<f64>()
+        / a.as_raw().len() as f64;
+    assert!(
+        diff > 0.05 && diff < 6.0,
+        "mean channel difference {diff}: 4x should only soften edges"
+    );
+    // Edges get intermediate shades: 4x has more distinct colours.
+    let colours = |i: &image::RgbaImage| {
+        i.pixels()
+            .map(|p| p.0)
+            .collect::<std::collections::HashSet<_>>()
+            .len()
+    };
+    assert!(colours(&b) > colours(&a), "{} vs {}", colours(&b), colours(&a));
+}
+
+/// Encodes PNGs on `threads` worker threads (image crate, fast compression, Sub filter) and
+/// returns the total bytes written: a stand-in for the output module's encoder pool.
+fn encode_pool(
+    threads: usize,
+) -> (
+    std::sync::mpsc::SyncSender<image::RgbaImage>,
+    Vec<std::thread::JoinHandle<usize>>,
+) {
+    use image::ImageEncoder;
+    let (tx, rx) = std::sync::mpsc::sync_channel::<image::RgbaImage>(threads);
+    let rx = std::sync::Arc::new(std::sync::Mutex::new(rx));
+    let workers = (0..threads)
+        .map(|_| {
+            let rx = rx.clone();
+            std::thread::spawn(move || {
+                let mut total = 0;
+                loop {
+                    let Ok(img) = rx.lock().unwrap().recv() else {
+                        break total;
+                    };
+                    let mut out = Vec::new();
+                    let enc = image::codecs::png::PngEncoder::new_with_quality(
+                        &mut out,
+                        image::codecs::png::CompressionType::Fast,
+                        image::codecs::png::FilterType::Sub,
+                    );
+                    enc.write_image(
+                        img.as_raw(),
+                        img.width(),
+                        img.height(),
+                        image::ExtendedColorType::Rgba8,
+                    )
+                    .unwrap();
+                    total += out.len();
+                }
+            })
+        })
+        .collect();
+    (tx, workers)
+}
+
+/// CPU seconds (user + system, all threads, lavapipe's included) this process has used, from
+/// /proc/self/stat (Linux; 0 elsewhere): a figure that other load on the machine barely moves.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after_name = stat.rsplit(')').next().unwrap_or("");
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    // utime and stime are fields 14 and 15 of stat, 12 and 13 after the name; 100 ticks per second.
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+#[test]
 #[ignore = "timing: run with --release --ignored --nocapture"]
 fn render_only_throughput_of_the_five_panel_frame() {
-    let mut r = renderer();
+    // BENCH_MSAA=4 measures 4x MSAA (the CPU adapters' default is 1x).
+    let msaa = std::env::var("BENCH_MSAA").ok().and_then(|v| v.parse().ok());
+    let mut r = Renderer::new(&RendererOptions { adapter: None, msaa }).unwrap();
     let (w, h) = (1280, 720);
     let img = r.render(&interp_frame(0.45, w, h)).unwrap();
     let out = std::env::temp_dir().join("so3anim_render_bench.png");
     img.save(&out).unwrap();
-    let frames = 60;
-    let lists: Vec<DrawList> = (0..frames)
-        .map(|k| interp_frame(k as f32 / (frames - 1) as f32, w, h))
-        .collect();
-    let start = std::time::Instant::now();
-    let mut bytes = 0usize;
+    let frames = 90;
+    let lambda = |k: usize| k as f32 / (frames - 1) as f32;
+    let (start, cpu0) = (std::time::Instant::now(), cpu_seconds());
     r.render_sequence(
         frames,
-        |k| Ok(lists[k].clone()),
+        |k| Ok(interp_frame(lambda(k), w, h)),
         |_, img| {
-            bytes += img.as_raw().len();
+            assert_eq!(img.width(), w);
             Ok(())
         },
     )
     .unwrap();
-    let secs = start.elapsed().as_secs_f64();
+    let render_only = frames as f64 / start.elapsed().as_secs_f64();
+    let render_cpu_ms = (cpu_seconds() - cpu0) * 1e3 / frames as f64;
+    // The same frames one render() at a time, without overlap, for comparison.
+    let start = std::time::Instant::now();
+    for k in 0..frames / 3 {
+        r.render(&interp_frame(lambda(3 * k), w, h)).unwrap();
+    }
+    let serial = (frames / 3) as f64 / start.elapsed().as_secs_f64();
+    let (tx, workers) = encode_pool(2);
+    let (start, cpu0) = (std::time::Instant::now(), cpu_seconds());
+    r.render_sequence(
+        frames,
+        |k| Ok(interp_frame(lambda(k), w, h)),
+        |_, img| tx.send(img).map_err(|_| so3anim::Error::env("encoder gone")),
+    )
+    .unwrap();
+    drop(tx);
+    let png_bytes: usize = workers.into_iter().map(|j| j.join().unwrap()).sum();
+    let with_png = frames as f64 / start.elapsed().as_secs_f64();
+    let png_cpu_ms = (cpu_seconds() - cpu0) * 1e3 / frames as f64;
     println!(
-        "render-only: {:.1} fps ({frames} frames {w}x{h}, {} MSAA x{}, {:.1} MB read back; frame written to {})",
-        frames as f64 / secs,
+        "render-only: {render_only:.1} fps ({render_cpu_ms:.1} CPU-ms/frame; one render() at a time: {serial:.1} fps); with PNG encoding on 2 threads \
+         (in memory, {:.0} KB/frame): {with_png:.1} fps ({png_cpu_ms:.1} CPU-ms/frame); efficiency {:.2} \
+         ({frames} frames {w}x{h} incl. DrawList building, {} {} MSAA x{}; frame at {})",
+        png_bytes as f64 / frames as f64 / 1e3,
+        with_png / render_only,
         r.adapter().name,
+        r.adapter().backend,
         r.msaa(),
-        bytes as f64 / 1e6,
         out.display()
     );
 }

@@ -41,8 +41,11 @@ fn every_wgsl_file_validates() {
 fn the_entry_points_the_renderer_uses_exist() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
     let cases = [
-        ("scene.wgsl", &["vs_mesh", "vs_tube", "fs_lit"][..]),
-        ("overlay.wgsl", &["vs_overlay", "fs_solid", "fs_text"][..]),
+        ("scene.wgsl", &["vs_lit", "fs_lit"][..]),
+        (
+            "overlay.wgsl",
+            &["vs_overlay", "fs_solid", "fs_stroke", "fs_text"][..],
+        ),
     ];
     for (file, entries) in cases {
         let m = validate(&dir.join(file));

@@ -7,7 +7,7 @@
 
 pub mod mean;
 
-use crate::cli::{InterpJob, Job, OutputOptions};
+use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
 use crate::output::contact_sheet::ContactSheetBuilder;
 use crate::output::manifest::write_json_atomic;
@@ -29,11 +29,11 @@ pub struct Session {
 
 impl Session {
     /// The renderer for `out`, opened on first use; checks the image size against the adapter.
-    fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
+    pub fn renderer(&mut self, out: &OutputOptions) -> Result<&mut Renderer> {
         if self.renderer.is_none() {
             let opts = RendererOptions {
                 adapter: out.adapter.clone(),
-                msaa: None,
+                msaa: out.msaa,
             };
             self.renderer = Some(Renderer::new(&opts)?);
         }
@@ -141,7 +141,26 @@ pub fn run(job: Job) -> Result<()> {
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
         Job::Mean(job) => mean::mean(&mut session, &job),
         Job::Metrics(job) => mean::metrics(&mut session, &job),
+        Job::Bench(job) => bench(&job),
     }
+}
+
+/// Runs a benchmark and prints its report on stdout.
+pub fn bench(job: &BenchJob) -> Result<()> {
+    match job.what {
+        BenchTarget::Render => {
+            let peer = job.peer.as_ref().map(|(python, dir)| crate::bench::render::Peer {
+                python: python.clone(),
+                script: dir.join("peer_matplotlib_interp.py"),
+                frames: 30,
+            });
+            let report =
+                crate::bench::render::run(job.count, &job.scratch, job.adapter.clone(), peer.as_ref())?;
+            println!("{report}");
+        }
+        BenchTarget::Mean => println!("{}", crate::bench::mean::run(job.count, 42)?),
+    }
+    Ok(())
 }
 
 /// An interpolation comparison or a winding animation.
@@ -164,8 +183,11 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians())
     };
     let comparison = InterpJob {
-        from: e(0.0, 0.0, 0.0),
-        to: e(20.0, 80.0, 130.0),
+        // Far apart (170.6 deg) so that every claim of the lecture shows: Euler's detour (106 deg
+        // off the geodesic), angle-axis off the geodesic (24 deg), matrix blending's very uneven
+        // speed (max / min = 147) and nlerp's milder one (1.8). `bench render` uses the peer's pair.
+        from: e(120.0, 20.0, 60.0),
+        to: e(-100.0, -30.0, -120.0),
         methods: vec![
             Method::Slerp,
             Method::Euler,

@@ -1,3 +1,12 @@
-//! Benchmarks behind so3anim bench
+//! Benchmarks behind `so3anim bench`: each returns a report whose Display is what the command
+//! prints. Speed goals are checked here, never in timed unit tests.
+//!
+//! | file | benchmark |
+//! |------|-----------|
+//! | [`render`] | the default interp comparison, render-only and end to end, beside the matplotlib peer |
+//! | [`ik`] | every IK solver on the ikpy peer's problem |
+//! | [`mean`] | Karcher mean and geodesic median of 1,000 rotations |
 
+pub mod ik;
 pub mod mean;
+pub mod render;

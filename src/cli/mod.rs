@@ -54,14 +54,20 @@ pub struct CommonArgs {
     /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
     #[arg(long, global = true)]
     pub adapter: Option<String>,
+    /// Multisample antialiasing samples, 1 or 4 (default: 4 on a GPU, 1 on a CPU adapter such
+    /// as lavapipe, where 4 costs about three times the frame time).
+    #[arg(long, global = true)]
+    pub msaa: Option<u32>,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.
     Interp {
+        /// The start rotation R1 (l = 0), a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2 (l = 1), a ROT.
         #[arg(long)]
         to: String,
         /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
@@ -73,12 +79,16 @@ pub enum Command {
     },
     /// The geodesic from R1 that passes N times through R2 and R1 before ending in R2.
     Winding {
+        /// The start rotation R1, a ROT.
         #[arg(long)]
         from: String,
+        /// The end rotation R2, a ROT.
         #[arg(long)]
         to: String,
+        /// Extra passes n: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
         #[arg(long, default_value_t = 1)]
         turns: u32,
+        /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
     },
@@ -89,6 +99,38 @@ pub enum Command {
     Metrics(mean::MetricsArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
+    /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
+    /// 1,000 rotations).
+    Bench {
+        #[arg(value_enum)]
+        what: BenchTarget,
+        /// The peer's Python (`../shared/peers/setup.sh` prints it): runs the peer in the same run.
+        #[arg(long)]
+        peer: Option<PathBuf>,
+        /// Folder of the peer scripts.
+        #[arg(long, default_value = "../shared/peers")]
+        peer_dir: PathBuf,
+    },
+}
+
+/// What `so3anim bench` measures.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BenchTarget {
+    Render,
+    Mean,
+}
+
+/// A validated benchmark run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BenchJob {
+    pub what: BenchTarget,
+    /// Frames (render), samples (mean) or targets (ik).
+    pub count: usize,
+    /// Where the render benchmark writes its frames.
+    pub scratch: PathBuf,
+    pub adapter: Option<String>,
+    /// The peer's Python and the folder of its scripts.
+    pub peer: Option<(PathBuf, PathBuf)>,
 }
 
 /// Where and how an animation is written.
@@ -101,6 +143,8 @@ pub struct OutputOptions {
     pub data_only: bool,
     pub quiet: bool,
     pub adapter: Option<String>,
+    /// MSAA samples asked for; `None` lets the renderer choose.
+    pub msaa: Option<u32>,
 }
 
 /// An interpolation comparison (also the winding animation, with `winding_turns`).
@@ -120,6 +164,7 @@ pub enum Job {
     Winding { job: InterpJob, turns: u32 },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
+    Bench(BenchJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -143,6 +188,20 @@ impl Cli {
                 methods: parse_methods(&methods)?,
                 output: output("out/interp")?,
             })),
+            Some(Command::Bench { what, peer, peer_dir }) => {
+                let out = output("out/bench")?;
+                let count = common.frames.unwrap_or(match what {
+                    BenchTarget::Render => 120,
+                    BenchTarget::Mean => 1000,
+                });
+                Ok(Job::Bench(BenchJob {
+                    what,
+                    count,
+                    scratch: out.dir,
+                    adapter: out.adapter,
+                    peer: peer.map(|p| (p, peer_dir)),
+                }))
+            }
             Some(Command::Winding {
                 from,
                 to,
@@ -193,5 +252,9 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .adapter
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
+        msaa: match common.msaa {
+            None | Some(1) | Some(4) => common.msaa,
+            Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
+        },
     })
 }

@@ -1,18 +1,19 @@
 //! The headless wgpu renderer: the only module that touches the GPU.
 //!
 //! A [`Renderer`] is long-lived: the device, pipelines, unit meshes, glyph atlas and buffers are
-//! made once and reused; each frame only rebuilds its [`prepare::FramePlan`] from the
-//! [`DrawList`] and uploads it. One render pass draws everything: each scene's background, then
-//! per scene (own viewport, scissor, camera and depth slice) opaque meshes, opaque tubes and
-//! translucent shapes back to front without depth writes, then the 2D overlay (rects and lines,
-//! then text). The multisampled colour target (sRGB) is resolved and copied into a staging
+//! made once and reused (buffers grow when a frame needs more); each frame only rebuilds its
+//! [`prepare::FramePlan`] from the [`DrawList`] and uploads it. One render pass draws
+//! everything: each scene's background, then per scene (own viewport, scissor, camera and depth
+//! slice) one draw of the opaque meshes and tubes and one of the translucent ones, back to front
+//! without depth writes, then the 2D overlay (rects and lines, then text): about a dozen draw
+//! calls for a five-panel frame. The multisampled colour target (sRGB) is resolved and copied into a staging
 //! buffer with rows padded to 256 bytes, then read back.
 //!
 //! | file | content |
 //! |------|---------|
 //! | [`device`] | adapter choice, MSAA support, device creation |
-//! | [`meshes`] | unit meshes and the unit tube segment |
-//! | [`tubes`] | thick 3D polylines -> ring records and caps |
+//! | [`meshes`] | unit meshes, placed on the CPU into world-space vertices |
+//! | [`tubes`] | thick 3D polylines -> swept circles or camera-facing ribbons, round caps |
 //! | [`overlay`] | 2D rects, round-capped polylines and glyph quads as triangles |
 //! | [`text_atlas`] | glyphs rasterised with ab_glyph into a cached atlas |
 //! | [`prepare`] | DrawList -> frame plan (uploads + draw calls), depth layout |
@@ -35,12 +36,11 @@ use crate::draw::DrawList;
 use gpu::SCENE_UNIFORM_STRIDE;
 use meshes::MeshPool;
 use pipelines::Pipelines;
-use prepare::{FramePlan, SceneDraw};
+use prepare::FramePlan;
 use readback::Targets;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 use text_atlas::GlyphAtlas;
-use wgpu::util::DeviceExt;
 
 /// How to open the renderer.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -48,7 +48,8 @@ pub struct RendererOptions {
     /// A case-insensitive substring of the adapter's name; when `None` the environment variable
     /// `SO3ANIM_ADAPTER` is read, and when that is unset the preferred adapter is used.
     pub adapter: Option<String>,
-    /// MSAA samples; `None` = 4 where the adapter supports it, else 1.
+    /// MSAA samples; `None` = 4 on a GPU that supports it, else 1 (CPU rasterisers default to
+    /// 1 for speed, see [`device::sample_count`]).
     pub msaa: Option<u32>,
 }
 
@@ -59,6 +60,17 @@ pub struct AdapterSummary {
     pub backend: String,
     pub driver: String,
     pub driver_info: String,
+}
+
+impl std::fmt::Display for AdapterSummary {
+    /// "name (backend, driver driver_info)", as reports and golden-image records print it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ({}, {} {})",
+            self.name, self.backend, self.driver, self.driver_info
+        )
+    }
 }
 
 /// Frames in flight at most in [`Renderer::render_sequence`]: the size of the staging ring.
@@ -113,13 +125,8 @@ pub struct Renderer {
     errors: Arc<Mutex<Vec<String>>>,
     pipelines: Pipelines,
     pool: MeshPool,
-    mesh_vertices: wgpu::Buffer,
-    mesh_indices: wgpu::Buffer,
-    tube_vertices: wgpu::Buffer,
-    tube_indices: wgpu::Buffer,
-    tube_index_count: u32,
-    instances: GrowBuffer,
-    tube_points: GrowBuffer,
+    lit_vertices: GrowBuffer,
+    lit_indices: GrowBuffer,
     solid: GrowBuffer,
     text: GrowBuffer,
     scene_uniforms: GrowBuffer,
@@ -206,34 +213,6 @@ impl Renderer {
         let max_size = device.limits().max_texture_dimension_2d;
         let pipelines = Pipelines::new(&device, samples);
         let pool = MeshPool::build();
-        let init = |label, contents: &[u8], usage| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some(label),
-                contents,
-                usage,
-            })
-        };
-        let mesh_vertices = init(
-            "mesh vertices",
-            bytemuck::cast_slice(&pool.vertices),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let mesh_indices = init(
-            "mesh indices",
-            bytemuck::cast_slice(&pool.indices),
-            wgpu::BufferUsages::INDEX,
-        );
-        let (tv, ti) = meshes::tube_segment();
-        let tube_vertices = init(
-            "tube vertices",
-            bytemuck::cast_slice(&tv),
-            wgpu::BufferUsages::VERTEX,
-        );
-        let tube_indices = init(
-            "tube indices",
-            bytemuck::cast_slice(&ti),
-            wgpu::BufferUsages::INDEX,
-        );
         let vertex = wgpu::BufferUsages::VERTEX;
         let scene_uniforms = GrowBuffer::new(
             &device,
@@ -252,11 +231,10 @@ impl Renderer {
         let atlas_tex = atlas_texture(&device, atlas.size());
         let overlay_bind_group = overlay_bind_group(&device, &pipelines, &overlay_uniform, &atlas_tex);
         Ok(Renderer {
-            instances: GrowBuffer::new(&device, "mesh instances", vertex, 1 << 16),
-            tube_points: GrowBuffer::new(&device, "tube rings", vertex, 1 << 18),
+            lit_vertices: GrowBuffer::new(&device, "lit vertices", vertex, 1 << 22),
+            lit_indices: GrowBuffer::new(&device, "lit indices", wgpu::BufferUsages::INDEX, 1 << 21),
             solid: GrowBuffer::new(&device, "overlay solids", vertex, 1 << 18),
             text: GrowBuffer::new(&device, "overlay text", vertex, 1 << 16),
-            tube_index_count: ti.len() as u32,
             device,
             queue,
             summary,
@@ -265,10 +243,6 @@ impl Renderer {
             errors,
             pipelines,
             pool,
-            mesh_vertices,
-            mesh_indices,
-            tube_vertices,
-            tube_indices,
             scene_uniforms,
             scene_bind_group,
             overlay_uniform,
@@ -304,8 +278,7 @@ impl Renderer {
     /// Renders frames `0..n`, overlapping GPU work, readback and the sink (which does PNG
     /// encoding on other threads): a small ring of staging buffers ([`STAGING_RING`]). Frame
     /// k + 1 is prepared and submitted while frame k renders; frames reach `sink` in order.
-    /// With a sink that drops its images this measures render-only throughput. The first error
-    /// of `make` or `sink` stops the sequence and is returned.
+    /// With a sink that drops its images this measures render-only throughput.
     pub fn render_sequence(
         &mut self,
         n: usize,
@@ -315,6 +288,18 @@ impl Renderer {
         let mut in_flight: VecDeque<(usize, usize, wgpu::SubmissionIndex)> = VecDeque::new();
         for k in 0..n {
             let list = make(k)?;
+            // A new image size replaces the targets and their staging ring: finish the frames
+            // still in flight in the old ones first.
+            if self
+                .targets
+                .as_ref()
+                .is_some_and(|t| t.size() != [list.width, list.height])
+            {
+                while let Some((frame, slot, index)) = in_flight.pop_front() {
+                    let image = self.read(slot, index)?;
+                    sink(frame, image)?;
+                }
+            }
             // The slot of frame k is free: the frame that used it last was read back already.
             let slot = k % STAGING_RING;
             let index = self.submit(&list, slot)?;
@@ -360,7 +345,7 @@ impl Renderer {
             self.targets = Some(Targets::new(&self.device, w, h, self.samples, STAGING_RING));
         }
         let mut plan = std::mem::take(&mut self.plan);
-        let built = plan.build(list, &mut self.atlas);
+        let built = plan.build(list, &self.pool, &mut self.atlas);
         let result = built.and_then(|()| self.encode(&plan, slot));
         self.plan = plan;
         result
@@ -416,10 +401,10 @@ impl Renderer {
         {
             self.scene_bind_group = scene_bind_group(device, &self.pipelines, &self.scene_uniforms.buffer);
         }
-        self.instances
-            .write(device, queue, bytemuck::cast_slice(&plan.instances));
-        self.tube_points
-            .write(device, queue, bytemuck::cast_slice(&plan.tube_points));
+        self.lit_vertices
+            .write(device, queue, bytemuck::cast_slice(&plan.lit_vertices));
+        self.lit_indices
+            .write(device, queue, bytemuck::cast_slice(&plan.lit_indices));
         self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
         self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
         queue.write_buffer(
@@ -488,8 +473,6 @@ impl Renderer {
             pass.set_pipeline(&p.overlay_solid);
             pass.draw(0..plan.background_vertices, 0..1);
         }
-        let mesh_stride = std::mem::size_of::<gpu::MeshInstanceGpu>() as u64;
-        let ring_stride = std::mem::size_of::<gpu::TubePointGpu>() as u64;
         for scene in &plan.scenes {
             let [x, y, vw, vh] = scene.viewport;
             pass.set_viewport(x, y, vw, vh, scene.depth_range[0], scene.depth_range[1]);
@@ -497,59 +480,26 @@ impl Renderer {
             pass.set_scissor_rect(sx, sy, sw, sh);
             let offset = scene.uniform_index * SCENE_UNIFORM_STRIDE as u32;
             pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
-            for draw in &scene.draws {
-                match *draw {
-                    SceneDraw::Meshes {
-                        kind,
-                        first,
-                        count,
-                        translucent,
-                        mirrored,
-                    } => {
-                        pass.set_pipeline(&p.mesh[2 * translucent as usize + mirrored as usize]);
-                        pass.set_vertex_buffer(0, self.mesh_vertices.slice(..));
-                        pass.set_index_buffer(self.mesh_indices.slice(..), wgpu::IndexFormat::Uint32);
-                        let start = first as u64 * mesh_stride;
-                        pass.set_vertex_buffer(
-                            1,
-                            self.instances
-                                .buffer
-                                .slice(start..start + count as u64 * mesh_stride),
-                        );
-                        let (first_index, index_count, base_vertex) = self.pool.range(kind);
-                        pass.draw_indexed(first_index..first_index + index_count, base_vertex, 0..count);
-                    }
-                    SceneDraw::Tube {
-                        first,
-                        segments,
-                        translucent,
-                    } => {
-                        pass.set_pipeline(&p.tube[translucent as usize]);
-                        pass.set_vertex_buffer(0, self.tube_vertices.slice(..));
-                        pass.set_index_buffer(self.tube_indices.slice(..), wgpu::IndexFormat::Uint32);
-                        let a = first as u64 * ring_stride;
-                        let len = segments as u64 * ring_stride;
-                        pass.set_vertex_buffer(1, self.tube_points.buffer.slice(a..a + len));
-                        pass.set_vertex_buffer(
-                            2,
-                            self.tube_points
-                                .buffer
-                                .slice(a + ring_stride..a + ring_stride + len),
-                        );
-                        pass.draw_indexed(0..self.tube_index_count, 0, 0..segments);
-                    }
-                }
+            pass.set_vertex_buffer(0, self.lit_vertices.buffer.slice(..));
+            pass.set_index_buffer(self.lit_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+            for d in &scene.draws {
+                pass.set_pipeline(&p.lit[d.translucent as usize]);
+                pass.draw_indexed(d.first..d.first + d.count, 0, 0..1);
             }
         }
         // The overlay over the whole image.
         pass.set_viewport(0.0, 0.0, w, h, 0.0, 1.0);
         pass.set_scissor_rect(0, 0, plan.width, plan.height);
         pass.set_bind_group(0, &self.overlay_bind_group, &[]);
-        let solid_count = plan.solid.len() as u32;
-        if solid_count > plan.background_vertices {
+        pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
+        if plan.stroke_first > plan.background_vertices {
             pass.set_pipeline(&p.overlay_solid);
-            pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
-            pass.draw(plan.background_vertices..solid_count, 0..1);
+            pass.draw(plan.background_vertices..plan.stroke_first, 0..1);
+        }
+        let solid_count = plan.solid.len() as u32;
+        if solid_count > plan.stroke_first {
+            pass.set_pipeline(&p.overlay_stroke);
+            pass.draw(plan.stroke_first..solid_count, 0..1);
         }
         if !plan.text.is_empty() {
             pass.set_pipeline(&p.overlay_text);
