@@ -5,7 +5,7 @@ mod mean_support;
 use mean_support::assert_labels_inside;
 
 use nalgebra::Vector3;
-use so3anim::draw::metrics::{VIRIDIS, colormap, draw_frame, marching_squares};
+use so3anim::draw::metrics::{VIRIDIS, colormap, draw_frame, join_segments, marching_squares};
 use so3anim::scene::metrics::MetricsScene;
 use so3anim::so3::exp;
 use so3anim::so3::metrics::{BallPlane, Metric};
@@ -78,12 +78,21 @@ fn marching_squares_traces_circles_and_lines() {
                 .count();
             assert_eq!(shared, 2, "{level}: {e:?}");
         }
+        // Joined, the circle is one closed stroke through every segment.
+        let lines = join_segments(&segments);
+        assert_eq!(lines.len(), 1, "{level}");
+        assert_eq!(lines[0].len(), segments.len() + 1);
+        assert_eq!(lines[0].first(), lines[0].last());
     }
     // A linear ramp in x: its contour is the vertical line x = level.
     let ramp = |col: usize, _row: usize| Some(col as f64);
     let segments = marching_squares(&ramp, 10, 10, 3.5);
     assert_eq!(segments.len(), 9);
     assert!(segments.iter().flatten().all(|p| (p[0] - 3.5).abs() < 1e-12));
+    let lines = join_segments(&segments);
+    assert_eq!(lines.len(), 1);
+    assert_eq!(lines[0].len(), 10);
+    assert_ne!(lines[0].first(), lines[0].last(), "an open line stays open");
     // Nothing where every value is on one side, or missing.
     assert!(marching_squares(&ramp, 10, 10, 20.0).is_empty());
     assert!(marching_squares(&|_, _| None, 10, 10, 1.0).is_empty());

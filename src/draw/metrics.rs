@@ -126,6 +126,50 @@ pub fn marching_squares(
     out
 }
 
+/// Joins contour segments that share end points (to 1e-6 of a cell) into polylines, so that
+/// a contour is drawn as one continuous stroke; a closed contour's polyline ends where it
+/// started.
+pub fn join_segments(segments: &[Segment]) -> Vec<Vec<[f64; 2]>> {
+    use std::collections::HashMap;
+    let key = |p: &[f64; 2]| ((p[0] * 1e6).round() as i64, (p[1] * 1e6).round() as i64);
+    let mut at: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, seg) in segments.iter().enumerate() {
+        for p in seg {
+            at.entry(key(p)).or_default().push(i);
+        }
+    }
+    let mut used = vec![false; segments.len()];
+    // The unused segment touching `p`, and its other end.
+    let next = |p: &[f64; 2], used: &mut [bool]| -> Option<[f64; 2]> {
+        let k = key(p);
+        let i = *at.get(&k)?.iter().find(|&&i| !used[i])?;
+        used[i] = true;
+        let [a, b] = segments[i];
+        Some(if key(&a) == k { b } else { a })
+    };
+    let mut lines = Vec::new();
+    for i in 0..segments.len() {
+        if used[i] {
+            continue;
+        }
+        used[i] = true;
+        let [start, end] = segments[i];
+        let mut line = std::collections::VecDeque::from(vec![start, end]);
+        let mut tip = end;
+        while let Some(p) = next(&tip, &mut used) {
+            line.push_back(p);
+            tip = p;
+        }
+        let mut tail = start;
+        while let Some(p) = next(&tail, &mut used) {
+            line.push_front(p);
+            tail = p;
+        }
+        lines.push(line.into_iter().collect());
+    }
+    lines
+}
+
 /// Where the layout put a heat map, for tests.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HeatMapLayout {
@@ -376,9 +420,10 @@ fn heat_map_panel(
     let levels = ticks_in(step, max - 1e-9 * max, step);
     let mut contour_segments = 0;
     for level in &levels {
-        for seg in marching_squares(&|c, r| slice.at(r, c), res, res, *level) {
-            o.line(vec![to_px(seg[0]), to_px(seg[1])], 1.0, [1.0, 1.0, 1.0, 0.75]);
-            contour_segments += 1;
+        let segments = marching_squares(&|c, r| slice.at(r, c), res, res, *level);
+        contour_segments += segments.len();
+        for line in join_segments(&segments) {
+            o.line(line.into_iter().map(to_px).collect(), 1.2, [1.0, 1.0, 1.0, 0.8]);
         }
     }
     // The ball's rim |w| = pi.
