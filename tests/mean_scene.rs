@@ -157,6 +157,17 @@ fn the_timeline_walks_every_stage_and_ends_on_the_last_iterate() {
         assert_eq!(shown.last(), Some(&(count - 1)));
         assert!(shown.windows(2).all(|w| w[0] <= w[1]), "{shown:?}");
     }
+    // Only iterative methods: no closed-form stage.
+    let mut only = params(10, 5.0, 0, 1);
+    only.methods = vec![MeanMethod::Median];
+    let stages: Vec<Stage> = MeanScene::new(only, 20)
+        .unwrap()
+        .timeline
+        .stages
+        .iter()
+        .map(|(s, _)| *s)
+        .collect();
+    assert_eq!(stages, [Stage::Median, Stage::Final]);
     // Few frames: a single final stage.
     assert_eq!(
         Timeline::new(&[Stage::Direct, Stage::Karcher, Stage::Final], 2).stages,

@@ -13,7 +13,8 @@
 //! | median | Weiszfeld's iterates from the matrix mean to the geodesic median |
 //! | final | every mean at once, held |
 //!
-//! A stage whose method was not chosen is left out. Inside an iterative stage of n frames over
+//! A stage whose method was not chosen is left out (the direct stage when only iterative
+//! means were chosen). Inside an iterative stage of n frames over
 //! K iterates, frame j shows iterate k = round((K - 1) (j / (n - 1))^p) with
 //! p = max(1, ln(K - 1) / ln(n - 1)): with enough frames every iterate is held equally long
 //! (p = 1); with more iterates than frames the early, large steps still get a frame each and the
@@ -231,7 +232,12 @@ impl MeanScene {
         let (set, means) = compute(&params)?;
         let stages: Vec<Stage> = [Stage::Direct, Stage::Karcher, Stage::Median, Stage::Final]
             .into_iter()
-            .filter(|s| s.method().is_none_or(|m| params.methods.contains(&m)))
+            .filter(|s| match (s, s.method()) {
+                // The closed-form stage only when some closed-form mean was chosen.
+                (Stage::Direct, _) => params.methods.iter().any(|m| !is_iterative(*m)),
+                (_, Some(m)) => params.methods.contains(&m),
+                _ => true,
+            })
             .collect();
         Ok(MeanScene {
             timeline: Timeline::new(&stages, frames),
@@ -477,8 +483,12 @@ impl NoiseSweep {
         *self.levels_deg.last().unwrap_or(&0.0)
     }
 
-    /// The noise level shown at frame `index` of `count`: evenly from 0 to the maximum.
+    /// The noise level shown at frame `index` of `count`: evenly from 0 to the maximum (a single
+    /// frame shows the maximum).
     pub fn noise_at(&self, index: usize, count: usize) -> f64 {
+        if count <= 1 {
+            return self.max_noise_deg();
+        }
         self.max_noise_deg() * super::frame_lambda(index, count)
     }
 
