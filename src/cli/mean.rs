@@ -22,7 +22,7 @@ pub const DEFAULT_MEAN_METHODS: &str = "euler,axis-angle,matrix,quaternion,karch
     after_help = "Frames: split 2:3:3:2 between the closed-form means (held), Manton's Karcher iterations, \
                   Weiszfeld's median iterations and every mean at once (held). An iteration stage shows one \
                   iterate per frame when there are enough frames, else the early steps one by one and the \
-                  tail faster. With --sweep, frame i shows noise level MAXDEG * i / (frames - 1)."
+                  tail faster. With --sweep, frame i shows noise level MAXDEG * i / (frames - 1) (one frame: MAXDEG)."
 )]
 pub struct MeanArgs {
     /// The rotation being estimated (ROT).
