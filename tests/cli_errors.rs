@@ -164,7 +164,7 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
 }
 
 #[test]
-fn an_adapter_that_does_not_exist_is_an_environment_error_naming_what_to_install() {
+fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() {
     let dir = scratch("adapter");
     let d = dir.to_string_lossy().to_string();
     let out = so3anim(&[
@@ -186,8 +186,8 @@ fn an_adapter_that_does_not_exist_is_an_environment_error_naming_what_to_install
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("no-such-gpu-anywhere"), "{stderr}");
     assert!(
-        stderr.contains("mesa-vulkan-drivers"),
-        "the message should say what to install: {stderr}"
+        stderr.contains("adapters seen"),
+        "the message should list the adapters to choose from: {stderr}"
     );
     assert!(!dir.join("frame_0000.png").exists() && !dir.join("manifest.json").exists());
     let _ = std::fs::remove_dir_all(&dir);

@@ -3,8 +3,10 @@
 //!
 //! | file | commands |
 //! |------|----------|
+//! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
+pub mod compare;
 pub mod mean;
 
 use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
@@ -141,6 +143,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
         Job::Mean(job) => mean::mean(&mut session, &job),
         Job::Metrics(job) => mean::metrics(&mut session, &job),
+        Job::Compare(job) => compare::run(&job),
         Job::Bench(job) => bench(&job),
     }
 }

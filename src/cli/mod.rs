@@ -5,8 +5,10 @@
 //! | file | content |
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
+//! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
+pub mod compare;
 pub mod mean;
 pub mod values;
 
@@ -99,6 +101,9 @@ pub enum Command {
     Metrics(mean::MetricsArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
+    /// Compare two images under a tolerance (golden-image checks): exit 0 within it, 1 outside,
+    /// 2 when an input cannot be read.
+    Compare(compare::CompareArgs),
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
     /// 1,000 rotations).
     Bench {
@@ -164,6 +169,7 @@ pub enum Job {
     Winding { job: InterpJob, turns: u32 },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
+    Compare(compare::CompareJob),
     Bench(BenchJob),
 }
 
@@ -177,6 +183,7 @@ impl Cli {
         let output = |default_dir: &str| output_options(&common, default_dir);
         match self.command {
             None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
+            Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
                 from,
                 to,

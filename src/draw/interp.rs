@@ -5,7 +5,7 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
-use super::plot::{Plot, Series};
+use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
@@ -100,7 +100,14 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
             plot_w,
             plot_h,
         );
-        plot_of(scene, &frame, rect, kind).draw(&mut list.overlay)?;
+        let mut plot = plot_of(scene, &frame, rect, kind);
+        // Text and lines follow the image height. The deviation plot has the speed plot's series
+        // and colours (the panel titles carry them too), so one legend is enough.
+        plot.scale = s.scale;
+        if kind == PlotKind::Deviation {
+            plot.legend = LegendPlacement::Hidden;
+        }
+        plot.draw(&mut list.overlay)?;
     }
     Ok(list)
 }
