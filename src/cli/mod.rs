@@ -6,8 +6,10 @@
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
+//! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
+pub mod mean;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -92,6 +94,11 @@ pub enum Command {
         #[arg(long)]
         project: bool,
     },
+    /// Average N noisy estimates of a rotation by every method; animate the Karcher mean's and
+    /// the median's iterations.
+    Mean(mean::MeanArgs),
+    /// The four distances between two rotations, with heat maps over the angle-axis ball.
+    Metrics(mean::MetricsArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
     /// Compare two images under a tolerance (golden-image checks): exit 0 within it, 1 outside,
@@ -160,6 +167,8 @@ pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
     Winding { job: InterpJob, turns: u32 },
+    Mean(mean::MeanJob),
+    Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
     Bench(BenchJob),
 }
@@ -219,6 +228,10 @@ impl Cli {
                 };
                 Ok(Job::Winding { job, turns })
             }
+            Some(Command::Mean(args)) => Ok(Job::Mean(args.into_job(output("out/mean")?)?)),
+            Some(Command::Metrics(args)) => Ok(Job::Metrics(
+                args.into_job(output("out/metrics")?, common.frames.is_some())?,
+            )),
         }
     }
 }
