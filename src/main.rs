@@ -4,6 +4,12 @@
 use clap::Parser;
 
 fn main() {
+    // Mesa's Vulkan loader prints "XDG_RUNTIME_DIR is invalid or not set" on headless machines
+    // where it is unset; it only looks for a display there, so point it at the temp dir. Safe:
+    // nothing else runs yet (no threads), and only an unset variable is filled in.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     // A panic is a bug in so3anim, never the user's fault: say so in one line, no backtrace.
     std::panic::set_hook(Box::new(|info| {
         eprintln!("so3anim: internal error ({info}); please report it with the command line that caused it");
