@@ -1,5 +1,11 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
 //! stages together; each function here reads as the recipe of one command.
+//!
+//! | file | command |
+//! |------|---------|
+//! | [`ik`] | `so3anim ik`, its gallery example, `so3anim bench ik` |
+
+pub mod ik;
 
 use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
@@ -133,6 +139,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Gallery(out) => gallery(&mut session, &out),
         Job::Interp(job) => interp(&mut session, &job, "interp"),
         Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
+        Job::Ik(job) => ik::run(&mut session, &job),
         Job::Bench(job) => bench(&job),
     }
 }
@@ -151,6 +158,7 @@ pub fn bench(job: &BenchJob) -> Result<()> {
             println!("{report}");
         }
         BenchTarget::Mean => println!("{}", crate::bench::mean::run(job.count, 42)?),
+        BenchTarget::Ik => ik::bench(job)?,
     }
     Ok(())
 }
@@ -194,5 +202,6 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         output: sub("winding"),
     };
     interp(session, &winding, "winding")?;
+    ik::gallery_example(session, &sub("ik"))?;
     Ok(())
 }

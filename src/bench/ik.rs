@@ -146,3 +146,50 @@ pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
     }
     Ok(IkBenchReport { targets, seed, rows })
 }
+
+/// The ikpy peer (`peer_ikpy.py N`): its Python interpreter and script.
+#[derive(Clone, Debug)]
+pub struct IkPeer {
+    pub python: std::path::PathBuf,
+    pub script: std::path::PathBuf,
+}
+
+/// The benchmark beside the ikpy peer's figure from the same run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkBenchComparison {
+    pub report: IkBenchReport,
+    /// The peer's microseconds per solve on its own draw of the same problem, when it ran.
+    pub peer_micros_per_solve: Option<f64>,
+}
+
+impl fmt::Display for IkBenchComparison {
+    /// The report, then, with a peer, its time and one `<solver>: <r>x faster than ikpy` line per
+    /// solver (r = peer us/solve / ours).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.report)?;
+        if let Some(peer) = self.peer_micros_per_solve {
+            writeln!(f, "peer (ikpy, {} targets): {peer:.0} us/solve", self.report.targets)?;
+            for row in &self.report.rows {
+                writeln!(
+                    f,
+                    "{}: {:.0}x faster than ikpy",
+                    row.solver,
+                    peer / row.micros_per_solve
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// [`run`], then the peer on as many targets (`python peer_ikpy.py N`) when given.
+pub fn run_with_peer(targets: usize, seed: u64, peer: Option<&IkPeer>) -> Result<IkBenchComparison> {
+    let report = run(targets, seed)?;
+    let peer_micros_per_solve = peer
+        .map(|p| super::peer::measure(&p.python, &p.script, &[targets.to_string()], "us/solve"))
+        .transpose()?;
+    Ok(IkBenchComparison {
+        report,
+        peer_micros_per_solve,
+    })
+}

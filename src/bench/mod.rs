@@ -6,7 +6,9 @@
 //! | [`render`] | the default interp comparison, render-only and end to end, beside the matplotlib peer |
 //! | [`ik`] | every IK solver on the ikpy peer's problem |
 //! | [`mean`] | Karcher mean and geodesic median of 1,000 rotations |
+//! | [`peer`] | running a peer script beside a benchmark and reading its figure |
 
 pub mod ik;
 pub mod mean;
+pub mod peer;
 pub mod render;

@@ -9,7 +9,7 @@ use crate::draw::interp::draw_frame;
 use crate::scene::interp::InterpScene;
 use crate::so3::euler::from_euler_xyz_degrees;
 use crate::so3::interp::Method;
-use crate::{Error, Result};
+use crate::Result;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -125,27 +125,6 @@ pub fn run(
 /// Runs the peer script (`python script OUTDIR N`) and reads the fps from its last line
 /// ("... = X fps").
 fn run_peer(peer: &Peer, dir: &Path) -> Result<f64> {
-    let out = std::process::Command::new(&peer.python)
-        .arg(&peer.script)
-        .arg(dir)
-        .arg(peer.frames.to_string())
-        .output()
-        .map_err(|e| Error::env(format!("cannot run the peer {}: {e}", peer.python.display())))?;
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    if !out.status.success() {
-        return Err(Error::env(format!(
-            "the peer {} failed: {}; make its venv with ../shared/peers/setup.sh",
-            peer.script.display(),
-            String::from_utf8_lossy(&out.stderr).lines().last().unwrap_or("")
-        )));
-    }
-    stdout
-        .lines()
-        .rev()
-        .find_map(|l| {
-            l.strip_suffix(" fps")
-                .and_then(|l| l.rsplit(' ').next())
-                .and_then(|v| v.parse::<f64>().ok())
-        })
-        .ok_or_else(|| Error::env(format!("the peer printed no 'N fps' line: {stdout}")))
+    let args = [dir.display().to_string(), peer.frames.to_string()];
+    super::peer::measure(&peer.python, &peer.script, &args, "fps")
 }

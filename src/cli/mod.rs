@@ -5,7 +5,9 @@
 //! | file | content |
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
+//! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 
+pub mod ik;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -80,10 +82,13 @@ pub enum Command {
         #[arg(long)]
         project: bool,
     },
+    /// Animate an IK descent: one frame per iteration (plus --substeps in-between frames), one
+    /// panel per solver with --solver all; --frames is the total (default: every iteration + a hold).
+    Ik(ik::IkArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
-    /// 1,000 rotations).
+    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer).
     Bench {
         #[arg(value_enum)]
         what: BenchTarget,
@@ -101,6 +106,7 @@ pub enum Command {
 pub enum BenchTarget {
     Render,
     Mean,
+    Ik,
 }
 
 /// A validated benchmark run.
@@ -143,6 +149,7 @@ pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
     Winding { job: InterpJob, turns: u32 },
+    Ik(ik::IkJob),
     Bench(BenchJob),
 }
 
@@ -172,6 +179,7 @@ impl Cli {
                 let count = common.frames.unwrap_or(match what {
                     BenchTarget::Render => 120,
                     BenchTarget::Mean => 1000,
+                    BenchTarget::Ik => 200,
                 });
                 Ok(Job::Bench(BenchJob {
                     what,
@@ -181,6 +189,7 @@ impl Cli {
                     peer: peer.map(|p| (p, peer_dir)),
                 }))
             }
+            Some(Command::Ik(args)) => Ok(Job::Ik(args.into_job(output("out/ik")?, common.frames)?)),
             Some(Command::Winding {
                 from,
                 to,

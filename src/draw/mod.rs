@@ -11,9 +11,11 @@
 //! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
 //! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
 //! | [`interp`] | the interpolation comparison layout (also winding) |
+//! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod ik;
 pub mod interp;
 pub mod plot;
 pub mod primitives;

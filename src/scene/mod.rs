@@ -5,7 +5,9 @@
 //! | file | animation |
 //! |------|-----------|
 //! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
+//! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
+pub mod ik;
 pub mod interp;
 
 use nalgebra::{Matrix3, Rotation3};

@@ -1,0 +1,62 @@
+//! `so3anim ik`: the IK descent animation (scene -> draw -> render -> output), its gallery
+//! example, and `so3anim bench ik`.
+
+use super::Session;
+use crate::chain::{Chain, SolverKind};
+use crate::cli::ik::IkJob;
+use crate::cli::{BenchJob, OutputOptions};
+use crate::scene::ik::{Goal, IkScene, IkSetup};
+use crate::Result;
+use nalgebra::Vector3;
+
+/// Runs an IK animation: every solver's run, then the frames and the manifest.
+pub fn run(session: &mut Session, job: &IkJob) -> Result<()> {
+    let scene = IkScene::new(job.setup.clone())?;
+    animate(session, &scene, &job.output)
+}
+
+/// Writes `scene` into `out` (its frame count is the scene's, not `out.frames`).
+fn animate(session: &mut Session, scene: &IkScene, out: &OutputOptions) -> Result<()> {
+    let out = OutputOptions {
+        frames: scene.frame_count(),
+        ..out.clone()
+    };
+    let manifest = scene.manifest((out.width, out.height));
+    session.animate(&out, &manifest, |i| {
+        crate::draw::ik::draw_frame(scene, i, out.width, out.height)
+    })?;
+    if !out.quiet {
+        for run in &scene.runs {
+            eprintln!("so3anim: ik {}: {}", run.solver, run.status.label());
+        }
+    }
+    Ok(())
+}
+
+/// The gallery's IK example in `out.dir`: the five solvers reaching (1.2, 0.9, 0.7) from the
+/// rest pose with 3 substeps per iteration, at the automatic frame count.
+pub fn gallery_example(session: &mut Session, out: &OutputOptions) -> Result<()> {
+    let chain = Chain::new(&[1.0, 0.8, 0.6])?;
+    let start = chain.rest_configuration();
+    let setup = IkSetup {
+        chain,
+        start,
+        goal: Goal::Point(Vector3::new(1.2, 0.9, 0.7)),
+        solvers: SolverKind::ALL.to_vec(),
+        tolerance: 1e-9,
+        max_iterations: 40,
+        substeps: 3,
+        frames: None,
+    };
+    animate(session, &IkScene::new(setup)?, out)
+}
+
+/// `so3anim bench ik`: every solver on the ikpy peer's problem, with the peer itself when given.
+pub fn bench(job: &BenchJob) -> Result<()> {
+    let peer = job.peer.as_ref().map(|(python, dir)| crate::bench::ik::IkPeer {
+        python: python.clone(),
+        script: dir.join("peer_ikpy.py"),
+    });
+    print!("{}", crate::bench::ik::run_with_peer(job.count, 1, peer.as_ref())?);
+    Ok(())
+}

@@ -1,0 +1,251 @@
+//! `so3anim ik`: the arguments of the inverse-kinematics animation and their validation into an
+//! [`IkJob`].
+//!
+//! ```text
+//! so3anim ik --bones 1.0,0.8,0.6 --target 1.2,0.4,0.8 [--solver newton|transpose|dls|ccd|fabrik|all]
+//!            [--start rest|ROT/ROT/...] [--max-iters N] [--tol E] [--substeps K]
+//!            [--chain FILE] [--target-path circle:CX,CY,CZ,R[,N]]
+//! ```
+//!
+//! `--frames N` is the total frame count: at least the 1 + m (K + 1) frames that show every one of
+//! the m iterations with K substeps each; the frames left over hold the final pose. Without it the
+//! count is 1 + m (K + 1) + [`HOLD_FRAMES`](crate::scene::ik::HOLD_FRAMES).
+
+use super::OutputOptions;
+use super::values::parse_rotation;
+use crate::chain::file::read_chain_file;
+use crate::chain::{Chain, Configuration, SolverKind};
+use crate::scene::ik::{Goal, IkSetup, TargetCircle};
+use crate::so3::log;
+use crate::{Error, Result};
+use clap::Args;
+use nalgebra::Vector3;
+use std::path::PathBuf;
+
+/// The bones used when neither `--bones` nor `--chain` is given.
+pub const DEFAULT_BONES: [f64; 3] = [1.0, 0.8, 0.6];
+
+/// The most iterations `--max-iters` accepts.
+pub const MAX_ITERS_LIMIT: usize = 10_000;
+
+/// The most substeps `--substeps` accepts.
+pub const MAX_SUBSTEPS: usize = 30;
+
+/// Samples of a target circle when `--target-path circle:...` gives no N.
+pub const DEFAULT_PATH_SAMPLES: usize = 36;
+
+/// The raw arguments of `so3anim ik`.
+#[derive(Args, Debug, Clone)]
+pub struct IkArgs {
+    /// Bone lengths in metres, base to tip, comma-separated (default 1.0,0.8,0.6; ball joints).
+    #[arg(long, conflicts_with = "chain")]
+    pub bones: Option<String>,
+    /// The target position X,Y,Z in metres.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "target_path")]
+    pub target: Option<String>,
+    /// newton, transpose, dls, ccd, fabrik, a comma-separated list of them, or all.
+    #[arg(long, default_value = "newton")]
+    pub solver: String,
+    /// The start configuration: `rest` (straight along +x) or one ROT per joint separated by `/`,
+    /// each the joint's rotation relative to its parent, e.g. euler:0,0,30/euler:0,0,-45/euler:0,20,0.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Iteration cap of each solve.
+    #[arg(long, default_value_t = 100)]
+    pub max_iters: usize,
+    /// Converged when ||p - q|| <= this (metres).
+    #[arg(long, default_value_t = 1e-9)]
+    pub tol: f64,
+    /// In-between frames per iteration, every joint moving along the geodesic.
+    #[arg(long, default_value_t = 0)]
+    pub substeps: usize,
+    /// A chain TOML file (bones, joint kinds, base, start); see the README.
+    #[arg(long)]
+    pub chain: Option<PathBuf>,
+    /// A moving target tracked with warm starts: circle:CX,CY,CZ,R[,N] (horizontal circle of radius
+    /// R about (CX, CY, CZ), N samples, default 36).
+    #[arg(long, allow_hyphen_values = true)]
+    pub target_path: Option<String>,
+}
+
+/// A validated IK animation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkJob {
+    pub setup: IkSetup,
+    pub output: OutputOptions,
+}
+
+/// Comma-separated finite numbers of `flag`; exactly `n` if given.
+fn parse_numbers(flag: &str, s: &str, n: Option<usize>, example: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if let Some(n) = n
+        && parts.len() != n
+    {
+        return Err(Error::input(format!(
+            "{flag} {s:?}: expects {n} comma-separated numbers, got {}; for example {flag} {example}",
+            parts.len()
+        )));
+    }
+    parts
+        .iter()
+        .map(|p| match p.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(Error::input(format!(
+                "{flag} {s:?}: {p:?} is not a finite number; for example {flag} {example}"
+            ))),
+        })
+        .collect()
+}
+
+/// Parses `--solver`: one name, a comma-separated list (no repeats), or `all`.
+pub fn parse_solvers(s: &str) -> Result<Vec<SolverKind>> {
+    if s.trim().eq_ignore_ascii_case("all") {
+        return Ok(SolverKind::ALL.to_vec());
+    }
+    let mut solvers = Vec::new();
+    for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        let kind: SolverKind = name
+            .parse()
+            .map_err(|e: Error| Error::input(format!("--solver: {e}, or all")))?;
+        if solvers.contains(&kind) {
+            return Err(Error::input(format!("--solver: {name} is listed twice")));
+        }
+        solvers.push(kind);
+    }
+    if solvers.is_empty() {
+        return Err(Error::input("--solver: give a solver, e.g. --solver newton or --solver all"));
+    }
+    Ok(solvers)
+}
+
+/// Parses `--target-path circle:CX,CY,CZ,R[,N]`.
+pub fn parse_target_path(s: &str) -> Result<TargetCircle> {
+    let example = "circle:1.2,0,0.5,0.6,36";
+    let body = s.trim().strip_prefix("circle:").ok_or_else(|| {
+        Error::input(format!(
+            "--target-path {s:?}: the path kind must be circle, as in --target-path {example}"
+        ))
+    })?;
+    let v = parse_numbers("--target-path", body, None, example)?;
+    if !(v.len() == 4 || v.len() == 5) {
+        return Err(Error::input(format!(
+            "--target-path {s:?}: a circle takes CX,CY,CZ,R and optionally N (4 or 5 numbers), got {}; \
+             for example {example}",
+            v.len()
+        )));
+    }
+    if v[3] <= 0.0 {
+        return Err(Error::input(format!(
+            "--target-path {s:?}: the radius {} must be positive",
+            v[3]
+        )));
+    }
+    let samples = match v.get(4) {
+        None => DEFAULT_PATH_SAMPLES,
+        Some(&n) if n.fract() == 0.0 && (3.0..=720.0).contains(&n) => n as usize,
+        Some(n) => {
+            return Err(Error::input(format!(
+                "--target-path {s:?}: N = {n} samples must be a whole number from 3 to 720"
+            )));
+        }
+    };
+    Ok(TargetCircle {
+        center: Vector3::new(v[0], v[1], v[2]),
+        radius: v[3],
+        samples,
+    })
+}
+
+/// Parses `--start` for `chain`: `rest`, or one ROT per joint separated by `/` (each turned into
+/// its angle-axis vector omega = log R).
+pub fn parse_start(s: &str, chain: &Chain, default: &Configuration) -> Result<Configuration> {
+    if s.trim().eq_ignore_ascii_case("rest") {
+        return Ok(chain.rest_configuration());
+    }
+    let parts: Vec<&str> = s.split('/').map(str::trim).collect();
+    if parts.len() != chain.bone_count() {
+        return Err(Error::input(format!(
+            "--start: {} rotations given for {} joints; give one ROT per joint separated by '/', e.g. \
+             --start euler:0,0,30/euler:0,0,-45/euler:0,20,0, or --start rest",
+            parts.len(),
+            chain.bone_count()
+        )));
+    }
+    let mut start = default.clone();
+    for (i, part) in parts.iter().enumerate() {
+        let r = parse_rotation(part, false).map_err(|e| Error::input(format!("--start joint {i}: {e}")))?;
+        start.joint_rotations[i] = log(&r);
+    }
+    chain
+        .check_configuration(&start)
+        .map_err(|e| Error::input(format!("--start: {e}")))?;
+    Ok(start)
+}
+
+impl IkArgs {
+    /// Checks every value; `frames` is `--frames` if given.
+    pub fn into_job(self, output: OutputOptions, frames: Option<usize>) -> Result<IkJob> {
+        let (chain, default_start) = match (&self.chain, &self.bones) {
+            (Some(path), _) => {
+                let file = read_chain_file(path)?;
+                (file.chain, file.start)
+            }
+            (None, bones) => {
+                let lengths = match bones {
+                    Some(b) => parse_numbers("--bones", b, None, "1.0,0.8,0.6")?,
+                    None => DEFAULT_BONES.to_vec(),
+                };
+                let chain = Chain::new(&lengths).map_err(|e| Error::input(format!("--bones: {e}")))?;
+                let rest = chain.rest_configuration();
+                (chain, rest)
+            }
+        };
+        let start = match &self.start {
+            Some(s) => parse_start(s, &chain, &default_start)?,
+            None => default_start,
+        };
+        let goal = match (&self.target, &self.target_path) {
+            (Some(t), None) => {
+                let v = parse_numbers("--target", t, Some(3), "1.2,0.4,0.8")?;
+                Goal::Point(Vector3::new(v[0], v[1], v[2]))
+            }
+            (None, Some(p)) => Goal::Circle(parse_target_path(p)?),
+            _ => {
+                return Err(Error::input(
+                    "ik needs a target: --target X,Y,Z (metres) or --target-path circle:CX,CY,CZ,R[,N]",
+                ));
+            }
+        };
+        if self.max_iters == 0 || self.max_iters > MAX_ITERS_LIMIT {
+            return Err(Error::input(format!(
+                "--max-iters {}: give from 1 to {MAX_ITERS_LIMIT} iterations",
+                self.max_iters
+            )));
+        }
+        if !(self.tol.is_finite() && self.tol >= 1e-14) {
+            return Err(Error::input(format!(
+                "--tol {}: give a finite tolerance >= 1e-14 metres (round-off is below that)",
+                self.tol
+            )));
+        }
+        if self.substeps > MAX_SUBSTEPS {
+            return Err(Error::input(format!(
+                "--substeps {}: give from 0 to {MAX_SUBSTEPS} in-between frames per iteration",
+                self.substeps
+            )));
+        }
+        Ok(IkJob {
+            setup: IkSetup {
+                chain,
+                start,
+                goal,
+                solvers: parse_solvers(&self.solver)?,
+                tolerance: self.tol,
+                max_iterations: self.max_iters,
+                substeps: self.substeps,
+                frames,
+            },
+            output,
+        })
+    }
+}

@@ -1,0 +1,597 @@
+//! The inverse-kinematics layout. One solver: a large 3D view on the left and, on the right, the
+//! solver's numbers and a plot of the residual against iteration. Several solvers (`--solver
+//! all`): a row of 3D panels, one per solver, each labelled with how its run ended, and below them
+//! one residual plot with a curve per solver. Every plot is log-scaled with a cursor at the
+//! current iteration.
+//!
+//! Each 3D view, from one fixed camera that frames everything the animation ever draws: a
+//! ground grid, the target q (a translucent sphere with a cross and a drop line to the floor),
+//! faded ghosts of the last [`GHOSTS`] keyframes, the bones as solid octahedra rolled with their
+//! joint frames, joints as spheres with small RGB frame triads, and the path of the end effector
+//! p so far.
+
+use super::plot::{LegendPlacement, Plot, Series};
+use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
+use super::style::{self, Sizes, lighten, with_alpha};
+use super::text::measure;
+use super::{Anchor, Camera, Color, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
+use crate::Result;
+use crate::chain::{Pose, SolverKind};
+use crate::scene::ik::{IkFrame, IkScene, Keyframe, RunStatus, SolverFrame};
+use nalgebra::{Matrix3, Point3, Unit, Vector3};
+
+/// How many earlier keyframes are drawn as translucent ghosts.
+pub const GHOSTS: usize = 6;
+
+/// Smallest text size in pixels, so that small images stay readable.
+pub const MIN_TEXT_PX: f32 = 10.5;
+
+/// The residual drawn for an exact zero on the log plot (metres).
+pub const RESIDUAL_FLOOR: f64 = 1e-16;
+
+/// The colour of the target marker.
+pub const TARGET_COLOR: Color = [0.80, 0.12, 0.55, 1.0];
+
+/// Bones of the current pose.
+pub const BONE_COLOR: Color = style::BODY;
+
+/// The palette colour of a solver (stable across runs and layouts).
+pub fn solver_color(solver: SolverKind) -> Color {
+    let index = SolverKind::ALL.iter().position(|&k| k == solver).unwrap_or(0);
+    style::PALETTE[index]
+}
+
+/// The name a panel shows for a solver.
+pub fn solver_label(solver: SolverKind) -> &'static str {
+    match solver {
+        SolverKind::Newton => "Newton (pseudo-inverse)",
+        SolverKind::Transpose => "Jacobian transpose",
+        SolverKind::Dls => "Damped least squares",
+        SolverKind::Ccd => "CCD",
+        SolverKind::Fabrik => "FABRIK",
+    }
+}
+
+/// The colour of a finished run's status label: green converged, orange stopped, red unreachable.
+fn status_color(status: &RunStatus) -> Color {
+    match status {
+        RunStatus::Converged { .. } => style::PALETTE[2],
+        RunStatus::Stopped { .. } => style::PALETTE[1],
+        RunStatus::Unreachable { .. } => style::PALETTE[3],
+        RunStatus::Tracked { .. } if status.succeeded() => style::PALETTE[2],
+        RunStatus::Tracked { .. } => style::PALETTE[1],
+    }
+}
+
+/// A text size no larger than `size` (and no smaller than [`MIN_TEXT_PX`] unless needed) at which
+/// `text` fits in `max_w` pixels.
+fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
+    let size = size.max(MIN_TEXT_PX);
+    let w = measure(text, size, weight)[0];
+    if w <= max_w || w <= 0.0 {
+        size
+    } else {
+        (size * max_w / w).max(6.0)
+    }
+}
+
+fn point(v: &Vector3<f64>) -> Point3<f32> {
+    Point3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+/// The world lengths of the drawing, scaled to the chain: `unit` is the total bone length over 2.4
+/// (1 for the default chain 1.0, 0.8, 0.6).
+#[derive(Clone, Copy, Debug)]
+struct WorldSizes {
+    unit: f32,
+    floor_z: f32,
+}
+
+/// The fixed camera of every frame: a three-quarter view from the -y side (the rest chain, along
+/// +x, runs left to right) whose view cone holds the bounding sphere of everything drawn.
+pub fn ik_camera(scene: &IkScene, aspect: f32) -> Camera {
+    let (lo, hi) = scene.bounds();
+    let unit = world_sizes(scene).unit;
+    let center = point(&((lo + hi) * 0.5));
+    let radius = ((hi - lo).norm() * 0.5) as f32 + 0.25 * unit;
+    let fov_y = 32.0_f32;
+    let half_y = (fov_y.to_radians() / 2.0).tan();
+    let half = half_y.min(half_y * aspect).atan();
+    Camera::orbit(center, radius / half.sin() * 0.92, -62.0, 24.0, fov_y)
+}
+
+fn world_sizes(scene: &IkScene) -> WorldSizes {
+    let total: f64 = scene.setup.start.bone_lengths.iter().sum();
+    let (lo, _) = scene.bounds();
+    let unit = (total / 2.4).max(1e-3) as f32;
+    WorldSizes {
+        unit,
+        floor_z: lo.z as f32 - 0.12 * unit,
+    }
+}
+
+/// Everything frame `index` of `scene` shows, at `width` x `height`.
+///
+/// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    let frame = &scene.frames[index.min(scene.frames.len() - 1)];
+    let s = Sizes::for_height(height);
+    let (w, h) = (width as f32, height as f32);
+    let mut list = DrawList::new(width, height, style::BACKGROUND);
+    let header_h = (40.0 * s.scale).max(24.0);
+    let margin = s.margin.max(6.0);
+    header(&mut list, scene, frame, header_h, margin, &s);
+    let n = scene.runs.len();
+    if n == 1 {
+        let view_w = (w * 0.64).round();
+        let rect = Rect::new(margin, header_h, view_w - 1.5 * margin, h - header_h - margin);
+        chain_panel(&mut list, scene, 0, index, rect, &s, false);
+        let col_x = view_w;
+        let col_w = w - col_x - margin;
+        let info_h = info_block(&mut list, scene, frame, Rect::new(col_x, header_h, col_w, h), &s);
+        let plot_top = header_h + info_h + margin;
+        let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
+        residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
+    } else {
+        let plot_h = (h * 0.3).max(130.0).min(h * 0.45);
+        let panel_h = h - header_h - plot_h - 2.0 * margin;
+        let panel_w = (w - margin) / n as f32 - margin;
+        for m in 0..n {
+            let rect = Rect::new(margin + m as f32 * (panel_w + margin), header_h, panel_w, panel_h);
+            chain_panel(&mut list, scene, m, index, rect, &s, true);
+        }
+        let plot = Rect::new(margin, header_h + panel_h + margin, w - 2.0 * margin, plot_h);
+        residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
+    }
+    Ok(list)
+}
+
+fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, margin: f32, s: &Sizes) {
+    let w = list.width as f32;
+    let title = match (scene.tracking(), scene.runs.len()) {
+        (true, 1) => format!("Reaching for a moving target: {}", solver_label(scene.runs[0].solver)),
+        (true, _) => "Reaching for a moving target, warm-started".to_string(),
+        (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
+        (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
+    };
+    let progress = if scene.tracking() {
+        format!("target sample {} of {}", frame.step, scene.steps())
+    } else {
+        format!("iteration {} of {}", frame.step, scene.steps())
+    };
+    let progress_size = (s.heading).max(MIN_TEXT_PX);
+    let progress_w = measure(&progress, progress_size, Weight::Regular)[0];
+    let title_size = fitted(&title, s.title, w - 3.0 * margin - progress_w, Weight::Bold);
+    list.overlay.text(
+        title,
+        [margin, header_h * 0.5],
+        Anchor::CenterLeft,
+        title_size,
+        Weight::Bold,
+        style::INK,
+    );
+    list.overlay.text(
+        progress,
+        [w - margin, header_h * 0.5],
+        Anchor::CenterRight,
+        progress_size,
+        Weight::Regular,
+        style::INK,
+    );
+}
+
+/// The single-solver info column: name, status, the numbers of the step under way. Returns the
+/// height it used.
+fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, s: &Sizes) -> f32 {
+    let run = &scene.runs[0];
+    let state = &frame.solvers[0];
+    let color = solver_color(run.solver);
+    let pad = 10.0 * s.scale;
+    let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
+    let body = s.body.max(MIN_TEXT_PX);
+    let mut lines: Vec<(String, Weight, Color, f32)> = Vec::new();
+    lines.push((solver_label(run.solver).to_string(), Weight::Bold, color, s.heading));
+    if state.finished {
+        lines.push((run.status.label(), Weight::Bold, status_color(&run.status), body));
+    } else if scene.tracking() {
+        lines.push((
+            format!("solving target sample {}", state.keyframe + usize::from(state.fraction > 0.0)),
+            Weight::Regular,
+            style::MUTED_INK,
+            body,
+        ));
+    } else if state.fraction > 0.0 {
+        lines.push((
+            format!("step {} → {}", state.keyframe, state.keyframe + 1),
+            Weight::Regular,
+            style::MUTED_INK,
+            body,
+        ));
+    } else {
+        lines.push((
+            format!("iteration {}", state.keyframe),
+            Weight::Regular,
+            style::MUTED_INK,
+            body,
+        ));
+    }
+    lines.push((
+        format!("‖p − q‖ = {:.2e} m", state.residual),
+        Weight::Regular,
+        style::INK,
+        body,
+    ));
+    let shown = shown_keyframe(&run.keyframes, state);
+    if scene.tracking() {
+        if let (Some(k), Some(warm)) = (shown.iterations_used, shown.warm_start_residual) {
+            lines.push((
+                format!("{k} iterations from a warm start {warm:.1e} m away"),
+                Weight::Regular,
+                style::INK,
+                body,
+            ));
+        }
+    } else {
+        lines.push((
+            format!("step ‖Δx‖ = {:.3}", shown.step_length),
+            Weight::Regular,
+            style::INK,
+            body,
+        ));
+        if let Some(sigma) = shown.smallest_singular_value {
+            lines.push((format!("σ_min(J) = {sigma:.3}"), Weight::Regular, style::INK, body));
+        }
+        if let Some(lambda) = shown.damping {
+            lines.push((format!("damping λ = {lambda:.1e}"), Weight::Regular, style::INK, body));
+        }
+    }
+    let q = state.target;
+    lines.push((
+        format!("target q = ({:.2}, {:.2}, {:.2})", q.x, q.y, q.z),
+        Weight::Regular,
+        style::MUTED_INK,
+        body,
+    ));
+    let bones: Vec<String> = scene
+        .setup
+        .start
+        .bone_lengths
+        .iter()
+        .map(|l| format!("{l:.2}"))
+        .collect();
+    lines.push((
+        format!("bones {} m", bones.join(", ")),
+        Weight::Regular,
+        style::MUTED_INK,
+        body,
+    ));
+    let height = pad * 2.0 + line_h * lines.len() as f32;
+    list.overlay
+        .rects
+        .push((Rect::new(col.x, col.y, col.w, height), style::PANEL_BACKGROUND));
+    list.overlay
+        .rects
+        .push((Rect::new(col.x, col.y, 3.0 * s.scale.max(0.67), height), color));
+    for (k, (text, weight, c, size)) in lines.into_iter().enumerate() {
+        let size = fitted(&text, size, col.w - 2.0 * pad, weight);
+        list.overlay.text(
+            text,
+            [col.x + pad, col.y + pad + line_h * (k as f32 + 0.5)],
+            Anchor::CenterLeft,
+            size,
+            weight,
+            c,
+        );
+    }
+    height
+}
+
+/// The keyframe whose step numbers describe a frame: the one being approached, or the one shown.
+fn shown_keyframe<'a>(keyframes: &'a [Keyframe], state: &SolverFrame) -> &'a Keyframe {
+    let k = state.keyframe + usize::from(state.fraction > 0.0);
+    &keyframes[k.min(keyframes.len() - 1)]
+}
+
+/// One solver's 3D panel (with a title and a status strip when `labelled`).
+fn chain_panel(
+    list: &mut DrawList,
+    scene: &IkScene,
+    run_index: usize,
+    frame_index: usize,
+    rect: Rect,
+    s: &Sizes,
+    labelled: bool,
+) {
+    let run = &scene.runs[run_index];
+    let frame = &scene.frames[frame_index.min(scene.frames.len() - 1)];
+    let state = &frame.solvers[run_index];
+    let color = solver_color(run.solver);
+    let viewport = if labelled {
+        let title_h = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
+        let line_h = (19.0 * s.scale).max(MIN_TEXT_PX * 1.25);
+        let info_h = 2.0 * line_h + 6.0 * s.scale;
+        list.overlay.rects.push((
+            Rect::new(rect.x, rect.y, rect.w, title_h),
+            style::PANEL_BACKGROUND,
+        ));
+        list.overlay.rects.push((
+            Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
+            style::PANEL_BACKGROUND,
+        ));
+        list.overlay
+            .rects
+            .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
+        let name = solver_label(run.solver);
+        list.overlay.text(
+            name,
+            [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
+            Anchor::Center,
+            fitted(name, s.heading, rect.w - 8.0, Weight::Bold),
+            Weight::Bold,
+            color,
+        );
+        let (status, status_c, weight) = if state.finished {
+            (run.status.label(), status_color(&run.status), Weight::Bold)
+        } else if scene.tracking() {
+            (
+                format!("sample {}", state.keyframe),
+                style::MUTED_INK,
+                Weight::Regular,
+            )
+        } else {
+            (
+                format!("iteration {}", state.keyframe),
+                style::MUTED_INK,
+                Weight::Regular,
+            )
+        };
+        let residual = format!("‖p − q‖ = {:.1e} m", state.residual);
+        let top = rect.y + rect.h - info_h + 3.0 * s.scale;
+        for (k, (text, c, weight)) in [(status, status_c, weight), (residual, style::MUTED_INK, Weight::Regular)]
+            .into_iter()
+            .enumerate()
+        {
+            let size = fitted(&text, s.small, rect.w - 8.0, weight);
+            list.overlay.text(
+                text,
+                [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
+                Anchor::Center,
+                size,
+                weight,
+                c,
+            );
+        }
+        Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h)
+    } else {
+        rect
+    };
+    let camera = ik_camera(scene, viewport.w / viewport.h);
+    let ws = world_sizes(scene);
+    let mut view = Scene3d::new(viewport, camera);
+    view.background = Some(style::PANEL_BACKGROUND);
+    backdrop(&mut view, scene, ws);
+    target_marker(&mut view, &state.target, ws);
+    for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
+        let alpha = 0.32 - 0.04 * age as f32;
+        bones(
+            &mut view,
+            &run.keyframes[k].pose,
+            ws,
+            with_alpha(lighten(color, 0.25), alpha),
+        );
+    }
+    let path: Vec<Point3<f32>> = scene
+        .effector_path(run_index, frame_index)
+        .iter()
+        .map(point)
+        .collect();
+    if path.len() >= 2 {
+        view.tubes.push(Tube {
+            points: path,
+            radius: 0.011 * ws.unit,
+            color,
+        });
+    }
+    chain_meshes(&mut view, &state.pose, ws);
+    let tip = point(&state.pose.end_effector());
+    view.meshes.push(sphere(tip, 0.05 * ws.unit, color));
+    list.scenes.push(view);
+
+    let label_px = s.small.max(MIN_TEXT_PX);
+    let offset = 10.0 * s.scale.max(0.6);
+    if let Some([x, y]) = camera.project(&point(&state.target), &viewport) {
+        list.overlay.text(
+            "q",
+            [x + offset, y - offset],
+            Anchor::BottomLeft,
+            label_px * 1.1,
+            Weight::Bold,
+            TARGET_COLOR,
+        );
+    }
+    if let Some([x, y]) = camera.project(&tip, &viewport) {
+        list.overlay.text(
+            "p",
+            [x - offset, y + offset],
+            Anchor::TopRight,
+            label_px * 1.1,
+            Weight::Bold,
+            color,
+        );
+    }
+}
+
+/// The keyframes drawn as ghosts at a frame, newest first: up to [`GHOSTS`] before the pose shown.
+fn ghost_keyframes(state: &SolverFrame) -> Vec<usize> {
+    let newest = if state.fraction > 0.0 {
+        Some(state.keyframe)
+    } else {
+        state.keyframe.checked_sub(1)
+    };
+    match newest {
+        None => Vec::new(),
+        Some(k) => (k.saturating_sub(GHOSTS - 1)..=k).rev().collect(),
+    }
+}
+
+/// The ground grid under everything, the stand of the base and, for a moving target, its path.
+fn backdrop(view: &mut Scene3d, scene: &IkScene, ws: WorldSizes) {
+    let (lo, hi) = scene.bounds();
+    let reach = lo.xy().abs().sup(&hi.xy().abs()).max() as f32 + 0.4 * ws.unit;
+    let spacing = super::plot::nice_step(f64::from(reach), 4) as f32;
+    let cells = ((2.0 * reach / spacing).ceil() as usize).max(2);
+    view.tubes.extend(ground_grid(
+        ws.floor_z,
+        cells,
+        spacing,
+        0.005 * ws.unit,
+        style::GUIDE,
+    ));
+    let base = point(&scene.setup.start.base_translation);
+    let foot = Point3::new(base.x, base.y, ws.floor_z);
+    view.meshes
+        .extend(cylinder(foot, base, 0.05 * ws.unit, [0.45, 0.46, 0.50, 1.0]));
+    view.meshes.push(MeshInstance {
+        shape: Shape::Cylinder,
+        transform: nalgebra::Matrix4::new_translation(&foot.coords)
+            * nalgebra::Matrix4::new_nonuniform_scaling(&Vector3::new(
+                0.16 * ws.unit,
+                0.16 * ws.unit,
+                0.02 * ws.unit,
+            )),
+        color: [0.45, 0.46, 0.50, 1.0],
+    });
+    if let crate::scene::ik::Goal::Circle(c) = &scene.setup.goal {
+        view.tubes.push(Tube {
+            points: circle(point(&c.center), &Unit::new_normalize(Vector3::z()), c.radius as f32, 120),
+            radius: 0.006 * ws.unit,
+            color: with_alpha(TARGET_COLOR, 0.45),
+        });
+    }
+}
+
+/// The target: a translucent sphere, a dark cross through it and a drop line to the floor.
+fn target_marker(view: &mut Scene3d, q: &Vector3<f64>, ws: WorldSizes) {
+    let c = point(q);
+    let r = 0.085 * ws.unit;
+    for axis in [Vector3::x(), Vector3::y(), Vector3::z()] {
+        view.meshes.extend(cylinder(
+            c - axis * (1.5 * r),
+            c + axis * (1.5 * r),
+            0.1 * r,
+            [0.45, 0.05, 0.30, 1.0],
+        ));
+    }
+    let floor = Point3::new(c.x, c.y, ws.floor_z);
+    view.meshes
+        .extend(cylinder(floor, c, 0.006 * ws.unit, with_alpha(TARGET_COLOR, 0.5)));
+    view.meshes
+        .push(sphere(floor, 0.03 * ws.unit, with_alpha(TARGET_COLOR, 0.5)));
+    view.meshes.push(sphere(c, r, with_alpha(TARGET_COLOR, 0.35)));
+}
+
+/// The bones of `pose` as octahedra rolled with their joint frames (side = the frame's y axis).
+fn bones(view: &mut Scene3d, pose: &Pose, ws: WorldSizes, color: Color) {
+    let p = &pose.joint_positions;
+    for k in 0..p.len() - 1 {
+        let (a, b) = (point(&p[k]), point(&p[k + 1]));
+        let length = (b - a).norm();
+        let side: Vector3<f32> = pose.joint_frames[k].matrix().column(1).map(|v| v as f32);
+        let radius = (0.075 * length).min(0.09 * ws.unit);
+        if let Some(transform) = along_with_side(a, b, radius, &side) {
+            view.meshes.push(MeshInstance {
+                shape: Shape::Bone,
+                transform,
+                color,
+            });
+        }
+    }
+}
+
+/// The current pose: bones, joint spheres and every joint's frame triad.
+fn chain_meshes(view: &mut Scene3d, pose: &Pose, ws: WorldSizes) {
+    bones(view, pose, ws, BONE_COLOR);
+    let n = pose.joint_positions.len();
+    for (k, (p, frame)) in pose.joint_positions.iter().zip(&pose.joint_frames).enumerate() {
+        let c = point(p);
+        if k + 1 < n {
+            view.meshes.push(sphere(c, 0.045 * ws.unit, style::INK));
+        }
+        let m: Matrix3<f32> = frame.matrix().map(|v| v as f32);
+        view.meshes
+            .extend(triad(c, &m, 0.24 * ws.unit, 0.011 * ws.unit, 1.0));
+    }
+}
+
+/// The residual against iteration (or target sample), log scale, cursor at the current frame.
+fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect) -> Plot {
+    let floor = |r: f64| r.max(RESIDUAL_FLOOR);
+    let (title, x_label) = if scene.tracking() {
+        ("Residual ‖p − q‖ after each solve (log)", "target sample")
+    } else {
+        ("Residual ‖p − q‖ per iteration (log)", "iteration")
+    };
+    let mut plot = Plot::new(rect, title);
+    plot.x_label = x_label.into();
+    plot.y_label = "metres".into();
+    plot.log_y = true;
+    let single = scene.runs.len() == 1;
+    for run in &scene.runs {
+        let points = run
+            .keyframes
+            .iter()
+            .enumerate()
+            .map(|(k, kf)| [k as f64, floor(kf.residual)])
+            .collect();
+        let name = if scene.tracking() {
+            "solved"
+        } else {
+            run.solver.name()
+        };
+        plot.series
+            .push(Series::new(name, solver_color(run.solver), points));
+        if single && scene.tracking() {
+            let warm = run
+                .keyframes
+                .iter()
+                .enumerate()
+                .filter_map(|(k, kf)| kf.warm_start_residual.map(|r| [k as f64, floor(r)]))
+                .collect();
+            plot.series.push(
+                Series::new(
+                    "before (warm start)",
+                    lighten(solver_color(run.solver), 0.35),
+                    warm,
+                )
+                .dashed(),
+            );
+        }
+    }
+    let steps = scene.steps().max(1) as f64;
+    plot.series.push(
+        Series::new(
+            format!("tolerance {:.0e}", scene.setup.tolerance),
+            style::MUTED_INK,
+            vec![[0.0, scene.setup.tolerance], [steps, scene.setup.tolerance]],
+        )
+        .dashed(),
+    );
+    plot.x_range = Some((0.0, steps));
+    let (lo, hi) = scene
+        .runs
+        .iter()
+        .flat_map(|r| r.keyframes.iter())
+        .flat_map(|k| [Some(k.residual), k.warm_start_residual])
+        .flatten()
+        .map(floor)
+        .chain([scene.setup.tolerance])
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
+    plot.y_range = Some((lo * 0.3, hi * 3.0));
+    plot.legend = if single {
+        LegendPlacement::Auto
+    } else {
+        LegendPlacement::Hidden
+    };
+    plot.cursor_x = Some(frame.step as f64 + frame.fraction);
+    plot
+}
