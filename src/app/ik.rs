@@ -2,11 +2,11 @@
 //! example, and `so3anim bench ik`.
 
 use super::Session;
+use crate::Result;
 use crate::chain::{Chain, SolverKind};
 use crate::cli::ik::IkJob;
 use crate::cli::{BenchJob, OutputOptions};
 use crate::scene::ik::{Goal, IkScene, IkSetup};
-use crate::Result;
 use nalgebra::Vector3;
 
 /// Runs an IK animation: every solver's run, then the frames and the manifest.
@@ -57,6 +57,9 @@ pub fn bench(job: &BenchJob) -> Result<()> {
         python: python.clone(),
         script: dir.join("peer_ikpy.py"),
     });
-    print!("{}", crate::bench::ik::run_with_peer(job.count, 1, peer.as_ref())?);
+    print!(
+        "{}",
+        crate::bench::ik::run_with_peer(job.count, 1, peer.as_ref())?
+    );
     Ok(())
 }

@@ -168,7 +168,11 @@ impl fmt::Display for IkBenchComparison {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.report)?;
         if let Some(peer) = self.peer_micros_per_solve {
-            writeln!(f, "peer (ikpy, {} targets): {peer:.0} us/solve", self.report.targets)?;
+            writeln!(
+                f,
+                "peer (ikpy, {} targets): {peer:.0} us/solve",
+                self.report.targets
+            )?;
             for row in &self.report.rows {
                 writeln!(
                     f,

@@ -55,7 +55,10 @@ mod tests {
     fn reads_the_number_before_the_unit() {
         let ikpy = "ikpy: 200 solves, 15512 us/solve, success 200/200 (err<1e-3)\n";
         assert_eq!(number_before(ikpy, "us/solve"), Some(15512.0));
-        assert_eq!(number_before("warm up\nmatplotlib: 30 frames = 3.25 fps\n", "fps"), Some(3.25));
+        assert_eq!(
+            number_before("warm up\nmatplotlib: 30 frames = 3.25 fps\n", "fps"),
+            Some(3.25)
+        );
         assert_eq!(number_before("no figure here", "fps"), None);
     }
 }

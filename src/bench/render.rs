@@ -3,13 +3,13 @@
 //! end to end (the real `interp` pipeline: PNG files, contact sheet and manifest written), with
 //! the matplotlib + pytransform3d peer run in the same process tree when its Python is given.
 
+use crate::Result;
 use crate::app::Session;
 use crate::cli::OutputOptions;
 use crate::draw::interp::draw_frame;
 use crate::scene::interp::InterpScene;
 use crate::so3::euler::from_euler_xyz_degrees;
 use crate::so3::interp::Method;
-use crate::Result;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -113,7 +113,9 @@ pub fn parse_solvers(s: &str) -> Result<Vec<SolverKind>> {
         solvers.push(kind);
     }
     if solvers.is_empty() {
-        return Err(Error::input("--solver: give a solver, e.g. --solver newton or --solver all"));
+        return Err(Error::input(
+            "--solver: give a solver, e.g. --solver newton or --solver all",
+        ));
     }
     Ok(solvers)
 }

@@ -87,17 +87,58 @@ struct WorldSizes {
     floor_z: f32,
 }
 
-/// The fixed camera of every frame: a three-quarter view from the -y side (the rest chain, along
-/// +x, runs left to right) whose view cone holds the bounding sphere of everything drawn.
+/// Azimuth and elevation (degrees) of the IK camera: a three-quarter view from the -y side, so
+/// that the rest chain, along +x, runs left to right.
+pub const VIEW_ANGLES: (f32, f32) = (-62.0, 28.0);
+
+/// The fraction of the viewport's half-width and half-height the drawing may fill.
+const FILL: f32 = 0.86;
+
+/// The fixed camera of every frame: [`VIEW_ANGLES`], looking at the centre of everything drawn,
+/// just far enough that every joint of every frame, every target and the feet of the base and
+/// the target's drop line project inside [`FILL`] of the viewport.
+///
+/// With forward f, right r, up u and the eye at c - d f, a point p at view coordinates
+/// (x, y, z) = (r, u, f) . (p - c) lands at |x| / ((d + z) tan(fov_x / 2)) in normalised
+/// coordinates, so d = max over p of max(|x| / (FILL tan(fov_x / 2)), |y| / (FILL tan(fov_y / 2))) - z.
 pub fn ik_camera(scene: &IkScene, aspect: f32) -> Camera {
     let (lo, hi) = scene.bounds();
-    let unit = world_sizes(scene).unit;
+    let ws = world_sizes(scene);
     let center = point(&((lo + hi) * 0.5));
-    let radius = ((hi - lo).norm() * 0.5) as f32 + 0.25 * unit;
-    let fov_y = 32.0_f32;
-    let half_y = (fov_y.to_radians() / 2.0).tan();
-    let half = half_y.min(half_y * aspect).atan();
-    Camera::orbit(center, radius / half.sin() * 0.92, -62.0, 24.0, fov_y)
+    let fov_y = 30.0_f32;
+    let ty = (fov_y.to_radians() / 2.0).tan();
+    let tx = ty * aspect;
+    let unit_camera = Camera::orbit(center, 1.0, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y);
+    let forward = (unit_camera.target - unit_camera.eye).normalize();
+    let right = forward.cross(&Vector3::z()).normalize();
+    let up = right.cross(&forward);
+    let mut distance = 0.5 * ws.unit;
+    let mut fit = |p: Point3<f32>| {
+        let v = p - center;
+        let (x, y, z) = (right.dot(&v), up.dot(&v), forward.dot(&v));
+        distance = distance.max((x.abs() / (FILL * tx)).max(y.abs() / (FILL * ty)) - z);
+    };
+    let margin = 0.1 * ws.unit;
+    for f in &scene.frames {
+        for s in &f.solvers {
+            for p in s.pose.joint_positions.iter().chain([&s.target]) {
+                let p = point(p);
+                for corner in [
+                    Vector3::x(),
+                    -Vector3::x(),
+                    Vector3::y(),
+                    -Vector3::y(),
+                    Vector3::z(),
+                ] {
+                    fit(p + corner * margin);
+                }
+            }
+            fit(Point3::new(s.target.x as f32, s.target.y as f32, ws.floor_z));
+        }
+    }
+    let base = point(&scene.setup.start.base_translation);
+    fit(Point3::new(base.x, base.y, ws.floor_z));
+    Camera::orbit(center, distance, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y)
 }
 
 fn world_sizes(scene: &IkScene) -> WorldSizes {
@@ -133,14 +174,23 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
         let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
         residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
     } else {
-        let plot_h = (h * 0.3).max(130.0).min(h * 0.45);
-        let panel_h = h - header_h - plot_h - 2.0 * margin;
-        let panel_w = (w - margin) / n as f32 - margin;
+        // Two rows of cells, panels first; the plot takes the cells left in the second row.
+        let cols = (n + 1).div_ceil(2).max(2);
+        let cell_w = (w - margin) / cols as f32 - margin;
+        let cell_h = (h - header_h - margin) / 2.0 - margin;
+        let cell = |k: usize| {
+            Rect::new(
+                margin + (k % cols) as f32 * (cell_w + margin),
+                header_h + (k / cols) as f32 * (cell_h + margin),
+                cell_w,
+                cell_h,
+            )
+        };
         for m in 0..n {
-            let rect = Rect::new(margin + m as f32 * (panel_w + margin), header_h, panel_w, panel_h);
-            chain_panel(&mut list, scene, m, index, rect, &s, true);
+            chain_panel(&mut list, scene, m, index, cell(m), &s, true);
         }
-        let plot = Rect::new(margin, header_h + panel_h + margin, w - 2.0 * margin, plot_h);
+        let first = cell(n);
+        let plot = Rect::new(first.x, first.y, w - margin - first.x, cell_h);
         residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
     }
     Ok(list)
@@ -149,7 +199,10 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
 fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, margin: f32, s: &Sizes) {
     let w = list.width as f32;
     let title = match (scene.tracking(), scene.runs.len()) {
-        (true, 1) => format!("Reaching for a moving target: {}", solver_label(scene.runs[0].solver)),
+        (true, 1) => format!(
+            "Reaching for a moving target: {}",
+            solver_label(scene.runs[0].solver)
+        ),
         (true, _) => "Reaching for a moving target, warm-started".to_string(),
         (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
         (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
@@ -190,12 +243,20 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
     let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
     let body = s.body.max(MIN_TEXT_PX);
     let mut lines: Vec<(String, Weight, Color, f32)> = Vec::new();
-    lines.push((solver_label(run.solver).to_string(), Weight::Bold, color, s.heading));
+    lines.push((
+        solver_label(run.solver).to_string(),
+        Weight::Bold,
+        color,
+        s.heading,
+    ));
     if state.finished {
         lines.push((run.status.label(), Weight::Bold, status_color(&run.status), body));
     } else if scene.tracking() {
         lines.push((
-            format!("solving target sample {}", state.keyframe + usize::from(state.fraction > 0.0)),
+            format!(
+                "solving target sample {}",
+                state.keyframe + usize::from(state.fraction > 0.0)
+            ),
             Weight::Regular,
             style::MUTED_INK,
             body,
@@ -239,10 +300,20 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
             body,
         ));
         if let Some(sigma) = shown.smallest_singular_value {
-            lines.push((format!("σ_min(J) = {sigma:.3}"), Weight::Regular, style::INK, body));
+            lines.push((
+                format!("σ_min(J) = {sigma:.3}"),
+                Weight::Regular,
+                style::INK,
+                body,
+            ));
         }
         if let Some(lambda) = shown.damping {
-            lines.push((format!("damping λ = {lambda:.1e}"), Weight::Regular, style::INK, body));
+            lines.push((
+                format!("damping λ = {lambda:.1e}"),
+                Weight::Regular,
+                style::INK,
+                body,
+            ));
         }
     }
     let q = state.target;
@@ -347,9 +418,12 @@ fn chain_panel(
         };
         let residual = format!("‖p − q‖ = {:.1e} m", state.residual);
         let top = rect.y + rect.h - info_h + 3.0 * s.scale;
-        for (k, (text, c, weight)) in [(status, status_c, weight), (residual, style::MUTED_INK, Weight::Regular)]
-            .into_iter()
-            .enumerate()
+        for (k, (text, c, weight)) in [
+            (status, status_c, weight),
+            (residual, style::MUTED_INK, Weight::Regular),
+        ]
+        .into_iter()
+        .enumerate()
         {
             let size = fitted(&text, s.small, rect.w - 8.0, weight);
             list.overlay.text(
@@ -463,7 +537,12 @@ fn backdrop(view: &mut Scene3d, scene: &IkScene, ws: WorldSizes) {
     });
     if let crate::scene::ik::Goal::Circle(c) = &scene.setup.goal {
         view.tubes.push(Tube {
-            points: circle(point(&c.center), &Unit::new_normalize(Vector3::z()), c.radius as f32, 120),
+            points: circle(
+                point(&c.center),
+                &Unit::new_normalize(Vector3::z()),
+                c.radius as f32,
+                120,
+            ),
             radius: 0.006 * ws.unit,
             color: with_alpha(TARGET_COLOR, 0.45),
         });
@@ -526,14 +605,19 @@ fn chain_meshes(view: &mut Scene3d, pose: &Pose, ws: WorldSizes) {
 /// The residual against iteration (or target sample), log scale, cursor at the current frame.
 fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect) -> Plot {
     let floor = |r: f64| r.max(RESIDUAL_FLOOR);
-    let (title, x_label) = if scene.tracking() {
+    let (long_title, x_label) = if scene.tracking() {
         ("Residual ‖p − q‖ after each solve (log)", "target sample")
     } else {
         ("Residual ‖p − q‖ per iteration (log)", "iteration")
     };
+    // The plot's text has a fixed pixel size: shorten the title to fit a small panel.
+    let title = [long_title, "Residual ‖p − q‖ (log)", "‖p − q‖"]
+        .into_iter()
+        .find(|t| measure(t, super::plot::TITLE_PX, Weight::Bold)[0] <= rect.w - 24.0)
+        .unwrap_or("‖p − q‖");
     let mut plot = Plot::new(rect, title);
     plot.x_label = x_label.into();
-    plot.y_label = "metres".into();
+    plot.y_label = if rect.w >= 360.0 { "metres" } else { "m" }.into();
     plot.log_y = true;
     let single = scene.runs.len() == 1;
     for run in &scene.runs {
@@ -587,7 +671,7 @@ fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect) -> Plot {
         .chain([scene.setup.tolerance])
         .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
     plot.y_range = Some((lo * 0.3, hi * 3.0));
-    plot.legend = if single {
+    plot.legend = if single && rect.w >= 360.0 {
         LegendPlacement::Auto
     } else {
         LegendPlacement::Hidden

@@ -248,13 +248,21 @@ fn path_run(setup: &IkSetup, solver: SolverKind, circle: &TargetCircle) -> Resul
     let mut keyframes = Vec::new();
     let mut solutions = Vec::new();
     for q in circle.points() {
-        let solution = solve(&setup.chain, &Target::position(q), solver, &solver_options(setup, &start))?;
+        let solution = solve(
+            &setup.chain,
+            &Target::position(q),
+            solver,
+            &solver_options(setup, &start),
+        )?;
         keyframes.push(Keyframe {
             configuration: solution.configuration.clone(),
             pose: solution.pose.clone(),
             target: q,
             residual: solution.position_residual,
-            step_length: setup.chain.tangent_difference(&start, &solution.configuration).norm(),
+            step_length: setup
+                .chain
+                .tangent_difference(&start, &solution.configuration)
+                .norm(),
             smallest_singular_value: None,
             damping: None,
             warm_start_residual: Some(solution.trace[0].position_residual),

@@ -1,0 +1,232 @@
+//! `so3anim ik` through the binary: bad input exits 2 with a message that says what to fix (no
+//! panic, nothing written), `--data-only` writes the manifest DESIGN.md describes, `--chain`
+//! reads a TOML chain, and `--frames` / `--substeps` set the frame count as documented.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn so3anim(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_so3anim"))
+        .args(args)
+        .env("XDG_RUNTIME_DIR", "/tmp")
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("so3anim-ik-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Runs `ik ARGS --data-only --out DIR` and returns its manifest (the run must succeed).
+fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
+    let dir = scratch(name);
+    let d = dir.to_string_lossy().to_string();
+    let mut full = vec!["ik"];
+    full.extend(args);
+    full.extend(["--data-only", "--quiet", "--out", &d]);
+    let out = so3anim(&full);
+    assert!(
+        out.status.success(),
+        "{full:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !dir.join("frame_0000.png").exists(),
+        "--data-only rendered frames"
+    );
+    let m = serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    m
+}
+
+/// Runs `ik ARGS` that must be refused: exit 2, `expect` in the message, no manifest.
+fn refused(name: &str, args: &[&str], expect: &str) {
+    let dir = scratch(name);
+    let d = dir.to_string_lossy().to_string();
+    let mut full = vec!["ik"];
+    full.extend(args);
+    full.extend(["--data-only", "--out", &d]);
+    let out = so3anim(&full);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{full:?} should exit 2: {stderr}");
+    assert!(stderr.contains(expect), "{full:?}: {stderr:?} lacks {expect:?}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("internal error"),
+        "{stderr}"
+    );
+    assert!(!Path::new(&dir).join("manifest.json").exists());
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_2_and_the_reason() {
+    refused(
+        "zero",
+        &["--bones", "1,0,0.5", "--target", "1,1,0"],
+        "bone 1 has length 0",
+    );
+    refused(
+        "negative",
+        &["--bones", "1,-0.8", "--target", "1,1,0"],
+        "bone 1 has length -0.8",
+    );
+    refused(
+        "nan",
+        &["--bones", "1,abc", "--target", "1,1,0"],
+        "\"abc\" is not a finite number",
+    );
+    refused(
+        "target2",
+        &["--target", "1,2"],
+        "--target \"1,2\": expects 3 comma-separated numbers",
+    );
+    refused(
+        "target-word",
+        &["--target", "1,x,2"],
+        "\"x\" is not a finite number",
+    );
+    refused("no-target", &[], "ik needs a target");
+    refused(
+        "solver",
+        &["--target", "1,1,0", "--solver", "gradient"],
+        "unknown IK solver 'gradient'",
+    );
+    refused(
+        "chain",
+        &["--target", "1,1,0", "--chain", "/nonexistent/arm.toml"],
+        "cannot read chain file /nonexistent/arm.toml",
+    );
+    refused(
+        "iters",
+        &["--target", "1,1,0", "--max-iters", "0"],
+        "--max-iters 0",
+    );
+    refused("tol", &["--target", "1,1,0", "--tol", "0"], "--tol 0");
+    refused(
+        "substeps",
+        &["--target", "1,1,0", "--substeps", "99"],
+        "--substeps 99",
+    );
+    refused(
+        "start",
+        &["--target", "1,1,0", "--start", "euler:0,0,30"],
+        "1 rotations given for 3 joints",
+    );
+    refused("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers");
+    refused(
+        "path-radius",
+        &["--target-path", "circle:1,0,0,-1"],
+        "radius -1 must be positive",
+    );
+    refused(
+        "path-kind",
+        &["--target-path", "square:1,0,0,1"],
+        "must be circle",
+    );
+    refused(
+        "frames",
+        &["--target", "1.2,0.9,0.7", "--frames", "2"],
+        "--frames 2 is too few",
+    );
+}
+
+#[test]
+fn data_only_writes_the_documented_manifest() {
+    let m = manifest_of(
+        "all",
+        &[
+            "--bones",
+            "1.0,0.8,0.6",
+            "--target",
+            "1.2,0.9,0.7",
+            "--solver",
+            "all",
+        ],
+    );
+    assert_eq!(m["mode"], "ik");
+    assert_eq!(m["bones"], serde_json::json!([1.0, 0.8, 0.6]));
+    assert_eq!(m["target"], serde_json::json!([1.2, 0.9, 0.7]));
+    for solver in ["newton", "transpose", "dls", "ccd", "fabrik"] {
+        let s = &m["solvers"][solver];
+        assert_eq!(s["converged"], true, "{solver}");
+        let iterations = s["iterations"].as_array().unwrap();
+        let first = &iterations[0];
+        assert_eq!(first["joint_positions"].as_array().unwrap().len(), 4);
+        assert_eq!(
+            first["joint_positions"][3],
+            serde_json::json!([2.4, 0.0, 0.0]),
+            "rest tip"
+        );
+        assert_eq!(first["joint_rotations"].as_array().unwrap().len(), 3);
+        let last = iterations.last().unwrap();
+        assert!(last["residual"].as_f64().unwrap() <= 1e-9, "{solver}");
+        let tip: Vec<f64> = last["joint_positions"][3]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        let miss = ((tip[0] - 1.2).powi(2) + (tip[1] - 0.9).powi(2) + (tip[2] - 0.7).powi(2)).sqrt();
+        assert!(miss <= 1e-9, "{solver} ends {miss} m from the target");
+        assert_eq!(s["label"], format!("converged at {}", iterations.len() - 1));
+    }
+}
+
+#[test]
+fn frames_and_substeps_set_the_frame_count_as_documented() {
+    let plain = manifest_of("k0", &["--target", "1.2,0.9,0.7"]);
+    let steps = plain["solvers"]["newton"]["iterations"].as_array().unwrap().len() - 1;
+    assert_eq!(plain["frame_count"], 1 + steps + 12);
+    let smooth = manifest_of("k3", &["--target", "1.2,0.9,0.7", "--substeps", "3"]);
+    assert_eq!(smooth["frame_count"], 1 + 4 * steps + 12);
+    assert_eq!(smooth["frames"][4]["step"], 1);
+    assert_eq!(smooth["frames"][5]["fraction"], 0.25);
+    let fixed = manifest_of(
+        "fixed",
+        &["--target", "1.2,0.9,0.7", "--substeps", "3", "--frames", "90"],
+    );
+    assert_eq!(fixed["frame_count"], 90);
+    assert_eq!(fixed["frames"].as_array().unwrap().len(), 90);
+}
+
+#[test]
+fn a_chain_file_and_a_target_path_drive_the_animation() {
+    let dir = scratch("chainfile");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("arm.toml");
+    std::fs::write(
+        &file,
+        "bones = [0.9, 0.7]\njoints = [\"ball\", { hinge = [0.0, 0.0, 1.0] }]\n\
+         [base]\ntranslation = [0.0, 0.0, 0.5]\n[start]\nrotations = [[0.0, 0.0, 0.2], 0.4]\n",
+    )
+    .unwrap();
+    let f = file.to_string_lossy().to_string();
+    let m = manifest_of(
+        "chain-run",
+        &["--chain", &f, "--target", "0.6,0.6,0.9", "--solver", "dls"],
+    );
+    assert_eq!(m["bones"], serde_json::json!([0.9, 0.7]));
+    assert_eq!(m["base"], serde_json::json!([0.0, 0.0, 0.5]));
+    assert!(m["joints"][1].as_str().unwrap().starts_with("hinge"));
+    let first = &m["solvers"]["dls"]["iterations"][0];
+    assert_eq!(first["joint_positions"][0], serde_json::json!([0.0, 0.0, 0.5]));
+    assert_eq!(first["joint_rotations"][1], serde_json::json!([0.0, 0.0, 0.4]));
+    assert_eq!(m["solvers"]["dls"]["converged"], true);
+
+    let path = manifest_of(
+        "path",
+        &[
+            "--target-path",
+            "circle:1.0,0.5,0.4,0.5,12",
+            "--solver",
+            "newton,ccd",
+        ],
+    );
+    assert_eq!(path["target_path"]["points"].as_array().unwrap().len(), 13);
+    for solver in ["newton", "ccd"] {
+        assert_eq!(path["solvers"][solver]["samples"].as_array().unwrap().len(), 13);
+        assert_eq!(path["solvers"][solver]["converged"], true, "{solver}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
