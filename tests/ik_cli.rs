@@ -230,3 +230,21 @@ fn a_chain_file_and_a_target_path_drive_the_animation() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_default_gallery_includes_the_five_solver_descent() {
+    let dir = scratch("gallery");
+    let d = dir.to_string_lossy().to_string();
+    let out = so3anim(&["--data-only", "--quiet", "--out", &d]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("ik").join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(m["mode"], "ik");
+    assert_eq!(m["substeps"], 3);
+    let solvers = m["solvers"].as_object().unwrap();
+    assert_eq!(solvers.len(), 5);
+    for (name, s) in solvers {
+        assert_eq!(s["converged"], true, "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -75,6 +75,15 @@ fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
     }
 }
 
+/// A distance for a label: three decimals from 1 cm up, scientific notation below.
+pub fn metres(d: f64) -> String {
+    if d >= 0.01 {
+        format!("{d:.3} m")
+    } else {
+        format!("{d:.1e} m")
+    }
+}
+
 fn point(v: &Vector3<f64>) -> Point3<f32> {
     Point3::new(v.x as f32, v.y as f32, v.z as f32)
 }
@@ -104,41 +113,64 @@ const FILL: f32 = 0.86;
 pub fn ik_camera(scene: &IkScene, aspect: f32) -> Camera {
     let (lo, hi) = scene.bounds();
     let ws = world_sizes(scene);
-    let center = point(&((lo + hi) * 0.5));
     let fov_y = 30.0_f32;
     let ty = (fov_y.to_radians() / 2.0).tan();
     let tx = ty * aspect;
-    let unit_camera = Camera::orbit(center, 1.0, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y);
+    let unit_camera = Camera::orbit(Point3::origin(), 1.0, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y);
     let forward = (unit_camera.target - unit_camera.eye).normalize();
     let right = forward.cross(&Vector3::z()).normalize();
     let up = right.cross(&forward);
-    let mut distance = 0.5 * ws.unit;
-    let mut fit = |p: Point3<f32>| {
-        let v = p - center;
-        let (x, y, z) = (right.dot(&v), up.dot(&v), forward.dot(&v));
-        distance = distance.max((x.abs() / (FILL * tx)).max(y.abs() / (FILL * ty)) - z);
+    let points = framed_points(scene, ws);
+    // The distance that fits every point around `center`, and the points' normalised extent there.
+    let fit = |center: Point3<f32>| {
+        let view = |p: &Point3<f32>| {
+            let v = p - center;
+            (right.dot(&v), up.dot(&v), forward.dot(&v))
+        };
+        let distance = points.iter().map(view).fold(0.5 * ws.unit, |d, (x, y, z)| {
+            d.max((x.abs() / (FILL * tx)).max(y.abs() / (FILL * ty)) - z)
+        });
+        let (mut x_range, mut y_range) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
+        for (x, y, z) in points.iter().map(view) {
+            let (nx, ny) = (x / ((distance + z) * tx), y / ((distance + z) * ty));
+            x_range = (x_range.0.min(nx), x_range.1.max(nx));
+            y_range = (y_range.0.min(ny), y_range.1.max(ny));
+        }
+        (distance, x_range, y_range)
     };
+    // Centre on the box, then shift the centre so that the drawing's projection is centred too.
+    let mut center = point(&((lo + hi) * 0.5));
+    let (distance, x_range, y_range) = fit(center);
+    center += right * (0.5 * (x_range.0 + x_range.1) * distance * tx)
+        + up * (0.5 * (y_range.0 + y_range.1) * distance * ty);
+    let (distance, _, _) = fit(center);
+    Camera::orbit(center, distance, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y)
+}
+
+/// The points the camera must frame: every joint and target of every frame (each widened by a
+/// small margin), the feet of the target drop lines and the foot of the base stand.
+fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
     let margin = 0.1 * ws.unit;
+    let mut points = Vec::new();
+    let widen = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+    ];
     for f in &scene.frames {
         for s in &f.solvers {
             for p in s.pose.joint_positions.iter().chain([&s.target]) {
                 let p = point(p);
-                for corner in [
-                    Vector3::x(),
-                    -Vector3::x(),
-                    Vector3::y(),
-                    -Vector3::y(),
-                    Vector3::z(),
-                ] {
-                    fit(p + corner * margin);
-                }
+                points.extend(widen.iter().map(|d| p + d * margin));
             }
-            fit(Point3::new(s.target.x as f32, s.target.y as f32, ws.floor_z));
+            points.push(Point3::new(s.target.x as f32, s.target.y as f32, ws.floor_z));
         }
     }
     let base = point(&scene.setup.start.base_translation);
-    fit(Point3::new(base.x, base.y, ws.floor_z));
-    Camera::orbit(center, distance, VIEW_ANGLES.0, VIEW_ANGLES.1, fov_y)
+    points.push(Point3::new(base.x, base.y, ws.floor_z));
+    points
 }
 
 fn world_sizes(scene: &IkScene) -> WorldSizes {
@@ -277,7 +309,7 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         ));
     }
     lines.push((
-        format!("‖p − q‖ = {:.2e} m", state.residual),
+        format!("‖p − q‖ = {}", metres(state.residual)),
         Weight::Regular,
         style::INK,
         body,
@@ -286,12 +318,19 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
     if scene.tracking() {
         if let (Some(k), Some(warm)) = (shown.iterations_used, shown.warm_start_residual) {
             lines.push((
-                format!("{k} iterations from a warm start {warm:.1e} m away"),
+                format!("{k} iterations from a warm start {} away", metres(warm)),
                 Weight::Regular,
                 style::INK,
                 body,
             ));
         }
+    } else if state.keyframe == 0 && state.fraction == 0.0 {
+        lines.push((
+            "the start configuration".to_string(),
+            Weight::Regular,
+            style::INK,
+            body,
+        ));
     } else {
         lines.push((
             format!("step ‖Δx‖ = {:.3}", shown.step_length),
@@ -416,7 +455,7 @@ fn chain_panel(
                 Weight::Regular,
             )
         };
-        let residual = format!("‖p − q‖ = {:.1e} m", state.residual);
+        let residual = format!("‖p − q‖ = {}", metres(state.residual));
         let top = rect.y + rect.h - info_h + 3.0 * s.scale;
         for (k, (text, c, weight)) in [
             (status, status_c, weight),
@@ -661,14 +700,10 @@ fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect) -> Plot {
         .dashed(),
     );
     plot.x_range = Some((0.0, steps));
-    let (lo, hi) = scene
-        .runs
+    let (lo, hi) = plot
+        .series
         .iter()
-        .flat_map(|r| r.keyframes.iter())
-        .flat_map(|k| [Some(k.residual), k.warm_start_residual])
-        .flatten()
-        .map(floor)
-        .chain([scene.setup.tolerance])
+        .flat_map(|series| series.points.iter().map(|p| p[1]))
         .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
     plot.y_range = Some((lo * 0.3, hi * 3.0));
     plot.legend = if single && rect.w >= 360.0 {
