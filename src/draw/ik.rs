@@ -75,9 +75,11 @@ fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
     }
 }
 
-/// A distance for a label: three decimals from 1 cm up, scientific notation below.
+/// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
 pub fn metres(d: f64) -> String {
-    if d >= 0.01 {
+    if d == 0.0 {
+        "0 m".to_string()
+    } else if d >= 0.01 {
         format!("{d:.3} m")
     } else {
         format!("{d:.1e} m")
@@ -285,10 +287,11 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         lines.push((run.status.label(), Weight::Bold, status_color(&run.status), body));
     } else if scene.tracking() {
         lines.push((
-            format!(
-                "solving target sample {}",
-                state.keyframe + usize::from(state.fraction > 0.0)
-            ),
+            if state.fraction > 0.0 {
+                format!("moving to target sample {}", state.keyframe + 1)
+            } else {
+                format!("solved target sample {}", state.keyframe)
+            },
             Weight::Regular,
             style::MUTED_INK,
             body,
