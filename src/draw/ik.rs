@@ -23,6 +23,9 @@ use nalgebra::{Matrix3, Point3, Unit, Vector3};
 /// How many earlier keyframes are drawn as translucent ghosts.
 pub const GHOSTS: usize = 6;
 
+/// The least height in pixels the residual plot is given next to the single-solver info block.
+pub const MIN_PLOT_HEIGHT: f32 = 110.0;
+
 /// Smallest text size in pixels, so that small images stay readable.
 pub const MIN_TEXT_PX: f32 = 10.5;
 
@@ -198,12 +201,21 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
     header(&mut list, scene, frame, header_h, margin, &s);
     let n = scene.runs.len();
     if n == 1 {
-        let view_w = (w * 0.64).round();
+        // The column is 36 % of the width, widened on small images for the plot's fixed-size text.
+        let view_w = (w - (w * 0.36).max((w * 0.5).min(180.0))).round();
         let rect = Rect::new(margin, header_h, view_w - 1.5 * margin, h - header_h - margin);
         chain_panel(&mut list, scene, 0, index, rect, &s, false);
         let col_x = view_w;
         let col_w = w - col_x - margin;
-        let info_h = info_block(&mut list, scene, frame, Rect::new(col_x, header_h, col_w, h), &s);
+        // The info block gives up its last lines before the plot drops below MIN_PLOT_HEIGHT.
+        let info_room = h - header_h - 2.0 * margin - MIN_PLOT_HEIGHT;
+        let info_h = info_block(
+            &mut list,
+            scene,
+            frame,
+            Rect::new(col_x, header_h, col_w, info_room),
+            &s,
+        );
         let plot_top = header_h + info_h + margin;
         let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
         residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
@@ -267,8 +279,9 @@ fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, 
     );
 }
 
-/// The single-solver info column: name, status, the numbers of the step under way. Returns the
-/// height it used.
+/// The single-solver info column: name, status, the numbers of the step under way, the target and
+/// the bones, in that order, as many lines as fit in `col.h` (at least two: name and status). Returns the height
+/// it used.
 fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, s: &Sizes) -> f32 {
     let run = &scene.runs[0];
     let state = &frame.solvers[0];
@@ -378,6 +391,8 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         style::MUTED_INK,
         body,
     ));
+    let fitting = ((col.h - 2.0 * pad) / line_h).floor().max(2.0) as usize;
+    lines.truncate(fitting);
     let height = pad * 2.0 + line_h * lines.len() as f32;
     list.overlay
         .rects
