@@ -354,3 +354,16 @@ fn an_unreachable_target_is_labelled_with_the_closest_distance() {
             .any(|l| l.text.starts_with("unreachable: closest"))
     );
 }
+
+#[test]
+fn hitting_the_iteration_cap_is_labelled_stopped() {
+    let mut capped = setup(&[SolverKind::Transpose], Goal::Point(q()), 0, None);
+    capped.max_iterations = 3;
+    let scene = IkScene::new(capped).unwrap();
+    assert_eq!(scene.runs[0].status, RunStatus::Stopped { at: 3 });
+    assert_eq!(scene.runs[0].status.label(), "stopped at 3");
+    assert_eq!(scene.steps(), 3);
+    let m = serde_json::to_value(scene.manifest((640, 360))).unwrap();
+    assert_eq!(m["solvers"]["transpose"]["converged"], false);
+    assert_eq!(m["solvers"]["transpose"]["outcome"], "iteration-cap");
+}

@@ -54,12 +54,13 @@ pub struct IkArgs {
     #[arg(long, default_value_t = 100)]
     pub max_iters: usize,
     /// Converged when ||p - q|| <= this (metres).
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value = "1e-9")]
     pub tol: f64,
     /// In-between frames per iteration, every joint moving along the geodesic.
     #[arg(long, default_value_t = 0)]
     pub substeps: usize,
-    /// A chain TOML file (bones, joint kinds, base, start); see the README.
+    /// A chain TOML file: bones = [1.0, 0.8], and optionally joints = ["ball", { hinge = [0, 0, 1] }],
+    /// extensible_bones, [base] translation / movable, [start] rotations / lengths / translation.
     #[arg(long)]
     pub chain: Option<PathBuf>,
     /// A moving target tracked with warm starts: circle:CX,CY,CZ,R[,N] (horizontal circle of radius
