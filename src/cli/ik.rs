@@ -60,10 +60,11 @@ pub struct IkArgs {
     #[arg(long, default_value_t = 0)]
     pub substeps: usize,
     /// A chain TOML file: bones = [1.0, 0.8], and optionally joints = ["ball", { hinge = [0, 0, 1] }],
-    /// extensible_bones, [base] translation / movable, [start] rotations / lengths / translation.
+    /// extensible_bones, a base table (translation, movable), a start table (rotations, lengths,
+    /// translation).
     #[arg(long)]
     pub chain: Option<PathBuf>,
-    /// A moving target tracked with warm starts: circle:CX,CY,CZ,R[,N] (horizontal circle of radius
+    /// A moving target tracked with warm starts: `circle:CX,CY,CZ,R[,N]` (horizontal circle of radius
     /// R about (CX, CY, CZ), N samples, default 36).
     #[arg(long, allow_hyphen_values = true)]
     pub target_path: Option<String>,

@@ -106,7 +106,7 @@ struct WorldSizes {
 pub const VIEW_ANGLES: (f32, f32) = (-62.0, 28.0);
 
 /// The fraction of the viewport's half-width and half-height the drawing may fill.
-const FILL: f32 = 0.86;
+pub const FILL: f32 = 0.86;
 
 /// The fixed camera of every frame: [`VIEW_ANGLES`], looking at the centre of everything drawn,
 /// just far enough that every joint of every frame, every target and the feet of the base and
