@@ -173,8 +173,12 @@ fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
             points.push(Point3::new(s.target.x as f32, s.target.y as f32, ws.floor_z));
         }
     }
-    let base = point(&scene.setup.start.base_translation);
-    points.push(Point3::new(base.x, base.y, ws.floor_z));
+    for f in &scene.frames {
+        for s in &f.solvers {
+            let base = point(&s.pose.joint_positions[0]);
+            points.push(Point3::new(base.x, base.y, ws.floor_z));
+        }
+    }
     points
 }
 
@@ -500,7 +504,7 @@ fn chain_panel(
     let ws = world_sizes(scene);
     let mut view = Scene3d::new(viewport, camera);
     view.background = Some(style::PANEL_BACKGROUND);
-    backdrop(&mut view, scene, ws);
+    backdrop(&mut view, scene, &state.pose, ws);
     target_marker(&mut view, &state.target, ws);
     for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
         let alpha = 0.32 - 0.04 * age as f32;
@@ -565,8 +569,9 @@ fn ghost_keyframes(state: &SolverFrame) -> Vec<usize> {
     }
 }
 
-/// The ground grid under everything, the stand of the base and, for a moving target, its path.
-fn backdrop(view: &mut Scene3d, scene: &IkScene, ws: WorldSizes) {
+/// The ground grid under everything, the stand under joint 0 of `pose` (it moves with a movable
+/// base) and, for a moving target, its path.
+fn backdrop(view: &mut Scene3d, scene: &IkScene, pose: &Pose, ws: WorldSizes) {
     let (lo, hi) = scene.bounds();
     let reach = lo.xy().abs().sup(&hi.xy().abs()).max() as f32 + 0.4 * ws.unit;
     let spacing = super::plot::nice_step(f64::from(reach), 4) as f32;
@@ -578,7 +583,7 @@ fn backdrop(view: &mut Scene3d, scene: &IkScene, ws: WorldSizes) {
         0.005 * ws.unit,
         style::GUIDE,
     ));
-    let base = point(&scene.setup.start.base_translation);
+    let base = point(&pose.joint_positions[0]);
     let foot = Point3::new(base.x, base.y, ws.floor_z);
     view.meshes
         .extend(cylinder(foot, base, 0.05 * ws.unit, [0.45, 0.46, 0.50, 1.0]));
