@@ -4,9 +4,11 @@
 //! | file | commands |
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
+//! | [`ik`] | `ik`, its gallery example, `bench ik` |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
+pub mod ik;
 pub mod mean;
 
 use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
@@ -144,6 +146,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Mean(job) => mean::mean(&mut session, &job),
         Job::Metrics(job) => mean::metrics(&mut session, &job),
         Job::Compare(job) => compare::run(&job),
+        Job::Ik(job) => ik::run(&mut session, &job),
         Job::Bench(job) => bench(&job),
     }
 }
@@ -162,6 +165,7 @@ pub fn bench(job: &BenchJob) -> Result<()> {
             println!("{report}");
         }
         BenchTarget::Mean => println!("{}", crate::bench::mean::run(job.count, 42)?),
+        BenchTarget::Ik => ik::bench(job)?,
     }
     Ok(())
 }
@@ -208,6 +212,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         output: sub("winding"),
     };
     interp(session, &winding, "winding")?;
+    ik::gallery_example(session, &sub("ik"))?;
     mean::gallery(session, out)?;
     Ok(())
 }

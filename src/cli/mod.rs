@@ -6,9 +6,11 @@
 //! |------|---------|
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
+//! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
+pub mod ik;
 pub mod mean;
 pub mod values;
 
@@ -99,13 +101,16 @@ pub enum Command {
     Mean(mean::MeanArgs),
     /// The four distances between two rotations, with heat maps over the angle-axis ball.
     Metrics(mean::MetricsArgs),
+    /// Animate an IK descent: one frame per iteration (plus --substeps in-between frames), one
+    /// panel per solver with --solver all; --frames is the total (default: every iteration + a hold).
+    Ik(ik::IkArgs),
     /// Render the default gallery (the same as no command).
     Gallery,
     /// Compare two images under a tolerance (golden-image checks): exit 0 within it, 1 outside,
     /// 2 when an input cannot be read.
     Compare(compare::CompareArgs),
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
-    /// 1,000 rotations).
+    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer).
     Bench {
         #[arg(value_enum)]
         what: BenchTarget,
@@ -123,6 +128,7 @@ pub enum Command {
 pub enum BenchTarget {
     Render,
     Mean,
+    Ik,
 }
 
 /// A validated benchmark run.
@@ -170,6 +176,7 @@ pub enum Job {
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
+    Ik(ik::IkJob),
     Bench(BenchJob),
 }
 
@@ -200,6 +207,7 @@ impl Cli {
                 let count = common.frames.unwrap_or(match what {
                     BenchTarget::Render => 120,
                     BenchTarget::Mean => 1000,
+                    BenchTarget::Ik => 200,
                 });
                 Ok(Job::Bench(BenchJob {
                     what,
@@ -209,6 +217,7 @@ impl Cli {
                     peer: peer.map(|p| (p, peer_dir)),
                 }))
             }
+            Some(Command::Ik(args)) => Ok(Job::Ik(args.into_job(output("out/ik")?, common.frames)?)),
             Some(Command::Winding {
                 from,
                 to,

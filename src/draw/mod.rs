@@ -13,9 +13,11 @@
 //! | [`interp`] | the interpolation comparison layout (also winding) |
 //! | [`mean`] | the rotation-averaging layout and its noise sweep |
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
+//! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod ik;
 pub mod interp;
 pub mod mean;
 pub mod metrics;

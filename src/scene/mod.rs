@@ -7,7 +7,9 @@
 //! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
 //! | [`mean`] | rotation averaging: noisy samples, every mean, Karcher and median iterations, noise sweep |
 //! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
+//! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
+pub mod ik;
 pub mod interp;
 pub mod mean;
 pub mod metrics;
