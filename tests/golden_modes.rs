@@ -12,13 +12,19 @@ mod golden_support;
 use golden_support::{Policy, cross_adapter, render, renderer};
 use nalgebra::{Rotation3, Unit, Vector3};
 use so3anim::Result;
+use so3anim::chain::{Chain, SolverKind};
 use so3anim::draw::DrawList;
 use so3anim::output::compare::{Comparison, Tolerance, compare};
 use so3anim::output::golden::default_golden_dir;
 use so3anim::output::png::read_rgba;
+use so3anim::scene::ik::{Goal, IkScene, IkSetup};
 use so3anim::scene::interp::InterpScene;
+use so3anim::scene::mean::{MeanParams, MeanScene};
+use so3anim::scene::metrics::MetricsScene;
+use so3anim::so3::average::MeanMethod;
 use so3anim::so3::euler::from_euler_xyz_degrees;
 use so3anim::so3::interp::Method;
+use so3anim::so3::metrics::BallPlane;
 
 /// The tolerance of every mode frame: a pixel differs when a channel moves by more than 8 (3 % of
 /// the range: rounding of blending and of sRGB encoding between lavapipe builds), and at most
@@ -75,6 +81,64 @@ fn winding_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::interp::draw_frame(&scene, 15, width, height)
 }
 
+/// The IK chain of the CLI's default (bones 1.0, 0.8, 0.6 from the rest pose) reaching for
+/// (1.2, 0.9, 0.7) with `solvers`, `substeps` in-between frames per iteration.
+fn ik_scene(solvers: &[SolverKind], substeps: usize) -> IkScene {
+    let chain = Chain::new(&[1.0, 0.8, 0.6]).expect("positive bones");
+    let start = chain.rest_configuration();
+    IkScene::new(IkSetup {
+        chain,
+        start,
+        goal: Goal::Point(Vector3::new(1.2, 0.9, 0.7)),
+        solvers: solvers.to_vec(),
+        tolerance: 1e-9,
+        max_iterations: 40,
+        substeps,
+        frames: None,
+    })
+    .expect("a valid IK setup")
+}
+
+/// Newton, frame 5 with 2 substeps: two thirds of the way from iteration 1 to iteration 2, so the
+/// in-between pose, the ghosts and the residual cursor all show.
+fn ik_newton_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::ik::draw_frame(&ik_scene(&[SolverKind::Newton], 2), 5, width, height)
+}
+
+/// Every solver in sync, frame 9 with 1 substep: the five panels mid-descent and the shared plot.
+fn ik_all_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::ik::draw_frame(&ik_scene(&SolverKind::ALL, 1), 9, width, height)
+}
+
+/// The gallery's averaging example (40 samples, 12 deg noise, 6 outliers, seed 7), frame 45 of 90:
+/// the median's first iterations, every mean's error bar, the zoom and the step-norm plot.
+fn mean_frame(width: u32, height: u32) -> Result<DrawList> {
+    let params = MeanParams {
+        truth: from_euler_xyz_degrees(30.0, -20.0, 45.0),
+        samples: 40,
+        noise_deg: 12.0,
+        outliers: 6,
+        seed: 7,
+        methods: vec![
+            MeanMethod::Euler,
+            MeanMethod::AxisAngle,
+            MeanMethod::Matrix,
+            MeanMethod::Quaternion,
+            MeanMethod::Karcher,
+            MeanMethod::Median,
+        ],
+    };
+    so3anim::draw::mean::draw_frame(&MeanScene::new(params, 90)?, 45, width, height)
+}
+
+/// The metrics image of the gallery's pair (150 deg about +x and about -x): the five heat maps and
+/// the angle sweep where the log wraps.
+fn metrics_frame(width: u32, height: u32) -> Result<DrawList> {
+    let about_x = |deg: f64| so3anim::so3::exp(&(Vector3::x() * deg.to_radians()));
+    let scene = MetricsScene::new(about_x(150.0), about_x(-150.0), BallPlane::Xy, 1, true)?;
+    so3anim::draw::metrics::draw_frame(&scene, 0, width, height)
+}
+
 /// One golden test per mode. 640x360 rather than 320x180: at 180 pixels the layout's own panel
 /// text is 3-6 px high and the check would judge unreadable smudges.
 macro_rules! golden_modes {
@@ -92,6 +156,10 @@ macro_rules! golden_modes {
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
+    ik_newton: ik_newton_frame, (320, 180), Tolerance::default();
+    ik_all: ik_all_frame, (480, 270), Tolerance::default();
+    mean: mean_frame, (640, 360), MODE_TOLERANCE;
+    metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
 }
 
 /// `r` turned further by `degrees` about a fixed oblique axis.

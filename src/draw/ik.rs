@@ -222,7 +222,7 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
         );
         let plot_top = header_h + info_h + margin;
         let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
-        residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
+        residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
     } else {
         // Two rows of cells, panels first; the plot takes the cells left in the second row.
         let cols = (n + 1).div_ceil(2).max(2);
@@ -241,7 +241,7 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
         }
         let first = cell(n);
         let plot = Rect::new(first.x, first.y, w - margin - first.x, cell_h);
-        residual_plot(scene, frame, plot).draw(&mut list.overlay)?;
+        residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
     }
     Ok(list)
 }
@@ -665,19 +665,21 @@ fn chain_meshes(view: &mut Scene3d, pose: &Pose, ws: WorldSizes) {
 }
 
 /// The residual against iteration (or target sample), log scale, cursor at the current frame.
-fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect) -> Plot {
+fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale: f32) -> Plot {
     let floor = |r: f64| r.max(RESIDUAL_FLOOR);
     let (long_title, x_label) = if scene.tracking() {
         ("Residual ‖p − q‖ after each solve (log)", "target sample")
     } else {
         ("Residual ‖p − q‖ per iteration (log)", "iteration")
     };
-    // The plot's text has a fixed pixel size: shorten the title to fit a small panel.
+    // Shorten the title to fit a small panel rather than shrinking it.
+    let title_px = super::plot::PlotSizes::for_scale(scale).title;
     let title = [long_title, "Residual ‖p − q‖ (log)", "‖p − q‖"]
         .into_iter()
-        .find(|t| measure(t, super::plot::TITLE_PX, Weight::Bold)[0] <= rect.w - 24.0)
+        .find(|t| measure(t, title_px, Weight::Bold)[0] <= rect.w - 24.0)
         .unwrap_or("‖p − q‖");
     let mut plot = Plot::new(rect, title);
+    plot.scale = scale;
     plot.x_label = x_label.into();
     plot.y_label = if rect.w >= 360.0 { "metres" } else { "m" }.into();
     plot.log_y = true;

@@ -166,7 +166,7 @@ pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> R
         } else {
             bottom
         };
-        convergence_plot(scene, &frame, rect).draw(&mut list.overlay)?;
+        convergence_plot(scene, &frame, rect, s.scale).draw(&mut list.overlay)?;
     }
     Ok(list)
 }
@@ -823,8 +823,9 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
 
 /// The step norm |r| of each iterative method against the iteration, log y, cursor at the
 /// iterate shown.
-fn convergence_plot(scene: &MeanScene, frame: &MeanFrame, rect: Rect) -> Plot {
+fn convergence_plot(scene: &MeanScene, frame: &MeanFrame, rect: Rect, scale: f32) -> Plot {
     let mut plot = Plot::new(rect, "Step norm ‖r‖ of the iterations");
+    plot.scale = scale;
     plot.x_label = "iteration k".into();
     plot.y_label = "‖r‖ (rad)".into();
     plot.log_y = true;
@@ -886,6 +887,7 @@ pub fn draw_sweep_frame(
     let (left, right) = columns(w, h, header_h, &s);
     sphere_panel(&mut list, &scene, &frame, left, &s, &t);
     let mut plot = Plot::new(right, format!("Mean geodesic error, σ = {noise:.1}°"));
+    plot.scale = s.scale;
     plot.x_label = "noise σ per axis (degrees)".into();
     plot.y_label = "error (degrees)".into();
     plot.x_range = Some((0.0, sweep.max_noise_deg()));

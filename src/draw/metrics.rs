@@ -263,12 +263,12 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
         w - 2.0 * s.margin,
         h - header_h - panel_h - 2.0 * s.margin,
     );
-    sweep_plot(scene, t, plot_rect).draw(&mut list.overlay)?;
+    sweep_plot(scene, t, plot_rect, s.scale).draw(&mut list.overlay)?;
     Ok(list)
 }
 
 /// The sweep plot: every metric against t in degrees, a cursor at `t` if given.
-fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect) -> Plot {
+fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect, scale: f32) -> Plot {
     let theta1 = crate::so3::angle(&scene.from).to_degrees();
     let n = scene.sweep_axis;
     let mut plot = Plot::new(
@@ -278,6 +278,7 @@ fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect) -> Plot {
             n.x, n.y, n.z
         ),
     );
+    plot.scale = scale;
     plot.x_label = "t (degrees); past 180° the logarithm wraps to the far side of the ball".into();
     plot.y_label = "distance".into();
     plot.x_range = Some((0.0, 360.0));
