@@ -46,7 +46,7 @@ pub struct CommonArgs {
     /// Image size as WIDTHxHEIGHT, e.g. 1280x720.
     #[arg(long, global = true, default_value = "1280x720")]
     pub size: String,
-    /// Output folder (default: out/<command>).
+    /// Output folder (default: out/COMMAND).
     #[arg(long, global = true)]
     pub out: Option<PathBuf>,
     /// Compute and write manifest.json only; open no GPU.

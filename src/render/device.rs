@@ -63,7 +63,7 @@ pub fn adapter_filter(option: Option<&str>) -> Option<String> {
         .filter(|s| !s.is_empty())
 }
 
-/// Picks the adapter: the first by [`sort_key`] among those whose "name backend" (lowercase,
+/// Picks the adapter: the first by `sort_key` among those whose "name backend" (lowercase,
 /// e.g. "llvmpipe (llvm 15.0.6, 256 bits) vulkan") contains `filter`, so that `gl` or `vulkan`
 /// pick a backend when two adapters share a name. GL adapters are only enumerated when no
 /// Vulkan adapter matches (a GPU with a GL driver but no Vulkan driver loses to lavapipe then;
