@@ -2,23 +2,10 @@
 //! unreadable input or a bad option), the report on stdout, the diff image.
 
 use image::{Rgba, RgbaImage};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn so3anim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_so3anim"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-cli-compare-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod cli_support;
+use cli_support::{assert_refused, fresh_dir, so3anim, text};
 
 /// A 96x64 picture: a gradient with a dark square.
 fn picture() -> RgbaImage {
@@ -50,13 +37,9 @@ fn save(dir: &Path, name: &str, img: &RgbaImage) -> String {
     path.to_string_lossy().into_owned()
 }
 
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
 #[test]
 fn identical_images_exit_0_with_a_pass_report() {
-    let dir = scratch("same");
+    let dir = fresh_dir("same");
     let a = save(&dir, "a.png", &picture());
     let b = save(&dir, "b.png", &picture());
     let out = so3anim(&["compare", &a, &b]);
@@ -70,7 +53,7 @@ fn identical_images_exit_0_with_a_pass_report() {
 
 #[test]
 fn a_changed_band_exits_1_and_the_diff_shows_expected_difference_actual() {
-    let dir = scratch("band");
+    let dir = fresh_dir("band");
     let expected = picture();
     // 4 of 64 rows (6.25 % of the pixels) brightened by 40: far over 0.2 % beyond a delta of 8.
     let actual = brightened(&expected, 10..14, 40);
@@ -120,7 +103,7 @@ fn a_changed_band_exits_1_and_the_diff_shows_expected_difference_actual() {
 
 #[test]
 fn the_flip_gate_catches_a_change_under_the_channel_tolerance() {
-    let dir = scratch("flip");
+    let dir = fresh_dir("flip");
     let expected = picture();
     // Every pixel brightened by 6: under the per-channel delta of 8, so only FLIP sees it.
     let actual = brightened(&expected, 0..64, 6);
@@ -138,7 +121,7 @@ fn the_flip_gate_catches_a_change_under_the_channel_tolerance() {
 
 #[test]
 fn a_size_mismatch_exits_1_and_says_both_sizes() {
-    let dir = scratch("size");
+    let dir = fresh_dir("size");
     let a = save(&dir, "a.png", &picture());
     let b = save(
         &dir,
@@ -154,7 +137,7 @@ fn a_size_mismatch_exits_1_and_says_both_sizes() {
 
 #[test]
 fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
-    let dir = scratch("bad");
+    let dir = fresh_dir("bad");
     let a = save(&dir, "a.png", &picture());
     let missing = dir.join("missing.png").to_string_lossy().into_owned();
     let garbage = dir.join("garbage.png");
@@ -174,13 +157,7 @@ fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
     ];
     for (args, needle) in cases {
         let out = so3anim(&args);
-        let stderr = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: {stderr:?} lacks {needle:?}");
-        assert!(
-            !stderr.contains("panicked") && !stderr.contains("internal error"),
-            "{stderr}"
-        );
+        assert_refused(&out, &args, needle);
         assert!(out.stdout.is_empty(), "{args:?} printed a report");
     }
     // The refused --diff left the input alone.

@@ -1,80 +1,32 @@
 //! The command line's answers to bad input: exit code 2, a message that says what was wrong
 //! and how to fix it, no panic, and nothing written.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod cli_support;
+use cli_support::{assert_refused, refused_data_only, run_ok, scratch, so3anim};
 
-fn so3anim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_so3anim"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-/// Runs a command that must be refused; returns its stderr after the common checks.
+/// Runs a command that must be refused (see [`refused_data_only`], the scratch folder named after
+/// the arguments); returns its stderr.
 fn refused(args: &[&str], expect_in_message: &str) -> String {
-    let out_dir = scratch(
-        &args
-            .join("_")
-            .replace(['/', ':', ','], "-")
-            .chars()
-            .take(40)
-            .collect::<String>(),
-    );
-    let mut full: Vec<&str> = args.to_vec();
-    let dir = out_dir.to_string_lossy().to_string();
-    full.extend(["--out", &dir, "--data-only"]);
-    let out = so3anim(&full);
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "{args:?} should exit 2; stderr: {stderr}"
-    );
-    assert!(
-        stderr.contains(expect_in_message),
-        "{args:?}: message {stderr:?} lacks {expect_in_message:?}"
-    );
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("internal error"),
-        "{stderr}"
-    );
-    assert!(
-        !out_dir.join("manifest.json").exists(),
-        "{args:?} left a manifest behind"
-    );
-    stderr
+    let name = args
+        .join("_")
+        .replace(['/', ':', ','], "-")
+        .chars()
+        .take(40)
+        .collect::<String>();
+    refused_data_only(&name, args, expect_in_message)
 }
 
 #[test]
 fn malformed_rotations_are_refused_with_the_reason() {
-    refused(
-        &["interp", "--from", "euler:10,20", "--to", "euler:0,0,0"],
-        "expects 3 comma-separated numbers",
-    );
-    refused(
-        &["interp", "--from", "quat:0,0,0,0", "--to", "euler:0,0,0"],
-        "quat",
-    );
-    refused(
-        &["interp", "--from", "euler:0,0,0", "--to", "spin:1,2,3"],
-        "unknown rotation kind",
-    );
-    refused(
-        &["interp", "--from", "euler:0,nan,0", "--to", "euler:0,0,0"],
-        "not a finite number",
-    );
-    refused(
-        &["interp", "--from", "axis-angle:0,0,0,90", "--to", "euler:0,0,0"],
-        "axis is zero",
-    );
+    for (from, to, expect) in [
+        ("euler:10,20", "euler:0,0,0", "expects 3 comma-separated numbers"),
+        ("quat:0,0,0,0", "euler:0,0,0", "quat"),
+        ("euler:0,0,0", "spin:1,2,3", "unknown rotation kind"),
+        ("euler:0,nan,0", "euler:0,0,0", "not a finite number"),
+        ("axis-angle:0,0,0,90", "euler:0,0,0", "axis is zero"),
+    ] {
+        refused(&["interp", "--from", from, "--to", to], expect);
+    }
 }
 
 #[test]
@@ -103,7 +55,7 @@ fn a_non_rotation_matrix_says_how_far_from_orthogonal_and_project_accepts_it() {
     );
     let dir = scratch("project-ok");
     let d = dir.to_string_lossy().to_string();
-    let out = so3anim(&[
+    run_ok(&[
         "interp",
         "--from",
         "matrix:1,0,0,0,2,0,0,0,1",
@@ -117,12 +69,6 @@ fn a_non_rotation_matrix_says_how_far_from_orthogonal_and_project_accepts_it() {
         "--out",
         &d,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     assert!(dir.join("manifest.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -157,9 +103,7 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
         "--out",
         &t,
     ]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("--out"), "{stderr}");
+    assert_refused(&out, &"--out under a file", "--out");
     let _ = std::fs::remove_file(&file);
 }
 
@@ -182,9 +126,7 @@ fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() 
         "--out",
         &d,
     ]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("no-such-gpu-anywhere"), "{stderr}");
+    let stderr = assert_refused(&out, &"--adapter no-such-gpu-anywhere", "no-such-gpu-anywhere");
     assert!(
         stderr.contains("adapters seen"),
         "the message should list the adapters to choose from: {stderr}"

@@ -8,14 +8,9 @@ use so3anim::output::golden::{
     GoldenMode, GoldenOutcome, adapter_record_path, check_golden_in, recorded_adapter,
 };
 use so3anim::output::png::{read_rgba, write_png_atomic};
-use std::path::PathBuf;
 
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-compare-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+mod cli_support;
+use cli_support::fresh_dir;
 
 /// A smooth 320x180 test picture: gradients and a disc.
 fn picture() -> RgbaImage {
@@ -135,7 +130,7 @@ fn diff_image_is_expected_heatmap_actual_side_by_side() {
 
 #[test]
 fn compare_files_reads_writes_the_diff_and_flags_bad_input() {
-    let dir = scratch("files");
+    let dir = fresh_dir("files");
     let (e, a, d) = (dir.join("e.png"), dir.join("a.png"), dir.join("d.png"));
     write_png_atomic(&e, &picture()).unwrap();
     write_png_atomic(&a, &with_changed_pixels(&picture(), 300, 90)).unwrap();
@@ -157,7 +152,7 @@ fn compare_files_reads_writes_the_diff_and_flags_bad_input() {
 
 #[test]
 fn golden_harness_missing_update_match_and_fail() {
-    let dir = scratch("golden");
+    let dir = fresh_dir("golden");
     let (golden, out) = (dir.join("golden"), dir.join("out"));
     let tol = Tolerance::default();
     let img = picture();

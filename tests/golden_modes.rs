@@ -7,6 +7,7 @@
 //! its reference with `UPDATE_GOLDEN=1 cargo test --test golden_modes NAME`, look at it, and commit
 //! tests/golden/NAME_WxH.png with its .adapter.txt.
 
+mod cli_support;
 mod golden_support;
 
 use golden_support::{Policy, cross_adapter, render, renderer};
@@ -296,9 +297,7 @@ fn the_binary_renders_the_interp_reference_and_compare_accepts_it() {
     };
     let dir = std::env::temp_dir().join(format!("so3anim-golden-cli-{}", std::process::id()));
     let run = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_so3anim"))
-            .args(args)
-            .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        cli_support::command(args)
             .env("SO3ANIM_ADAPTER", r.adapter().name.clone())
             .output()
             .expect("the binary runs")

@@ -2,22 +2,8 @@
 //! panic, nothing written), `--data-only` writes the manifest DESIGN.md describes, `--chain`
 //! reads a TOML chain, and `--frames` / `--substeps` set the frame count as documented.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn so3anim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_so3anim"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-ik-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+mod cli_support;
+use cli_support::{manifest, refused_data_only, run_ok, scratch};
 
 /// Runs `ik ARGS --data-only --out DIR` and returns its manifest (the run must succeed).
 fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
@@ -26,37 +12,21 @@ fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
     let mut full = vec!["ik"];
     full.extend(args);
     full.extend(["--data-only", "--quiet", "--out", &d]);
-    let out = so3anim(&full);
-    assert!(
-        out.status.success(),
-        "{full:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&full);
     assert!(
         !dir.join("frame_0000.png").exists(),
         "--data-only rendered frames"
     );
-    let m = serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let _ = std::fs::remove_dir_all(&dir);
     m
 }
 
 /// Runs `ik ARGS` that must be refused: exit 2, `expect` in the message, no manifest.
 fn refused(name: &str, args: &[&str], expect: &str) {
-    let dir = scratch(name);
-    let d = dir.to_string_lossy().to_string();
     let mut full = vec!["ik"];
     full.extend(args);
-    full.extend(["--data-only", "--out", &d]);
-    let out = so3anim(&full);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{full:?} should exit 2: {stderr}");
-    assert!(stderr.contains(expect), "{full:?}: {stderr:?} lacks {expect:?}");
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("internal error"),
-        "{stderr}"
-    );
-    assert!(!Path::new(&dir).join("manifest.json").exists());
+    refused_data_only(name, &full, expect);
 }
 
 #[test]
@@ -235,10 +205,8 @@ fn a_chain_file_and_a_target_path_drive_the_animation() {
 fn the_default_gallery_includes_the_five_solver_descent() {
     let dir = scratch("gallery");
     let d = dir.to_string_lossy().to_string();
-    let out = so3anim(&["--data-only", "--quiet", "--out", &d]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("ik").join("manifest.json")).unwrap()).unwrap();
+    run_ok(&["--data-only", "--quiet", "--out", &d]);
+    let m = manifest(&dir.join("ik"));
     assert_eq!(m["mode"], "ik");
     assert_eq!(m["substeps"], 3);
     let solvers = m["solvers"].as_object().unwrap();

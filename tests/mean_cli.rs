@@ -2,37 +2,9 @@
 //! good input writes the manifest DESIGN.md describes, and metrics prints its distances.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn so3anim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_so3anim"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-meancli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn refused(name: &str, args: &[&str], expect: &str) {
-    let dir = scratch(name);
-    let d = dir.to_string_lossy().to_string();
-    let mut full = args.to_vec();
-    full.extend(["--out", &d, "--data-only"]);
-    let out = so3anim(&full);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-    assert!(stderr.contains(expect), "{args:?}: {stderr:?} lacks {expect:?}");
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("internal error"),
-        "{stderr}"
-    );
-    assert!(!dir.join("manifest.json").exists());
-}
+mod cli_support;
+use cli_support::{assert_refused, manifest, refused_data_only as refused, run_ok, scratch, so3anim};
 
 #[test]
 fn bad_mean_parameters_are_refused_with_the_reason() {
@@ -71,16 +43,12 @@ fn bad_mean_parameters_are_refused_with_the_reason() {
     );
 }
 
-fn manifest(dir: &std::path::Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap()
-}
-
 #[test]
 fn mean_data_only_writes_the_manifest_and_the_seed_reproduces_it() {
     let run = |name: &str, seed: &str| {
         let dir = scratch(name);
         let d = dir.to_string_lossy().to_string();
-        let out = so3anim(&[
+        run_ok(&[
             "mean",
             "--truth",
             "euler:30,-20,45",
@@ -99,12 +67,6 @@ fn mean_data_only_writes_the_manifest_and_the_seed_reproduces_it() {
             "--out",
             &d,
         ]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
         assert!(
             !dir.join("frame_0000.png").exists(),
             "--data-only renders nothing"
@@ -130,7 +92,7 @@ fn mean_data_only_writes_the_manifest_and_the_seed_reproduces_it() {
 fn metrics_prints_every_distance_with_its_unit_and_writes_them() {
     let dir = scratch("metrics");
     let d = dir.to_string_lossy().to_string();
-    let out = so3anim(&[
+    let out = run_ok(&[
         "metrics",
         "--from",
         "euler:0,0,0",
@@ -141,12 +103,6 @@ fn metrics_prints_every_distance_with_its_unit_and_writes_them() {
         "--out",
         &d,
     ]);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     let json = manifest(&dir);
     let theta = std::f64::consts::FRAC_PI_2;
@@ -205,10 +161,7 @@ fn images_too_small_for_the_layouts_are_refused_before_any_gpu_work() {
         let d = dir.to_string_lossy().to_string();
         let mut full = args.clone();
         full.extend(["--out", &d, "--quiet"]);
-        let out = so3anim(&full);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(expect), "{stderr}");
+        assert_refused(&so3anim(&full), &full, expect);
         assert!(!dir.join("manifest.json").exists());
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -255,13 +208,7 @@ fn mean_and_metrics_render_their_frames() {
         let sub = format!("{d}/{k}");
         let mut full = args.to_vec();
         full.extend(["--size", "640x360", "--quiet", "--out", &sub]);
-        let out = so3anim(&full);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{args:?}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        run_ok(&full);
         let frames = if args[0] == "metrics" {
             1
         } else {
