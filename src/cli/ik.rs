@@ -12,7 +12,7 @@
 //! count is 1 + m (K + 1) + [`HOLD_FRAMES`](crate::scene::ik::HOLD_FRAMES).
 
 use super::OutputOptions;
-use super::values::parse_rotation;
+use super::values::{parse_name_list, parse_numbers, parse_rotation};
 use crate::chain::file::read_chain_file;
 use crate::chain::{Chain, Configuration, SolverKind};
 use crate::scene::ik::{Goal, IkSetup, TargetCircle};
@@ -77,49 +77,20 @@ pub struct IkJob {
     pub output: OutputOptions,
 }
 
-/// Comma-separated finite numbers of `flag`; exactly `n` if given.
-fn parse_numbers(flag: &str, s: &str, n: Option<usize>, example: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if let Some(n) = n
-        && parts.len() != n
-    {
-        return Err(Error::input(format!(
-            "{flag} {s:?}: expects {n} comma-separated numbers, got {}; for example {flag} {example}",
-            parts.len()
-        )));
-    }
-    parts
-        .iter()
-        .map(|p| match p.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(Error::input(format!(
-                "{flag} {s:?}: {p:?} is not a finite number; for example {flag} {example}"
-            ))),
-        })
-        .collect()
-}
-
 /// Parses `--solver`: one name, a comma-separated list (no repeats), or `all`.
 pub fn parse_solvers(s: &str) -> Result<Vec<SolverKind>> {
     if s.trim().eq_ignore_ascii_case("all") {
         return Ok(SolverKind::ALL.to_vec());
     }
-    let mut solvers = Vec::new();
-    for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let kind: SolverKind = name
-            .parse()
-            .map_err(|e: Error| Error::input(format!("--solver: {e}, or all")))?;
-        if solvers.contains(&kind) {
-            return Err(Error::input(format!("--solver: {name} is listed twice")));
-        }
-        solvers.push(kind);
-    }
-    if solvers.is_empty() {
-        return Err(Error::input(
-            "--solver: give a solver, e.g. --solver newton or --solver all",
-        ));
-    }
-    Ok(solvers)
+    parse_name_list(
+        "--solver",
+        s,
+        |name| {
+            name.parse()
+                .map_err(|e: Error| Error::input(format!("--solver: {e}, or all")))
+        },
+        "--solver: give a solver, e.g. --solver newton or --solver all",
+    )
 }
 
 /// Parses `--target-path circle:CX,CY,CZ,R[,N]`.
@@ -130,7 +101,7 @@ pub fn parse_target_path(s: &str) -> Result<TargetCircle> {
             "--target-path {s:?}: the path kind must be circle, as in --target-path {example}"
         ))
     })?;
-    let v = parse_numbers("--target-path", body, None, example)?;
+    let v = parse_numbers("--target-path", body, None, &format!("--target-path {example}"))?;
     if !(v.len() == 4 || v.len() == 5) {
         return Err(Error::input(format!(
             "--target-path {s:?}: a circle takes CX,CY,CZ,R and optionally N (4 or 5 numbers), got {}; \
@@ -196,7 +167,7 @@ impl IkArgs {
             }
             (None, bones) => {
                 let lengths = match bones {
-                    Some(b) => parse_numbers("--bones", b, None, "1.0,0.8,0.6")?,
+                    Some(b) => parse_numbers("--bones", b, None, "--bones 1.0,0.8,0.6")?,
                     None => DEFAULT_BONES.to_vec(),
                 };
                 let chain = Chain::new(&lengths).map_err(|e| Error::input(format!("--bones: {e}")))?;
@@ -210,7 +181,7 @@ impl IkArgs {
         };
         let goal = match (&self.target, &self.target_path) {
             (Some(t), None) => {
-                let v = parse_numbers("--target", t, Some(3), "1.2,0.4,0.8")?;
+                let v = parse_numbers("--target", t, Some(3), "--target 1.2,0.4,0.8")?;
                 Goal::Point(Vector3::new(v[0], v[1], v[2]))
             }
             (None, Some(p)) => Goal::Circle(parse_target_path(p)?),

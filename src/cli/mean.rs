@@ -1,7 +1,7 @@
 //! The `mean` and `metrics` subcommands: their raw arguments and their validation into
 //! [`MeanJob`] and [`MetricsJob`].
 
-use super::values::parse_rotation;
+use super::values::{parse_name_list, parse_rotation};
 use super::{OutputOptions, flag_error};
 use crate::scene::mean::MeanParams;
 use crate::so3::average::MeanMethod;
@@ -68,28 +68,22 @@ pub struct MeanJob {
 /// rejecting unknown names and repeats.
 pub fn parse_mean_methods(s: &str) -> Result<Vec<MeanMethod>> {
     let known: Vec<&str> = MeanMethod::all().iter().map(|m| m.name()).collect();
-    let mut methods = Vec::new();
-    for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let method = MeanMethod::all()
-            .into_iter()
-            .find(|m| m.name().eq_ignore_ascii_case(name))
-            .ok_or_else(|| {
-                Error::input(format!(
-                    "--methods: unknown averaging method {name:?}; choose from {}",
-                    known.join(", ")
-                ))
-            })?;
-        if methods.contains(&method) {
-            return Err(Error::input(format!("--methods: {name} is listed twice")));
-        }
-        methods.push(method);
-    }
-    if methods.is_empty() {
-        return Err(Error::input(
-            "--methods: give at least one averaging method, e.g. matrix,karcher",
-        ));
-    }
-    Ok(methods)
+    parse_name_list(
+        "--methods",
+        s,
+        |name| {
+            MeanMethod::all()
+                .into_iter()
+                .find(|m| m.name().eq_ignore_ascii_case(name))
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "--methods: unknown averaging method {name:?}; choose from {}",
+                        known.join(", ")
+                    ))
+                })
+        },
+        "--methods: give at least one averaging method, e.g. matrix,karcher",
+    )
 }
 
 impl MeanArgs {

@@ -35,32 +35,52 @@ pub fn parse_size(s: &str) -> Result<(u32, u32)> {
     Ok((w, h))
 }
 
-/// Parses a comma-separated list of interpolation method names, rejecting repeats.
-pub fn parse_methods(s: &str) -> Result<Vec<Method>> {
-    let mut methods: Vec<Method> = Vec::new();
+/// Parses a comma-separated list of names into values by `parse_one` (which gives its own
+/// error for an unknown name), in the order given; a name listed twice is refused with
+/// "`flag`: NAME is listed twice", and an empty list with `empty_message`.
+pub fn parse_name_list<T: PartialEq>(
+    flag: &str,
+    s: &str,
+    parse_one: impl Fn(&str) -> Result<T>,
+    empty_message: &str,
+) -> Result<Vec<T>> {
+    let mut values: Vec<T> = Vec::new();
     for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let m: Method = name
-            .parse()
-            .map_err(|e: Error| Error::input(format!("--methods: {e}")))?;
-        if methods.contains(&m) {
-            return Err(Error::input(format!("--methods: {name} is listed twice")));
+        let value = parse_one(name)?;
+        if values.contains(&value) {
+            return Err(Error::input(format!("{flag}: {name} is listed twice")));
         }
-        methods.push(m);
+        values.push(value);
     }
-    if methods.is_empty() {
-        return Err(Error::input(
-            "--methods: give at least one method, e.g. slerp,euler",
-        ));
+    if values.is_empty() {
+        return Err(Error::input(empty_message.to_string()));
     }
-    Ok(methods)
+    Ok(values)
 }
 
-/// The comma-separated numbers after a ROT prefix, exactly `n` of them, all finite.
-fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = body.split(',').map(str::trim).collect();
-    if parts.len() != n {
+/// Parses a comma-separated list of interpolation method names, rejecting repeats.
+pub fn parse_methods(s: &str) -> Result<Vec<Method>> {
+    parse_name_list(
+        "--methods",
+        s,
+        |name| {
+            name.parse()
+                .map_err(|e: Error| Error::input(format!("--methods: {e}")))
+        },
+        "--methods: give at least one method, e.g. slerp,euler",
+    )
+}
+
+/// The comma-separated finite numbers of `what` (a flag such as `--target`, or a ROT kind such
+/// as `euler`) given as `s`; exactly `n` of them if `n` is given. The errors quote `what`, `s`
+/// and `example` (a whole valid value, e.g. `--target 1.2,0.4,0.8`).
+pub fn parse_numbers(what: &str, s: &str, n: Option<usize>, example: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if let Some(n) = n
+        && parts.len() != n
+    {
         return Err(Error::input(format!(
-            "{kind}: expects {n} comma-separated numbers, got {} ({kind}:{body}); for example {example}",
+            "{what} {s:?}: expects {n} comma-separated numbers, got {}; for example {example}",
             parts.len()
         )));
     }
@@ -69,10 +89,15 @@ fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> 
         .map(|p| match p.parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
             _ => Err(Error::input(format!(
-                "{kind}: {p:?} is not a finite number; for example {example}"
+                "{what} {s:?}: {p:?} is not a finite number; for example {example}"
             ))),
         })
         .collect()
+}
+
+/// The comma-separated numbers after a ROT prefix, exactly `n` of them, all finite.
+fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> {
+    parse_numbers(kind, body, Some(n), example)
 }
 
 /// Parses a ROT argument (see the crate docs for the forms). A `matrix:` must be a rotation
