@@ -442,14 +442,7 @@ fn chain_panel(
         let title_h = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
         let line_h = (19.0 * s.scale).max(MIN_TEXT_PX * 1.25);
         let info_h = 2.0 * line_h + 6.0 * s.scale;
-        list.overlay.rects.push((
-            Rect::new(rect.x, rect.y, rect.w, title_h),
-            style::PANEL_BACKGROUND,
-        ));
-        list.overlay.rects.push((
-            Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
-            style::PANEL_BACKGROUND,
-        ));
+        let viewport = style::panel_strips(list, rect, title_h, info_h);
         list.overlay
             .rects
             .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
@@ -496,7 +489,7 @@ fn chain_panel(
                 c,
             );
         }
-        Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h)
+        viewport
     } else {
         rect
     };

@@ -219,14 +219,7 @@ fn method_panel(
     );
     let info_h = info_rows as f32 * line_h + 8.0 * s.scale;
     // The overlay is drawn over the 3D scenes, so it fills only the strips around the viewport.
-    list.overlay.rects.push((
-        Rect::new(rect.x, rect.y, rect.w, title_h),
-        style::PANEL_BACKGROUND,
-    ));
-    list.overlay.rects.push((
-        Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
-        style::PANEL_BACKGROUND,
-    ));
+    let viewport = style::panel_strips(list, rect, title_h, info_h);
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
@@ -240,7 +233,6 @@ fn method_panel(
         color,
     );
 
-    let viewport = Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h);
     let camera = sphere_camera(viewport.w / viewport.h);
     let mut scene3d = Scene3d::new(viewport, camera);
     scene3d.background = Some(style::PANEL_BACKGROUND);

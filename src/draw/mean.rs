@@ -262,14 +262,7 @@ fn format_step(v: f64) -> String {
 fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: Rect, s: &Sizes, t: &Text) {
     let title_h = t.heading + 14.0 * s.scale;
     let info_h = 2.0 * t.small + 14.0 * s.scale;
-    list.overlay.rects.push((
-        Rect::new(rect.x, rect.y, rect.w, title_h),
-        style::PANEL_BACKGROUND,
-    ));
-    list.overlay.rects.push((
-        Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
-        style::PANEL_BACKGROUND,
-    ));
+    let viewport = style::panel_strips(list, rect, title_h, info_h);
     let (caption, active) = stage_caption(scene, frame);
     let caption_color = active.map_or(style::INK, method_color);
     list.overlay.text(
@@ -280,7 +273,6 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
         Weight::Bold,
         caption_color,
     );
-    let viewport = Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h);
     let camera = camera_for(&scene.params.truth, viewport.w / viewport.h);
     let mut scene3d = Scene3d::new(viewport, camera);
     scene3d.background = Some(style::PANEL_BACKGROUND);

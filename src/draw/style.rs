@@ -1,7 +1,7 @@
 //! The house style shared by every layout: background, ink, method colours, sizes scaled to
 //! the image height (designed at 1280x720).
 
-use super::Color;
+use super::{Color, DrawList, Rect};
 
 /// Image background: a warm off-white that prints well and reads on projectors.
 pub const BACKGROUND: Color = [0.972, 0.968, 0.955, 1.0];
@@ -72,4 +72,19 @@ pub fn lighten(c: Color, t: f32) -> Color {
         c[2] + (1.0 - c[2]) * t,
         c[3],
     ]
+}
+
+/// The strips of a 3D panel `rect` that carry its text: fills the title strip (the top
+/// `title_h` pixels) and the info strip (the bottom `info_h` pixels) with [`PANEL_BACKGROUND`] on
+/// the overlay (drawn over the 3D scenes), and returns the viewport between them,
+/// `(x, y + title_h, w, h - title_h - info_h)`, for the panel's 3D scene.
+pub fn panel_strips(list: &mut DrawList, rect: Rect, title_h: f32, info_h: f32) -> Rect {
+    list.overlay
+        .rects
+        .push((Rect::new(rect.x, rect.y, rect.w, title_h), PANEL_BACKGROUND));
+    list.overlay.rects.push((
+        Rect::new(rect.x, rect.y + rect.h - info_h, rect.w, info_h),
+        PANEL_BACKGROUND,
+    ));
+    Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h)
 }
