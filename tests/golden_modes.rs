@@ -22,7 +22,6 @@ use so3anim::scene::ik::{Goal, IkScene, IkSetup};
 use so3anim::scene::interp::InterpScene;
 use so3anim::scene::mean::{MeanParams, MeanScene};
 use so3anim::scene::metrics::MetricsScene;
-use so3anim::so3::average::MeanMethod;
 use so3anim::so3::euler::from_euler_xyz_degrees;
 use so3anim::so3::interp::Method;
 use so3anim::so3::metrics::BallPlane;
@@ -114,22 +113,12 @@ fn ik_all_frame(width: u32, height: u32) -> Result<DrawList> {
 /// The gallery's averaging example (40 samples, 12 deg noise, 6 outliers, seed 7), frame 45 of 90:
 /// the median's first iterations, every mean's error bar, the zoom and the step-norm plot.
 fn mean_frame(width: u32, height: u32) -> Result<DrawList> {
-    let params = MeanParams {
-        truth: from_euler_xyz_degrees(30.0, -20.0, 45.0),
-        samples: 40,
-        noise_deg: 12.0,
-        outliers: 6,
-        seed: 7,
-        methods: vec![
-            MeanMethod::Euler,
-            MeanMethod::AxisAngle,
-            MeanMethod::Matrix,
-            MeanMethod::Quaternion,
-            MeanMethod::Karcher,
-            MeanMethod::Median,
-        ],
-    };
-    so3anim::draw::mean::draw_frame(&MeanScene::new(params, 90)?, 45, width, height)
+    so3anim::draw::mean::draw_frame(
+        &MeanScene::new(MeanParams::gallery_example(), 90)?,
+        45,
+        width,
+        height,
+    )
 }
 
 /// The metrics image of the gallery's pair (150 deg about +x and about -x): the five heat maps and

@@ -6,7 +6,6 @@ use crate::cli::OutputOptions;
 use crate::cli::mean::{MeanJob, MetricsJob};
 use crate::scene::mean::{MeanParams, MeanScene, NoiseSweep};
 use crate::scene::metrics::MetricsScene;
-use crate::so3::average::MeanMethod;
 use crate::so3::metrics::BallPlane;
 use crate::{Result, draw};
 
@@ -64,21 +63,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
     let axis_angle = |x: f64, y: f64, z: f64, deg: f64| {
         crate::so3::exp(&(nalgebra::Vector3::new(x, y, z).normalize() * deg.to_radians()))
     };
-    let params = MeanParams {
-        truth: crate::so3::euler::from_euler_xyz_degrees(30.0, -20.0, 45.0),
-        samples: 40,
-        noise_deg: 12.0,
-        outliers: 6,
-        seed: 7,
-        methods: vec![
-            MeanMethod::Euler,
-            MeanMethod::AxisAngle,
-            MeanMethod::Matrix,
-            MeanMethod::Quaternion,
-            MeanMethod::Karcher,
-            MeanMethod::Median,
-        ],
-    };
+    let params = MeanParams::gallery_example();
     mean(
         session,
         &MeanJob {

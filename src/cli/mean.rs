@@ -13,7 +13,7 @@ use nalgebra::Rotation3;
 /// The most samples `mean` accepts (every one is drawn as a frame).
 pub const MAX_SAMPLES: usize = 5000;
 
-/// The methods `mean` shows when `--methods` is not given.
+/// The methods `mean` shows when `--methods` is not given: [`DEFAULT_METHODS`](crate::scene::mean::DEFAULT_METHODS) by name.
 pub const DEFAULT_MEAN_METHODS: &str = "euler,axis-angle,matrix,quaternion,karcher,median";
 
 /// Arguments of `so3anim mean`.
@@ -184,5 +184,18 @@ impl MetricsArgs {
             plane,
             output,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_methods_flag_names_the_scenes_default_methods() {
+        assert_eq!(
+            parse_mean_methods(DEFAULT_MEAN_METHODS).unwrap(),
+            crate::scene::mean::DEFAULT_METHODS
+        );
     }
 }

@@ -43,6 +43,18 @@ pub fn is_iterative(method: MeanMethod) -> bool {
     matches!(method, MeanMethod::Karcher | MeanMethod::Median)
 }
 
+/// The means shown unless others are chosen (`mean`'s default `--methods`, the gallery): every
+/// one of [`MeanMethod::all`] but Markley's, which is the matrix mean again (both minimise the
+/// sum of squared chordal distances, sum ||R - R_i||_F^2 = 8 sum (1 - (q . q_i)^2)).
+pub const DEFAULT_METHODS: [MeanMethod; 6] = [
+    MeanMethod::Euler,
+    MeanMethod::AxisAngle,
+    MeanMethod::Matrix,
+    MeanMethod::Quaternion,
+    MeanMethod::Karcher,
+    MeanMethod::Median,
+];
+
 /// What the averaging animation needs to know; validated by the CLI.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeanParams {
@@ -58,6 +70,22 @@ pub struct MeanParams {
     pub seed: u64,
     /// The means to compute and draw, in drawing order, no repeats.
     pub methods: Vec<MeanMethod>,
+}
+
+impl MeanParams {
+    /// The gallery's averaging example (also the golden image's): 40 estimates of the truth
+    /// euler:30,-20,45 (degrees, XYZ) with 12 degrees of noise per axis, 6 of them outliers,
+    /// seed 7, the [`DEFAULT_METHODS`].
+    pub fn gallery_example() -> MeanParams {
+        MeanParams {
+            truth: crate::so3::euler::from_euler_xyz_degrees(30.0, -20.0, 45.0),
+            samples: 40,
+            noise_deg: 12.0,
+            outliers: 6,
+            seed: 7,
+            methods: DEFAULT_METHODS.to_vec(),
+        }
+    }
 }
 
 /// One method's mean and its geodesic error to the truth.
