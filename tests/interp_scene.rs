@@ -1,7 +1,10 @@
 //! The interpolation comparison without a GPU: its frame states, the manifest's numbers (which
 //! must be the mathematics library's) and the DrawList of a known frame.
 
-use nalgebra::{Point3, Rotation3};
+mod scene_support;
+use scene_support::rotation_from_rows;
+
+use nalgebra::Point3;
 use so3anim::draw::{AXIS_COLORS, Shape};
 use so3anim::scene::interp::{DENSE_SAMPLES, InterpScene};
 use so3anim::so3::euler::from_euler_xyz_degrees;
@@ -22,16 +25,6 @@ fn scene(frames: usize) -> InterpScene {
         &METHODS,
         frames,
     )
-}
-
-fn rotation_from_rows(rows: &serde_json::Value) -> Rotation3<f64> {
-    let v: Vec<f64> = rows
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
-        .collect();
-    Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_row_slice(&v))
 }
 
 #[test]

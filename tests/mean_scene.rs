@@ -2,28 +2,20 @@
 //! and satisfy their optimality conditions, the samples are reproducible from the seed, the
 //! timeline walks through every iterate, and the DrawList shows what it should.
 
-mod mean_support;
-use mean_support::{assert_labels_inside, label_box};
+mod scene_support;
+use scene_support::{assert_labels_inside, rotation_from_rows};
+use so3anim::draw::text::label_box;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use so3anim::draw::Shape;
 use so3anim::draw::mean::{OUTLIER_COLOR, SAMPLE_ALPHA, TRUTH_LABEL, draw_frame, method_label};
 use so3anim::scene::mean::{
-    MeanParams, MeanScene, NoiseSweep, Stage, Timeline, iterate_at, iterative_options,
+    DEFAULT_METHODS, MeanParams, MeanScene, NoiseSweep, Stage, Timeline, iterate_at, iterative_options,
 };
 use so3anim::so3::average::MeanMethod;
 use so3anim::so3::euler::from_euler_xyz_degrees;
 use so3anim::so3::log;
 use so3anim::so3::metrics::geodesic;
-
-const METHODS: [MeanMethod; 6] = [
-    MeanMethod::Euler,
-    MeanMethod::AxisAngle,
-    MeanMethod::Matrix,
-    MeanMethod::Quaternion,
-    MeanMethod::Karcher,
-    MeanMethod::Median,
-];
 
 fn params(samples: usize, noise_deg: f64, outliers: usize, seed: u64) -> MeanParams {
     MeanParams {
@@ -32,18 +24,8 @@ fn params(samples: usize, noise_deg: f64, outliers: usize, seed: u64) -> MeanPar
         noise_deg,
         outliers,
         seed,
-        methods: METHODS.to_vec(),
+        methods: DEFAULT_METHODS.to_vec(),
     }
-}
-
-fn rotation_from_rows(rows: &serde_json::Value) -> Rotation3<f64> {
-    let v: Vec<f64> = rows
-        .as_array()
-        .unwrap()
-        .iter()
-        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
-        .collect();
-    Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(&v))
 }
 
 #[test]
@@ -58,7 +40,7 @@ fn manifest_means_are_the_averaging_librarys_from_the_manifests_own_samples() {
         .collect();
     assert_eq!(samples.len(), 30);
     assert_eq!(json["outliers"].as_array().unwrap().len(), 4);
-    for method in METHODS {
+    for method in DEFAULT_METHODS {
         let expected = method.mean(&samples, None, &iterative_options(method)).unwrap();
         let got = rotation_from_rows(&json["means"][method.name()]);
         assert!(
@@ -211,7 +193,7 @@ fn the_drawlist_has_one_faint_triad_per_sample_every_mean_and_labels_inside() {
         assert_eq!(cones(&|m| m.color == OUTLIER_COLOR), 3 * k, "outlier arrow heads");
         let texts: Vec<&str> = last.overlay.labels.iter().map(|l| l.text.as_str()).collect();
         assert!(texts.contains(&TRUTH_LABEL));
-        for method in METHODS {
+        for method in DEFAULT_METHODS {
             // Its label near the frame, its row in the bar chart and, on a wide image, its
             // label in the zoom on the x tips.
             let count = texts.iter().filter(|t| **t == method_label(method)).count();
@@ -225,11 +207,11 @@ fn the_drawlist_has_one_faint_triad_per_sample_every_mean_and_labels_inside() {
             .overlay
             .labels
             .iter()
-            .filter(|l| l.text == TRUTH_LABEL || METHODS.iter().any(|m| method_label(*m) == l.text))
+            .filter(|l| l.text == TRUTH_LABEL || DEFAULT_METHODS.iter().any(|m| method_label(*m) == l.text))
             .map(label_box)
             .filter(|b| b[0] >= viewport.x && b[2] <= viewport.x + viewport.w)
             .collect();
-        assert_eq!(boxes.len(), METHODS.len() + 1);
+        assert_eq!(boxes.len(), DEFAULT_METHODS.len() + 1);
         for (i, a) in boxes.iter().enumerate() {
             for b in &boxes[i + 1..] {
                 let overlap = a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
@@ -280,7 +262,7 @@ fn the_noise_sweep_is_exact_without_noise_and_grows_with_it() {
     let sweep = NoiseSweep::new(params(20, 0.0, 0, 3), 30.0).unwrap();
     assert_eq!(sweep.levels_deg[0], 0.0);
     assert_eq!(sweep.max_noise_deg(), 30.0);
-    for (method, errors) in METHODS.iter().zip(&sweep.errors_deg) {
+    for (method, errors) in DEFAULT_METHODS.iter().zip(&sweep.errors_deg) {
         let first = errors[0].unwrap();
         let last = errors[errors.len() - 1].unwrap();
         assert!(first < 1e-6, "{}: {first}", method.name());
@@ -290,7 +272,7 @@ fn the_noise_sweep_is_exact_without_noise_and_grows_with_it() {
     // With outliers but no noise the median still finds the truth; the naive means do not.
     let robust = NoiseSweep::new(params(20, 0.0, 4, 3), 10.0).unwrap();
     let at_zero =
-        |m: MeanMethod| robust.errors_deg[METHODS.iter().position(|x| *x == m).unwrap()][0].unwrap();
+        |m: MeanMethod| robust.errors_deg[DEFAULT_METHODS.iter().position(|x| *x == m).unwrap()][0].unwrap();
     assert!(at_zero(MeanMethod::Median) < 1e-6);
     assert!(at_zero(MeanMethod::Matrix) > 0.5);
     let json = serde_json::to_value(robust.manifest((320, 180), 4)).unwrap();

@@ -53,23 +53,37 @@ pub fn fit_size(text: &str, size_px: f32, weight: Weight, max_width: f32) -> f32
     }
 }
 
+/// Where an anchor sits on a text box, as fractions `[fx, fy]` of its width and height from the
+/// top-left corner: 0 left/top, 0.5 centre, 1 right/bottom.
+pub fn anchor_fraction(anchor: Anchor) -> [f32; 2] {
+    match anchor {
+        Anchor::TopLeft => [0.0, 0.0],
+        Anchor::TopCenter => [0.5, 0.0],
+        Anchor::TopRight => [1.0, 0.0],
+        Anchor::CenterLeft => [0.0, 0.5],
+        Anchor::Center => [0.5, 0.5],
+        Anchor::CenterRight => [1.0, 0.5],
+        Anchor::BottomLeft => [0.0, 1.0],
+        Anchor::BottomCenter => [0.5, 1.0],
+        Anchor::BottomRight => [1.0, 1.0],
+    }
+}
+
+/// The pixel box `[x0, y0, x1, y1]` a label covers: its [`measure`]d size `[w, h]` placed so that
+/// its anchor is at `pos`, `x0 = pos.x - fx w`, `y0 = pos.y - fy h` ([`anchor_fraction`]).
+pub fn label_box(label: &Label) -> [f32; 4] {
+    let [w, h] = measure(&label.text, label.size_px, label.weight);
+    let [fx, fy] = anchor_fraction(label.anchor);
+    let (x, y) = (label.pos[0] - fx * w, label.pos[1] - fy * h);
+    [x, y, x + w, y + h]
+}
+
 /// The glyphs of a label at their pen positions in image pixels, honouring its anchor.
 pub fn layout(label: &Label) -> Vec<PlacedGlyph> {
     let f = font(label.weight).as_scaled(label.size_px);
-    let [w, h] = measure(&label.text, label.size_px, label.weight);
-    let (fx, fy) = match label.anchor {
-        Anchor::TopLeft => (0.0, 0.0),
-        Anchor::TopCenter => (0.5, 0.0),
-        Anchor::TopRight => (1.0, 0.0),
-        Anchor::CenterLeft => (0.0, 0.5),
-        Anchor::Center => (0.5, 0.5),
-        Anchor::CenterRight => (1.0, 0.5),
-        Anchor::BottomLeft => (0.0, 1.0),
-        Anchor::BottomCenter => (0.5, 1.0),
-        Anchor::BottomRight => (1.0, 1.0),
-    };
-    let mut x = label.pos[0] - fx * w;
-    let baseline = label.pos[1] - fy * h + f.ascent();
+    let [x0, y0, ..] = label_box(label);
+    let mut x = x0;
+    let baseline = y0 + f.ascent();
     let mut out = Vec::with_capacity(label.text.len());
     let mut prev: Option<GlyphId> = None;
     for ch in label.text.chars() {

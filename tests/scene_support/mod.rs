@@ -1,0 +1,34 @@
+//! Helpers shared by the scene tests (interp, mean, metrics): reading the manifest's rotations
+//! and checking where a DrawList's labels are.
+
+#![allow(dead_code)] // each test file uses a part of this module
+
+use nalgebra::{Matrix3, Rotation3};
+use so3anim::draw::DrawList;
+use so3anim::draw::text::label_box;
+
+/// A rotation as the manifest writes it: a 3x3 matrix as three rows of three numbers.
+pub fn rotation_from_rows(rows: &serde_json::Value) -> Rotation3<f64> {
+    let v: Vec<f64> = rows
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+        .collect();
+    Rotation3::from_matrix_unchecked(Matrix3::from_row_slice(&v))
+}
+
+/// Fails when any label's box leaves the image.
+pub fn assert_labels_inside(list: &DrawList) {
+    for l in &list.overlay.labels {
+        let [x0, y0, x1, y1] = label_box(l);
+        assert!(
+            x0 >= -0.5 && y0 >= -0.5 && x1 <= list.width as f32 + 0.5 && y1 <= list.height as f32 + 0.5,
+            "label {:?} at {:?} leaves the {}x{} image",
+            l.text,
+            [x0, y0, x1, y1],
+            list.width,
+            list.height
+        );
+    }
+}
