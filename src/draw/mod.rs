@@ -64,6 +64,21 @@ pub struct Camera {
     pub fov_y_deg: f32,
 }
 
+/// The right-handed perspective projection with clip depth in [0, 1] (wgpu's convention): with
+/// f = 1 / tan(fov_y / 2), view-space (x, y, z) maps to clip (f x / aspect, f y,
+/// (far z + near far) / (near - far), -z), so z = -near lands at depth 0 and z = -far at 1.
+pub fn perspective(fov_y_deg: f32, aspect: f32, near: f32, far: f32) -> Matrix4<f32> {
+    let f = 1.0 / (fov_y_deg.to_radians() / 2.0).tan();
+    #[rustfmt::skip]
+    let proj = Matrix4::new(
+        f / aspect, 0.0, 0.0, 0.0,
+        0.0, f, 0.0, 0.0,
+        0.0, 0.0, far / (near - far), near * far / (near - far),
+        0.0, 0.0, -1.0, 0.0,
+    );
+    proj
+}
+
 impl Camera {
     /// A camera on a sphere of radius `distance` around `target` (z up): `azimuth_deg` is measured
     /// in the x-y plane from +x towards +y, `elevation_deg` above that plane.
@@ -91,15 +106,7 @@ impl Camera {
         let distance = (self.eye - self.target).norm().max(1e-6);
         let view = Matrix4::look_at_rh(&self.eye, &self.target, &self.up);
         let (near, far) = (distance / 20.0, distance * 20.0);
-        let f = 1.0 / (self.fov_y_deg.to_radians() / 2.0).tan();
-        #[rustfmt::skip]
-        let proj = Matrix4::new(
-            f / aspect, 0.0, 0.0, 0.0,
-            0.0, f, 0.0, 0.0,
-            0.0, 0.0, far / (near - far), near * far / (near - far),
-            0.0, 0.0, -1.0, 0.0,
-        );
-        proj * view
+        perspective(self.fov_y_deg, aspect, near, far) * view
     }
 
     /// Where the world point `p` lands in `viewport`, in image pixels (top-left origin);

@@ -12,7 +12,7 @@ use super::overlay::{push_glyph, push_polyline, push_quad};
 use super::text_atlas::GlyphAtlas;
 use super::tubes::{RIBBON_BELOW_PX, TubePointGpu, push_tube, sweep, sweep_ribbon};
 use crate::Error;
-use crate::draw::{Camera, DrawList, MeshInstance, Rect, Scene3d, Tube, text};
+use crate::draw::{Camera, DrawList, MeshInstance, Rect, Scene3d, Tube, perspective, text};
 use nalgebra::{Matrix4, Point3, Vector3};
 
 /// Depth below which the overlay lives.
@@ -149,15 +149,9 @@ pub fn scene_uniform(camera: &Camera, aspect: f32, bounds: Option<(Point3<f32>, 
         }
         None => (0.01, 100.0),
     };
-    let f = 1.0 / (0.5 * camera.fov_y_deg.to_radians()).tan();
-    #[rustfmt::skip]
-    let proj = Matrix4::new(
-        f / aspect, 0.0, 0.0, 0.0,
-        0.0, f, 0.0, 0.0,
-        0.0, 0.0, far / (near - far), near * far / (near - far),
-        0.0, 0.0, -1.0, 0.0,
-    );
-    let vp = proj * view;
+    // The projection of Camera::view_projection; the near and far planes are fitted to the scene
+    // instead (tighter depth), which leaves x, y and w, so the picture, the same.
+    let vp = perspective(camera.fov_y_deg, aspect, near, far) * view;
     let right = forward.cross(&up).normalize();
     let cam_up = right.cross(&forward);
     // Key light from above-left of the camera, a little in front of the objects.
