@@ -250,49 +250,29 @@ impl ser::Serializer for FiniteCheck {
     }
 }
 
-impl ser::SerializeSeq for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
+/// The sequence-like compounds (sequences, tuples, tuple structs and variants): each element is
+/// checked under its index by [`Compound::element`].
+macro_rules! element_compound {
+    ($($trait:ident :: $method:ident),*) => {$(
+        impl ser::$trait for Compound {
+            type Ok = ();
+            type Error = CheckError;
+            fn $method<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
+                self.element(value)
+            }
+            fn end(self) -> Result<(), CheckError> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeTuple for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleStruct for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleVariant for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
+element_compound!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
 
 impl ser::SerializeMap for Compound {
     type Ok = ();
@@ -310,35 +290,28 @@ impl ser::SerializeMap for Compound {
     }
 }
 
-impl ser::SerializeStruct for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), CheckError> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
+/// The struct-like compounds (structs and struct variants): each field is checked under its name
+/// by [`Compound::field`].
+macro_rules! field_compound {
+    ($($trait:ident),*) => {$(
+        impl ser::$trait for Compound {
+            type Ok = ();
+            type Error = CheckError;
+            fn serialize_field<T: ?Sized + Serialize>(
+                &mut self,
+                key: &'static str,
+                value: &T,
+            ) -> Result<(), CheckError> {
+                self.field(key, value)
+            }
+            fn end(self) -> Result<(), CheckError> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeStructVariant for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), CheckError> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
+field_compound!(SerializeStruct, SerializeStructVariant);
 
 /// Turns a map key into its text for the path; keys that are not strings or numbers are shown as
 /// `?` (serde_json itself rejects them when writing).
@@ -529,6 +502,32 @@ mod tests {
         })
         .unwrap_err();
         assert!(inf.to_string().contains("$.speed = inf"), "{inf}");
+    }
+
+    /// Every compound kind of serde's data model names the non-finite number's place.
+    #[test]
+    fn tuple_structs_and_enum_variants_name_the_non_finite_number() {
+        #[derive(Serialize)]
+        struct Pair(f64, f64);
+        #[derive(Serialize)]
+        enum Shape {
+            Tuple(f64, f64),
+            Named { r: f64 },
+        }
+        let cases: [(Result<()>, &str); 4] = [
+            (check_finite(&Pair(1.0, f64::NAN)), "$[1] = NaN"),
+            (check_finite(&(0.5, [1.0, f64::INFINITY])), "$[1][1] = inf"),
+            (check_finite(&Shape::Tuple(0.0, f64::NAN)), "$.Tuple[1] = NaN"),
+            (
+                check_finite(&Shape::Named { r: f64::NEG_INFINITY }),
+                "$.Named.r = -inf",
+            ),
+        ];
+        for (result, expected) in cases {
+            let err = result.unwrap_err().to_string();
+            assert!(err.contains(expected), "{err} lacks {expected}");
+        }
+        assert!(check_finite(&(Pair(1.0, 2.0), Shape::Named { r: 3.0 }, Shape::Tuple(4.0, 5.0))).is_ok());
     }
 
     #[test]
