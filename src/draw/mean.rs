@@ -104,17 +104,14 @@ pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> R
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let t = Text::new(&s);
-    let (w, h) = (width as f32, height as f32);
-    let mut list = DrawList::new(width, height, style::BACKGROUND);
-    let header_h = header(
-        &mut list,
+    let (mut list, right) = sphere_page(
+        scene,
+        &frame,
+        (width, height),
         &format!("Averaging {} noisy rotations", scene.params.samples),
         &subtitle(scene),
-        &s,
-        &t,
+        (&s, &t),
     );
-    let (left, right) = columns(w, h, header_h, &s);
-    sphere_panel(&mut list, scene, &frame, left, &s, &t);
 
     let iterative: Vec<MeanMethod> = scene
         .means
@@ -209,6 +206,24 @@ fn header(list: &mut DrawList, title: &str, right_text: &str, s: &Sizes, t: &Tex
         style::MUTED_INK,
     );
     header_h
+}
+
+/// The page both averaging layouts start from: a `width` x `height` list with the [`header`]
+/// (`title`, `right_text`) and the 3D panel of `frame` in the left [`columns`] column; returns the
+/// list and the right column, which the caller fills.
+fn sphere_page(
+    scene: &MeanScene,
+    frame: &MeanFrame,
+    (width, height): (u32, u32),
+    title: &str,
+    right_text: &str,
+    (s, t): (&Sizes, &Text),
+) -> (DrawList, Rect) {
+    let mut list = DrawList::new(width, height, style::BACKGROUND);
+    let header_h = header(&mut list, title, right_text, s, t);
+    let (left, right) = columns(width as f32, height as f32, header_h, s);
+    sphere_panel(&mut list, scene, frame, left, s, t);
+    (list, right)
 }
 
 /// The 3D panel (left, about square) and the right column below the header.
@@ -862,10 +877,10 @@ pub fn draw_sweep_frame(
     let frame = scene.frame(0);
     let s = Sizes::for_height(height);
     let t = Text::new(&s);
-    let (w, h) = (width as f32, height as f32);
-    let mut list = DrawList::new(width, height, style::BACKGROUND);
-    let header_h = header(
-        &mut list,
+    let (mut list, right) = sphere_page(
+        &scene,
+        &frame,
+        (width, height),
         "Averaging error against the noise",
         &format!(
             "{} estimates, {} outliers, mean over {} seeded sets per level",
@@ -873,11 +888,8 @@ pub fn draw_sweep_frame(
             sweep.params.outliers,
             crate::scene::mean::SWEEP_TRIALS
         ),
-        &s,
-        &t,
+        (&s, &t),
     );
-    let (left, right) = columns(w, h, header_h, &s);
-    sphere_panel(&mut list, &scene, &frame, left, &s, &t);
     let mut plot = Plot::new(right, format!("Mean geodesic error, σ = {noise:.1}°"));
     plot.scale = s.scale;
     plot.x_label = "noise σ per axis (degrees)".into();
