@@ -16,6 +16,9 @@ fn refused(args: &[&str], expect_in_message: &str) -> String {
     refused_data_only(&name, args, expect_in_message)
 }
 
+/// An interpolation that is fine in itself: a quarter turn about z.
+const QUARTER_TURN: [&str; 5] = ["interp", "--from", "euler:0,0,0", "--to", "euler:0,0,90"];
+
 #[test]
 fn malformed_rotations_are_refused_with_the_reason() {
     for (from, to, expect) in [
@@ -75,10 +78,7 @@ fn a_non_rotation_matrix_says_how_far_from_orthogonal_and_project_accepts_it() {
 
 #[test]
 fn bad_frame_counts_sizes_and_methods_are_refused() {
-    let base = ["interp", "--from", "euler:0,0,0", "--to", "euler:0,0,90"];
-    let with = |extra: &[&'static str]| -> Vec<&'static str> {
-        base.iter().copied().chain(extra.iter().copied()).collect()
-    };
+    let with = |extra: &[&'static str]| -> Vec<&'static str> { [QUARTER_TURN.as_slice(), extra].concat() };
     refused(&with(&["--frames", "0"]), "--frames 0");
     refused(&with(&["--size", "0x0"]), "--size 0x0");
     refused(&with(&["--size", "1280by720"]), "WIDTHxHEIGHT");
@@ -93,16 +93,7 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
     std::fs::write(&file, b"a file, not a folder").unwrap();
     let target = file.join("sub");
     let t = target.to_string_lossy().to_string();
-    let out = so3anim(&[
-        "interp",
-        "--from",
-        "euler:0,0,0",
-        "--to",
-        "euler:0,0,90",
-        "--data-only",
-        "--out",
-        &t,
-    ]);
+    let out = so3anim(&[QUARTER_TURN.as_slice(), &["--data-only", "--out", &t]].concat());
     assert_refused(&out, &"--out under a file", "--out");
     let _ = std::fs::remove_file(&file);
 }
@@ -111,12 +102,7 @@ fn an_output_folder_that_cannot_be_created_is_an_environment_error() {
 fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() {
     let dir = scratch("adapter");
     let d = dir.to_string_lossy().to_string();
-    let out = so3anim(&[
-        "interp",
-        "--from",
-        "euler:0,0,0",
-        "--to",
-        "euler:0,0,90",
+    let options = [
         "--frames",
         "2",
         "--size",
@@ -125,7 +111,8 @@ fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() 
         "no-such-gpu-anywhere",
         "--out",
         &d,
-    ]);
+    ];
+    let out = so3anim(&[QUARTER_TURN.as_slice(), &options].concat());
     let stderr = assert_refused(&out, &"--adapter no-such-gpu-anywhere", "no-such-gpu-anywhere");
     assert!(
         stderr.contains("adapters seen"),

@@ -31,74 +31,79 @@ fn refused(name: &str, args: &[&str], expect: &str) {
 
 #[test]
 fn bad_input_is_refused_with_exit_2_and_the_reason() {
-    refused(
-        "zero",
-        &["--bones", "1,0,0.5", "--target", "1,1,0"],
-        "bone 1 has length 0",
-    );
-    refused(
-        "negative",
-        &["--bones", "1,-0.8", "--target", "1,1,0"],
-        "bone 1 has length -0.8",
-    );
-    refused(
-        "nan",
-        &["--bones", "1,abc", "--target", "1,1,0"],
-        "\"abc\" is not a finite number",
-    );
-    refused(
-        "target2",
-        &["--target", "1,2"],
-        "--target \"1,2\": expects 3 comma-separated numbers",
-    );
-    refused(
-        "target-word",
-        &["--target", "1,x,2"],
-        "\"x\" is not a finite number",
-    );
-    refused("no-target", &[], "ik needs a target");
-    refused(
-        "solver",
-        &["--target", "1,1,0", "--solver", "gradient"],
-        "unknown IK solver 'gradient'",
-    );
-    refused(
-        "chain",
-        &["--target", "1,1,0", "--chain", "/nonexistent/arm.toml"],
-        "cannot read chain file /nonexistent/arm.toml",
-    );
-    refused(
-        "iters",
-        &["--target", "1,1,0", "--max-iters", "0"],
-        "--max-iters 0",
-    );
-    refused("tol", &["--target", "1,1,0", "--tol", "0"], "--tol 0");
-    refused(
-        "substeps",
-        &["--target", "1,1,0", "--substeps", "99"],
-        "--substeps 99",
-    );
-    refused(
-        "start",
-        &["--target", "1,1,0", "--start", "euler:0,0,30"],
-        "1 rotations given for 3 joints",
-    );
-    refused("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers");
-    refused(
-        "path-radius",
-        &["--target-path", "circle:1,0,0,-1"],
-        "radius -1 must be positive",
-    );
-    refused(
-        "path-kind",
-        &["--target-path", "square:1,0,0,1"],
-        "must be circle",
-    );
-    refused(
-        "frames",
-        &["--target", "1.2,0.9,0.7", "--frames", "2"],
-        "--frames 2 is too few",
-    );
+    let cases: [(&str, &[&str], &str); 16] = [
+        (
+            "zero",
+            &["--bones", "1,0,0.5", "--target", "1,1,0"],
+            "bone 1 has length 0",
+        ),
+        (
+            "negative",
+            &["--bones", "1,-0.8", "--target", "1,1,0"],
+            "bone 1 has length -0.8",
+        ),
+        (
+            "nan",
+            &["--bones", "1,abc", "--target", "1,1,0"],
+            "\"abc\" is not a finite number",
+        ),
+        (
+            "target2",
+            &["--target", "1,2"],
+            "--target \"1,2\": expects 3 comma-separated numbers",
+        ),
+        (
+            "target-word",
+            &["--target", "1,x,2"],
+            "\"x\" is not a finite number",
+        ),
+        ("no-target", &[], "ik needs a target"),
+        (
+            "solver",
+            &["--target", "1,1,0", "--solver", "gradient"],
+            "unknown IK solver 'gradient'",
+        ),
+        (
+            "chain",
+            &["--target", "1,1,0", "--chain", "/nonexistent/arm.toml"],
+            "cannot read chain file /nonexistent/arm.toml",
+        ),
+        (
+            "iters",
+            &["--target", "1,1,0", "--max-iters", "0"],
+            "--max-iters 0",
+        ),
+        ("tol", &["--target", "1,1,0", "--tol", "0"], "--tol 0"),
+        (
+            "substeps",
+            &["--target", "1,1,0", "--substeps", "99"],
+            "--substeps 99",
+        ),
+        (
+            "start",
+            &["--target", "1,1,0", "--start", "euler:0,0,30"],
+            "1 rotations given for 3 joints",
+        ),
+        ("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers"),
+        (
+            "path-radius",
+            &["--target-path", "circle:1,0,0,-1"],
+            "radius -1 must be positive",
+        ),
+        (
+            "path-kind",
+            &["--target-path", "square:1,0,0,1"],
+            "must be circle",
+        ),
+        (
+            "frames",
+            &["--target", "1.2,0.9,0.7", "--frames", "2"],
+            "--frames 2 is too few",
+        ),
+    ];
+    for (name, args, expect) in cases {
+        refused(name, args, expect);
+    }
 }
 
 #[test]

@@ -10,17 +10,17 @@ use so3anim::so3::interp::{ANGULAR_SPEED_STEP, Interpolation, Method};
 use so3anim::so3::maps::{angle, exp, left_jacobian, log};
 use so3anim::so3::{from_euler_xyz, project::ProjectionChoice};
 
-const ALL: [Method; 9] = [
-    Method::Slerp,
-    Method::QuatSlerp,
-    Method::Euler,
-    Method::AxisAngle,
-    Method::Matrix,
-    Method::Nlerp,
-    Method::Winding { turns: 1 },
-    Method::Winding { turns: 3 },
-    Method::LongWay,
-];
+/// Every method: the lecture's comparison and the two ways round the long way.
+fn all_methods() -> Vec<Method> {
+    Method::COMPARED
+        .into_iter()
+        .chain([
+            Method::Winding { turns: 1 },
+            Method::Winding { turns: 3 },
+            Method::LongWay,
+        ])
+        .collect()
+}
 
 fn distance(a: &Rotation3<f64>, b: &Rotation3<f64>) -> f64 {
     angle(&(a.inverse() * b))
@@ -56,7 +56,7 @@ fn rotvec() -> impl Strategy<Value = Vector3<f64>> {
 #[test]
 fn every_method_starts_at_r1_and_ends_at_r2() {
     for (r1, r2) in edge_pairs() {
-        for method in ALL {
+        for method in all_methods() {
             let interpolation = Interpolation::new(method, r1, r2);
             assert!(distance(&interpolation.at(0.0), &r1) < 1e-12, "{method} start");
             assert!(
@@ -81,7 +81,7 @@ proptest! {
     #[test]
     fn endpoints_hold_for_random_pairs(w1 in rotvec(), w2 in rotvec()) {
         let (r1, r2) = (exp(&w1), exp(&w2));
-        for method in ALL {
+        for method in all_methods() {
             let interpolation = Interpolation::new(method, r1, r2);
             prop_assert!(distance(&interpolation.at(0.0), &r1) < 1e-12);
             prop_assert!(distance(&interpolation.at(1.0), &r2) < 1e-12);
@@ -372,7 +372,7 @@ fn angular_speed_at_the_ends_uses_one_sided_differences() {
 
 #[test]
 fn methods_have_names_labels_and_parse() {
-    let names: Vec<_> = ALL.iter().map(Method::name).collect();
+    let names: Vec<_> = all_methods().iter().map(Method::name).collect();
     assert_eq!(
         names,
         [
