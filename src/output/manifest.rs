@@ -313,6 +313,15 @@ macro_rules! field_compound {
 
 field_compound!(SerializeStruct, SerializeStructVariant);
 
+/// Serializer methods of [`KeyName`] for keys that are their own text (`to_string`).
+macro_rules! key_as_text {
+    ($($method:ident : $ty:ty),*) => {$(
+        fn $method(self, v: $ty) -> Result<String, CheckError> {
+            Ok(v.to_string())
+        }
+    )*};
+}
+
 /// Turns a map key into its text for the path; keys that are not strings or numbers are shown as
 /// `?` (serde_json itself rejects them when writing).
 struct KeyName;
@@ -328,39 +337,19 @@ impl ser::Serializer for KeyName {
     type SerializeStruct = Impossible<String, CheckError>;
     type SerializeStructVariant = Impossible<String, CheckError>;
 
-    fn serialize_str(self, v: &str) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_char(self, v: char) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_bool(self, v: bool) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i8(self, v: i8) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i16(self, v: i16) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i32(self, v: i32) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i64(self, v: i64) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u8(self, v: u8) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u16(self, v: u16) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u32(self, v: u32) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u64(self, v: u64) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
+    key_as_text!(
+        serialize_str: &str,
+        serialize_char: char,
+        serialize_bool: bool,
+        serialize_i8: i8,
+        serialize_i16: i16,
+        serialize_i32: i32,
+        serialize_i64: i64,
+        serialize_u8: u8,
+        serialize_u16: u16,
+        serialize_u32: u32,
+        serialize_u64: u64
+    );
     fn serialize_f32(self, v: f32) -> Result<String, CheckError> {
         finite("a map key".to_string(), f64::from(v)).map(|()| v.to_string())
     }
@@ -514,7 +503,9 @@ mod tests {
             Tuple(f64, f64),
             Named { r: f64 },
         }
-        let cases: [(Result<()>, &str); 4] = [
+        let keyed: BTreeMap<i32, f64> = [(-7, f64::NAN)].into();
+        let cases: [(Result<()>, &str); 5] = [
+            (check_finite(&keyed), "$.-7 = NaN"),
             (check_finite(&Pair(1.0, f64::NAN)), "$[1] = NaN"),
             (check_finite(&(0.5, [1.0, f64::INFINITY])), "$[1][1] = inf"),
             (check_finite(&Shape::Tuple(0.0, f64::NAN)), "$.Tuple[1] = NaN"),
