@@ -2,22 +2,8 @@
 //! panic, nothing written), `--data-only` writes the manifest DESIGN.md describes, `--chain`
 //! reads a TOML chain, and `--frames` / `--substeps` set the frame count as documented.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn so3anim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_so3anim"))
-        .args(args)
-        .env("XDG_RUNTIME_DIR", "/tmp")
-        .output()
-        .expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("so3anim-ik-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+mod cli_support;
+use cli_support::{manifest, refused_data_only, run_ok, scratch};
 
 /// Runs `ik ARGS --data-only --out DIR` and returns its manifest (the run must succeed).
 fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
@@ -26,109 +12,98 @@ fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
     let mut full = vec!["ik"];
     full.extend(args);
     full.extend(["--data-only", "--quiet", "--out", &d]);
-    let out = so3anim(&full);
-    assert!(
-        out.status.success(),
-        "{full:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    run_ok(&full);
     assert!(
         !dir.join("frame_0000.png").exists(),
         "--data-only rendered frames"
     );
-    let m = serde_json::from_slice(&std::fs::read(dir.join("manifest.json")).unwrap()).unwrap();
+    let m = manifest(&dir);
     let _ = std::fs::remove_dir_all(&dir);
     m
 }
 
 /// Runs `ik ARGS` that must be refused: exit 2, `expect` in the message, no manifest.
 fn refused(name: &str, args: &[&str], expect: &str) {
-    let dir = scratch(name);
-    let d = dir.to_string_lossy().to_string();
     let mut full = vec!["ik"];
     full.extend(args);
-    full.extend(["--data-only", "--out", &d]);
-    let out = so3anim(&full);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{full:?} should exit 2: {stderr}");
-    assert!(stderr.contains(expect), "{full:?}: {stderr:?} lacks {expect:?}");
-    assert!(
-        !stderr.contains("panicked") && !stderr.contains("internal error"),
-        "{stderr}"
-    );
-    assert!(!Path::new(&dir).join("manifest.json").exists());
+    refused_data_only(name, &full, expect);
 }
 
 #[test]
 fn bad_input_is_refused_with_exit_2_and_the_reason() {
-    refused(
-        "zero",
-        &["--bones", "1,0,0.5", "--target", "1,1,0"],
-        "bone 1 has length 0",
-    );
-    refused(
-        "negative",
-        &["--bones", "1,-0.8", "--target", "1,1,0"],
-        "bone 1 has length -0.8",
-    );
-    refused(
-        "nan",
-        &["--bones", "1,abc", "--target", "1,1,0"],
-        "\"abc\" is not a finite number",
-    );
-    refused(
-        "target2",
-        &["--target", "1,2"],
-        "--target \"1,2\": expects 3 comma-separated numbers",
-    );
-    refused(
-        "target-word",
-        &["--target", "1,x,2"],
-        "\"x\" is not a finite number",
-    );
-    refused("no-target", &[], "ik needs a target");
-    refused(
-        "solver",
-        &["--target", "1,1,0", "--solver", "gradient"],
-        "unknown IK solver 'gradient'",
-    );
-    refused(
-        "chain",
-        &["--target", "1,1,0", "--chain", "/nonexistent/arm.toml"],
-        "cannot read chain file /nonexistent/arm.toml",
-    );
-    refused(
-        "iters",
-        &["--target", "1,1,0", "--max-iters", "0"],
-        "--max-iters 0",
-    );
-    refused("tol", &["--target", "1,1,0", "--tol", "0"], "--tol 0");
-    refused(
-        "substeps",
-        &["--target", "1,1,0", "--substeps", "99"],
-        "--substeps 99",
-    );
-    refused(
-        "start",
-        &["--target", "1,1,0", "--start", "euler:0,0,30"],
-        "1 rotations given for 3 joints",
-    );
-    refused("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers");
-    refused(
-        "path-radius",
-        &["--target-path", "circle:1,0,0,-1"],
-        "radius -1 must be positive",
-    );
-    refused(
-        "path-kind",
-        &["--target-path", "square:1,0,0,1"],
-        "must be circle",
-    );
-    refused(
-        "frames",
-        &["--target", "1.2,0.9,0.7", "--frames", "2"],
-        "--frames 2 is too few",
-    );
+    let cases: [(&str, &[&str], &str); 16] = [
+        (
+            "zero",
+            &["--bones", "1,0,0.5", "--target", "1,1,0"],
+            "bone 1 has length 0",
+        ),
+        (
+            "negative",
+            &["--bones", "1,-0.8", "--target", "1,1,0"],
+            "bone 1 has length -0.8",
+        ),
+        (
+            "nan",
+            &["--bones", "1,abc", "--target", "1,1,0"],
+            "\"abc\" is not a finite number",
+        ),
+        (
+            "target2",
+            &["--target", "1,2"],
+            "--target \"1,2\": expects 3 comma-separated numbers",
+        ),
+        (
+            "target-word",
+            &["--target", "1,x,2"],
+            "\"x\" is not a finite number",
+        ),
+        ("no-target", &[], "ik needs a target"),
+        (
+            "solver",
+            &["--target", "1,1,0", "--solver", "gradient"],
+            "unknown IK solver 'gradient'",
+        ),
+        (
+            "chain",
+            &["--target", "1,1,0", "--chain", "/nonexistent/arm.toml"],
+            "cannot read chain file /nonexistent/arm.toml",
+        ),
+        (
+            "iters",
+            &["--target", "1,1,0", "--max-iters", "0"],
+            "--max-iters 0",
+        ),
+        ("tol", &["--target", "1,1,0", "--tol", "0"], "--tol 0"),
+        (
+            "substeps",
+            &["--target", "1,1,0", "--substeps", "99"],
+            "--substeps 99",
+        ),
+        (
+            "start",
+            &["--target", "1,1,0", "--start", "euler:0,0,30"],
+            "1 rotations given for 3 joints",
+        ),
+        ("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers"),
+        (
+            "path-radius",
+            &["--target-path", "circle:1,0,0,-1"],
+            "radius -1 must be positive",
+        ),
+        (
+            "path-kind",
+            &["--target-path", "square:1,0,0,1"],
+            "must be circle",
+        ),
+        (
+            "frames",
+            &["--target", "1.2,0.9,0.7", "--frames", "2"],
+            "--frames 2 is too few",
+        ),
+    ];
+    for (name, args, expect) in cases {
+        refused(name, args, expect);
+    }
 }
 
 #[test]
@@ -235,10 +210,8 @@ fn a_chain_file_and_a_target_path_drive_the_animation() {
 fn the_default_gallery_includes_the_five_solver_descent() {
     let dir = scratch("gallery");
     let d = dir.to_string_lossy().to_string();
-    let out = so3anim(&["--data-only", "--quiet", "--out", &d]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let m: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(dir.join("ik").join("manifest.json")).unwrap()).unwrap();
+    run_ok(&["--data-only", "--quiet", "--out", &d]);
+    let m = manifest(&dir.join("ik"));
     assert_eq!(m["mode"], "ik");
     assert_eq!(m["substeps"], 3);
     let solvers = m["solvers"].as_object().unwrap();

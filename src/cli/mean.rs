@@ -1,7 +1,7 @@
 //! The `mean` and `metrics` subcommands: their raw arguments and their validation into
 //! [`MeanJob`] and [`MetricsJob`].
 
-use super::values::parse_rotation;
+use super::values::{parse_name_list, parse_rotation};
 use super::{OutputOptions, flag_error};
 use crate::scene::mean::MeanParams;
 use crate::so3::average::MeanMethod;
@@ -13,7 +13,7 @@ use nalgebra::Rotation3;
 /// The most samples `mean` accepts (every one is drawn as a frame).
 pub const MAX_SAMPLES: usize = 5000;
 
-/// The methods `mean` shows when `--methods` is not given.
+/// The methods `mean` shows when `--methods` is not given: [`DEFAULT_METHODS`](crate::scene::mean::DEFAULT_METHODS) by name.
 pub const DEFAULT_MEAN_METHODS: &str = "euler,axis-angle,matrix,quaternion,karcher,median";
 
 /// Arguments of `so3anim mean`.
@@ -68,28 +68,22 @@ pub struct MeanJob {
 /// rejecting unknown names and repeats.
 pub fn parse_mean_methods(s: &str) -> Result<Vec<MeanMethod>> {
     let known: Vec<&str> = MeanMethod::all().iter().map(|m| m.name()).collect();
-    let mut methods = Vec::new();
-    for name in s.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let method = MeanMethod::all()
-            .into_iter()
-            .find(|m| m.name().eq_ignore_ascii_case(name))
-            .ok_or_else(|| {
-                Error::input(format!(
-                    "--methods: unknown averaging method {name:?}; choose from {}",
-                    known.join(", ")
-                ))
-            })?;
-        if methods.contains(&method) {
-            return Err(Error::input(format!("--methods: {name} is listed twice")));
-        }
-        methods.push(method);
-    }
-    if methods.is_empty() {
-        return Err(Error::input(
-            "--methods: give at least one averaging method, e.g. matrix,karcher",
-        ));
-    }
-    Ok(methods)
+    parse_name_list(
+        "--methods",
+        s,
+        |name| {
+            MeanMethod::all()
+                .into_iter()
+                .find(|m| m.name().eq_ignore_ascii_case(name))
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "--methods: unknown averaging method {name:?}; choose from {}",
+                        known.join(", ")
+                    ))
+                })
+        },
+        "--methods: give at least one averaging method, e.g. matrix,karcher",
+    )
 }
 
 impl MeanArgs {
@@ -190,5 +184,18 @@ impl MetricsArgs {
             plane,
             output,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_methods_flag_names_the_scenes_default_methods() {
+        assert_eq!(
+            parse_mean_methods(DEFAULT_MEAN_METHODS).unwrap(),
+            crate::scene::mean::DEFAULT_METHODS
+        );
     }
 }

@@ -250,49 +250,29 @@ impl ser::Serializer for FiniteCheck {
     }
 }
 
-impl ser::SerializeSeq for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
+/// The sequence-like compounds (sequences, tuples, tuple structs and variants): each element is
+/// checked under its index by [`Compound::element`].
+macro_rules! element_compound {
+    ($($trait:ident :: $method:ident),*) => {$(
+        impl ser::$trait for Compound {
+            type Ok = ();
+            type Error = CheckError;
+            fn $method<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
+                self.element(value)
+            }
+            fn end(self) -> Result<(), CheckError> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeTuple for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_element<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleStruct for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
-
-impl ser::SerializeTupleVariant for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(&mut self, value: &T) -> Result<(), CheckError> {
-        self.element(value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
-}
+element_compound!(
+    SerializeSeq::serialize_element,
+    SerializeTuple::serialize_element,
+    SerializeTupleStruct::serialize_field,
+    SerializeTupleVariant::serialize_field
+);
 
 impl ser::SerializeMap for Compound {
     type Ok = ();
@@ -310,34 +290,36 @@ impl ser::SerializeMap for Compound {
     }
 }
 
-impl ser::SerializeStruct for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), CheckError> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
+/// The struct-like compounds (structs and struct variants): each field is checked under its name
+/// by [`Compound::field`].
+macro_rules! field_compound {
+    ($($trait:ident),*) => {$(
+        impl ser::$trait for Compound {
+            type Ok = ();
+            type Error = CheckError;
+            fn serialize_field<T: ?Sized + Serialize>(
+                &mut self,
+                key: &'static str,
+                value: &T,
+            ) -> Result<(), CheckError> {
+                self.field(key, value)
+            }
+            fn end(self) -> Result<(), CheckError> {
+                Ok(())
+            }
+        }
+    )*};
 }
 
-impl ser::SerializeStructVariant for Compound {
-    type Ok = ();
-    type Error = CheckError;
-    fn serialize_field<T: ?Sized + Serialize>(
-        &mut self,
-        key: &'static str,
-        value: &T,
-    ) -> Result<(), CheckError> {
-        self.field(key, value)
-    }
-    fn end(self) -> Result<(), CheckError> {
-        Ok(())
-    }
+field_compound!(SerializeStruct, SerializeStructVariant);
+
+/// Serializer methods of [`KeyName`] for keys that are their own text (`to_string`).
+macro_rules! key_as_text {
+    ($($method:ident : $ty:ty),*) => {$(
+        fn $method(self, v: $ty) -> Result<String, CheckError> {
+            Ok(v.to_string())
+        }
+    )*};
 }
 
 /// Turns a map key into its text for the path; keys that are not strings or numbers are shown as
@@ -355,39 +337,19 @@ impl ser::Serializer for KeyName {
     type SerializeStruct = Impossible<String, CheckError>;
     type SerializeStructVariant = Impossible<String, CheckError>;
 
-    fn serialize_str(self, v: &str) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_char(self, v: char) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_bool(self, v: bool) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i8(self, v: i8) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i16(self, v: i16) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i32(self, v: i32) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_i64(self, v: i64) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u8(self, v: u8) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u16(self, v: u16) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u32(self, v: u32) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
-    fn serialize_u64(self, v: u64) -> Result<String, CheckError> {
-        Ok(v.to_string())
-    }
+    key_as_text!(
+        serialize_str: &str,
+        serialize_char: char,
+        serialize_bool: bool,
+        serialize_i8: i8,
+        serialize_i16: i16,
+        serialize_i32: i32,
+        serialize_i64: i64,
+        serialize_u8: u8,
+        serialize_u16: u16,
+        serialize_u32: u32,
+        serialize_u64: u64
+    );
     fn serialize_f32(self, v: f32) -> Result<String, CheckError> {
         finite("a map key".to_string(), f64::from(v)).map(|()| v.to_string())
     }
@@ -529,6 +491,34 @@ mod tests {
         })
         .unwrap_err();
         assert!(inf.to_string().contains("$.speed = inf"), "{inf}");
+    }
+
+    /// Every compound kind of serde's data model names the non-finite number's place.
+    #[test]
+    fn tuple_structs_and_enum_variants_name_the_non_finite_number() {
+        #[derive(Serialize)]
+        struct Pair(f64, f64);
+        #[derive(Serialize)]
+        enum Shape {
+            Tuple(f64, f64),
+            Named { r: f64 },
+        }
+        let keyed: BTreeMap<i32, f64> = [(-7, f64::NAN)].into();
+        let cases: [(Result<()>, &str); 5] = [
+            (check_finite(&keyed), "$.-7 = NaN"),
+            (check_finite(&Pair(1.0, f64::NAN)), "$[1] = NaN"),
+            (check_finite(&(0.5, [1.0, f64::INFINITY])), "$[1][1] = inf"),
+            (check_finite(&Shape::Tuple(0.0, f64::NAN)), "$.Tuple[1] = NaN"),
+            (
+                check_finite(&Shape::Named { r: f64::NEG_INFINITY }),
+                "$.Named.r = -inf",
+            ),
+        ];
+        for (result, expected) in cases {
+            let err = result.unwrap_err().to_string();
+            assert!(err.contains(expected), "{err} lacks {expected}");
+        }
+        assert!(check_finite(&(Pair(1.0, 2.0), Shape::Named { r: 3.0 }, Shape::Tuple(4.0, 5.0))).is_ok());
     }
 
     #[test]
