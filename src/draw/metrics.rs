@@ -379,9 +379,9 @@ fn heat_map_panel(
     );
     let v_label_y = rect.y + pad + heading + small + 6.0 * s.scale.max(0.6);
     let top = v_label_y + tick + 4.0;
-    let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 4.0;
+    let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 7.0;
     let bar_h = (8.0 * s.scale).max(5.0);
-    let bottom_reserve = tick + 3.0 + small + 4.0 + bar_h + tick + 8.0;
+    let bottom_reserve = tick + 6.0 + small + 4.0 + bar_h + tick + 8.0;
     let avail_w = rect.w - 2.0 * pad - y_tick_w;
     let avail_h = rect.y + rect.h - pad - bottom_reserve - top;
     let side = avail_w.min(avail_h).floor();
@@ -446,20 +446,21 @@ fn heat_map_panel(
     let (u_name, v_name) = plane_axis_names(scene);
     for (value, label) in [(-pi, "−π"), (0.0, "0"), (pi, "π")] {
         let [x, _] = plane_px(value, 0.0);
-        o.line(vec![[x, y0 + side], [x, y0 + side + 3.0]], 1.0, style::MUTED_INK);
+        o.line(vec![[x, y0 + side], [x, y0 + side + 4.0]], 1.0, style::MUTED_INK);
+        // Labels keep clear of their tick marks and of each other at the (-pi, -pi) corner.
         o.text(
             label,
-            [x, y0 + side + 3.0],
+            [x, y0 + side + 6.0],
             Anchor::TopCenter,
             tick,
             Weight::Regular,
             style::MUTED_INK,
         );
         let [_, y] = plane_px(0.0, value);
-        o.line(vec![[x0 - 3.0, y], [x0, y]], 1.0, style::MUTED_INK);
+        o.line(vec![[x0 - 4.0, y], [x0, y]], 1.0, style::MUTED_INK);
         o.text(
             label,
-            [x0 - 4.0, y],
+            [x0 - 7.0, y],
             Anchor::CenterRight,
             tick,
             Weight::Regular,
@@ -468,7 +469,7 @@ fn heat_map_panel(
     }
     o.text(
         format!("{u_name} (rad) →"),
-        [x0 + side * 0.5, y0 + side + tick + 3.0],
+        [x0 + side * 0.5, y0 + side + tick + 6.0],
         Anchor::TopCenter,
         small,
         Weight::Regular,
@@ -526,7 +527,7 @@ fn heat_map_panel(
     mark(o, &w1, "R₁", style::INK);
     mark(o, &w2, "R₂", style::INK);
     // Colour bar under the axis label.
-    let bar_y = y0 + side + tick + small + 8.0;
+    let bar_y = y0 + side + tick + small + 11.0;
     let segments = 48;
     for k in 0..segments {
         let xa = (x0 + side * k as f32 / segments as f32).round();
