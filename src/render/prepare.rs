@@ -58,6 +58,10 @@ pub struct FramePlan {
     pub lit_indices: Vec<u32>,
     /// Scratch: the ring records of the tubes being swept.
     rings: Vec<TubePointGpu>,
+    /// Scratch: the end caps of the tube being swept.
+    caps: Vec<PlacedMesh>,
+    /// Scratch: one scene's translucent items with their view depths, sorted back to front.
+    translucent: Vec<(f32, Translucent)>,
     /// Scene backgrounds first ([`FramePlan::background_vertices`] of them), then rects, then
     /// strokes from [`FramePlan::stroke_first`] on.
     pub solid: Vec<OverlayVertex>,
@@ -192,9 +196,11 @@ fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32
     (p - eye).dot(forward)
 }
 
-enum Translucent<'a> {
+/// A translucent item waiting for the back-to-front sort: a placed mesh with its kind and level
+/// of detail, or the index of a tube in its scene.
+enum Translucent {
     Mesh(PlacedMesh, MeshKind, usize),
-    Tube(&'a Tube),
+    Tube(usize),
 }
 
 impl FramePlan {
@@ -331,7 +337,8 @@ impl FramePlan {
     ) -> crate::Result<Vec<SceneDraw>> {
         let eye = scene.camera.eye;
         let forward = (scene.camera.target - eye).normalize();
-        let mut translucent: Vec<(f32, Translucent)> = Vec::new();
+        let mut translucent = std::mem::take(&mut self.translucent);
+        translucent.clear();
         let opaque_first = self.lit_indices.len() as u32;
         // Pixels per world unit at unit view depth.
         let px_per_unit = 0.5 * scene.viewport.h / (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
@@ -380,7 +387,6 @@ impl FramePlan {
             forward,
             units_per_px_at_unit_depth: 1.0 / px_per_unit,
         };
-        let mut caps = Vec::new();
         for (k, t) in scene.tubes.iter().enumerate() {
             if !finite(&[t.radius]) || !t.points.iter().all(|p| p.iter().all(|v| v.is_finite())) {
                 return Err(Error::input(format!(
@@ -393,9 +399,9 @@ impl FramePlan {
             }
             if t.color[3] < 1.0 {
                 let c = t.points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / t.points.len() as f32;
-                translucent.push((view_depth(&eye, &forward, &Point3::from(c)), Translucent::Tube(t)));
+                translucent.push((view_depth(&eye, &forward, &Point3::from(c)), Translucent::Tube(k)));
             } else {
-                self.push_tube_geometry(t, thin(t), &view, pool, &mut caps);
+                self.push_tube_geometry(t, thin(t), &view, pool);
             }
         }
         let mut draws = Vec::new();
@@ -410,14 +416,18 @@ impl FramePlan {
         // Back to front; the stable sort keeps the list order for equal depths.
         translucent.sort_by(|a, b| b.0.total_cmp(&a.0));
         let translucent_first = self.lit_indices.len() as u32;
-        for (_, item) in translucent {
+        for (_, item) in translucent.drain(..) {
             match item {
                 Translucent::Mesh(m, kind, lod) => {
                     pool.expand(kind, lod, &m, &mut self.lit_vertices, &mut self.lit_indices)
                 }
-                Translucent::Tube(t) => self.push_tube_geometry(t, thin(t), &view, pool, &mut caps),
+                Translucent::Tube(k) => {
+                    let t = &scene.tubes[k];
+                    self.push_tube_geometry(t, thin(t), &view, pool)
+                }
             }
         }
+        self.translucent = translucent;
         let translucent_count = self.lit_indices.len() as u32 - translucent_first;
         if translucent_count > 0 {
             draws.push(SceneDraw {
@@ -431,17 +441,10 @@ impl FramePlan {
 
     /// Appends a tube: a ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a
     /// swept circle with hemispherical caps.
-    fn push_tube_geometry(
-        &mut self,
-        t: &Tube,
-        thin: bool,
-        view: &RibbonView,
-        pool: &MeshPool,
-        caps: &mut Vec<PlacedMesh>,
-    ) {
+    fn push_tube_geometry(&mut self, t: &Tube, thin: bool, view: &RibbonView, pool: &MeshPool) {
         self.rings.clear();
-        caps.clear();
-        push_tube(t, linear_color(t.color), &mut self.rings, caps);
+        self.caps.clear();
+        push_tube(t, linear_color(t.color), &mut self.rings, &mut self.caps);
         if thin {
             sweep_ribbon(
                 &self.rings,
@@ -453,7 +456,7 @@ impl FramePlan {
             );
         } else {
             sweep(&self.rings, &mut self.lit_vertices, &mut self.lit_indices);
-            for c in caps.iter() {
+            for c in &self.caps {
                 pool.expand(MeshKind::Cap, 0, c, &mut self.lit_vertices, &mut self.lit_indices);
             }
         }
