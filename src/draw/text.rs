@@ -78,27 +78,28 @@ pub fn label_box(label: &Label) -> [f32; 4] {
     [x, y, x + w, y + h]
 }
 
-/// The glyphs of a label at their pen positions in image pixels, honouring its anchor.
-pub fn layout(label: &Label) -> Vec<PlacedGlyph> {
+/// The glyphs of a label at their pen positions in image pixels, honouring its anchor; an
+/// iterator, so that the renderer places every label of every frame without a buffer.
+pub fn layout(label: &Label) -> impl Iterator<Item = PlacedGlyph> + '_ {
     let f = font(label.weight).as_scaled(label.size_px);
     let [x0, y0, ..] = label_box(label);
-    let mut x = x0;
     let baseline = y0 + f.ascent();
-    let mut out = Vec::with_capacity(label.text.len());
-    let mut prev: Option<GlyphId> = None;
-    for ch in label.text.chars() {
-        let id = f.glyph_id(ch);
-        if let Some(p) = prev {
-            x += f.kern(p, id);
-        }
-        out.push(PlacedGlyph {
-            id,
-            origin: [x, baseline],
-        });
-        x += f.h_advance(id);
-        prev = Some(id);
-    }
-    out
+    label
+        .text
+        .chars()
+        .scan((x0, None::<GlyphId>), move |(x, prev), ch| {
+            let id = f.glyph_id(ch);
+            if let Some(p) = *prev {
+                *x += f.kern(p, id);
+            }
+            let glyph = PlacedGlyph {
+                id,
+                origin: [*x, baseline],
+            };
+            *x += f.h_advance(id);
+            *prev = Some(id);
+            Some(glyph)
+        })
 }
 
 #[cfg(test)]

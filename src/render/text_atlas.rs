@@ -219,7 +219,7 @@ mod tests {
     #[test]
     fn glyphs_are_rasterised_once_and_placed_on_whole_pixels() {
         let mut atlas = GlyphAtlas::new(4096);
-        let glyphs = layout(&label("aa a", 3.3));
+        let glyphs: Vec<_> = layout(&label("aa a", 3.3)).collect();
         let quads: Vec<_> = glyphs
             .iter()
             .map(|g| atlas.quad(g, Weight::Regular, 16.0).unwrap())
@@ -263,7 +263,7 @@ mod tests {
             size_px: 900.0,
             ..label("W", 0.0)
         };
-        let err = atlas.quad(&layout(&huge)[0], Weight::Bold, 900.0);
+        let err = atlas.quad(&layout(&huge).next().unwrap(), Weight::Bold, 900.0);
         assert!(err.is_err());
     }
 }
