@@ -85,14 +85,12 @@ pub fn marching_squares(
         for c in 0..cols.saturating_sub(1) {
             // Corners counter-clockwise from (c, r): 0 (c, r), 1 (c+1, r), 2 (c+1, r+1), 3 (c, r+1).
             let corners = [(c, r), (c + 1, r), (c + 1, r + 1), (c, r + 1)];
-            let v: Option<Vec<f64>> = corners.iter().map(|&(cc, rr)| values(cc, rr)).collect();
-            let Some(v) = v else { continue };
-            let above: Vec<bool> = v.iter().map(|x| *x >= level).collect();
-            let case = above
-                .iter()
-                .enumerate()
-                .fold(0usize, |acc, (i, a)| acc | (usize::from(*a) << i));
-            if case == 0 || case == 15 {
+            let [Some(v0), Some(v1), Some(v2), Some(v3)] = corners.map(|(cc, rr)| values(cc, rr)) else {
+                continue;
+            };
+            let v = [v0, v1, v2, v3];
+            let above = v.map(|x| x >= level);
+            if above.iter().all(|&a| a) || !above.iter().any(|&a| a) {
                 continue;
             }
             let point = |edge: usize| -> [f64; 2] {
@@ -106,9 +104,10 @@ pub fn marching_squares(
                 ]
             };
             // The edges whose ends differ, in order 0..4; edge e joins corner e and e + 1.
-            let crossing: Vec<usize> = (0..4).filter(|&e| above[e] != above[(e + 1) % 4]).collect();
-            if crossing.len() == 2 {
-                out.push([point(crossing[0]), point(crossing[1])]);
+            let mut crossing = (0..4).filter(|&e| above[e] != above[(e + 1) % 4]);
+            let (first, second) = (crossing.next(), crossing.next());
+            if let (Some(a), Some(b), None) = (first, second, crossing.next()) {
+                out.push([point(a), point(b)]);
             } else {
                 // Saddle: corners 0 and 2 on one side, 1 and 3 on the other.
                 let centre_above = v.iter().sum::<f64>() / 4.0 >= level;
