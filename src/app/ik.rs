@@ -22,9 +22,8 @@ fn animate(session: &mut Session, scene: &IkScene, out: &OutputOptions) -> Resul
         ..out.clone()
     };
     let manifest = scene.manifest((out.width, out.height));
-    session.animate(&out, &manifest, |i| {
-        crate::draw::ik::draw_frame(scene, i, out.width, out.height)
-    })?;
+    let drawing = crate::draw::ik::IkDrawing::new(scene, out.width, out.height);
+    session.animate(&out, &manifest, |i| drawing.frame(i))?;
     if !out.quiet {
         for run in &scene.runs {
             eprintln!("so3anim: ik {}: {}", run.solver, run.status.label());

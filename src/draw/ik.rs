@@ -94,11 +94,14 @@ fn point(v: &Vector3<f64>) -> Point3<f32> {
 }
 
 /// The world lengths of the drawing, scaled to the chain: `unit` is the total bone length over 2.4
-/// (1 for the default chain 1.0, 0.8, 0.6).
+/// (1 for the default chain 1.0, 0.8, 0.6); `floor_z` the height of the ground grid, a little
+/// below everything drawn; `lo`, `hi` the corners of [`IkScene::bounds`].
 #[derive(Clone, Copy, Debug)]
 struct WorldSizes {
     unit: f32,
     floor_z: f32,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
 }
 
 /// Azimuth and elevation (degrees) of the IK camera: a three-quarter view from the -y side, so
@@ -116,8 +119,12 @@ pub const FILL: f32 = 0.86;
 /// (x, y, z) = (r, u, f) . (p - c) lands at |x| / ((d + z) tan(fov_x / 2)) in normalised
 /// coordinates, so d = max over p of max(|x| / (FILL tan(fov_x / 2)), |y| / (FILL tan(fov_y / 2))) - z.
 pub fn ik_camera(scene: &IkScene, aspect: f32) -> Camera {
-    let (lo, hi) = scene.bounds();
-    let ws = world_sizes(scene);
+    fitted_camera(scene, world_sizes(scene), aspect)
+}
+
+/// [`ik_camera`] for the world sizes `ws` of `scene`.
+fn fitted_camera(scene: &IkScene, ws: WorldSizes, aspect: f32) -> Camera {
+    let (lo, hi) = (ws.lo, ws.hi);
     let fov_y = 30.0_f32;
     let ty = (fov_y.to_radians() / 2.0).tan();
     let tx = ty * aspect;
@@ -184,66 +191,177 @@ fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
 
 fn world_sizes(scene: &IkScene) -> WorldSizes {
     let total: f64 = scene.setup.start.bone_lengths.iter().sum();
-    let (lo, _) = scene.bounds();
+    let (lo, hi) = scene.bounds();
     let unit = (total / 2.4).max(1e-3) as f32;
     WorldSizes {
         unit,
         floor_z: lo.z as f32 - 0.12 * unit,
+        lo,
+        hi,
     }
 }
 
-/// Everything frame `index` of `scene` shows, at `width` x `height`.
+/// Everything frame `index` of `scene` shows, at `width` x `height`: [`IkDrawing::frame`] of a
+/// drawing made for this one frame.
 ///
 /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
 pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
-    let frame = &scene.frames[index.min(scene.frames.len() - 1)];
-    let s = Sizes::for_height(height);
-    let (w, h) = (width as f32, height as f32);
-    let mut list = DrawList::new(width, height, style::BACKGROUND);
-    let header_h = (40.0 * s.scale).max(24.0);
-    let margin = s.margin.max(6.0);
-    header(&mut list, scene, frame, header_h, margin, &s);
-    let n = scene.runs.len();
-    if n == 1 {
-        // The column is 36 % of the width, widened on small images for the plot's fixed-size text.
-        let view_w = (w - (w * 0.36).max((w * 0.5).min(180.0))).round();
-        let rect = Rect::new(margin, header_h, view_w - 1.5 * margin, h - header_h - margin);
-        chain_panel(&mut list, scene, 0, index, rect, &s, false);
-        let col_x = view_w;
-        let col_w = w - col_x - margin;
-        // The info block gives up its last lines before the plot drops below MIN_PLOT_HEIGHT.
-        let info_room = h - header_h - 2.0 * margin - MIN_PLOT_HEIGHT;
-        let info_h = info_block(
-            &mut list,
-            scene,
-            frame,
-            Rect::new(col_x, header_h, col_w, info_room),
-            &s,
-        );
-        let plot_top = header_h + info_h + margin;
-        let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
-        residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
-    } else {
+    IkDrawing::new(scene, width, height).frame(index)
+}
+
+/// Where a frame's parts go at one image size; the same for every frame of an animation.
+#[derive(Clone, Copy)]
+struct Grid {
+    sizes: Sizes,
+    width: f32,
+    height: f32,
+    header_h: f32,
+    margin: f32,
+    /// Number of 3D panels (runs).
+    panels: usize,
+    /// One run: the width of the 3D view left of the info column. Several: unused.
+    view_w: f32,
+    /// Several runs: columns of the two rows of cells, and a cell's size.
+    cols: usize,
+    cell_w: f32,
+    cell_h: f32,
+}
+
+impl Grid {
+    fn new(panels: usize, width: u32, height: u32) -> Grid {
+        let sizes = Sizes::for_height(height);
+        let (w, h) = (width as f32, height as f32);
+        let header_h = (40.0 * sizes.scale).max(24.0);
+        let margin = sizes.margin.max(6.0);
         // Two rows of cells, panels first; the plot takes the cells left in the second row.
-        let cols = (n + 1).div_ceil(2).max(2);
-        let cell_w = (w - margin) / cols as f32 - margin;
-        let cell_h = (h - header_h - margin) / 2.0 - margin;
-        let cell = |k: usize| {
-            Rect::new(
-                margin + (k % cols) as f32 * (cell_w + margin),
-                header_h + (k / cols) as f32 * (cell_h + margin),
-                cell_w,
-                cell_h,
-            )
-        };
-        for m in 0..n {
-            chain_panel(&mut list, scene, m, index, cell(m), &s, true);
+        let cols = (panels + 1).div_ceil(2).max(2);
+        Grid {
+            sizes,
+            width: w,
+            height: h,
+            header_h,
+            margin,
+            panels,
+            // The column is 36 % of the width, widened on small images for the plot's fixed-size text.
+            view_w: (w - (w * 0.36).max((w * 0.5).min(180.0))).round(),
+            cols,
+            cell_w: (w - margin) / cols as f32 - margin,
+            cell_h: (h - header_h - margin) / 2.0 - margin,
         }
-        let first = cell(n);
-        let plot = Rect::new(first.x, first.y, w - margin - first.x, cell_h);
-        residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
     }
-    Ok(list)
+
+    /// Whether the panels carry title and status strips (several runs).
+    fn labelled(&self) -> bool {
+        self.panels != 1
+    }
+
+    /// Cell `k` of the two-row layout.
+    fn cell(&self, k: usize) -> Rect {
+        Rect::new(
+            self.margin + (k % self.cols) as f32 * (self.cell_w + self.margin),
+            self.header_h + (k / self.cols) as f32 * (self.cell_h + self.margin),
+            self.cell_w,
+            self.cell_h,
+        )
+    }
+
+    /// The rect of 3D panel `k`, strips included.
+    fn panel(&self, k: usize) -> Rect {
+        if self.labelled() {
+            self.cell(k)
+        } else {
+            Rect::new(
+                self.margin,
+                self.header_h,
+                self.view_w - 1.5 * self.margin,
+                self.height - self.header_h - self.margin,
+            )
+        }
+    }
+
+    /// Heights of a labelled panel's title strip, of a status line and of the status strip.
+    fn strips(&self) -> (f32, f32, f32) {
+        let s = &self.sizes;
+        let title_h = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
+        let line_h = (19.0 * s.scale).max(MIN_TEXT_PX * 1.25);
+        (title_h, line_h, 2.0 * line_h + 6.0 * s.scale)
+    }
+
+    /// The 3D viewport of panel `k`: the panel less its strips when labelled.
+    fn viewport(&self, k: usize) -> Rect {
+        let rect = self.panel(k);
+        if self.labelled() {
+            let (title_h, _, info_h) = self.strips();
+            Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h)
+        } else {
+            rect
+        }
+    }
+}
+
+/// One IK animation drawn at one image size. What every frame shares is computed once here: the
+/// layout, the world sizes and the fixed camera, which frames every frame of the animation (so
+/// fitting it per frame would make drawing the animation quadratic in its length).
+pub struct IkDrawing<'a> {
+    scene: &'a IkScene,
+    grid: Grid,
+    ws: WorldSizes,
+    camera: Camera,
+}
+
+impl<'a> IkDrawing<'a> {
+    /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
+    pub fn new(scene: &'a IkScene, width: u32, height: u32) -> Self {
+        let grid = Grid::new(scene.runs.len(), width, height);
+        // Every panel has the viewport size of the first.
+        let viewport = grid.viewport(0);
+        let ws = world_sizes(scene);
+        IkDrawing {
+            scene,
+            grid,
+            ws,
+            camera: fitted_camera(scene, ws, viewport.w / viewport.h),
+        }
+    }
+
+    /// Everything frame `index` shows (the last frame for an index past the end).
+    ///
+    /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+    pub fn frame(&self, index: usize) -> Result<DrawList> {
+        let scene = self.scene;
+        let g = &self.grid;
+        let index = index.min(scene.frames.len().saturating_sub(1));
+        let frame = &scene.frames[index];
+        let s = &g.sizes;
+        let mut list = DrawList::new(g.width as u32, g.height as u32, style::BACKGROUND);
+        let (header_h, margin) = (g.header_h, g.margin);
+        header(&mut list, scene, frame, header_h, margin, s);
+        for m in 0..g.panels {
+            self.chain_panel(&mut list, m, index);
+        }
+        let (w, h) = (g.width, g.height);
+        if !g.labelled() {
+            let col_x = g.view_w;
+            let col_w = w - col_x - margin;
+            // The info block gives up its last lines before the plot drops below MIN_PLOT_HEIGHT.
+            let info_room = h - header_h - 2.0 * margin - MIN_PLOT_HEIGHT;
+            let info_h = info_block(
+                &mut list,
+                scene,
+                frame,
+                Rect::new(col_x, header_h, col_w, info_room),
+                s,
+            );
+            let plot_top = header_h + info_h + margin;
+            let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
+            residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
+        } else {
+            let first = g.cell(g.panels);
+            let plot = Rect::new(first.x, first.y, w - margin - first.x, g.cell_h);
+            residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
+        }
+        Ok(list)
+    }
 }
 
 fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, margin: f32, s: &Sizes) {
@@ -424,128 +542,121 @@ fn shown_keyframe<'a>(keyframes: &'a [Keyframe], state: &SolverFrame) -> &'a Key
     &keyframes[k.min(keyframes.len() - 1)]
 }
 
-/// One solver's 3D panel (with a title and a status strip when `labelled`).
-fn chain_panel(
-    list: &mut DrawList,
-    scene: &IkScene,
-    run_index: usize,
-    frame_index: usize,
-    rect: Rect,
-    s: &Sizes,
-    labelled: bool,
-) {
-    let run = &scene.runs[run_index];
-    let frame = &scene.frames[frame_index.min(scene.frames.len() - 1)];
-    let state = &frame.solvers[run_index];
-    let color = solver_color(run.solver);
-    let viewport = if labelled {
-        let title_h = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
-        let line_h = (19.0 * s.scale).max(MIN_TEXT_PX * 1.25);
-        let info_h = 2.0 * line_h + 6.0 * s.scale;
-        let viewport = style::panel_strips(list, rect, title_h, info_h);
-        list.overlay
-            .rects
-            .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
-        let name = solver_label(run.solver);
-        list.overlay.text(
-            name,
-            [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-            Anchor::Center,
-            fitted(name, s.heading, rect.w - 8.0, Weight::Bold),
-            Weight::Bold,
-            color,
-        );
-        let (status, status_c, weight) = if state.finished {
-            (run.status.label(), status_color(&run.status), Weight::Bold)
-        } else if scene.tracking() {
-            (
-                format!("sample {}", state.keyframe),
-                style::MUTED_INK,
-                Weight::Regular,
-            )
-        } else {
-            (
-                format!("iteration {}", state.keyframe),
-                style::MUTED_INK,
-                Weight::Regular,
-            )
-        };
-        let residual = format!("‖p − q‖ = {}", metres(state.residual));
-        let top = rect.y + rect.h - info_h + 3.0 * s.scale;
-        for (k, (text, c, weight)) in [
-            (status, status_c, weight),
-            (residual, style::MUTED_INK, Weight::Regular),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let size = fitted(&text, s.small, rect.w - 8.0, weight);
+impl IkDrawing<'_> {
+    /// Run `run_index`'s 3D panel at frame `frame_index` (with a title and a status strip when
+    /// the grid is labelled).
+    fn chain_panel(&self, list: &mut DrawList, run_index: usize, frame_index: usize) {
+        let (scene, ws, camera) = (self.scene, self.ws, self.camera);
+        let (rect, s) = (self.grid.panel(run_index), &self.grid.sizes);
+        let run = &scene.runs[run_index];
+        let frame = &scene.frames[frame_index];
+        let state = &frame.solvers[run_index];
+        let color = solver_color(run.solver);
+        let viewport = if self.grid.labelled() {
+            let (title_h, line_h, info_h) = self.grid.strips();
+            let viewport = style::panel_strips(list, rect, title_h, info_h);
+            list.overlay
+                .rects
+                .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
+            let name = solver_label(run.solver);
             list.overlay.text(
-                text,
-                [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
+                name,
+                [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
                 Anchor::Center,
-                size,
-                weight,
-                c,
+                fitted(name, s.heading, rect.w - 8.0, Weight::Bold),
+                Weight::Bold,
+                color,
+            );
+            let (status, status_c, weight) = if state.finished {
+                (run.status.label(), status_color(&run.status), Weight::Bold)
+            } else if scene.tracking() {
+                (
+                    format!("sample {}", state.keyframe),
+                    style::MUTED_INK,
+                    Weight::Regular,
+                )
+            } else {
+                (
+                    format!("iteration {}", state.keyframe),
+                    style::MUTED_INK,
+                    Weight::Regular,
+                )
+            };
+            let residual = format!("‖p − q‖ = {}", metres(state.residual));
+            let top = rect.y + rect.h - info_h + 3.0 * s.scale;
+            for (k, (text, c, weight)) in [
+                (status, status_c, weight),
+                (residual, style::MUTED_INK, Weight::Regular),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let size = fitted(&text, s.small, rect.w - 8.0, weight);
+                list.overlay.text(
+                    text,
+                    [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
+                    Anchor::Center,
+                    size,
+                    weight,
+                    c,
+                );
+            }
+            viewport
+        } else {
+            rect
+        };
+        let mut view = Scene3d::new(viewport, camera);
+        view.background = Some(style::PANEL_BACKGROUND);
+        backdrop(&mut view, scene, &state.pose, ws);
+        target_marker(&mut view, &state.target, ws);
+        for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
+            let alpha = 0.32 - 0.04 * age as f32;
+            bones(
+                &mut view,
+                &run.keyframes[k].pose,
+                ws,
+                with_alpha(lighten(color, 0.25), alpha),
             );
         }
-        viewport
-    } else {
-        rect
-    };
-    let camera = ik_camera(scene, viewport.w / viewport.h);
-    let ws = world_sizes(scene);
-    let mut view = Scene3d::new(viewport, camera);
-    view.background = Some(style::PANEL_BACKGROUND);
-    backdrop(&mut view, scene, &state.pose, ws);
-    target_marker(&mut view, &state.target, ws);
-    for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
-        let alpha = 0.32 - 0.04 * age as f32;
-        bones(
-            &mut view,
-            &run.keyframes[k].pose,
-            ws,
-            with_alpha(lighten(color, 0.25), alpha),
-        );
-    }
-    let path: Vec<Point3<f32>> = scene
-        .effector_path(run_index, frame_index)
-        .iter()
-        .map(point)
-        .collect();
-    if path.len() >= 2 {
-        view.tubes.push(Tube {
-            points: path,
-            radius: 0.011 * ws.unit,
-            color,
-        });
-    }
-    chain_meshes(&mut view, &state.pose, ws);
-    let tip = point(&state.pose.end_effector());
-    view.meshes.push(sphere(tip, 0.05 * ws.unit, color));
-    list.scenes.push(view);
+        let path: Vec<Point3<f32>> = scene
+            .effector_path(run_index, frame_index)
+            .iter()
+            .map(point)
+            .collect();
+        if path.len() >= 2 {
+            view.tubes.push(Tube {
+                points: path,
+                radius: 0.011 * ws.unit,
+                color,
+            });
+        }
+        chain_meshes(&mut view, &state.pose, ws);
+        let tip = point(&state.pose.end_effector());
+        view.meshes.push(sphere(tip, 0.05 * ws.unit, color));
+        list.scenes.push(view);
 
-    let label_px = s.small.max(MIN_TEXT_PX);
-    let offset = 10.0 * s.scale.max(0.6);
-    if let Some([x, y]) = camera.project(&point(&state.target), &viewport) {
-        list.overlay.text(
-            "q",
-            [x + offset, y - offset],
-            Anchor::BottomLeft,
-            label_px * 1.1,
-            Weight::Bold,
-            TARGET_COLOR,
-        );
-    }
-    if let Some([x, y]) = camera.project(&tip, &viewport) {
-        list.overlay.text(
-            "p",
-            [x - offset, y + offset],
-            Anchor::TopRight,
-            label_px * 1.1,
-            Weight::Bold,
-            color,
-        );
+        let label_px = s.small.max(MIN_TEXT_PX);
+        let offset = 10.0 * s.scale.max(0.6);
+        if let Some([x, y]) = camera.project(&point(&state.target), &viewport) {
+            list.overlay.text(
+                "q",
+                [x + offset, y - offset],
+                Anchor::BottomLeft,
+                label_px * 1.1,
+                Weight::Bold,
+                TARGET_COLOR,
+            );
+        }
+        if let Some([x, y]) = camera.project(&tip, &viewport) {
+            list.overlay.text(
+                "p",
+                [x - offset, y + offset],
+                Anchor::TopRight,
+                label_px * 1.1,
+                Weight::Bold,
+                color,
+            );
+        }
     }
 }
 
@@ -565,7 +676,7 @@ fn ghost_keyframes(state: &SolverFrame) -> Vec<usize> {
 /// The ground grid under everything, the stand under joint 0 of `pose` (it moves with a movable
 /// base) and, for a moving target, its path.
 fn backdrop(view: &mut Scene3d, scene: &IkScene, pose: &Pose, ws: WorldSizes) {
-    let (lo, hi) = scene.bounds();
+    let (lo, hi) = (ws.lo, ws.hi);
     let reach = lo.xy().abs().sup(&hi.xy().abs()).max() as f32 + 0.4 * ws.unit;
     let spacing = super::plot::nice_step(f64::from(reach), 4) as f32;
     let cells = ((2.0 * reach / spacing).ceil() as usize).max(2);
