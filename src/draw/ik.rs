@@ -13,7 +13,7 @@
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
 use super::style::{self, Sizes, lighten, with_alpha};
-use super::text::measure;
+use super::text::{fit_size, measure};
 use super::{Anchor, Camera, Color, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
 use crate::Result;
 use crate::chain::{Pose, SolverKind};
@@ -66,16 +66,10 @@ fn status_color(status: &RunStatus) -> Color {
     }
 }
 
-/// A text size no larger than `size` (and no smaller than [`MIN_TEXT_PX`] unless needed) at which
-/// `text` fits in `max_w` pixels.
+/// A text size no larger than `size` (and no smaller than [`MIN_TEXT_PX`] unless needed, never
+/// below 6 px) at which `text` fits in `max_w` pixels: [`fit_size`] from `size` raised to the floor.
 fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
-    let size = size.max(MIN_TEXT_PX);
-    let w = measure(text, size, weight)[0];
-    if w <= max_w || w <= 0.0 {
-        size
-    } else {
-        (size * max_w / w).max(6.0)
-    }
+    fit_size(text, size.max(MIN_TEXT_PX), weight, max_w).max(6.0)
 }
 
 /// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
