@@ -74,7 +74,7 @@ impl Session {
             draw(0)?;
             let frames = out.frames;
             let renderer = self.renderer(out)?;
-            let writer = FrameWriter::new(&out.dir, encoder_threads())?;
+            let writer = FrameWriter::new(&out.dir, FrameWriter::default_threads())?;
             let mut sheet = ContactSheetBuilder::with_defaults(frames)?;
             let progress = progress_bar(out, frames as u64);
             renderer.render_sequence(frames, draw, |i, image| {
@@ -94,15 +94,6 @@ impl Session {
         }
         Ok(())
     }
-}
-
-/// PNG encoder threads: one per core beyond the rendering thread, at least one.
-fn encoder_threads() -> usize {
-    std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(2)
-        .clamp(2, 8)
-        - 1
 }
 
 fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {

@@ -14,11 +14,10 @@ use image::{ExtendedColorType, ImageEncoder, RgbaImage};
 use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
-use std::time::Instant;
 
 /// How PNG data is compressed: the deflate effort and the per-row prediction filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -144,7 +143,6 @@ struct Shared {
     failed: AtomicBool,
     first_error: Mutex<Option<Error>>,
     written: Mutex<Vec<(usize, PathBuf)>>,
-    encode_nanos: AtomicU64,
 }
 
 type Job = (usize, RgbaImage);
@@ -200,9 +198,14 @@ impl FrameWriter {
         })
     }
 
-    /// The number of encoder threads that suits this machine: its available parallelism, at most 4.
+    /// The number of encoder threads that suits this machine: one per core beyond the rendering
+    /// thread, from 1 to 7 (a machine whose parallelism is unknown counts as 2 cores).
     pub fn default_threads() -> usize {
-        std::thread::available_parallelism().map_or(2, |n| n.get().min(4))
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(2)
+            .clamp(2, 8)
+            - 1
     }
 
     /// The folder frames go to.
@@ -229,11 +232,6 @@ impl FrameWriter {
             return Err(Error::env("all PNG encoder threads stopped unexpectedly"));
         }
         Ok(())
-    }
-
-    /// Seconds the encoder threads spent encoding and writing so far, summed over threads.
-    pub fn busy_seconds(&self) -> f64 {
-        self.shared.encode_nanos.load(Ordering::Relaxed) as f64 * 1e-9
     }
 
     /// Waits for every queued frame to be written and returns their paths in index order, or the
@@ -291,11 +289,7 @@ fn encoder_loop(receiver: &Mutex<Receiver<Job>>, shared: &Shared, dir: &Path, se
             continue;
         }
         let path = frame_path(dir, index);
-        let start = Instant::now();
-        let result = write_png_atomic_with(&path, &img, settings);
-        let nanos = u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX);
-        shared.encode_nanos.fetch_add(nanos, Ordering::Relaxed);
-        match result {
+        match write_png_atomic_with(&path, &img, settings) {
             Ok(()) => lock(&shared.written).push((index, path)),
             Err(err) => {
                 let mut slot = lock(&shared.first_error);
