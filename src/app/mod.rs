@@ -15,7 +15,7 @@ use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
 use crate::output::contact_sheet::ContactSheetBuilder;
 use crate::output::manifest::write_json_atomic;
-use crate::output::png::FrameWriter;
+use crate::output::png::{FrameWriter, frame_index};
 use crate::render::{Renderer, RendererOptions};
 use crate::scene::interp::InterpScene;
 use crate::so3::interp::Method;
@@ -85,10 +85,13 @@ impl Session {
             })?;
             writer.finish()?;
             progress.finish_and_clear();
-            crate::output::png::write_png_atomic(&out.dir.join("contact_sheet.png"), &sheet.finish()?)?;
+            crate::output::png::write_png_atomic(
+                &out.dir.join(crate::output::CONTACT_SHEET_FILE),
+                &sheet.finish()?,
+            )?;
             remove_stale_frames(&out.dir, frames)?;
         }
-        write_json_atomic(&out.dir.join("manifest.json"), manifest)?;
+        write_json_atomic(&out.dir.join(crate::output::MANIFEST_FILE), manifest)?;
         if !out.quiet {
             eprintln!("so3anim: wrote {}", out.dir.display());
         }
@@ -114,12 +117,7 @@ fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {
 fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
     let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     for entry in entries.flatten() {
-        let name = entry.file_name();
-        let index = name
-            .to_str()
-            .and_then(|n| n.strip_prefix("frame_"))
-            .and_then(|n| n.strip_suffix(".png"))
-            .and_then(|n| n.parse::<usize>().ok());
+        let index = entry.file_name().to_str().and_then(frame_index);
         if index.is_some_and(|i| i >= count) {
             std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
         }

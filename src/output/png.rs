@@ -131,6 +131,16 @@ pub fn frame_path(dir: &Path, index: usize) -> PathBuf {
     dir.join(format!("frame_{index:04}.png"))
 }
 
+/// The index of a frame file named by [`frame_path`] (`frame_0042.png` -> 42), `None` for any
+/// other name.
+pub fn frame_index(file_name: &str) -> Option<usize> {
+    file_name
+        .strip_prefix("frame_")?
+        .strip_suffix(".png")?
+        .parse()
+        .ok()
+}
+
 /// Locks a mutex, carrying on with the data if another thread panicked while holding it (the data
 /// here, lists and an error slot, stay meaningful).
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -335,5 +345,11 @@ mod tests {
     fn frame_names_follow_ffmpeg_pattern() {
         assert_eq!(frame_path(Path::new("d"), 7), Path::new("d/frame_0007.png"));
         assert_eq!(frame_path(Path::new("d"), 12345), Path::new("d/frame_12345.png"));
+        for i in [0, 7, 12345] {
+            let path = frame_path(Path::new("d"), i);
+            assert_eq!(frame_index(path.file_name().unwrap().to_str().unwrap()), Some(i));
+        }
+        assert_eq!(frame_index("frame_x.png"), None);
+        assert_eq!(frame_index("manifest.json"), None);
     }
 }
