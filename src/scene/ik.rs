@@ -162,13 +162,6 @@ pub struct SolverFrame {
     pub finished: bool,
 }
 
-impl SolverFrame {
-    /// The plot's x coordinate of this frame: keyframe + fraction.
-    pub fn plot_x(&self) -> f64 {
-        self.keyframe as f64 + self.fraction
-    }
-}
-
 /// The state of one frame: the timeline position and every solver's state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct IkFrame {
