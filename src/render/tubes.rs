@@ -26,24 +26,28 @@ pub struct TubePointGpu {
     pub color: [f32; 4],
 }
 
+/// (cos, sin) of the [`TUBE_SIDES`] directions around a ring, `2 pi k / TUBE_SIDES`: computed once,
+/// not per tube per frame.
+static RING_DIRECTIONS: std::sync::LazyLock<[(f32, f32); TUBE_SIDES]> = std::sync::LazyLock::new(|| {
+    std::array::from_fn(|k| {
+        let t = k as f32 / TUBE_SIDES as f32 * std::f32::consts::TAU;
+        (t.cos(), t.sin())
+    })
+});
+
 /// Sweeps a circle through ring records: [`TUBE_SIDES`] vertices per ring, and the quads
 /// between each ring and the next unless the ring ends a run. Indices are absolute in
 /// `vertices`; triangles wind counter-clockwise seen from outside.
 pub fn sweep(rings: &[TubePointGpu], vertices: &mut Vec<LitVertex>, indices: &mut Vec<u32>) {
     let n = TUBE_SIDES;
-    let table: Vec<(f32, f32)> = (0..n)
-        .map(|k| {
-            let t = k as f32 / n as f32 * std::f32::consts::TAU;
-            (t.cos(), t.sin())
-        })
-        .collect();
+    let table = &*RING_DIRECTIONS;
     for (i, r) in rings.iter().enumerate() {
         let c = Vector3::new(r.pos_radius[0], r.pos_radius[1], r.pos_radius[2]);
         let t = Vector3::new(r.tangent_end[0], r.tangent_end[1], r.tangent_end[2]);
         let s = Vector3::new(r.side[0], r.side[1], r.side[2]);
         let o = t.cross(&s);
         let base = vertices.len() as u32;
-        for &(cs, sn) in &table {
+        for &(cs, sn) in table {
             let nrm = s * cs + o * sn;
             let p = c + nrm * r.pos_radius[3];
             vertices.push(LitVertex {
@@ -198,20 +202,15 @@ pub fn push_tube(tube: &Tube, color: [f32; 4], points: &mut Vec<TubePointGpu>, c
 
 /// The tangent at point `i` of an open run: the segment direction at the ends, the bisector of
 /// the two segment directions inside.
-fn run_tangents(p: &[Point3<f32>]) -> Vec<Vector3<f32>> {
-    let n = p.len();
-    (0..n)
-        .map(|i| {
-            let before = (i > 0).then(|| (p[i] - p[i - 1]).normalize());
-            let after = (i + 1 < n).then(|| (p[i + 1] - p[i]).normalize());
-            match (before, after) {
-                (Some(a), Some(b)) => (a + b).try_normalize(1e-6).unwrap_or(b),
-                (Some(a), None) => a,
-                (None, Some(b)) => b,
-                (None, None) => Vector3::z(),
-            }
-        })
-        .collect()
+fn run_tangent(p: &[Point3<f32>], i: usize) -> Vector3<f32> {
+    let before = (i > 0).then(|| (p[i] - p[i - 1]).normalize());
+    let after = (i + 1 < p.len()).then(|| (p[i + 1] - p[i]).normalize());
+    match (before, after) {
+        (Some(a), Some(b)) => (a + b).try_normalize(1e-6).unwrap_or(b),
+        (Some(a), None) => a,
+        (None, Some(b)) => b,
+        (None, None) => Vector3::z(),
+    }
 }
 
 /// Parallel transport of a unit side vector `side` onto the plane perpendicular to `t`.
@@ -237,17 +236,19 @@ fn push_run(
     points: &mut Vec<TubePointGpu>,
     caps: &mut Vec<PlacedMesh>,
 ) {
-    let tangents = run_tangents(p);
-    let mut side = perpendicular(&tangents[0]);
-    for (q, t) in p.iter().zip(&tangents) {
-        side = transport(&side, t);
-        points.push(record(q, r, t, &side, color));
+    let last = p.len() - 1;
+    let first_tangent = run_tangent(p, 0);
+    let mut side = perpendicular(&first_tangent);
+    for (i, q) in p.iter().enumerate() {
+        let t = run_tangent(p, i);
+        side = transport(&side, &t);
+        points.push(record(q, r, &t, &side, color));
     }
-    if let Some(last) = points.last_mut() {
-        last.tangent_end[3] = 1.0;
+    if let Some(end) = points.last_mut() {
+        end.tangent_end[3] = 1.0;
     }
-    caps.push(cap_instance(&p[0], &-tangents[0], r, color));
-    caps.push(cap_instance(&p[p.len() - 1], &tangents[p.len() - 1], r, color));
+    caps.push(cap_instance(&p[0], &-first_tangent, r, color));
+    caps.push(cap_instance(&p[last], &run_tangent(p, last), r, color));
 }
 
 /// A closed smooth loop through `p` (first point not repeated): n + 1 records, the last a copy
