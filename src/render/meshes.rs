@@ -279,12 +279,26 @@ pub struct PlacedMesh {
     pub color: [f32; 4],
 }
 
+/// Where one unit mesh (a kind at a level of detail) lies in a [`MeshPool`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeshRange {
+    /// Its triangles: `indices[first_index..first_index + index_count]`, numbered from the mesh's
+    /// own first vertex.
+    pub first_index: u32,
+    pub index_count: u32,
+    /// The pool vertices its triangles use, `vertices[vertex_start..vertex_end]`; the first of them
+    /// is numbered `lowest_index` in its triangles.
+    pub vertex_start: u32,
+    pub vertex_end: u32,
+    pub lowest_index: u32,
+}
+
 /// All meshes concatenated into one vertex and one index list, with each kind's ranges.
 pub struct MeshPool {
     pub vertices: Vec<MeshVertex>,
     pub indices: Vec<u32>,
-    /// Per [`MeshKind::ALL`] entry and level of detail: (first index, index count, base vertex).
-    pub ranges: Vec<[(u32, u32, i32); LODS.len()]>,
+    /// Per [`MeshKind::ALL`] entry and level of detail.
+    pub ranges: Vec<[MeshRange; LODS.len()]>,
 }
 
 impl MeshPool {
@@ -296,14 +310,18 @@ impl MeshPool {
             ranges: Vec::new(),
         };
         for kind in MeshKind::ALL {
-            let mut ranges = [(0, 0, 0); LODS.len()];
+            let mut ranges = [MeshRange::default(); LODS.len()];
             for (lod, range) in ranges.iter_mut().enumerate() {
                 let m = kind.build_lod(lod);
-                *range = (
-                    pool.indices.len() as u32,
-                    m.indices.len() as u32,
-                    pool.vertices.len() as i32,
-                );
+                let base = pool.vertices.len() as u32;
+                let lowest_index = m.indices.iter().copied().min().unwrap_or(0);
+                *range = MeshRange {
+                    first_index: pool.indices.len() as u32,
+                    index_count: m.indices.len() as u32,
+                    vertex_start: base + lowest_index,
+                    vertex_end: base + m.indices.iter().copied().max().map_or(0, |v| v + 1),
+                    lowest_index,
+                };
                 pool.vertices.extend_from_slice(&m.vertices);
                 pool.indices.extend_from_slice(&m.indices);
             }
@@ -312,8 +330,8 @@ impl MeshPool {
         pool
     }
 
-    /// (first index, index count, base vertex) of a kind at a level of detail.
-    pub fn range(&self, kind: MeshKind, lod: usize) -> (u32, u32, i32) {
+    /// Where a kind at a level of detail lies in the pool.
+    pub fn range(&self, kind: MeshKind, lod: usize) -> MeshRange {
         self.ranges[kind as usize][lod.min(LODS.len() - 1)]
     }
 
@@ -333,7 +351,7 @@ impl MeshPool {
         vertices: &mut Vec<LitVertex>,
         indices: &mut Vec<u32>,
     ) {
-        let (first, count, base) = self.range(kind, lod);
+        let range = self.range(kind, lod);
         let r = &m.rows;
         let a = [r[0][0], r[1][0], r[2][0]];
         let b = [r[0][1], r[1][1], r[2][1]];
@@ -341,11 +359,10 @@ impl MeshPool {
         let (bc, ca, ab) = (cross(b, c), cross(c, a), cross(a, b));
         let det = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
         let sign = if det < 0.0 { -1.0 } else { 1.0 };
-        let tris = &self.indices[first as usize..(first + count) as usize];
-        let lo = base as u32 + tris.iter().copied().min().unwrap_or(0);
-        let hi = base as u32 + tris.iter().copied().max().map_or(0, |v| v + 1);
+        let first = range.first_index as usize;
+        let tris = &self.indices[first..first + range.index_count as usize];
         let offset = vertices.len() as u32;
-        for v in &self.vertices[lo as usize..hi as usize] {
+        for v in &self.vertices[range.vertex_start as usize..range.vertex_end as usize] {
             let [x, y, z] = v.position;
             let [nx, ny, nz] = v.normal;
             let p = [0, 1, 2].map(|i| r[i][0] * x + r[i][1] * y + r[i][2] * z + r[i][3]);
@@ -356,7 +373,7 @@ impl MeshPool {
                 color: m.color,
             });
         }
-        let shift = |i: u32| i + base as u32 - lo + offset;
+        let shift = |i: u32| i - range.lowest_index + offset;
         for t in tris.chunks(3) {
             if det < 0.0 {
                 indices.extend_from_slice(&[shift(t[0]), shift(t[2]), shift(t[1])]);
