@@ -432,8 +432,7 @@ pub fn camera_for(truth: &Rotation3<f64>, aspect: f32) -> Camera {
     let distance = (base.eye - base.target).norm();
     let r = to_f32(truth);
     let score = |az: f32, el: f32| {
-        let (a, e) = (az.to_radians(), el.to_radians());
-        let d = nalgebra::Vector3::new(e.cos() * a.cos(), e.cos() * a.sin(), e.sin());
+        let d = Camera::orbit_direction(az, el);
         let shortest = (0..3)
             .map(|i| (1.0 - r.column(i).dot(&d).powi(2)).max(0.0).sqrt())
             .fold(f32::INFINITY, f32::min);

@@ -89,14 +89,19 @@ impl Camera {
         elevation_deg: f32,
         fov_y_deg: f32,
     ) -> Self {
-        let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
-        let dir = Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin());
         Camera {
-            eye: target + dir * distance,
+            eye: target + Self::orbit_direction(azimuth_deg, elevation_deg) * distance,
             target,
             up: Vector3::z(),
             fov_y_deg,
         }
+    }
+
+    /// The unit vector from an orbit camera's target to its eye:
+    /// (cos el cos az, cos el sin az, sin el), angles in degrees as in [`Camera::orbit`].
+    pub fn orbit_direction(azimuth_deg: f32, elevation_deg: f32) -> Vector3<f32> {
+        let (az, el) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+        Vector3::new(el.cos() * az.cos(), el.cos() * az.sin(), el.sin())
     }
 
     /// The world -> clip-space matrix for a viewport of `aspect` = width / height: a right-handed
