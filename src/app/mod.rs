@@ -175,9 +175,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         dir: out.dir.join(name),
         ..out.clone()
     };
-    let e = |a: f64, b: f64, g: f64| {
-        crate::so3::euler::from_euler_xyz(a.to_radians(), b.to_radians(), g.to_radians())
-    };
+    let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
         // Far apart (170.6 deg) so that every claim of the lecture shows: Euler's detour (106 deg
         // off the geodesic), angle-axis off the geodesic (24 deg), matrix blending's very uneven
