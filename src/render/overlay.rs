@@ -89,17 +89,20 @@ fn push_disc(out: &mut Vec<OverlayVertex>, c: [f32; 2], r: f32, z: f32, color: [
 pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f32, z: f32, color: [f32; 4]) {
     let r = 0.5 * width;
     let outer = r + FRINGE_PX;
-    let mut pts: Vec<[f32; 2]> = Vec::with_capacity(points.len());
-    for p in points {
-        if pts.last().is_none_or(|l| (p[0] - l[0]).hypot(p[1] - l[1]) > 1e-4) {
-            pts.push(*p);
+    // Repeated points (closer than 1e-4 px to the last one kept) are skipped as they come.
+    let mut last_kept: Option<[f32; 2]> = None;
+    let mut pts = points.iter().copied().filter(move |p| {
+        let keep = last_kept.is_none_or(|l| (p[0] - l[0]).hypot(p[1] - l[1]) > 1e-4);
+        if keep {
+            last_kept = Some(*p);
         }
-    }
-    let Some(&first) = pts.first() else { return };
+        keep
+    });
+    let Some(first) = pts.next() else { return };
     push_disc(out, first, r, z, color);
     let mut prev_dir: Option<[f32; 2]> = None;
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
+    let mut a = first;
+    for b in pts {
         let len = (b[0] - a[0]).hypot(b[1] - a[1]);
         let d = [(b[0] - a[0]) / len, (b[1] - a[1]) / len];
         if let Some(pd) = prev_dir {
@@ -121,9 +124,10 @@ pub fn push_polyline(out: &mut Vec<OverlayVertex>, points: &[[f32; 2]], width: f
         );
         out.extend_from_slice(&[p0, p1, p2, p0, p2, p3]);
         prev_dir = Some(d);
+        a = b;
     }
-    if pts.len() > 1 {
-        push_disc(out, pts[pts.len() - 1], r, z, color);
+    if prev_dir.is_some() {
+        push_disc(out, a, r, z, color);
     }
 }
 
