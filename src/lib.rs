@@ -4,7 +4,8 @@
 //! interpolation on SO(3), inverse kinematics, rotation averaging, drawn offscreen with wgpu
 //! and written as PNG frame sequences with a `manifest.json` of every number drawn.
 //!
-//! Data flows one way; each module imports only from the ones listed before it:
+//! Data flows one way; each module imports only from the ones listed before it (save that
+//! [`app::run`] hands `so3anim bench` jobs on to [`bench::run`]):
 //!
 //! | module     | role |
 //! |------------|------|

@@ -1,11 +1,11 @@
-//! `so3anim ik`: the IK descent animation (scene -> draw -> render -> output), its gallery
-//! example, and `so3anim bench ik`.
+//! `so3anim ik`: the IK descent animation (scene -> draw -> render -> output) and its gallery
+//! example.
 
 use super::Session;
 use crate::Result;
 use crate::chain::{Chain, SolverKind};
+use crate::cli::OutputOptions;
 use crate::cli::ik::IkJob;
-use crate::cli::{BenchJob, OutputOptions};
 use crate::scene::ik::{Goal, IkScene, IkSetup};
 use nalgebra::Vector3;
 
@@ -48,17 +48,4 @@ pub fn gallery_example(session: &mut Session, out: &OutputOptions) -> Result<()>
         frames: None,
     };
     animate(session, &IkScene::new(setup)?, out)
-}
-
-/// `so3anim bench ik`: every solver on the ikpy peer's problem, with the peer itself when given.
-pub fn bench(job: &BenchJob) -> Result<()> {
-    let peer = job.peer.as_ref().map(|(python, dir)| crate::bench::ik::IkPeer {
-        python: python.clone(),
-        script: dir.join("peer_ikpy.py"),
-    });
-    print!(
-        "{}",
-        crate::bench::ik::run_with_peer(job.count, 1, peer.as_ref())?
-    );
-    Ok(())
 }

@@ -1,17 +1,19 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
-//! stages together; each function here reads as the recipe of one command.
+//! stages together; each function here reads as the recipe of one command. `so3anim bench` is
+//! handed on to [`crate::bench::run`] (the one call into a later module: the render benchmark
+//! drives this module's [`Session`]).
 //!
 //! | file | commands |
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
-//! | [`ik`] | `ik`, its gallery example, `bench ik` |
+//! | [`ik`] | `ik` and its gallery example |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
 pub mod ik;
 pub mod mean;
 
-use crate::cli::{BenchJob, BenchTarget, InterpJob, Job, OutputOptions};
+use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::DrawList;
 use crate::output::contact_sheet::ContactSheetBuilder;
 use crate::output::manifest::write_json_atomic;
@@ -136,27 +138,8 @@ pub fn run(job: Job) -> Result<()> {
         Job::Metrics(job) => mean::metrics(&mut session, &job),
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => ik::run(&mut session, &job),
-        Job::Bench(job) => bench(&job),
+        Job::Bench(job) => crate::bench::run(&job),
     }
-}
-
-/// Runs a benchmark and prints its report on stdout.
-pub fn bench(job: &BenchJob) -> Result<()> {
-    match job.what {
-        BenchTarget::Render => {
-            let peer = job.peer.as_ref().map(|(python, dir)| crate::bench::render::Peer {
-                python: python.clone(),
-                script: dir.join("peer_matplotlib_interp.py"),
-                frames: 30,
-            });
-            let report =
-                crate::bench::render::run(job.count, &job.scratch, job.adapter.clone(), peer.as_ref())?;
-            println!("{report}");
-        }
-        BenchTarget::Mean => println!("{}", crate::bench::mean::run(job.count, 42)?),
-        BenchTarget::Ik => ik::bench(job)?,
-    }
-    Ok(())
 }
 
 /// An interpolation comparison or a winding animation.

@@ -1,5 +1,6 @@
 //! Benchmarks behind `so3anim bench`: each returns a report whose Display is what the command
-//! prints. Speed goals are checked here, never in timed unit tests.
+//! prints; [`run`] runs the one a [`BenchJob`] names. Speed goals are checked here, never in timed
+//! unit tests.
 //!
 //! | file | benchmark |
 //! |------|-----------|
@@ -12,3 +13,31 @@ pub mod ik;
 pub mod mean;
 pub mod peer;
 pub mod render;
+
+use crate::Result;
+use crate::cli::{BenchJob, BenchTarget};
+
+/// Runs the benchmark `job` names and prints its report on stdout; a peer given with `--peer`
+/// runs beside it from its script in the peers folder.
+pub fn run(job: &BenchJob) -> Result<()> {
+    match job.what {
+        BenchTarget::Render => {
+            let peer = job.peer.as_ref().map(|(python, dir)| render::Peer {
+                python: python.clone(),
+                script: dir.join("peer_matplotlib_interp.py"),
+                frames: 30,
+            });
+            let report = render::run(job.count, &job.scratch, job.adapter.clone(), peer.as_ref())?;
+            println!("{report}");
+        }
+        BenchTarget::Mean => println!("{}", mean::run(job.count, 42)?),
+        BenchTarget::Ik => {
+            let peer = job.peer.as_ref().map(|(python, dir)| ik::IkPeer {
+                python: python.clone(),
+                script: dir.join("peer_ikpy.py"),
+            });
+            print!("{}", ik::run_with_peer(job.count, 1, peer.as_ref())?);
+        }
+    }
+    Ok(())
+}
