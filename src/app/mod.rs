@@ -73,13 +73,18 @@ impl Session {
         })?;
         if !out.data_only {
             // Lay out the first frame before opening the GPU: a layout that cannot fit fails fast.
-            draw(0)?;
+            // That layout is the one rendered.
+            let mut first = Some(draw(0)?);
             let frames = out.frames;
             let renderer = self.renderer(out)?;
             let writer = FrameWriter::new(&out.dir, FrameWriter::default_threads())?;
             let mut sheet = ContactSheetBuilder::with_defaults(frames)?;
             let progress = progress_bar(out, frames as u64);
-            renderer.render_sequence(frames, draw, |i, image| {
+            let layout = |i: usize| match first.take() {
+                Some(list) if i == 0 => Ok(list),
+                _ => draw(i),
+            };
+            renderer.render_sequence(frames, layout, |i, image| {
                 sheet.offer(i, &image);
                 writer.submit(i, image)?;
                 progress.inc(1);
