@@ -101,8 +101,8 @@ pub struct MethodMean {
     pub iterations: Option<IterativeMean>,
 }
 
-/// A stage of the timeline.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// A stage of the timeline, ordered as they play.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Stage {
     /// The samples and the closed-form means.
     Direct,
@@ -299,15 +299,9 @@ impl MeanScene {
     /// Whether `method`'s mean is on screen at `frame`: closed-form means from the start, an
     /// iterative one from its own stage on (as its current iterate during the stage).
     pub fn shows(&self, method: MeanMethod, frame: &MeanFrame) -> bool {
-        let order = |s: Stage| match s {
-            Stage::Direct => 0,
-            Stage::Karcher => 1,
-            Stage::Median => 2,
-            Stage::Final => 3,
-        };
         match method {
-            MeanMethod::Karcher => order(frame.stage) >= 1,
-            MeanMethod::Median => order(frame.stage) >= 2,
+            MeanMethod::Karcher => frame.stage >= Stage::Karcher,
+            MeanMethod::Median => frame.stage >= Stage::Median,
             _ => true,
         }
     }
