@@ -5,6 +5,7 @@
 
 use super::{frame_lambda, matrix_row_major, row_major};
 use crate::so3::interp::{Interpolation, Method};
+use crate::so3::metrics::geodesic;
 use nalgebra::{Rotation3, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -75,10 +76,7 @@ impl InterpScene {
                     }))
                     .collect();
                 let distance_to = |end: &Rotation3<f64>| -> Vec<f64> {
-                    dense_rotations
-                        .iter()
-                        .map(|r| crate::so3::angle(&(r.inverse() * end)))
-                        .collect()
+                    dense_rotations.iter().map(|r| geodesic(r, end)).collect()
                 };
                 MethodCurve {
                     method,
@@ -101,7 +99,7 @@ impl InterpScene {
 
     /// The geodesic angle between the end rotations, in radians.
     pub fn geodesic_angle(&self) -> f64 {
-        crate::so3::angle(&(self.from.inverse() * self.to))
+        geodesic(&self.from, &self.to)
     }
 
     /// The state at frame `index`.
