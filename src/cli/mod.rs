@@ -158,7 +158,8 @@ pub struct OutputOptions {
     pub msaa: Option<u32>,
 }
 
-/// An interpolation comparison (also the winding animation, with `winding_turns`).
+/// An interpolation comparison (also the winding animation: methods slerp and
+/// [`Method::Winding`] with its turns).
 #[derive(Clone, Debug, PartialEq)]
 pub struct InterpJob {
     pub from: Rotation3<f64>,

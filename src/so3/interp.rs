@@ -111,7 +111,8 @@ impl FromStr for Method {
     type Err = Error;
 
     /// Parses one of the names of [`Method::COMPARED`] ("slerp", "quat-slerp", "euler",
-    /// "axis-angle", "matrix", "nlerp"); winding and long-way have their own command.
+    /// "axis-angle", "matrix", "nlerp"). Winding has its own command (`so3anim winding`); the long
+    /// way is drawn by no command and is built as `Method::LongWay`.
     fn from_str(s: &str) -> Result<Self> {
         Method::COMPARED
             .into_iter()
