@@ -100,6 +100,19 @@ fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> 
     parse_numbers(kind, body, Some(n), example)
 }
 
+/// `r`, or an error for a rotation whose angle was too large for exp (its squared norm overflows
+/// and the matrix comes out NaN).
+fn finite_rotation(kind: &str, r: Rotation3<f64>) -> Result<Rotation3<f64>> {
+    if r.matrix().iter().all(|v| v.is_finite()) {
+        Ok(r)
+    } else {
+        Err(Error::input(format!(
+            "{kind}: the angle is too large to compute with; give it modulo a full turn \
+             (2 pi radians, 360 degrees)"
+        )))
+    }
+}
+
 /// Parses a ROT argument (see the crate docs for the forms). A `matrix:` must be a rotation
 /// within [`MATRIX_ORTHOGONALITY_TOLERANCE`]; with `project` any non-degenerate matrix is
 /// replaced by its nearest rotation.
@@ -121,7 +134,7 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
         }
         "rotvec" => {
             let v = numbers("rotvec", body, 3, "rotvec:0,0,1.5708")?;
-            Ok(crate::so3::exp(&Vector3::new(v[0], v[1], v[2])))
+            finite_rotation("rotvec", crate::so3::exp(&Vector3::new(v[0], v[1], v[2])))
         }
         "axis-angle" => {
             let v = numbers("axis-angle", body, 4, "axis-angle:0,0,1,90")?;
@@ -132,7 +145,17 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
                     "axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90",
                 ));
             }
-            Ok(crate::so3::exp(&(axis * (v[3].to_radians() / norm))))
+            if !norm.is_finite() {
+                return Err(Error::input(format!(
+                    "axis-angle: the axis {},{},{} is too long to normalise; give a shorter direction, \
+                     e.g. axis-angle:0,0,1,90",
+                    v[0], v[1], v[2]
+                )));
+            }
+            finite_rotation(
+                "axis-angle",
+                crate::so3::exp(&(axis * (v[3].to_radians() / norm))),
+            )
         }
         "quat" => {
             let v = numbers("quat", body, 4, "quat:1,0,0,0")?;
@@ -162,5 +185,26 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
         other => Err(Error::input(format!(
             "unknown rotation kind {other:?} in {s:?}; use euler, rotvec, axis-angle, quat or matrix"
         ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angles_too_large_for_exp_are_refused_not_nan() {
+        for rot in [
+            "rotvec:1e300,0,0",
+            "axis-angle:1,0,0,1e300",
+            "axis-angle:1e200,0,0,90",
+        ] {
+            let err = parse_rotation(rot, false).expect_err(rot);
+            assert_eq!(err.exit_code(), 2, "{rot}");
+            assert!(err.to_string().contains("give"), "{rot}: {err}");
+        }
+        // Large but representable angles still parse, to a finite rotation.
+        let r = parse_rotation("rotvec:1e100,0,0", false).unwrap();
+        assert!(r.matrix().iter().all(|v| v.is_finite()));
     }
 }
