@@ -367,3 +367,15 @@ fn hitting_the_iteration_cap_is_labelled_stopped() {
     assert_eq!(m["solvers"]["transpose"]["converged"], false);
     assert_eq!(m["solvers"]["transpose"]["outcome"], "iteration-cap");
 }
+
+#[test]
+fn lengths_whose_squares_overflow_are_refused_before_solving() {
+    use so3anim::scene::ik::MAX_LENGTH;
+    let far = Vector3::new(1e200, 0.0, 0.0);
+    let err = IkScene::new(setup(&[SolverKind::Newton], Goal::Point(far), 0, None)).unwrap_err();
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("beyond"), "{err}");
+    let mut long_bones = setup(&[SolverKind::Dls], Goal::Point(q()), 0, None);
+    long_bones.start.bone_lengths[0] = 2.0 * MAX_LENGTH;
+    assert!(IkScene::new(long_bones).is_err());
+}

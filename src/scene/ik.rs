@@ -30,6 +30,10 @@ pub const HOLD_FRAMES: usize = 12;
 /// The most frames an IK animation may have.
 pub const MAX_FRAMES: usize = 100_000;
 
+/// The largest length (metres) a setup may hold in any bone, base coordinate, target coordinate
+/// or path radius: the solvers square lengths, and far larger ones overflow to an infinite residual.
+pub const MAX_LENGTH: f64 = 1e12;
+
 /// A circle the target moves along: centre, radius, in the horizontal plane z = centre.z, sampled
 /// at `samples` points counter-clockwise (seen from above) from angle 0, i.e. from centre + (r, 0, 0).
 #[derive(Clone, Debug, PartialEq)]
@@ -278,11 +282,26 @@ fn path_run(setup: &IkSetup, solver: SolverKind, circle: &TargetCircle) -> Resul
 }
 
 impl IkScene {
-    /// Runs every solver and lays out the timeline. Errors ([`Error::Input`]): a solver refusing
-    /// its input, an explicit frame count below the natural length, a timeline over [`MAX_FRAMES`].
+    /// Runs every solver and lays out the timeline. Errors ([`Error::Input`]): a length beyond
+    /// [`MAX_LENGTH`], a solver refusing its input, an explicit frame count below the natural
+    /// length, a timeline over [`MAX_FRAMES`].
     pub fn new(setup: IkSetup) -> Result<Self> {
         if setup.solvers.is_empty() {
             return Err(Error::input("ik: give at least one solver"));
+        }
+        let goal_lengths: Vec<f64> = match &setup.goal {
+            Goal::Point(q) => q.iter().copied().collect(),
+            Goal::Circle(c) => c.center.iter().copied().chain([c.radius]).collect(),
+        };
+        let start = &setup.start;
+        let largest = (start.bone_lengths.iter().chain(start.base_translation.iter()))
+            .chain(&goal_lengths)
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        if largest > MAX_LENGTH {
+            return Err(Error::input(format!(
+                "ik: a length of {largest:e} m is beyond {MAX_LENGTH:e} m; give the bones, base and target \
+                 in a unit that keeps them below it (kilometres, say)"
+            )));
         }
         let runs = setup
             .solvers
