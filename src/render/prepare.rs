@@ -62,6 +62,8 @@ pub struct FramePlan {
     caps: Vec<PlacedMesh>,
     /// Scratch: one scene's translucent items with their view depths, sorted back to front.
     translucent: Vec<(f32, Translucent)>,
+    /// Scratch: the draw lists of the last frame's scenes, emptied, for this frame's scenes.
+    spare_draws: Vec<Vec<SceneDraw>>,
     /// Scene backgrounds first ([`FramePlan::background_vertices`] of them), then rects, then
     /// strokes from [`FramePlan::stroke_first`] on.
     pub solid: Vec<OverlayVertex>,
@@ -215,7 +217,7 @@ impl FramePlan {
         self.lit_indices.clear();
         self.solid.clear();
         self.text.clear();
-        self.scenes.clear();
+        self.spare_draws.extend(self.scenes.drain(..).map(|s| s.draws));
         self.overlay_uniform = OverlayUniform {
             target_size: [list.width as f32, list.height as f32],
             pad: [0.0; 2],
@@ -261,7 +263,9 @@ impl FramePlan {
             let uniform_index = self.uniforms.len() as u32;
             self.uniforms
                 .push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
-            let draws = self.build_scene(scene, i, pool)?;
+            let mut draws = self.spare_draws.pop().unwrap_or_default();
+            draws.clear();
+            self.build_scene(scene, i, pool, &mut draws)?;
             self.scenes.push(ScenePlan {
                 viewport: [vx0, vy0, vx1 - vx0, vy1 - vy0],
                 scissor: sc,
@@ -327,14 +331,16 @@ impl FramePlan {
         Ok(())
     }
 
-    /// The lit geometry of one scene: one opaque draw, then one translucent draw with the
-    /// translucent meshes and tubes back to front (by the view depth of their centres).
+    /// The lit geometry of one scene, its draws appended to `draws`: one opaque draw, then one
+    /// translucent draw with the translucent meshes and tubes back to front (by the view depth of
+    /// their centres).
     fn build_scene(
         &mut self,
         scene: &Scene3d,
         index: usize,
         pool: &MeshPool,
-    ) -> crate::Result<Vec<SceneDraw>> {
+        draws: &mut Vec<SceneDraw>,
+    ) -> crate::Result<()> {
         let eye = scene.camera.eye;
         let forward = (scene.camera.target - eye).normalize();
         let mut translucent = std::mem::take(&mut self.translucent);
@@ -404,7 +410,6 @@ impl FramePlan {
                 self.push_tube_geometry(t, thin(t), &view, pool);
             }
         }
-        let mut draws = Vec::new();
         let opaque_count = self.lit_indices.len() as u32 - opaque_first;
         if opaque_count > 0 {
             draws.push(SceneDraw {
@@ -436,7 +441,7 @@ impl FramePlan {
                 translucent: true,
             });
         }
-        Ok(draws)
+        Ok(())
     }
 
     /// Appends a tube: a ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a
