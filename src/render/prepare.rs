@@ -186,6 +186,17 @@ fn placed(m: &MeshInstance) -> PlacedMesh {
     }
 }
 
+/// Records the draw of indices `first..end` of the frame's lit geometry, unless it is empty.
+fn push_draw(draws: &mut Vec<SceneDraw>, first: u32, end: u32, translucent: bool) {
+    if end > first {
+        draws.push(SceneDraw {
+            first,
+            count: end - first,
+            translucent,
+        });
+    }
+}
+
 /// What a ribbon needs of the camera: where it is, where it looks, and the world size of one
 /// pixel at unit depth.
 struct RibbonView {
@@ -410,14 +421,7 @@ impl FramePlan {
                 self.push_tube_geometry(t, thin(t), &view, pool);
             }
         }
-        let opaque_count = self.lit_indices.len() as u32 - opaque_first;
-        if opaque_count > 0 {
-            draws.push(SceneDraw {
-                first: opaque_first,
-                count: opaque_count,
-                translucent: false,
-            });
-        }
+        push_draw(draws, opaque_first, self.lit_indices.len() as u32, false);
         // Back to front; the stable sort keeps the list order for equal depths.
         translucent.sort_by(|a, b| b.0.total_cmp(&a.0));
         let translucent_first = self.lit_indices.len() as u32;
@@ -433,14 +437,7 @@ impl FramePlan {
             }
         }
         self.translucent = translucent;
-        let translucent_count = self.lit_indices.len() as u32 - translucent_first;
-        if translucent_count > 0 {
-            draws.push(SceneDraw {
-                first: translucent_first,
-                count: translucent_count,
-                translucent: true,
-            });
-        }
+        push_draw(draws, translucent_first, self.lit_indices.len() as u32, true);
         Ok(())
     }
 
