@@ -279,13 +279,35 @@ impl Renderer {
     /// encoding on other threads): a small ring of staging buffers ([`STAGING_RING`]). Frame
     /// k + 1 is prepared and submitted while frame k renders; frames reach `sink` in order.
     /// With a sink that drops its images this measures render-only throughput.
+    ///
+    /// When `make` or `sink` fails, the frames still in flight are read back and dropped before
+    /// the error returns, so that no staging buffer stays mapped and the renderer can draw the
+    /// next animation.
     pub fn render_sequence(
+        &mut self,
+        n: usize,
+        make: impl FnMut(usize) -> crate::Result<DrawList>,
+        sink: impl FnMut(usize, image::RgbaImage) -> crate::Result<()>,
+    ) -> crate::Result<()> {
+        let mut in_flight = VecDeque::new();
+        let result = self.pipeline_frames(n, make, sink, &mut in_flight);
+        if result.is_err() {
+            while let Some((_, slot, index)) = in_flight.pop_front() {
+                let _ = self.read(slot, index);
+            }
+        }
+        result
+    }
+
+    /// The loop of [`Renderer::render_sequence`]; `in_flight` holds (frame, staging slot,
+    /// submission) of the frames submitted and not yet read back.
+    fn pipeline_frames(
         &mut self,
         n: usize,
         mut make: impl FnMut(usize) -> crate::Result<DrawList>,
         mut sink: impl FnMut(usize, image::RgbaImage) -> crate::Result<()>,
+        in_flight: &mut VecDeque<(usize, usize, wgpu::SubmissionIndex)>,
     ) -> crate::Result<()> {
-        let mut in_flight: VecDeque<(usize, usize, wgpu::SubmissionIndex)> = VecDeque::new();
         for k in 0..n {
             let list = make(k)?;
             // A new image size replaces the targets and their staging ring: finish the frames
