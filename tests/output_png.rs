@@ -1,9 +1,21 @@
-//! The frame writer and the contact sheet, on real files in a scratch folder.
+//! The frame writer and the contact sheet, on real files in a scratch folder; the animation
+//! writer and its sinks on a real adapter (lavapipe where there is no GPU).
 
 use image::{Rgba, RgbaImage};
+use so3anim::Error;
+use so3anim::draw::DrawList;
+use so3anim::draw::animation::{Animation, Manifest};
 use so3anim::output::contact_sheet::{self, ContactSheetBuilder, GAP, GAP_COLOR};
 use so3anim::output::png::{FrameWriter, PngSettings, encode_png_with, frame_path, read_rgba};
-use std::path::PathBuf;
+use so3anim::output::sink::{FrameSink, Sequence};
+use so3anim::output::writer::AnimationWriter;
+use so3anim::output::{CONTACT_SHEET_FILE, MANIFEST_FILE, write_atomic};
+use so3anim::render::{Renderer, RendererOptions};
+use std::cell::RefCell;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+use std::sync::Arc;
 use std::time::Instant;
 
 fn scratch(name: &str) -> PathBuf {
@@ -198,6 +210,319 @@ fn contact_sheet_from_files_matches_the_in_memory_one() {
         (GAP + 2 * (32 + GAP), GAP + 3 * (18 + GAP))
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A test animation of `frames` flat frames of `size`: frame i is filled with grey level
+/// 20 (i + 1) / 255, so its pixels say which frame it is. `size_changes_at` draws that frame at
+/// another size; `draw_fails_at` refuses to draw that frame; `value` goes into the manifest.
+struct Flat {
+    frames: usize,
+    size: (u32, u32),
+    size_changes_at: Option<usize>,
+    draw_fails_at: Option<usize>,
+    value: f64,
+}
+
+impl Flat {
+    fn new(frames: usize) -> Self {
+        Flat {
+            frames,
+            size: (64, 48),
+            size_changes_at: None,
+            draw_fails_at: None,
+            value: 0.5,
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+struct FlatManifest {
+    mode: &'static str,
+    frames: usize,
+    value: f64,
+}
+
+impl Animation for Flat {
+    fn name(&self) -> &'static str {
+        "flat"
+    }
+    fn frame_count(&self) -> usize {
+        self.frames
+    }
+    fn manifest(&self) -> Manifest<'_> {
+        Box::new(FlatManifest {
+            mode: "flat",
+            frames: self.frames,
+            value: self.value,
+        })
+    }
+    fn draw(&self, index: usize) -> so3anim::Result<DrawList> {
+        if self.draw_fails_at == Some(index) {
+            return Err(Error::input(format!("frame {index} does not fit")));
+        }
+        let (w, h) = match self.size_changes_at {
+            Some(k) if k == index => (self.size.0 + 8, self.size.1),
+            _ => self.size,
+        };
+        let grey = 20.0 * (index + 1) as f32 / 255.0;
+        Ok(DrawList::new(w, h, [grey, grey, grey, 1.0]))
+    }
+}
+
+/// What a [`Recorder`] saw, in call order.
+#[derive(Default, Debug)]
+struct Log {
+    /// (dir, name, width, height, frame count) of every begin.
+    begins: Vec<(PathBuf, String, u32, u32, usize)>,
+    /// (index, pixel (0, 0)) of every frame.
+    frames: Vec<(usize, [u8; 4])>,
+    /// For every finish: whether manifest.json existed at that moment.
+    finishes: Vec<bool>,
+}
+
+/// A sink that records its calls, writes `recorded.txt` (atomically, the frame count) at finish,
+/// and fails at frame `fail_at` or at finish when asked.
+struct Recorder {
+    log: Rc<RefCell<Log>>,
+    dir: PathBuf,
+    fail_at: Option<usize>,
+    fail_finish: bool,
+}
+
+impl Recorder {
+    fn new(log: &Rc<RefCell<Log>>) -> Self {
+        Recorder {
+            log: Rc::clone(log),
+            dir: PathBuf::new(),
+            fail_at: None,
+            fail_finish: false,
+        }
+    }
+}
+
+impl FrameSink for Recorder {
+    fn begin(&mut self, s: &Sequence) -> so3anim::Result<()> {
+        self.dir = s.dir.to_path_buf();
+        let entry = (
+            s.dir.to_path_buf(),
+            s.name.to_string(),
+            s.width,
+            s.height,
+            s.frame_count,
+        );
+        self.log.borrow_mut().begins.push(entry);
+        Ok(())
+    }
+    fn frame(&mut self, index: usize, image: &Arc<RgbaImage>) -> so3anim::Result<()> {
+        if self.fail_at == Some(index) {
+            return Err(Error::env(format!("the recorder fails at frame {index}")));
+        }
+        self.log
+            .borrow_mut()
+            .frames
+            .push((index, image.get_pixel(0, 0).0));
+        Ok(())
+    }
+    fn finish(&mut self, dir: &Path) -> so3anim::Result<Vec<PathBuf>> {
+        let manifest_exists = dir.join(MANIFEST_FILE).exists();
+        self.log.borrow_mut().finishes.push(manifest_exists);
+        if self.fail_finish {
+            return Err(Error::env("the recorder fails at finish"));
+        }
+        assert_eq!(dir, self.dir, "finish names the folder begin named");
+        let path = dir.join("recorded.txt");
+        let count = self.log.borrow().frames.len();
+        write_atomic(&path, |w| {
+            w.write_all(count.to_string().as_bytes())
+                .map_err(|e| Error::io(&path, e))
+        })?;
+        Ok(vec![path])
+    }
+}
+
+fn gpu() -> Renderer {
+    match Renderer::new(&RendererOptions::default()) {
+        Ok(r) => r,
+        Err(e) => panic!("no usable graphics adapter, so the animation writer cannot be tested: {e}"),
+    }
+}
+
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_the_manifest_last() {
+    let dir = scratch("animation-writer");
+    std::fs::create_dir_all(&dir).unwrap();
+    // An earlier, longer run's frames, and files that are not frames.
+    for i in 3..7 {
+        std::fs::write(frame_path(&dir, i), b"stale").unwrap();
+    }
+    std::fs::write(dir.join("notes.txt"), b"mine").unwrap();
+    std::fs::write(dir.join("frame_final.png"), b"not a numbered frame").unwrap();
+    let log = Rc::new(RefCell::new(Log::default()));
+    let mut renderer = gpu();
+    let animation = Flat::new(5);
+    let files = AnimationWriter::new(&dir)
+        .quiet(true)
+        .sink(Recorder::new(&log))
+        .write(&animation, || Ok(&mut renderer))
+        .unwrap();
+
+    let mut expected: Vec<PathBuf> = (0..5).map(|i| frame_path(&dir, i)).collect();
+    expected.extend([
+        dir.join(CONTACT_SHEET_FILE),
+        dir.join("recorded.txt"),
+        dir.join(MANIFEST_FILE),
+    ]);
+    assert_eq!(files, expected, "sinks' files in sink order, the manifest last");
+    let log = log.borrow();
+    assert_eq!(log.begins, vec![(dir.clone(), "flat".to_string(), 64, 48, 5)]);
+    let indices: Vec<usize> = log.frames.iter().map(|(i, _)| *i).collect();
+    assert_eq!(indices, vec![0, 1, 2, 3, 4], "every frame once, in order");
+    for (i, pixel) in &log.frames {
+        // The sink saw the frame the PNG sequence wrote under that index, and it is frame i.
+        assert_eq!(
+            read_rgba(&frame_path(&dir, *i)).unwrap().get_pixel(0, 0).0,
+            *pixel
+        );
+    }
+    let reds: Vec<u8> = log.frames.iter().map(|(_, p)| p[0]).collect();
+    assert!(
+        reds.windows(2).all(|w| w[0] < w[1]),
+        "frames out of order: {reds:?}"
+    );
+    assert_eq!(
+        log.finishes,
+        vec![false],
+        "the manifest existed before the sinks finished"
+    );
+    assert_eq!(
+        names_in(&dir),
+        [
+            "contact_sheet.png",
+            "frame_0000.png",
+            "frame_0001.png",
+            "frame_0002.png",
+            "frame_0003.png",
+            "frame_0004.png",
+            "frame_final.png",
+            "manifest.json",
+            "notes.txt",
+            "recorded.txt",
+        ],
+        "stale frames 5 and 6 removed, no temporary file left, other files kept"
+    );
+    assert_ne!(std::fs::read(frame_path(&dir, 3)).unwrap(), b"stale");
+    let manifest = std::fs::read_to_string(dir.join(MANIFEST_FILE)).unwrap();
+    assert_eq!(
+        manifest,
+        "{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5\n}\n"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_failing_sink_or_frame_leaves_the_old_manifest_and_no_temporary_file() {
+    let dir = scratch("animation-writer-fails");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join(MANIFEST_FILE), b"old").unwrap();
+    let mut renderer = gpu();
+    let log = Rc::new(RefCell::new(Log::default()));
+    let at_frame = Recorder {
+        fail_at: Some(2),
+        ..Recorder::new(&log)
+    };
+    let at_finish = Recorder {
+        fail_finish: true,
+        ..Recorder::new(&log)
+    };
+    let resized = Flat {
+        size_changes_at: Some(3),
+        ..Flat::new(5)
+    };
+    let runs: [(Recorder, &Flat, &str); 3] = [
+        (at_frame, &Flat::new(5), "fails at frame 2"),
+        (at_finish, &Flat::new(5), "fails at finish"),
+        (
+            Recorder::new(&log),
+            &resized,
+            "frame 3 of the flat animation is 72x48",
+        ),
+    ];
+    for (sink, animation, message) in runs {
+        let err = AnimationWriter::new(&dir)
+            .quiet(true)
+            .sink(sink)
+            .write(animation, || Ok(&mut renderer))
+            .unwrap_err();
+        assert!(err.to_string().contains(message), "{err}");
+        assert_eq!(
+            std::fs::read(dir.join(MANIFEST_FILE)).unwrap(),
+            b"old",
+            "{message}"
+        );
+        let names = names_in(&dir);
+        assert!(!names.iter().any(|n| n.contains(".tmp-")), "{message}: {names:?}");
+    }
+    // The renderer survives the failures: the next animation renders on it.
+    let files = AnimationWriter::new(&dir)
+        .quiet(true)
+        .write(&Flat::new(5), || Ok(&mut renderer))
+        .unwrap();
+    assert_eq!(files.len(), 5 + 2);
+    assert_ne!(std::fs::read(dir.join(MANIFEST_FILE)).unwrap(), b"old");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn data_only_writes_the_manifest_alone_and_a_bad_first_frame_or_manifest_writes_nothing() {
+    let dir = scratch("animation-writer-data-only");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(frame_path(&dir, 9), b"earlier frame").unwrap();
+    let log = Rc::new(RefCell::new(Log::default()));
+    let no_gpu = || -> so3anim::Result<&mut Renderer> { Err(Error::env("the GPU was opened")) };
+    let files = AnimationWriter::new(&dir)
+        .data_only(true)
+        .quiet(true)
+        .sink(Recorder::new(&log))
+        .write(&Flat::new(4), no_gpu)
+        .unwrap();
+    assert_eq!(files, vec![dir.join(MANIFEST_FILE)]);
+    assert_eq!(
+        names_in(&dir),
+        ["frame_0009.png", "manifest.json"],
+        "frames are left alone"
+    );
+    assert!(log.borrow().begins.is_empty(), "a sink was begun in --data-only");
+
+    // A first frame that cannot be laid out fails before the GPU opens; a non-finite manifest
+    // is refused; neither writes a manifest.
+    let fresh = scratch("animation-writer-refused");
+    let unfit = Flat {
+        draw_fails_at: Some(0),
+        ..Flat::new(4)
+    };
+    let err = AnimationWriter::new(&fresh).write(&unfit, no_gpu).unwrap_err();
+    assert!(err.to_string().contains("frame 0 does not fit"), "{err}");
+    let nan = Flat {
+        value: f64::NAN,
+        ..Flat::new(4)
+    };
+    let err = AnimationWriter::new(&fresh)
+        .data_only(true)
+        .write(&nan, no_gpu)
+        .unwrap_err();
+    assert!(err.to_string().contains("$.value = NaN"), "{err}");
+    assert!(names_in(&fresh).is_empty(), "{:?}", names_in(&fresh));
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&fresh);
 }
 
 /// The best of three passes over `frames`: milliseconds per frame and KiB per frame.

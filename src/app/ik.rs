@@ -1,40 +1,24 @@
-//! `so3anim ik`: the IK descent animation (scene -> draw -> render -> output) and its gallery
+//! `so3anim ik`: the IK descent animation's recipe (job -> [`IkAnimation`]) and its gallery
 //! example.
 
-use super::Session;
 use crate::Result;
 use crate::chain::{Chain, SolverKind};
 use crate::cli::OutputOptions;
 use crate::cli::ik::IkJob;
+use crate::draw::animation::IkAnimation;
 use crate::scene::ik::{Goal, IkScene, IkSetup};
 use nalgebra::Vector3;
 
-/// Runs an IK animation: every solver's run, then the frames and the manifest.
-pub fn run(session: &mut Session, job: &IkJob) -> Result<()> {
+/// Every solver's run of the job, as an animation (its frame count is the scene's, not
+/// `--frames`: the job's setup already holds the frames asked for).
+pub fn animation(job: &IkJob) -> Result<IkAnimation> {
     let scene = IkScene::new(job.setup.clone())?;
-    animate(session, &scene, &job.output)
+    Ok(IkAnimation::new(scene, job.output.width, job.output.height))
 }
 
-/// Writes `scene` into `out` (its frame count is the scene's, not `out.frames`).
-fn animate(session: &mut Session, scene: &IkScene, out: &OutputOptions) -> Result<()> {
-    let out = OutputOptions {
-        frames: scene.frame_count(),
-        ..out.clone()
-    };
-    let manifest = scene.manifest((out.width, out.height));
-    let drawing = crate::draw::ik::IkDrawing::new(scene, out.width, out.height);
-    session.animate(&out, &manifest, |i| drawing.frame(i))?;
-    if !out.quiet {
-        for run in &scene.runs {
-            eprintln!("so3anim: ik {}: {}", run.solver, run.status.label());
-        }
-    }
-    Ok(())
-}
-
-/// The gallery's IK example in `out.dir`: the five solvers reaching (1.2, 0.9, 0.7) from the
+/// The gallery's IK example at `out`'s size: the five solvers reaching (1.2, 0.9, 0.7) from the
 /// rest pose with 3 substeps per iteration, at the automatic frame count.
-pub fn gallery_example(session: &mut Session, out: &OutputOptions) -> Result<()> {
+pub fn gallery_example(out: &OutputOptions) -> Result<IkAnimation> {
     let chain = Chain::new(&[1.0, 0.8, 0.6])?;
     let start = chain.rest_configuration();
     let setup = IkSetup {
@@ -47,5 +31,5 @@ pub fn gallery_example(session: &mut Session, out: &OutputOptions) -> Result<()>
         substeps: 3,
         frames: None,
     };
-    animate(session, &IkScene::new(setup)?, out)
+    Ok(IkAnimation::new(IkScene::new(setup)?, out.width, out.height))
 }

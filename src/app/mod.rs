@@ -1,7 +1,7 @@
 //! Runs a validated job: scene -> draw -> render -> output. The only module that ties the
-//! stages together; each function here reads as the recipe of one command. `so3anim bench` is
-//! handed on to [`crate::bench::run`] (the one call into a later module: the render benchmark
-//! drives this module's [`Session`]).
+//! stages together, and it holds only recipes: each turns a job into an [`Animation`], and one
+//! function, [`animate`], writes any animation. `so3anim bench` is not run here: `main` hands it
+//! to [`bench::run`](mod@crate::bench), the last module.
 //!
 //! | file | commands |
 //! |------|----------|
@@ -14,17 +14,12 @@ pub mod ik;
 pub mod mean;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
-use crate::draw::DrawList;
-use crate::output::contact_sheet::ContactSheetBuilder;
-use crate::output::manifest::write_json_atomic;
-use crate::output::png::{FrameWriter, frame_index};
+use crate::draw::animation::{Animation, InterpAnimation};
+use crate::output::writer::AnimationWriter;
 use crate::render::{Renderer, RendererOptions};
 use crate::scene::interp::InterpScene;
 use crate::so3::interp::Method;
 use crate::{Error, Result};
-use serde::Serialize;
-use std::io::IsTerminal;
-use std::path::Path;
 
 /// Holds what outlives one animation: the renderer, opened on first use and reused by every
 /// animation of a gallery.
@@ -55,80 +50,16 @@ impl Session {
         }
         Ok(renderer)
     }
-
-    /// Writes one animation into `out.dir`: the frames `frame_0000.png ...` (unless
-    /// `--data-only`), `contact_sheet.png`, and last `manifest.json`, every file under a
-    /// temporary name first. Frames left from an earlier, longer run are removed.
-    pub fn animate<M: Serialize>(
-        &mut self,
-        out: &OutputOptions,
-        manifest: &M,
-        draw: impl Fn(usize) -> Result<DrawList>,
-    ) -> Result<()> {
-        std::fs::create_dir_all(&out.dir).map_err(|e| {
-            Error::env(format!(
-                "cannot create the output folder {}: {e}; pass a writable --out",
-                out.dir.display()
-            ))
-        })?;
-        if !out.data_only {
-            // Lay out the first frame before opening the GPU: a layout that cannot fit fails fast.
-            // That layout is the one rendered.
-            let mut first = Some(draw(0)?);
-            let frames = out.frames;
-            let renderer = self.renderer(out)?;
-            let writer = FrameWriter::new(&out.dir, FrameWriter::default_threads())?;
-            let mut sheet = ContactSheetBuilder::with_defaults(frames)?;
-            let progress = progress_bar(out, frames as u64);
-            let layout = |i: usize| match first.take() {
-                Some(list) if i == 0 => Ok(list),
-                _ => draw(i),
-            };
-            renderer.render_sequence(frames, layout, |i, image| {
-                sheet.offer(i, &image);
-                writer.submit(i, image)?;
-                progress.inc(1);
-                Ok(())
-            })?;
-            writer.finish()?;
-            progress.finish_and_clear();
-            crate::output::png::write_png_atomic(
-                &out.dir.join(crate::output::CONTACT_SHEET_FILE),
-                &sheet.finish()?,
-            )?;
-            remove_stale_frames(&out.dir, frames)?;
-        }
-        write_json_atomic(&out.dir.join(crate::output::MANIFEST_FILE), manifest)?;
-        if !out.quiet {
-            eprintln!("so3anim: wrote {}", out.dir.display());
-        }
-        Ok(())
-    }
 }
 
-fn progress_bar(out: &OutputOptions, n: u64) -> indicatif::ProgressBar {
-    if out.quiet || !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(n);
-    let style = indicatif::ProgressStyle::with_template(
-        "{msg:>24} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
-    bar.set_style(style.progress_chars("=> "));
-    bar.set_message(out.dir.display().to_string());
-    bar
-}
-
-/// Removes `frame_NNNN.png` files with NNNN >= `count` left by an earlier run.
-fn remove_stale_frames(dir: &Path, count: usize) -> Result<()> {
-    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-    for entry in entries.flatten() {
-        let index = entry.file_name().to_str().and_then(frame_index);
-        if index.is_some_and(|i| i >= count) {
-            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
-        }
-    }
+/// Writes `animation` into `out.dir` ([`AnimationWriter`] with the default sinks: frames,
+/// contact sheet, manifest last), on the session's renderer, honouring `--data-only` and
+/// `--quiet`. The one function that runs any animation.
+pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
+    AnimationWriter::new(&out.dir)
+        .data_only(out.data_only)
+        .quiet(out.quiet)
+        .write(animation, || session.renderer(out))?;
     Ok(())
 }
 
@@ -137,32 +68,39 @@ pub fn run(job: Job) -> Result<()> {
     let mut session = Session::default();
     match job {
         Job::Gallery(out) => gallery(&mut session, &out),
-        Job::Interp(job) => interp(&mut session, &job, "interp"),
-        Job::Winding { job, .. } => interp(&mut session, &job, "winding"),
-        Job::Mean(job) => mean::mean(&mut session, &job),
-        Job::Metrics(job) => mean::metrics(&mut session, &job),
+        Job::Interp(job) => animate(&mut session, &interp(&job, "interp"), &job.output),
+        Job::Winding { job, .. } => animate(&mut session, &interp(&job, "winding"), &job.output),
+        Job::Mean(job) => animate(&mut session, mean::mean(&job)?.as_ref(), &job.output),
+        Job::Metrics(job) => animate(&mut session, &mean::metrics(&job)?, &job.output),
         Job::Compare(job) => compare::run(&job),
-        Job::Ik(job) => ik::run(&mut session, &job),
+        Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
         Job::Bench(job) => crate::bench::run(&job),
     }
 }
 
-/// An interpolation comparison or a winding animation.
-pub fn interp(session: &mut Session, job: &InterpJob, mode: &'static str) -> Result<()> {
+/// An interpolation comparison (`mode` "interp") or a winding animation ("winding").
+pub fn interp(job: &InterpJob, mode: &'static str) -> InterpAnimation {
     let out = &job.output;
     let scene = InterpScene::new(job.from, job.to, &job.methods, out.frames);
-    let manifest = scene.manifest(mode, (out.width, out.height));
-    session.animate(out, &manifest, |i| {
-        crate::draw::interp::draw_frame(&scene, i, out.width, out.height)
-    })
+    InterpAnimation::new(scene, mode, out.width, out.height)
 }
 
-/// The default gallery: one folder per example under `out.dir`.
+/// The default gallery: every example of [`gallery_animations`], each in its folder
+/// `out.dir/NAME`, built first and then written in order.
 pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
-    let sub = |name: &str| OutputOptions {
-        dir: out.dir.join(name),
-        ..out.clone()
-    };
+    for animation in gallery_animations(out)? {
+        let sub = OutputOptions {
+            dir: out.dir.join(animation.name()),
+            ..out.clone()
+        };
+        animate(session, animation.as_ref(), &sub)?;
+    }
+    Ok(())
+}
+
+/// The default gallery's examples at `out`'s size and frame count, in the order they are
+/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`.
+pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
         // Far apart (170.6 deg) so that every claim of the lecture shows: Euler's detour (106 deg
@@ -177,17 +115,19 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
             Method::Matrix,
             Method::Nlerp,
         ],
-        output: sub("interp"),
+        output: out.clone(),
     };
-    interp(session, &comparison, "interp")?;
     let winding = InterpJob {
         from: e(0.0, 0.0, 0.0),
         to: e(0.0, 0.0, 120.0),
         methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
-        output: sub("winding"),
+        output: out.clone(),
     };
-    interp(session, &winding, "winding")?;
-    ik::gallery_example(session, &sub("ik"))?;
-    mean::gallery(session, out)?;
-    Ok(())
+    let mut animations: Vec<Box<dyn Animation>> = vec![
+        Box::new(interp(&comparison, "interp")),
+        Box::new(interp(&winding, "winding")),
+        Box::new(ik::gallery_example(out)?),
+    ];
+    animations.extend(mean::gallery_examples(out)?);
+    Ok(animations)
 }

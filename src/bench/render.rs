@@ -1,12 +1,13 @@
 //! `so3anim bench render`: the default interpolation comparison (five methods, the peer's two
 //! rotations) at 1280x720, timed render-only (DrawList built, rendered, read back, dropped) and
-//! end to end (the real `interp` pipeline: PNG files, contact sheet and manifest written), with
-//! the matplotlib + pytransform3d peer run in the same process tree when its Python is given.
+//! end to end (the real `interp` pipeline, [`AnimationWriter`]: PNG files, contact sheet and
+//! manifest written), with the matplotlib + pytransform3d peer run in the same process tree when
+//! its Python is given.
 
 use crate::Result;
-use crate::app::Session;
-use crate::cli::OutputOptions;
-use crate::draw::interp::draw_frame;
+use crate::draw::animation::{Animation, InterpAnimation};
+use crate::output::writer::AnimationWriter;
+use crate::render::{Renderer, RendererOptions};
 use crate::scene::interp::InterpScene;
 use crate::so3::euler::from_euler_xyz_degrees;
 use crate::so3::interp::Method;
@@ -74,16 +75,6 @@ pub fn run(
     peer: Option<&Peer>,
 ) -> Result<RenderBenchReport> {
     let (width, height) = (1280, 720);
-    let out = OutputOptions {
-        dir: scratch.to_path_buf(),
-        frames,
-        width,
-        height,
-        data_only: false,
-        quiet: true,
-        adapter,
-        msaa: None,
-    };
     let scene = InterpScene::new(
         from_euler_xyz_degrees(10.0, 20.0, 30.0),
         from_euler_xyz_degrees(150.0, -60.0, 120.0),
@@ -96,9 +87,9 @@ pub fn run(
         ],
         frames,
     );
-    let draw = |i: usize| draw_frame(&scene, i, width, height);
-    let mut session = Session::default();
-    let renderer = session.renderer(&out)?;
+    let animation = InterpAnimation::new(scene, "interp", width, height);
+    let draw = |i: usize| animation.draw(i);
+    let mut renderer = Renderer::new(&RendererOptions { adapter, msaa: None })?;
     let adapter = format!("{}, MSAA x{}", renderer.adapter(), renderer.msaa());
     renderer.render_sequence(WARM_UP_FRAMES.min(frames), draw, |_, _| Ok(()))?;
 
@@ -106,9 +97,10 @@ pub fn run(
     renderer.render_sequence(frames, draw, |_, _| Ok(()))?;
     let render_only_fps = frames as f64 / t.elapsed().as_secs_f64();
 
-    let manifest = scene.manifest("interp", (width, height));
     let t = Instant::now();
-    session.animate(&out, &manifest, draw)?;
+    AnimationWriter::new(scratch)
+        .quiet(true)
+        .write(&animation, || Ok(&mut renderer))?;
     let end_to_end_fps = frames as f64 / t.elapsed().as_secs_f64();
 
     let peer_fps = peer.map(|p| run_peer(p, &scratch.join("peer"))).transpose()?;

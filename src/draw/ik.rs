@@ -196,11 +196,11 @@ fn world_sizes(scene: &IkScene) -> WorldSizes {
 }
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`: [`IkDrawing::frame`] of a
-/// drawing made for this one frame.
+/// drawing made for this one frame (of a copy of the scene).
 ///
 /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
 pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
-    IkDrawing::new(scene, width, height).frame(index)
+    IkDrawing::new(scene.clone(), width, height).frame(index)
 }
 
 /// Where a frame's parts go at one image size; the same for every frame of an animation.
@@ -295,34 +295,41 @@ impl Grid {
 
 /// One IK animation drawn at one image size. What every frame shares is computed once here: the
 /// layout, the world sizes and the fixed camera, which frames every frame of the animation (so
-/// fitting it per frame would make drawing the animation quadratic in its length).
-pub struct IkDrawing<'a> {
-    scene: &'a IkScene,
+/// fitting it per frame would make drawing the animation quadratic in its length). It owns its
+/// scene, so that an animation can be built and kept before it is rendered.
+pub struct IkDrawing {
+    scene: IkScene,
     grid: Grid,
     ws: WorldSizes,
     camera: Camera,
 }
 
-impl<'a> IkDrawing<'a> {
+impl IkDrawing {
     /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
-    pub fn new(scene: &'a IkScene, width: u32, height: u32) -> Self {
+    pub fn new(scene: IkScene, width: u32, height: u32) -> Self {
         let grid = Grid::new(scene.runs.len(), width, height);
         // Every panel has the viewport size of the first.
         let viewport = grid.viewport(0);
-        let ws = world_sizes(scene);
+        let ws = world_sizes(&scene);
+        let camera = fitted_camera(&scene, ws, viewport.w / viewport.h);
         IkDrawing {
             scene,
             grid,
             ws,
-            camera: fitted_camera(scene, ws, viewport.w / viewport.h),
+            camera,
         }
+    }
+
+    /// The scene drawn.
+    pub fn scene(&self) -> &IkScene {
+        &self.scene
     }
 
     /// Everything frame `index` shows (the last frame for an index past the end).
     ///
     /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
     pub fn frame(&self, index: usize) -> Result<DrawList> {
-        let scene = self.scene;
+        let scene = &self.scene;
         let g = &self.grid;
         let index = index.min(scene.frames.len().saturating_sub(1));
         let frame = &scene.frames[index];
@@ -536,11 +543,11 @@ fn shown_keyframe<'a>(keyframes: &'a [Keyframe], state: &SolverFrame) -> &'a Key
     &keyframes[k.min(keyframes.len() - 1)]
 }
 
-impl IkDrawing<'_> {
+impl IkDrawing {
     /// Run `run_index`'s 3D panel at frame `frame_index` (with a title and a status strip when
     /// the grid is labelled).
     fn chain_panel(&self, list: &mut DrawList, run_index: usize, frame_index: usize) {
-        let (scene, ws, camera) = (self.scene, self.ws, self.camera);
+        let (scene, ws, camera) = (&self.scene, self.ws, self.camera);
         let (rect, s) = (self.grid.panel(run_index), &self.grid.sizes);
         let run = &scene.runs[run_index];
         let frame = &scene.frames[frame_index];

@@ -4,10 +4,12 @@
 //! Frames are chosen by [`evenly_spaced_indices`] (first and last always included) and can be
 //! collected while streaming with [`ContactSheetBuilder`], which keeps only the thumbnails.
 
+use super::sink::{FrameSink, Sequence, not_begun};
 use crate::{Error, Result};
 use image::imageops::{self, FilterType};
 use image::{Rgba, RgbaImage};
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The most frames a default contact sheet shows.
 pub const DEFAULT_MAX_CELLS: usize = 12;
@@ -197,6 +199,37 @@ impl ContactSheetBuilder {
         let cell = self.cell.unwrap_or((self.cell_width, 1));
         let cells: Vec<RgbaImage> = self.thumbs.into_iter().flatten().collect();
         Ok(assemble(&cells, self.columns, cell))
+    }
+}
+
+/// The contact sheet sink: keeps thumbnails of the frames a [`ContactSheetBuilder::with_defaults`]
+/// chooses and writes `DIR/contact_sheet.png` atomically when the sequence finishes.
+#[derive(Default)]
+pub struct ContactSheetSink {
+    builder: Option<ContactSheetBuilder>,
+}
+
+impl ContactSheetSink {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl FrameSink for ContactSheetSink {
+    fn begin(&mut self, sequence: &Sequence) -> Result<()> {
+        self.builder = Some(ContactSheetBuilder::with_defaults(sequence.frame_count)?);
+        Ok(())
+    }
+
+    fn frame(&mut self, index: usize, image: &Arc<RgbaImage>) -> Result<()> {
+        let builder = self.builder.as_mut().ok_or_else(|| not_begun("contact sheet"))?;
+        builder.offer(index, image);
+        Ok(())
+    }
+
+    fn finish(&mut self, dir: &Path) -> Result<Vec<PathBuf>> {
+        let builder = self.builder.take().ok_or_else(|| not_begun("contact sheet"))?;
+        Ok(vec![builder.write_into(dir)?])
     }
 }
 

@@ -1,12 +1,15 @@
-//! Output: what leaves the process. PNG frames written atomically by a pool of encoder threads,
-//! `manifest.json`, the contact sheet, and image comparison (for the golden tests and for users'
-//! own images through `so3anim compare`).
+//! Output: what leaves the process. An animation written into its folder (frames through frame
+//! sinks, then `manifest.json`), PNG frames written atomically by a pool of encoder threads, the
+//! contact sheet, and image comparison (for the golden tests and for users' own images through
+//! `so3anim compare`).
 //!
 //! | file | content |
 //! |------|---------|
-//! | [`png`] | atomic PNG writing, [`png::FrameWriter`] (encoder threads with back-pressure) |
+//! | [`writer`] | [`writer::AnimationWriter`]: one animation into one folder, the manifest last |
+//! | [`sink`] | the [`sink::FrameSink`] trait every output format implements |
+//! | [`png`] | atomic PNG writing, [`png::FrameWriter`] (encoder threads with back-pressure), the PNG sequence sink |
 //! | [`manifest`] | atomic pretty JSON that refuses NaN / infinity, rotation matrices as row-major arrays |
-//! | [`contact_sheet`] | a grid of evenly spaced frames, and the streaming choice of which frames to keep |
+//! | [`contact_sheet`] | a grid of evenly spaced frames, the streaming choice of which frames to keep, its sink |
 //! | [`compare`] | per-channel and FLIP comparison of two images, with a tolerance and a diff image |
 //! | [`golden`] | the golden-image harness: reference files, `UPDATE_GOLDEN=1`, adapter records |
 //!
@@ -18,6 +21,8 @@ pub mod contact_sheet;
 pub mod golden;
 pub mod manifest;
 pub mod png;
+pub mod sink;
+pub mod writer;
 
 use crate::{Error, Result};
 use std::io::Write;

@@ -7,6 +7,7 @@
 //! `cargo test --release --test output_png -- --ignored --nocapture encode_timings`). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
 //! both smaller and faster to encode than RGBA8; images with any translucent pixel keep RGBA8.
 
+use super::sink::{FrameSink, Sequence, not_begun};
 use super::{ensure_writable_dir, write_atomic};
 use crate::{Error, Result};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -155,7 +156,7 @@ struct Shared {
     written: Mutex<Vec<(usize, PathBuf)>>,
 }
 
-type Job = (usize, RgbaImage);
+type Job = (usize, Arc<RgbaImage>);
 
 /// Writes numbered frames `DIR/frame_%04d.png` on a pool of encoder threads.
 ///
@@ -224,9 +225,10 @@ impl FrameWriter {
     }
 
     /// Queues frame `index` for writing to `DIR/frame_%04d.png`; blocks while the queue is full.
+    /// The image may be shared (an [`Arc`]): the encoder only reads it.
     /// Submitting the same index twice is [`Error::Input`]; after an earlier write failed, returns
     /// that failure (as [`Error::Environment`]) without queueing.
-    pub fn submit(&self, index: usize, img: RgbaImage) -> Result<()> {
+    pub fn submit(&self, index: usize, img: impl Into<Arc<RgbaImage>>) -> Result<()> {
         self.check_not_failed()?;
         if !lock(&self.submitted).insert(index) {
             return Err(Error::input(format!(
@@ -237,7 +239,7 @@ impl FrameWriter {
             .sender
             .as_ref()
             .expect("the sender lives until finish or drop");
-        if sender.send((index, img)).is_err() {
+        if sender.send((index, img.into())).is_err() {
             self.check_not_failed()?;
             return Err(Error::env("all PNG encoder threads stopped unexpectedly"));
         }
@@ -286,6 +288,38 @@ impl Drop for FrameWriter {
     /// threads, so no thread outlives it.
     fn drop(&mut self) {
         let _ = self.join_workers();
+    }
+}
+
+/// The PNG sequence sink: every frame as `DIR/frame_%04d.png` ([`frame_path`]), encoded by a
+/// [`FrameWriter`] on [`FrameWriter::default_threads`] threads with [`PngSettings::FAST`] while
+/// the next frames render. Each file is written atomically as it is encoded.
+#[derive(Default)]
+pub struct PngSequence {
+    writer: Option<FrameWriter>,
+}
+
+impl PngSequence {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl FrameSink for PngSequence {
+    fn begin(&mut self, sequence: &Sequence) -> Result<()> {
+        self.writer = Some(FrameWriter::new(sequence.dir, FrameWriter::default_threads())?);
+        Ok(())
+    }
+
+    fn frame(&mut self, index: usize, image: &Arc<RgbaImage>) -> Result<()> {
+        let writer = self.writer.as_ref().ok_or_else(|| not_begun("PNG sequence"))?;
+        writer.submit(index, Arc::clone(image))
+    }
+
+    /// Waits for the encoders; the frames' paths in index order.
+    fn finish(&mut self, _dir: &Path) -> Result<Vec<PathBuf>> {
+        let writer = self.writer.take().ok_or_else(|| not_begun("PNG sequence"))?;
+        writer.finish()
     }
 }
 

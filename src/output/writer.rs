@@ -1,0 +1,198 @@
+//! [`AnimationWriter`]: one animation into one folder. It draws the first frame before the GPU
+//! opens (a layout that cannot fit fails fast), drives [`Renderer::render_sequence`], hands every
+//! frame to its [`FrameSink`]s with a progress bar on a terminal, removes the frames an earlier run
+//! left, and writes `manifest.json` last: a manifest means "this run finished and these are its
+//! files", so a run that fails anywhere before leaves the folder's old manifest (or none).
+
+use super::contact_sheet::ContactSheetSink;
+use super::manifest::write_json_atomic;
+use super::png::{PngSequence, frame_index};
+use super::sink::{FrameSink, Sequence};
+use crate::draw::animation::Animation;
+use crate::render::Renderer;
+use crate::{Error, Result};
+use std::collections::HashSet;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Writes an [`Animation`] into a folder through a list of [`FrameSink`]s.
+///
+/// ```no_run
+/// # fn demo(animation: &dyn so3anim::draw::animation::Animation,
+/// #         renderer: &mut so3anim::render::Renderer) -> so3anim::Result<()> {
+/// use so3anim::output::writer::AnimationWriter;
+/// let files = AnimationWriter::new("out/interp").quiet(true).write(animation, || Ok(renderer))?;
+/// assert!(files.last().is_some_and(|f| f.ends_with("manifest.json")));
+/// # Ok(()) }
+/// ```
+pub struct AnimationWriter {
+    dir: PathBuf,
+    sinks: Vec<Box<dyn FrameSink>>,
+    data_only: bool,
+    quiet: bool,
+}
+
+impl AnimationWriter {
+    /// A writer into `dir` with the [`default_sinks`](Self::default_sinks).
+    pub fn new(dir: impl Into<PathBuf>) -> Self {
+        Self::with_sinks(dir, Self::default_sinks())
+    }
+
+    /// A writer into `dir` that hands the frames to `sinks` (in this order) and to no others.
+    pub fn with_sinks(dir: impl Into<PathBuf>, sinks: Vec<Box<dyn FrameSink>>) -> Self {
+        AnimationWriter {
+            dir: dir.into(),
+            sinks,
+            data_only: false,
+            quiet: false,
+        }
+    }
+
+    /// What every animation writes: the PNG sequence and the contact sheet.
+    pub fn default_sinks() -> Vec<Box<dyn FrameSink>> {
+        vec![Box::new(PngSequence::new()), Box::new(ContactSheetSink::new())]
+    }
+
+    /// Adds `sink` after the others.
+    pub fn sink(mut self, sink: impl FrameSink + 'static) -> Self {
+        self.sinks.push(Box::new(sink));
+        self
+    }
+
+    /// `--data-only`: write the manifest alone; draw nothing, open no GPU, touch no frame files.
+    pub fn data_only(mut self, data_only: bool) -> Self {
+        self.data_only = data_only;
+        self
+    }
+
+    /// `--quiet`: no progress bar, and no "wrote DIR" line or [`Animation::summary`] on stderr.
+    pub fn quiet(mut self, quiet: bool) -> Self {
+        self.quiet = quiet;
+        self
+    }
+
+    /// Writes `animation`: the sinks' files, then `manifest.json`; returns every path written,
+    /// the manifest last. `renderer` is called once, after the first frame is drawn, and never
+    /// with [`data_only`](Self::data_only).
+    pub fn write<'r>(
+        mut self,
+        animation: &dyn Animation,
+        renderer: impl FnOnce() -> Result<&'r mut Renderer>,
+    ) -> Result<Vec<PathBuf>> {
+        let dir = self.dir.clone();
+        std::fs::create_dir_all(&dir).map_err(|e| {
+            Error::env(format!(
+                "cannot create the output folder {}: {e}; pass a writable --out",
+                dir.display()
+            ))
+        })?;
+        let mut files = Vec::new();
+        if !self.data_only {
+            files = self.render(animation, renderer)?;
+            remove_stale_frames(&dir, &files)?;
+        }
+        let manifest = dir.join(super::MANIFEST_FILE);
+        write_json_atomic(&manifest, &animation.manifest())?;
+        files.push(manifest);
+        if !self.quiet {
+            eprintln!("so3anim: wrote {}", dir.display());
+            for line in animation.summary() {
+                eprintln!("so3anim: {line}");
+            }
+        }
+        Ok(files)
+    }
+
+    /// Renders every frame into the sinks; the files they wrote.
+    fn render<'r>(
+        &mut self,
+        animation: &dyn Animation,
+        renderer: impl FnOnce() -> Result<&'r mut Renderer>,
+    ) -> Result<Vec<PathBuf>> {
+        let frame_count = animation.frame_count();
+        if frame_count == 0 {
+            return Err(Error::input(format!(
+                "the {} animation has no frames; give --frames 1 or more",
+                animation.name()
+            )));
+        }
+        // Lay out the first frame before opening the GPU: a layout that cannot fit fails fast.
+        // That layout is the one rendered.
+        let first = animation.draw(0)?;
+        let (width, height) = (first.width, first.height);
+        let mut first = Some(first);
+        let renderer = renderer()?;
+        let sequence = Sequence {
+            dir: &self.dir,
+            name: animation.name(),
+            width,
+            height,
+            frame_count,
+        };
+        for sink in &mut self.sinks {
+            sink.begin(&sequence)?;
+        }
+        let progress = progress_bar(&self.dir, self.quiet, frame_count as u64);
+        let sinks = &mut self.sinks;
+        let layout = |i: usize| match first.take() {
+            Some(list) if i == 0 => Ok(list),
+            _ => animation.draw(i),
+        };
+        renderer.render_sequence(frame_count, layout, |i, image| {
+            if image.dimensions() != (width, height) {
+                return Err(Error::env(format!(
+                    "frame {i} of the {} animation is {}x{}, but its first frame is {width}x{height}; \
+                     this is a bug in so3anim (every frame of an animation has one size)",
+                    animation.name(),
+                    image.width(),
+                    image.height()
+                )));
+            }
+            let image = Arc::new(image);
+            for sink in sinks.iter_mut() {
+                sink.frame(i, &image)?;
+            }
+            progress.inc(1);
+            Ok(())
+        })?;
+        let mut files = Vec::new();
+        for sink in &mut self.sinks {
+            files.extend(sink.finish(&self.dir)?);
+        }
+        progress.finish_and_clear();
+        Ok(files)
+    }
+}
+
+/// A progress bar over `n` frames labelled with `dir`; hidden when `quiet` or when stderr is not
+/// a terminal.
+fn progress_bar(dir: &Path, quiet: bool, n: u64) -> indicatif::ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    let style = indicatif::ProgressStyle::with_template(
+        "{msg:>24} [{bar:40}] {pos}/{len} frames, {per_sec}, eta {eta}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style.progress_chars("=> "));
+    bar.set_message(dir.display().to_string());
+    bar
+}
+
+/// Removes every frame file (`frame_NNNN.png`, [`frame_index`]) in `dir` that is not among
+/// `written`: it was left by an earlier run (a longer one, or one that wrote frames when this one
+/// writes none).
+fn remove_stale_frames(dir: &Path, written: &[PathBuf]) -> Result<()> {
+    let kept: HashSet<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let is_frame = name.to_str().and_then(frame_index).is_some();
+        if is_frame && !kept.contains(name.as_os_str()) {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
