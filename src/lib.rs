@@ -4,8 +4,9 @@
 //! interpolation on SO(3), inverse kinematics, rotation averaging, drawn offscreen with wgpu
 //! and written as PNG frame sequences with a `manifest.json` of every number drawn.
 //!
-//! Data flows one way; each module imports only from the ones listed before it (save that
-//! [`app::run`] hands `so3anim bench` jobs on to [`bench::run`]):
+//! Data flows one way; each module imports only from the ones listed before it, with no
+//! exception (the binary, `main.rs`, runs a [`cli::Task`] through [`app::run`] or
+//! [`bench::run`]):
 //!
 //! | module     | role |
 //! |------------|------|
@@ -14,12 +15,12 @@
 //! | [`se3`]    | twists and rigid transforms |
 //! | [`chain`]  | kinematic chains, forward kinematics, Jacobians, IK solvers with traces |
 //! | [`scene`]  | what an animation is: parameters -> sequence of frame states + manifest |
-//! | [`draw`]   | frame state -> [`draw::DrawList`] (plain data: meshes, tubes, labels, plots); no GPU |
+//! | [`draw`]   | frame state -> [`draw::DrawList`] (plain data: meshes, tubes, labels, plots); every mode as an [`draw::animation::Animation`]; no GPU |
 //! | [`render`] | headless wgpu device, pipelines, offscreen targets, readback: the only GPU code |
-//! | [`output`] | PNG writing, manifest, contact sheet, image comparison |
-//! | [`cli`]    | command-line arguments -> validated jobs (plain data) |
-//! | [`app`]    | runs a validated job: scene -> draw -> render -> output |
-//! | [`bench`](mod@bench) | benchmarks behind `so3anim bench`: the app's pipelines, timed |
+//! | [`output`] | an animation written into its folder ([`output::writer::AnimationWriter`], frame sinks, manifest last), PNG, contact sheet, image comparison |
+//! | [`cli`]    | command-line arguments -> validated tasks (plain data) |
+//! | [`app`]    | the recipes: a validated job -> an animation, written by the output's writer |
+//! | [`bench`](mod@bench) | benchmarks behind `so3anim bench`: the pipelines, timed |
 //!
 //! Conventions: right-handed frames, axis colours x red, y green, z blue; Euler angles are
 //! R = Rx(alpha) Ry(beta) Rz(gamma) (intrinsic X-Y-Z); angle-axis vectors in radians;

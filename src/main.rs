@@ -2,6 +2,7 @@
 //! (0 success, 1 a comparison or check failed, 2 bad input or environment).
 
 use clap::Parser;
+use so3anim::cli::Task;
 
 fn main() {
     // Mesa's Vulkan loader prints "XDG_RUNTIME_DIR is invalid or not set" on headless machines
@@ -18,7 +19,12 @@ fn main() {
         Ok(cli) => cli,
         Err(e) => e.exit(), // --help/--version exit 0, usage errors exit 2
     };
-    if let Err(e) = cli.into_job().and_then(so3anim::app::run) {
+    // `bench` is the last module: it may use every other, so it runs from here, not from `app`.
+    let result = cli.into_task().and_then(|task| match task {
+        Task::Job(job) => so3anim::app::run(job),
+        Task::Bench(job) => so3anim::bench::run(&job),
+    });
+    if let Err(e) = result {
         eprintln!("so3anim: {e}");
         std::process::exit(e.exit_code());
     }

@@ -74,7 +74,6 @@ pub fn run(job: Job) -> Result<()> {
         Job::Metrics(job) => animate(&mut session, &mean::metrics(&job)?, &job.output),
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
-        Job::Bench(job) => crate::bench::run(&job),
     }
 }
 

@@ -1,5 +1,6 @@
 //! Command-line arguments -> validated jobs. Raw clap structs stay in this module; what leaves
-//! it ([`Job`]) has every value checked, so the rest of the crate never re-validates input.
+//! it ([`Task`]: a [`Job`] or a [`BenchJob`]) has every value checked, so the rest of the crate
+//! never re-validates input.
 
 //!
 //! | file | content |
@@ -168,7 +169,17 @@ pub struct InterpJob {
     pub output: OutputOptions,
 }
 
-/// A validated command.
+/// A validated command line: a job for `app`, or a benchmark for `bench` (the last module, which
+/// `main` runs itself so that `app` never calls into it).
+// One value per process, moved once: its size does not matter, so `Job` is not boxed.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum Task {
+    Job(Job),
+    Bench(BenchJob),
+}
+
+/// A validated command that makes or compares images.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Job {
     Gallery(OutputOptions),
@@ -178,18 +189,17 @@ pub enum Job {
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
     Ik(ik::IkJob),
-    Bench(BenchJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
 pub const DEFAULT_FRAMES: usize = 90;
 
 impl Cli {
-    /// Checks every value and turns the arguments into a [`Job`].
-    pub fn into_job(self) -> Result<Job> {
+    /// Checks every value and turns the arguments into a [`Task`].
+    pub fn into_task(self) -> Result<Task> {
         let common = self.common;
         let output = |default_dir: &str| output_options(&common, default_dir);
-        match self.command {
+        let job = match self.command {
             None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
             Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
@@ -210,13 +220,13 @@ impl Cli {
                     BenchTarget::Mean => 1000,
                     BenchTarget::Ik => 200,
                 });
-                Ok(Job::Bench(BenchJob {
+                return Ok(Task::Bench(BenchJob {
                     what,
                     count,
                     scratch: out.dir,
                     adapter: out.adapter,
                     peer: peer.map(|p| (p, peer_dir)),
-                }))
+                }));
             }
             Some(Command::Ik(args)) => Ok(Job::Ik(args.into_job(output("out/ik")?, common.frames)?)),
             Some(Command::Winding {
@@ -242,7 +252,8 @@ impl Cli {
             Some(Command::Metrics(args)) => Ok(Job::Metrics(
                 args.into_job(output("out/metrics")?, common.frames.is_some())?,
             )),
-        }
+        };
+        job.map(Task::Job)
     }
 }
 
