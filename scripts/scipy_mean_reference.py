@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reference rotation means for tests/so3_average.rs, computed independently of the Rust code.
+"""Reference rotation means for tests/math/average.rs, computed independently of the Rust code.
 
 Draws seeded noisy samples of a rotation (numpy), then computes every mean of
 src/so3/average.rs with SciPy and numpy:

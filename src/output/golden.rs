@@ -13,7 +13,7 @@
 //! Adapters: the record's first line names the adapter (the rest is driver detail). When it differs
 //! from the adapter in use, every message says so, so that a failure can be told apart from a
 //! regression. Which tolerance to apply on another adapter is the caller's policy (so3anim's own
-//! tests apply a coarser one there, see tests/golden_support/mod.rs).
+//! tests apply a coarser one there, see tests/golden_images/support.rs).
 
 use super::compare::{Comparison, Tolerance, compare, diff_image};
 use super::png::{PngSettings, read_rgba, write_png_atomic, write_png_atomic_with};

@@ -4,7 +4,7 @@
 //! Encoding defaults to [`PngSettings::FAST`] (the `png` crate's fast deflate with adaptive row
 //! filters): on a synthetic 1280x720 frame about 3.6 ms and 377 KiB, against 23 ms and 92 KiB for
 //! the default deflate level and 5.5 ms and 2.4 MiB without filtering (measured by
-//! `cargo test --release --test output_png -- --ignored --nocapture encode_timings`). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
+//! `cargo test --release --test render -- --ignored --nocapture encode_timings`). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
 //! both smaller and faster to encode than RGBA8; images with any translucent pixel keep RGBA8.
 
 use super::{ensure_writable_dir, write_atomic};

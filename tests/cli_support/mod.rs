@@ -2,11 +2,13 @@
 //! folders, the manifest a run wrote, and the check that a run was refused with exit 2 and a
 //! message that says what was wrong (no panic).
 
-#![allow(dead_code)] // each test file uses a part of this module
+#![allow(dead_code)] // each test binary that includes this module uses a part of it
 
+use std::collections::BTreeMap;
 use std::fmt::Debug;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::Mutex;
 
 /// `so3anim ARGS` as a command, not yet run: `XDG_RUNTIME_DIR` is set to the temporary folder so
 /// that Mesa's loaders stay quiet on a headless machine; callers may add more environment.
@@ -35,10 +37,28 @@ pub fn text(bytes: &[u8]) -> String {
 
 /// A scratch folder `so3anim-test-NAME-PID` in the temporary folder, removed if a previous run
 /// left it and not created (so that a test can check what a run creates).
+///
+/// All the tests of a binary share its process id and run in parallel, so NAME must belong to one
+/// test: a second test asking for the same NAME fails here, naming both, instead of the two
+/// racing on one folder. (Tests are told apart by libtest's thread names; a test may ask for its
+/// own NAME again.)
 pub fn scratch(name: &str) -> PathBuf {
+    claim_scratch_name(name);
     let dir = std::env::temp_dir().join(format!("so3anim-test-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
+}
+
+/// Records that the running test uses scratch folder `name`; panics if another test already does.
+fn claim_scratch_name(name: &str) {
+    static OWNERS: Mutex<BTreeMap<String, String>> = Mutex::new(BTreeMap::new());
+    let test = std::thread::current().name().unwrap_or("main").to_owned();
+    let mut owners = OWNERS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let owner = owners.entry(name.to_owned()).or_insert_with(|| test.clone());
+    assert!(
+        *owner == test,
+        "scratch folder name {name:?} is used by both {owner} and {test}: give each test its own"
+    );
 }
 
 /// [`scratch`], created empty.

@@ -23,10 +23,8 @@
 //! never skip silently.
 //!
 //! The cross-adapter path is exercised on one machine with llvmpipe's GL backend:
-//! `SO3ANIM_ADAPTER=gl cargo test --test golden_modes --test golden_primitives -- --nocapture`
+//! `SO3ANIM_ADAPTER=gl cargo test --test golden_images -- --nocapture`
 //! prints the policy line for every reference and passes.
-
-#![allow(dead_code)] // each test file uses a part of this module
 
 use image::RgbaImage;
 use so3anim::draw::DrawList;
@@ -53,7 +51,7 @@ pub enum Policy {
 /// 0.1 % of the blocks (3 of a 640x360 frame's 3600) may differ. Block averages absorb
 /// antialiasing and rasterisation differences of a pixel or two; an object that moved by a few
 /// pixels or vanished still changes whole blocks. Measured on the interp frame
-/// (`coarse_policy_still_catches_a_wrong_picture` in tests/golden_modes.rs): the same frame from
+/// (`coarse_policy_still_catches_a_wrong_picture` in tests/golden_images/modes.rs): the same frame from
 /// llvmpipe's GL backend (3.3 % of its pixels differ by more than 8; largest block difference 36)
 /// and from lavapipe with 4x MSAA (5.1 %; largest block difference 15) pass it; the next frame of
 /// the animation (9 blocks over 48) and the frame with a 3D panel missing (15 blocks) fail it.

@@ -322,7 +322,7 @@ fn karcher_iterates_start_at_the_matrix_mean() {
     }
 }
 
-/// `cargo test --release --test so3_average -- --ignored`: the speed goal of the issue.
+/// `cargo test --release --test math -- --ignored karcher_mean_of_1000`: the speed goal of the issue.
 #[test]
 #[ignore = "timing: run in release with --ignored"]
 fn karcher_mean_of_1000_rotations_under_200_microseconds() {

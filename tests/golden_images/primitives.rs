@@ -1,12 +1,10 @@
 //! Golden image of the drawing primitives on one small DrawList (320x180): in a 3D viewport a
 //! frame triad, a bone (`Shape::Bone`), spheres and a tube (a helix), with text labels; beside it
 //! a plot panel (two series, one dashed, a cursor, a labelled marker, the legend). Compared with
-//! tests/golden/primitives_320x180.png; see tests/golden_support/mod.rs for the adapter policy and
+//! tests/golden/primitives_320x180.png; see tests/golden_images/support.rs for the adapter policy and
 //! UPDATE_GOLDEN=1.
 
-mod golden_support;
-
-use golden_support::{render, renderer};
+use crate::support::{self, render, renderer};
 use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use so3anim::draw::plot::{Marker, Plot, Series};
 use so3anim::draw::primitives::{along_with_side, sphere, triad};
@@ -129,5 +127,5 @@ fn primitives_list() -> DrawList {
 fn primitives() {
     let mut r = renderer();
     let image = render(&mut r, &primitives_list());
-    golden_support::check(&r, "primitives_320x180", &image, &PRIMITIVES_TOLERANCE);
+    support::check(&r, "primitives_320x180", &image, &PRIMITIVES_TOLERANCE);
 }

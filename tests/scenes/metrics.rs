@@ -1,8 +1,7 @@
 //! The metrics picture without a GPU: distances, the marching-squares contours, the colour
 //! scale, and the DrawList of the heat maps and the sweep.
 
-mod scene_support;
-use scene_support::assert_labels_inside;
+use crate::support::assert_labels_inside;
 
 use nalgebra::Vector3;
 use so3anim::draw::metrics::{VIRIDIS, colormap, draw_frame, join_segments, marching_squares};

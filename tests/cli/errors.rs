@@ -1,8 +1,7 @@
 //! The command line's answers to bad input: exit code 2, a message that says what was wrong
 //! and how to fix it, no panic, and nothing written.
 
-mod cli_support;
-use cli_support::{assert_refused, refused_data_only, run_ok, scratch, so3anim};
+use crate::cli_support::{assert_refused, refused_data_only, run_ok, scratch, so3anim};
 
 /// Runs a command that must be refused (see [`refused_data_only`], the scratch folder named after
 /// the arguments); returns its stderr.

@@ -4,8 +4,7 @@
 use image::{Rgba, RgbaImage};
 use std::path::Path;
 
-mod cli_support;
-use cli_support::{assert_refused, fresh_dir, so3anim, text};
+use crate::cli_support::{assert_refused, fresh_dir, so3anim, text};
 
 /// A 96x64 picture: a gradient with a dark square.
 fn picture() -> RgbaImage {

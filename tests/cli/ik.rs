@@ -2,8 +2,7 @@
 //! panic, nothing written), `--data-only` writes the manifest DESIGN.md describes, `--chain`
 //! reads a TOML chain, and `--frames` / `--substeps` set the frame count as documented.
 
-mod cli_support;
-use cli_support::{manifest, refused_data_only, run_ok, scratch};
+use crate::cli_support::{manifest, refused_data_only, run_ok, scratch};
 
 /// Runs `ik ARGS --data-only --out DIR` and returns its manifest (the run must succeed).
 fn manifest_of(name: &str, args: &[&str]) -> serde_json::Value {
@@ -84,7 +83,7 @@ fn bad_input_is_refused_with_exit_2_and_the_reason() {
             &["--target", "1,1,0", "--start", "euler:0,0,30"],
             "1 rotations given for 3 joints",
         ),
-        ("path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers"),
+        ("bad-path", &["--target-path", "circle:1,0,0"], "4 or 5 numbers"),
         (
             "path-radius",
             &["--target-path", "circle:1,0,0,-1"],
@@ -208,7 +207,7 @@ fn a_chain_file_and_a_target_path_drive_the_animation() {
 
 #[test]
 fn the_default_gallery_includes_the_five_solver_descent() {
-    let dir = scratch("gallery");
+    let dir = scratch("ik-gallery");
     let d = dir.to_string_lossy().to_string();
     run_ok(&["--data-only", "--quiet", "--out", &d]);
     let m = manifest(&dir.join("ik"));

@@ -9,8 +9,7 @@ use so3anim::output::golden::{
 };
 use so3anim::output::png::{read_rgba, write_png_atomic};
 
-mod cli_support;
-use cli_support::fresh_dir;
+use crate::cli_support::fresh_dir;
 
 /// A smooth 320x180 test picture: gradients and a disc.
 fn picture() -> RgbaImage {

@@ -3,8 +3,7 @@
 
 use std::path::PathBuf;
 
-mod cli_support;
-use cli_support::{assert_refused, manifest, refused_data_only as refused, run_ok, scratch, so3anim};
+use crate::cli_support::{assert_refused, manifest, refused_data_only as refused, run_ok, scratch, so3anim};
 
 #[test]
 fn bad_mean_parameters_are_refused_with_the_reason() {

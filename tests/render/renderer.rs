@@ -2,7 +2,7 @@
 //! GPU; CI installs lavapipe). With no adapter at all these tests FAIL with the renderer's own
 //! message saying what to install: they never skip silently.
 //!
-//! `cargo test --release --test render_smoke -- --ignored --nocapture` prints render-only fps
+//! `cargo test --release --test render -- --ignored --nocapture render_only` prints render-only fps
 //! of a representative five-panel 1280x720 frame.
 
 use nalgebra::{Matrix3, Point3, Rotation3, Vector3};

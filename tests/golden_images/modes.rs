@@ -1,16 +1,13 @@
 //! Golden images of one frame of every animation mode, drawn through the library exactly as the
 //! binary draws it (scene -> draw::*::draw_frame -> renderer), compared with the references in
-//! tests/golden/ (see tests/golden_support/mod.rs for the adapter policy and UPDATE_GOLDEN=1).
+//! tests/golden/ (see tests/golden_images/support.rs for the adapter policy and UPDATE_GOLDEN=1).
 //!
 //! Adding a mode (IK, rotation averaging): write a `fn NAME_frame(width, height) -> Result<DrawList>`
 //! below and add one line `NAME: NAME_frame, (W, H), TOLERANCE;` to `golden_modes!`; then create
-//! its reference with `UPDATE_GOLDEN=1 cargo test --test golden_modes NAME`, look at it, and commit
+//! its reference with `UPDATE_GOLDEN=1 cargo test --test golden_images modes::NAME`, look at it, and commit
 //! tests/golden/NAME_WxH.png with its .adapter.txt.
 
-mod cli_support;
-mod golden_support;
-
-use golden_support::{Policy, cross_adapter, render, renderer};
+use crate::support::{self, Policy, cross_adapter, render, renderer};
 use nalgebra::{Rotation3, Unit, Vector3};
 use so3anim::Result;
 use so3anim::chain::{Chain, SolverKind};
@@ -138,7 +135,7 @@ macro_rules! golden_modes {
             let mut r = renderer();
             let list = $draw($w, $h).unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
             let image = render(&mut r, &list);
-            golden_support::check(&r, &format!("{}_{}x{}", stringify!($name), $w, $h), &image, &$tol);
+            support::check(&r, &format!("{}_{}x{}", stringify!($name), $w, $h), &image, &$tol);
         }
     )*};
 }
@@ -191,10 +188,8 @@ fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
     let name = "interp_640x360";
     let reference = so3anim::output::golden::reference_path(&golden_dir, name);
     let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
-    let description = golden_support::adapter_description(&r);
-    if reference.exists()
-        && golden_support::policy(recorded.as_deref(), &description, false) == Policy::Reference
-    {
+    let description = support::adapter_description(&r);
+    if reference.exists() && support::policy(recorded.as_deref(), &description, false) == Policy::Reference {
         let expected = read_rgba(&reference).unwrap();
         let against_reference = compare(&expected, &moved, &MODE_TOLERANCE);
         report("reference vs R2 turned by 0.5 deg", &against_reference);
@@ -217,7 +212,7 @@ fn coarse_policy_still_catches_a_wrong_picture() {
     let (w, h) = (640, 360);
     let mut r = renderer();
     let base = render(&mut r, &interp_frame(w, h).unwrap());
-    let others = [("gl", None), (golden_support::REFERENCE_ADAPTER, Some(4))];
+    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(4))];
     for (filter, msaa) in others {
         let options = so3anim::render::RendererOptions {
             adapter: Some(filter.into()),
@@ -234,7 +229,7 @@ fn coarse_policy_still_catches_a_wrong_picture() {
                 continue;
             }
         };
-        let description = golden_support::adapter_description(&other);
+        let description = support::adapter_description(&other);
         let what = format!(
             "{} (MSAA {})",
             description.lines().next().unwrap_or(""),
@@ -279,14 +274,14 @@ fn the_binary_renders_the_interp_reference_and_compare_accepts_it() {
         reference.display()
     );
     let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
-    let description = golden_support::adapter_description(&r);
-    let tol = match golden_support::policy(recorded.as_deref(), &description, false) {
+    let description = support::adapter_description(&r);
+    let tol = match support::policy(recorded.as_deref(), &description, false) {
         Policy::Reference => MODE_TOLERANCE,
         Policy::CrossAdapter => cross_adapter(&MODE_TOLERANCE),
     };
     let dir = std::env::temp_dir().join(format!("so3anim-golden-cli-{}", std::process::id()));
     let run = |args: &[&str]| {
-        cli_support::command(args)
+        crate::cli_support::command(args)
             .env("SO3ANIM_ADAPTER", r.adapter().name.clone())
             .output()
             .expect("the binary runs")

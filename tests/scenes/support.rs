@@ -1,8 +1,6 @@
 //! Helpers shared by the scene tests (interp, mean, metrics): reading the manifest's rotations
 //! and checking where a DrawList's labels are.
 
-#![allow(dead_code)] // each test file uses a part of this module
-
 use nalgebra::{Matrix3, Rotation3};
 use so3anim::draw::DrawList;
 use so3anim::draw::text::label_box;

@@ -1,8 +1,7 @@
 //! The interpolation comparison without a GPU: its frame states, the manifest's numbers (which
 //! must be the mathematics library's) and the DrawList of a known frame.
 
-mod scene_support;
-use scene_support::rotation_from_rows;
+use crate::support::rotation_from_rows;
 
 use nalgebra::Point3;
 use so3anim::draw::{AXIS_COLORS, Shape};

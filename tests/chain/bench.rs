@@ -1,5 +1,5 @@
 //! `bench ik`: the report's shape and that Newton and DLS solve every target. Timing itself:
-//! `cargo test --release --test chain_bench -- --ignored --nocapture` next to
+//! `cargo test --release --test chain -- --ignored --nocapture print_the_benchmark` next to
 //! `python shared/peers/peer_ikpy.py 200`.
 
 use so3anim::bench::ik::{self, random_reachable_targets};

@@ -200,7 +200,7 @@ fn interpolation_between_far_rotations_takes_the_short_way() {
 /// ```text
 /// # Reference end-effector positions from ikpy's forward kinematics (an independent implementation):
 /// # the peer's chain (bones 1.0, 0.8, 0.6, each ball joint as revolute links about x, y, z), at
-/// # joint angles drawn with numpy seed 5. Prints Rust array literals for tests/chain_fk.rs.
+/// # joint angles drawn with numpy seed 5. Prints Rust array literals for tests/chain/fk.rs.
 /// import numpy as np
 /// from ikpy.chain import Chain
 /// from ikpy.link import OriginLink, URDFLink

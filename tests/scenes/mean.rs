@@ -2,8 +2,7 @@
 //! and satisfy their optimality conditions, the samples are reproducible from the seed, the
 //! timeline walks through every iterate, and the DrawList shows what it should.
 
-mod scene_support;
-use scene_support::{assert_labels_inside, rotation_from_rows};
+use crate::support::{assert_labels_inside, rotation_from_rows};
 use so3anim::draw::text::label_box;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};

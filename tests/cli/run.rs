@@ -1,8 +1,7 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames.
 
-mod cli_support;
-use cli_support::{manifest, run_ok as so3anim, scratch};
+use crate::cli_support::{manifest, run_ok as so3anim, scratch};
 
 #[test]
 fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {

@@ -219,7 +219,7 @@ fn best_encode_time(frames: &[RgbaImage], settings: PngSettings) -> (f64, f64) {
 }
 
 /// Encode timings of a 1280x720 frame. Run with
-/// `cargo test --release --test output_png -- --ignored --nocapture encode_timings`.
+/// `cargo test --release --test render -- --ignored --nocapture encode_timings`.
 #[test]
 #[ignore = "timing report, not a check"]
 fn encode_timings() {

@@ -1,0 +1,9 @@
+//! Kinematic chains (`chain`, and `bench ik`'s report): forward kinematics, the Jacobians, the IK
+//! solvers and their traces, chain files. One test binary, one module per topic; tests/README.md
+//! says where a new test goes.
+
+mod bench;
+mod file;
+mod fk;
+mod jacobian;
+mod solvers;

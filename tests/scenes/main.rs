@@ -1,0 +1,9 @@
+//! Every mode's scene and drawing without a GPU (`scene`, `draw`): frame states, manifests and
+//! the `DrawList` of known frames. One test binary, one module per mode, `support` for what they
+//! share; tests/README.md says where a new test goes.
+
+mod ik;
+mod interp;
+mod mean;
+mod metrics;
+mod support;
