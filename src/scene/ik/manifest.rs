@@ -1,0 +1,243 @@
+//! manifest.json of `ik`: the chain (bones, joints, base, start rotations), the goal (the fixed
+//! target or the path's samples), the timeline's parameters, per frame the keyframe, the
+//! fraction toward the next and every solver's residual ||p_n - q||, and per solver its outcome,
+//! its label and every recorded iteration (joint positions and angle-axis rotations, residual,
+//! step length, sigma_min(J), damping, kicks), with a path's per-sample summaries. Lengths in
+//! metres, angles in radians.
+
+use crate::chain::JointKind;
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+use super::run::solution_target;
+use super::{Goal, IkScene, RunStatus};
+
+impl IkScene {
+    /// Everything drawn, as manifest.json stores it.
+    pub fn manifest(&self, size: (u32, u32)) -> IkManifest {
+        let setup = &self.setup;
+        let v = |p: &Vector3<f64>| [p.x, p.y, p.z];
+        let solvers = self
+            .runs
+            .iter()
+            .map(|run| {
+                let mut iterations = Vec::new();
+                for (sample, solution) in run.solutions.iter().enumerate() {
+                    let target = solution_target(run, sample);
+                    for it in &solution.trace {
+                        iterations.push(IterationEntry {
+                            index: it.index,
+                            sample: self.tracking().then_some(sample),
+                            target: self.tracking().then(|| v(&target)),
+                            joint_positions: it.pose.joint_positions.iter().map(v).collect(),
+                            joint_rotations: it.configuration.joint_rotations.iter().map(v).collect(),
+                            residual: it.position_residual,
+                            step_length: it.step_length,
+                            smallest_singular_value: it.smallest_singular_value,
+                            damping: it.damping,
+                            kicked: it.kicked,
+                        });
+                    }
+                }
+                let (outcome, closest_distance) = match run.status {
+                    RunStatus::Converged { .. } => ("converged", None),
+                    RunStatus::Stopped { .. } => ("iteration-cap", None),
+                    RunStatus::Unreachable { closest, .. } => ("unreachable", Some(closest)),
+                    RunStatus::Tracked { .. } => ("tracked", None),
+                };
+                let samples = self.tracking().then(|| {
+                    run.keyframes
+                        .iter()
+                        .enumerate()
+                        .map(|(j, k)| SampleEntry {
+                            index: j,
+                            target: v(&k.target),
+                            warm_start_residual: k.warm_start_residual.unwrap_or(k.residual),
+                            residual: k.residual,
+                            iterations: k.iterations_used.unwrap_or(0),
+                            converged: k.sample_converged.unwrap_or(false),
+                        })
+                        .collect()
+                });
+                let entry = SolverEntry {
+                    converged: run.status.succeeded(),
+                    outcome,
+                    label: run.status.label(),
+                    closest_distance,
+                    iteration_count: run.solutions.iter().map(|s| s.iterations).sum(),
+                    iterations,
+                    samples,
+                };
+                (run.solver.name().to_string(), entry)
+            })
+            .collect();
+        let (target, target_path) = match &setup.goal {
+            Goal::Point(q) => (Some(v(q)), None),
+            Goal::Circle(c) => (
+                None,
+                Some(TargetPathEntry {
+                    kind: "circle",
+                    center: v(&c.center),
+                    radius: c.radius,
+                    samples: c.samples,
+                    points: c.points().iter().map(v).collect(),
+                }),
+            ),
+        };
+        IkManifest {
+            mode: "ik",
+            width: size.0,
+            height: size.1,
+            bones: setup.chain.bone_lengths().to_vec(),
+            joints: setup
+                .chain
+                .joints()
+                .iter()
+                .map(|j| match j {
+                    JointKind::Ball => "ball".to_string(),
+                    JointKind::Hinge { axis } => {
+                        format!("hinge [{:.6}, {:.6}, {:.6}]", axis.x, axis.y, axis.z)
+                    }
+                })
+                .collect(),
+            base: v(&setup.start.base_translation),
+            start_rotations: setup.start.joint_rotations.iter().map(v).collect(),
+            target,
+            target_path,
+            tolerance: setup.tolerance,
+            max_iterations: setup.max_iterations,
+            substeps: setup.substeps,
+            frame_count: self.frames.len(),
+            frames: self
+                .frames
+                .iter()
+                .enumerate()
+                .map(|(index, f)| FrameEntry {
+                    index,
+                    step: f.step,
+                    fraction: f.fraction,
+                    residuals: self
+                        .runs
+                        .iter()
+                        .zip(&f.solvers)
+                        .map(|(r, s)| (r.solver.name().to_string(), s.residual))
+                        .collect(),
+                })
+                .collect(),
+            solvers,
+        }
+    }
+}
+
+/// manifest.json of `ik`.
+#[derive(Serialize, Debug)]
+pub struct IkManifest {
+    pub mode: &'static str,
+    pub width: u32,
+    pub height: u32,
+    /// Bone lengths (metres), base to tip.
+    pub bones: Vec<f64>,
+    /// Joint kinds: "ball" or "hinge [x, y, z]".
+    pub joints: Vec<String>,
+    /// T_0, the world position of joint 0.
+    pub base: [f64; 3],
+    /// The start configuration's angle-axis rotation per joint (radians).
+    pub start_rotations: Vec<[f64; 3]>,
+    /// The fixed target q, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<[f64; 3]>,
+    /// The moving target, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_path: Option<TargetPathEntry>,
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    pub substeps: usize,
+    pub frame_count: usize,
+    /// Per frame: the timeline keyframe, the fraction toward the next, and every solver's residual.
+    pub frames: Vec<FrameEntry>,
+    /// Per solver, in the order drawn.
+    pub solvers: BTreeMap<String, SolverEntry>,
+}
+
+/// The moving target of `--target-path`.
+#[derive(Serialize, Debug)]
+pub struct TargetPathEntry {
+    pub kind: &'static str,
+    pub center: [f64; 3],
+    pub radius: f64,
+    pub samples: usize,
+    /// The targets in order (the first again at the end).
+    pub points: Vec<[f64; 3]>,
+}
+
+/// One frame of the timeline.
+#[derive(Serialize, Debug)]
+pub struct FrameEntry {
+    pub index: usize,
+    /// The keyframe (iteration, or path sample) the frame shows or moves away from.
+    pub step: usize,
+    /// The fraction of the way to the next keyframe.
+    pub fraction: f64,
+    /// ||p_n - q|| of each solver's pose at this frame.
+    pub residuals: BTreeMap<String, f64>,
+}
+
+/// One solver's run.
+#[derive(Serialize, Debug)]
+pub struct SolverEntry {
+    /// Converged (for a path: every sample converged).
+    pub converged: bool,
+    /// "converged", "iteration-cap", "unreachable" or "tracked".
+    pub outcome: &'static str,
+    /// The label drawn on the panel.
+    pub label: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub closest_distance: Option<f64>,
+    /// Steps taken (summed over samples for a path).
+    pub iteration_count: usize,
+    /// Every recorded iteration, start included (for a path, every sample's in order).
+    pub iterations: Vec<IterationEntry>,
+    /// Per path sample: the solve's summary.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<Vec<SampleEntry>>,
+}
+
+/// One solver iteration.
+#[derive(Serialize, Debug)]
+pub struct IterationEntry {
+    /// 0 for the start of a solve, k after step k.
+    pub index: usize,
+    /// The path sample this iteration solves for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample: Option<usize>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target: Option<[f64; 3]>,
+    /// World positions of joint 0 (the base) .. the end effector.
+    pub joint_positions: Vec<[f64; 3]>,
+    /// Angle-axis rotation omega_i of every joint relative to its parent (radians).
+    pub joint_rotations: Vec<[f64; 3]>,
+    /// ||p_n - q|| (metres).
+    pub residual: f64,
+    /// The tangent norm of the step that led here.
+    pub step_length: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smallest_singular_value: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// A kick off a stationary point rather than a solver step.
+    pub kicked: bool,
+}
+
+/// One path sample's solve.
+#[derive(Serialize, Debug)]
+pub struct SampleEntry {
+    pub index: usize,
+    pub target: [f64; 3],
+    /// ||p_n - q|| at the warm start, before solving.
+    pub warm_start_residual: f64,
+    /// ||p_n - q|| after solving.
+    pub residual: f64,
+    pub iterations: usize,
+    pub converged: bool,
+}

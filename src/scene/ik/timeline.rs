@@ -1,0 +1,205 @@
+//! The frame schedule: every solver's run laid out on one timeline. With K substeps, frame i
+//! shows keyframe a = floor(i / (K + 1)) moved a fraction s = (i mod (K + 1)) / (K + 1) of the way
+//! to keyframe b = a + 1, every joint along the geodesic
+//!
+//! ```text
+//! R_i(s) = R_a exp(s log(R_a^T R_b))           (Chain::interpolate_pose)
+//! q(s)   = (1 - s) q_a + s q_b                 (a moving target moves linearly)
+//! ```
+//!
+//! With m + 1 keyframes in the longest run the timeline has 1 + m (K + 1) frames; a run that ends
+//! earlier holds its final pose. Then the final poses hold for [`HOLD_FRAMES`] frames (or, with
+//! `--frames N`, for the N - (1 + m (K + 1)) frames left; fewer is refused), at most
+//! [`MAX_FRAMES`] in all.
+
+use crate::Result;
+use crate::chain::{Chain, Pose};
+use crate::error::Error;
+use nalgebra::Vector3;
+
+#[cfg(doc)]
+use super::MAX_LENGTH;
+use super::run::{path_run, point_run};
+use super::{Goal, IkSetup, SolverRun};
+
+/// Frames the final poses are held for when `--frames` is not given (half a second at 24 fps).
+pub const HOLD_FRAMES: usize = 12;
+
+/// The most frames an IK animation may have.
+pub const MAX_FRAMES: usize = 100_000;
+
+/// What one solver shows at one frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverFrame {
+    /// The keyframe shown (or the one the frame moves away from).
+    pub keyframe: usize,
+    /// The fraction of the way to the next keyframe, 0 on a keyframe and once finished.
+    pub fraction: f64,
+    /// Every joint's world frame, interpolated along the geodesic between keyframes.
+    pub pose: Pose,
+    /// The target at this frame.
+    pub target: Vector3<f64>,
+    /// ||p_n - q|| of this pose (metres).
+    pub residual: f64,
+    /// Whether the run has shown its final keyframe.
+    pub finished: bool,
+}
+
+/// The state of one frame: the timeline position and every solver's state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkFrame {
+    /// Keyframe index of the timeline (clamped to the last during the hold).
+    pub step: usize,
+    pub fraction: f64,
+    pub solvers: Vec<SolverFrame>,
+}
+
+/// An IK animation: the runs and every frame's state, precomputed.
+#[derive(Clone, Debug)]
+pub struct IkScene {
+    pub setup: IkSetup,
+    pub runs: Vec<SolverRun>,
+    /// 1 + m (K + 1): the frames that show every keyframe and substep.
+    pub natural_frames: usize,
+    pub frames: Vec<IkFrame>,
+}
+
+impl IkScene {
+    /// Runs every solver and lays out the timeline. Errors ([`Error::Input`]): a length beyond
+    /// [`MAX_LENGTH`], a solver refusing its input, an explicit frame count below the natural
+    /// length, a timeline over [`MAX_FRAMES`].
+    pub fn new(setup: IkSetup) -> Result<Self> {
+        setup.check()?;
+        let runs = setup
+            .solvers
+            .iter()
+            .map(|&solver| match &setup.goal {
+                Goal::Point(q) => point_run(&setup, solver, *q),
+                Goal::Circle(c) => path_run(&setup, solver, c),
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let last = runs.iter().map(|r| r.keyframes.len() - 1).max().unwrap_or(0);
+        let per_step = setup.substeps + 1;
+        let natural_frames = 1 + last * per_step;
+        let frame_count = match setup.frames {
+            None => natural_frames + HOLD_FRAMES,
+            Some(n) if n >= natural_frames => n,
+            Some(n) => {
+                return Err(Error::input(format!(
+                    "--frames {n} is too few: showing every iteration ({last} steps) with --substeps {} takes \
+                     {natural_frames} frames; raise --frames, lower --substeps or --max-iters, or leave \
+                     --frames out for {natural_frames} + {HOLD_FRAMES} frames",
+                    setup.substeps
+                )));
+            }
+        };
+        if frame_count > MAX_FRAMES {
+            return Err(Error::input(format!(
+                "ik would take {frame_count} frames (at most {MAX_FRAMES}): lower --substeps or --max-iters"
+            )));
+        }
+        let mut frames = Vec::with_capacity(frame_count);
+        for i in 0..frame_count {
+            let (step, fraction) = if i < natural_frames {
+                (i / per_step, (i % per_step) as f64 / per_step as f64)
+            } else {
+                (last, 0.0)
+            };
+            let solvers = runs
+                .iter()
+                .map(|run| solver_frame(&setup.chain, run, step, fraction))
+                .collect::<Result<Vec<_>>>()?;
+            frames.push(IkFrame {
+                step,
+                fraction,
+                solvers,
+            });
+        }
+        Ok(IkScene {
+            setup,
+            runs,
+            natural_frames,
+            frames,
+        })
+    }
+
+    /// The number of frames.
+    pub fn frame_count(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// The number of timeline steps m (keyframes of the longest run, minus one).
+    pub fn steps(&self) -> usize {
+        self.runs.iter().map(|r| r.keyframes.len() - 1).max().unwrap_or(0)
+    }
+
+    /// Whether the target moves.
+    pub fn tracking(&self) -> bool {
+        matches!(self.setup.goal, Goal::Circle(_))
+    }
+
+    /// The end effector's positions of run `run` at frames 0 ..= `frame`, consecutive repeats
+    /// dropped: the path it has drawn so far.
+    pub fn effector_path(&self, run: usize, frame: usize) -> Vec<Vector3<f64>> {
+        let mut path: Vec<Vector3<f64>> = Vec::new();
+        for f in &self.frames[..=frame.min(self.frames.len() - 1)] {
+            let p = f.solvers[run].pose.end_effector();
+            if path.last().is_none_or(|last| (last - p).norm() > 1e-12) {
+                path.push(p);
+            }
+        }
+        path
+    }
+
+    /// The corners (min, max) of a box holding everything any frame draws: every joint of every
+    /// frame, every target, and the base.
+    pub fn bounds(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let mut lo = self.setup.start.base_translation;
+        let mut hi = lo;
+        let mut add = |p: &Vector3<f64>| {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        };
+        for f in &self.frames {
+            for s in &f.solvers {
+                s.pose.joint_positions.iter().for_each(&mut add);
+                add(&s.target);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+/// What `run` shows at timeline position (`step`, `fraction`).
+fn solver_frame(chain: &Chain, run: &SolverRun, step: usize, fraction: f64) -> Result<SolverFrame> {
+    let last = run.keyframes.len() - 1;
+    if step >= last {
+        let k = &run.keyframes[last];
+        return Ok(SolverFrame {
+            keyframe: last,
+            fraction: 0.0,
+            pose: k.pose.clone(),
+            target: k.target,
+            residual: k.residual,
+            finished: true,
+        });
+    }
+    let (a, b) = (&run.keyframes[step], &run.keyframes[step + 1]);
+    let (pose, target) = if fraction == 0.0 {
+        (a.pose.clone(), a.target)
+    } else {
+        (
+            chain.interpolate_pose(&a.configuration, &b.configuration, fraction)?,
+            a.target * (1.0 - fraction) + b.target * fraction,
+        )
+    };
+    let residual = (pose.end_effector() - target).norm();
+    Ok(SolverFrame {
+        keyframe: step,
+        fraction,
+        pose,
+        target,
+        residual,
+        finished: false,
+    })
+}
