@@ -76,6 +76,7 @@ fn matches_the_product_of_twists_on_random_configurations() {
         let config = Configuration {
             base_translation: v(),
             joint_rotations: (0..4).map(|_| v()).collect(),
+            joint_displacements: vec![0.0; 4],
             bone_lengths: vec![0.7, 1.3, 0.4, 0.9],
         };
         let pose = chain.forward_kinematics(&config).unwrap();

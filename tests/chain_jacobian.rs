@@ -35,6 +35,7 @@ fn random_configuration(chain: &Chain, rng: &mut StdRng) -> Configuration {
         *w = match joint {
             JointKind::Ball => random_vector(rng, 2.0),
             JointKind::Hinge { axis } => axis.into_inner() * rng.random_range(-3.0..3.0),
+            JointKind::Prismatic { .. } | JointKind::Fixed => Vector3::zeros(),
         };
     }
     for l in config.bone_lengths.iter_mut() {
@@ -172,5 +173,85 @@ fn parameter_vectors_of_the_wrong_size_are_rejected() {
             chain.retract(&rest, &bad, Parameterisation::AngleAxis),
             Err(so3anim::Error::Input(_))
         ));
+    }
+}
+
+/// Every joint kind in one general chain: mounted ball, hinge, prismatic and fixed joints with bones
+/// in arbitrary directions (some zero), extensible bones and a movable base.
+fn general_chain() -> Chain {
+    use so3anim::chain::Segment;
+    let mount = |x: f64, y: f64, z: f64| nalgebra::Rotation3::from_euler_angles(x, y, z);
+    let segment = |kind: JointKind, mount: nalgebra::Rotation3<f64>, bone: Vector3<f64>| Segment {
+        kind,
+        limits: None,
+        mount,
+        bone,
+    };
+    Chain::serial(
+        Vector3::new(0.1, -0.2, 0.3),
+        vec![
+            segment(
+                JointKind::Ball,
+                mount(0.3, 0.0, -0.5),
+                Vector3::new(0.0, 0.0, 0.4),
+            ),
+            segment(
+                JointKind::prismatic(Vector3::new(1.0, -1.0, 0.5)).unwrap(),
+                mount(0.0, 0.7, 0.2),
+                Vector3::zeros(),
+            ),
+            segment(
+                JointKind::hinge(Vector3::new(0.0, 1.0, 0.0)).unwrap(),
+                mount(-0.4, 0.1, 0.9),
+                Vector3::new(0.3, 0.2, -0.1),
+            ),
+            segment(
+                JointKind::Fixed,
+                mount(1.2, -0.3, 0.0),
+                Vector3::new(0.0, 0.25, 0.0),
+            ),
+            segment(
+                JointKind::Ball,
+                nalgebra::Rotation3::identity(),
+                Vector3::new(0.2, 0.0, 0.0),
+            ),
+        ],
+    )
+    .unwrap()
+    .with_movable_base(true)
+    .with_extensible_bones(true)
+}
+
+#[test]
+fn the_six_by_n_jacobian_is_exact_for_every_joint_kind_mount_and_bone_direction() {
+    let chain = general_chain();
+    assert_eq!(chain.parameter_count(), 3 + 1 + 1 + 3 + 5 + 3);
+    let mut rng = StdRng::seed_from_u64(9);
+    for _ in 0..30 {
+        let mut config = chain.rest_configuration();
+        config.base_translation = random_vector(&mut rng, 1.0);
+        config.joint_rotations[0] = random_vector(&mut rng, 2.0);
+        config.joint_displacements[1] = rng.random_range(-0.5..0.5);
+        config.joint_rotations[2] = Vector3::new(0.0, 1.0, 0.0) * rng.random_range(-3.0..3.0);
+        config.joint_rotations[4] = random_vector(&mut rng, 2.0);
+        for l in config.bone_lengths.iter_mut() {
+            *l *= rng.random_range(0.5..1.5);
+        }
+        let numeric = chain
+            .end_effector_jacobian(&config, JacobianKind::CentralDifference)
+            .unwrap();
+        let exact = chain.end_effector_jacobian(&config, JacobianKind::Exact).unwrap();
+        let err = max_abs(&(&exact - &numeric));
+        assert!(err < 1e-7, "max |exact - central| = {err:e}");
+        // The prismatic column moves the tip along the joint's world axis and turns nothing.
+        let pose = chain.forward_kinematics(&config).unwrap();
+        let axis = Vector3::new(1.0, -1.0, 0.5).normalize();
+        let world_axis = pose.joint_frames[1] * axis;
+        assert!((exact.fixed_view::<3, 1>(0, 3) - world_axis).norm() < 1e-14);
+        assert!(exact.fixed_view::<3, 1>(3, 3).norm() == 0.0);
+        // The slider's far end is where the next bone starts.
+        let slid = pose.joint_positions[1] + world_axis * config.joint_displacements[1];
+        assert!((pose.link_origins[1] - slid).norm() < 1e-14);
+        assert_eq!(pose.link_origins[2], pose.joint_positions[2]);
     }
 }

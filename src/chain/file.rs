@@ -205,7 +205,7 @@ pub fn parse_chain_toml(text: &str, origin: &str) -> Result<ChainFile> {
                 let w = match (rotation.get_ref(), joint) {
                     (RotationToml::AngleAxis(w), _) => Vector3::from(*w),
                     (RotationToml::Angle(theta), JointKind::Hinge { axis }) => axis.into_inner() * *theta,
-                    (RotationToml::Angle(_), JointKind::Ball) => {
+                    (RotationToml::Angle(_), _) => {
                         return Err(at.error(
                             rotation.span(),
                             &field,

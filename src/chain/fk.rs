@@ -2,20 +2,23 @@
 //! configurations used to draw smooth in-between frames.
 //!
 //! With G_i = [R_i, t_i; 0, 1] = e^(hat xi_i) (the lecture's twist map, R_i = exp(hat omega_i)),
-//! joint k's world frame is G_0 G_1 ... G_k, so with W_k = R_0 R_1 ... R_k:
+//! joint k's world frame is G_0 G_1 ... G_k. In general (see [`model`](super::model)), with the
+//! mounts M_k, bone directions u_k and prismatic displacements d_k along a_k:
 //!
 //! ```text
-//! p_0 = T_0,   p_{k+1} = p_k + W_k (l_k, 0, 0)^T,   frame of joint k = (W_k, p_k)
+//! W_k = W_{k-1} M_k R_k,   p_0 = T_0,   p_{k+1} = p_k + W_k (d_k a_k + l_k u_k),   frame of joint k = (W_k, p_k)
 //! ```
 //!
-//! and the end effector (joint n) has position p_n and orientation W_{n-1} ("the orientation of
-//! the end effector is the same as the last bone").
+//! (the lecture's chain: M_k = I, u_k = e_x, no d_k), and the end effector (joint n) has position
+//! p_n and orientation W_{n-1} ("the orientation of the end effector is the same as the last
+//! bone"; for a URDF arm, the tip link's frame).
 
 use nalgebra::{Isometry3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::chain::model::{Chain, Configuration, relative_rotation};
+use crate::chain::model::{Chain, Configuration, JointKind};
+use crate::chain::parameters::relative_rotation;
 use crate::error::Result;
-use crate::so3::maps::exp;
+use crate::so3::maps::{exp, log};
 
 /// Where every joint of a chain is: world positions and orientations of joints 0 .. n (n = the end
 /// effector).
@@ -24,8 +27,12 @@ pub struct Pose {
     /// p_0 (the base) .. p_n (the end effector), world coordinates.
     pub joint_positions: Vec<Vector3<f64>>,
     /// W_0 .. W_{n-1}, and W_{n-1} again for the end effector: the world orientation of each joint's
-    /// frame (its x axis is the direction of the bone that starts there).
+    /// frame after its motion (in the lecture's chains its x axis is the direction of the bone that
+    /// starts there).
     pub joint_frames: Vec<Rotation3<f64>>,
+    /// p_k + W_k d_k a_k for joints 0 .. n-1: where the link a joint moves starts, the far end of a
+    /// prismatic joint's slider (p_k itself for every other joint).
+    pub link_origins: Vec<Vector3<f64>>,
 }
 
 impl Pose {
@@ -49,28 +56,43 @@ impl Pose {
 }
 
 /// Forward kinematics of a configuration (no checks; see [`Chain::forward_kinematics`]).
-pub(crate) fn pose_of(config: &Configuration) -> Pose {
-    pose_from_rotations(config, &config.local_rotations())
+pub(crate) fn pose_of(chain: &Chain, config: &Configuration) -> Pose {
+    pose_from_rotations(chain, config, &config.local_rotations())
 }
 
 /// Forward kinematics of `config` given its local rotations R_i = exp(hat(omega_i)).
-pub(crate) fn pose_from_rotations(config: &Configuration, rotations: &[Rotation3<f64>]) -> Pose {
+pub(crate) fn pose_from_rotations(
+    chain: &Chain,
+    config: &Configuration,
+    rotations: &[Rotation3<f64>],
+) -> Pose {
     let n = rotations.len();
     let mut joint_positions = Vec::with_capacity(n + 1);
     let mut joint_frames = Vec::with_capacity(n + 1);
+    let mut link_origins = Vec::with_capacity(n);
     let mut position = config.base_translation;
     let mut frame = Rotation3::identity();
-    for (r, &l) in rotations.iter().zip(&config.bone_lengths) {
-        frame *= r;
+    let segments = chain
+        .joints()
+        .iter()
+        .zip(chain.mounts())
+        .zip(chain.bone_directions());
+    for (i, (((kind, mount), direction), r)) in segments.zip(rotations).enumerate() {
+        frame = frame * mount * r;
         joint_positions.push(position);
         joint_frames.push(frame);
-        position += frame.matrix().column(0) * l;
+        if let JointKind::Prismatic { axis } = kind {
+            position += frame * (axis.into_inner() * config.joint_displacements[i]);
+        }
+        link_origins.push(position);
+        position += frame * (direction.into_inner() * config.bone_lengths[i]);
     }
     joint_positions.push(position);
     joint_frames.push(frame);
     Pose {
         joint_positions,
         joint_frames,
+        link_origins,
     }
 }
 
@@ -79,18 +101,19 @@ impl Chain {
     /// `config` fits this chain ([`Chain::check_configuration`]).
     pub fn forward_kinematics(&self, config: &Configuration) -> Result<Pose> {
         self.check_configuration(config)?;
-        Ok(pose_of(config))
+        Ok(pose_of(self, config))
     }
 
-    /// The configuration a fraction `s` in [0, 1] of the way from `a` to `b`, joint by joint along
-    /// the geodesic of SO(3):
+    /// The configuration a fraction `s` in [0, 1] of the way from `a` to `b`, each ball joint along
+    /// the geodesic of SO(3), every other value linearly:
     ///
     /// ```text
-    /// R_i(s) = R_a exp(s log(R_a^T R_b)),   l_i(s) = (1 - s) l_a + s l_b,   T_0(s) likewise
+    /// R_i(s) = R_a exp(s log(R_a^T R_b)),   theta_i(s) = (1 - s) theta_a + s theta_b,   d_i, l_i, T_0 likewise
     /// ```
     ///
-    /// A hinge stays on its axis (log of a rotation about the axis is along the axis). `s` outside
-    /// [0, 1] is clamped. Both configurations must fit this chain.
+    /// A hinge turns through the angles between its two values, as a solver step moved it (never
+    /// the other way round, through a limit). `s` outside [0, 1] is clamped. Both configurations
+    /// must fit this chain.
     pub fn interpolate_configuration(
         &self,
         a: &Configuration,
@@ -104,27 +127,32 @@ impl Chain {
             .joint_rotations
             .iter()
             .zip(&b.joint_rotations)
-            .map(|(wa, wb)| {
-                let step = relative_rotation(wa, wb) * s;
-                crate::so3::maps::log(&(exp(wa) * exp(&step)))
+            .zip(self.joints())
+            .map(|((wa, wb), kind)| match kind {
+                JointKind::Ball => {
+                    let step = relative_rotation(wa, wb) * s;
+                    log(&(exp(wa) * exp(&step)))
+                }
+                _ => wa * (1.0 - s) + wb * s,
             })
             .collect();
-        let bone_lengths = a
-            .bone_lengths
-            .iter()
-            .zip(&b.bone_lengths)
-            .map(|(la, lb)| (1.0 - s) * la + s * lb)
-            .collect();
+        let blend = |xa: &[f64], xb: &[f64]| -> Vec<f64> {
+            xa.iter()
+                .zip(xb)
+                .map(|(va, vb)| (1.0 - s) * va + s * vb)
+                .collect()
+        };
         Ok(Configuration {
             base_translation: a.base_translation * (1.0 - s) + b.base_translation * s,
             joint_rotations,
-            bone_lengths,
+            joint_displacements: blend(&a.joint_displacements, &b.joint_displacements),
+            bone_lengths: blend(&a.bone_lengths, &b.bone_lengths),
         })
     }
 
     /// The pose (joint world positions and frames) a fraction `s` of the way from `a` to `b` along
     /// [`Chain::interpolate_configuration`]; for `--substeps` frames between solver iterations.
     pub fn interpolate_pose(&self, a: &Configuration, b: &Configuration, s: f64) -> Result<Pose> {
-        Ok(pose_of(&self.interpolate_configuration(a, b, s)?))
+        Ok(pose_of(self, &self.interpolate_configuration(a, b, s)?))
     }
 }

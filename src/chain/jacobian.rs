@@ -18,17 +18,21 @@
 //!
 //! The lecture's form drops J_l(omega_i): it is exact where J_l = I on the relevant vector, at
 //! omega_i = 0 or for a change along omega_i, and off by O(|omega_i|) elsewhere. A hinge with axis a
-//! has the column -hat(d_i) W_i a in every form (a change along the axis is exact). Bone b's length
-//! moves the end effector by W_b e_x, and T_0 by the identity.
+//! has the column -hat(d_i) W_i a in every form (a change along the axis is exact), a prismatic
+//! joint the column W_i a, a fixed joint none. Bone b's length moves the end effector by W_b u_b
+//! (W_b e_x in the lecture's chains), and T_0 by the identity.
 //!
 //! The end effector's orientation R_e = W_{n-1} is differentiated in its own frame,
 //! R_e(x + dx) ~ R_e exp(hat(J_o dx)): the ball-joint block is W_e^T W_i (times J_r(omega_i) or
-//! R_i^T as above), lengths and T_0 do not rotate it.
+//! R_i^T as above), a hinge's column W_e^T W_i a; prismatic joints, lengths and T_0 do not rotate
+//! it. Stacked, [position; orientation] is the 6 x n Jacobian of the tip pose, exact for ball,
+//! hinge and prismatic joints alike (central differences in `tests/chain_jacobian.rs` check it).
 
 use nalgebra::{DMatrix, Matrix3};
 
 use crate::chain::fk::{Pose, pose_of};
 use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
+
 use crate::error::Result;
 use crate::so3::maps::{exp, hat, log, right_jacobian};
 
@@ -70,7 +74,7 @@ impl Chain {
     /// the free parameters, computed the `kind` way.
     pub fn position_jacobian(&self, config: &Configuration, kind: JacobianKind) -> Result<DMatrix<f64>> {
         self.check_configuration(config)?;
-        Ok(self.jacobian_unchecked(config, &pose_of(config), kind, false))
+        Ok(self.jacobian_unchecked(config, &pose_of(self, config), kind, false))
     }
 
     /// The 6 x [`Chain::parameter_count`] Jacobian of the end effector: rows 0-2 its position (as
@@ -78,7 +82,7 @@ impl Chain {
     /// R_e(x + dx) ~ R_e exp(hat(J_o dx)).
     pub fn end_effector_jacobian(&self, config: &Configuration, kind: JacobianKind) -> Result<DMatrix<f64>> {
         self.check_configuration(config)?;
-        Ok(self.jacobian_unchecked(config, &pose_of(config), kind, true))
+        Ok(self.jacobian_unchecked(config, &pose_of(self, config), kind, true))
     }
 
     /// The Jacobian at `config`, whose pose is `pose`; 3 rows, or 6 `with_orientation`.
@@ -126,12 +130,18 @@ impl Chain {
                     }
                     k += 1;
                 }
+                JointKind::Prismatic { axis } => {
+                    jac.fixed_view_mut::<3, 1>(0, k)
+                        .copy_from(&(frame * axis.into_inner()));
+                    k += 1;
+                }
+                JointKind::Fixed => {}
             }
         }
         if self.extensible_bones() {
-            for b in 0..self.bone_count() {
+            for (b, direction) in self.bone_directions().iter().enumerate() {
                 jac.fixed_view_mut::<3, 1>(0, k)
-                    .copy_from(&pose.joint_frames[b].matrix().column(0));
+                    .copy_from(&(pose.joint_frames[b] * direction.into_inner()));
                 k += 1;
             }
         }
@@ -155,7 +165,7 @@ impl Chain {
         let end_t = pose.end_orientation().transpose();
         let mut jac = DMatrix::zeros(rows, x.len());
         let evaluate = |xk: &nalgebra::DVector<f64>| {
-            let p = pose_of(&self.with_parameters_unchecked(config, xk));
+            let p = pose_of(self, &self.with_parameters_unchecked(config, xk));
             (p.end_effector(), log(&(end_t * p.end_orientation())))
         };
         for k in 0..x.len() {

@@ -1,56 +1,113 @@
-//! The chain model of the lecture: which joints a chain has, which of its parameters are free,
-//! and a configuration (the values of the twists xi_0 .. xi_n).
+//! The chain model: which joints a chain has, how each joint and bone sits in its parent's frame,
+//! which of its parameters are free, joint limits, and a configuration (the values of the joints).
 //!
-//! A chain of n bones has joints 0 .. n-1, each with a rotation omega_i (angle-axis), and an
-//! end effector, joint n, with no rotation of its own:
+//! A chain of n joints is a serial product, base to tip. Joint i sits at p_i, is mounted in its
+//! parent's frame by a fixed rotation M_i (the identity in the lecture's chains, a URDF joint's
+//! `rpy`), moves by its joint motion, and carries bone i, a fixed direction u_i of its frame
+//! (the local x axis in the lecture's chains) of length l_i, to the next joint (or, for the last
+//! joint, to the end effector):
 //!
 //! ```text
-//! xi_0 = (omega_0, T_0)              base: position of joint 0, orientation of bone 0
-//! xi_i = (omega_i, (l_i, 0, 0))      internal: bone i-1 has length l_i along the local x axis
-//! xi_n = (0,       (l_n, 0, 0))      end effector: the tip of the last bone
+//! W_{-1} = I,   p_0 = T_0
+//! W_i = W_{i-1} M_i R_i                    R_i = exp(hat(omega_i)) (ball, hinge), I (prismatic, fixed)
+//! p_{i+1} = p_i + W_i (d_i a_i + l_i u_i)   d_i: a prismatic joint's displacement along its axis a_i
 //! ```
 //!
-//! (`l_i` is `bone_lengths[i - 1]` here: bones are numbered from 0.) Free parameters, in the order of
-//! the parameter vector x: the joint rotations (3 per ball joint, 1 per hinge joint), then the bone
-//! lengths if the bones are extensible (prismatic), then T_0 if the base is movable.
+//! With M_i = I and u_i = e_x this is the lecture's chain of twists xi_0 = (omega_0, T_0),
+//! xi_i = (omega_i, (l_i, 0, 0)) (`l_i` is `bone_lengths[i - 1]` there: bones are numbered from 0
+//! here). A URDF joint `<origin xyz rpy>` is M_i = rpy and the previous bone l_{i-1} u_{i-1} = xyz.
+//!
+//! Free parameters, in the order of the parameter vector x: the joint values base to tip (3 per
+//! ball joint, the angle theta of a hinge, the displacement d of a prismatic joint, none for a
+//! fixed joint), then the bone lengths if the bones are extensible (the lecture's "prismatic
+//! bones"), then T_0 if the base is movable. Steps live in [`parameters`](super::parameters).
 
-use nalgebra::{DVector, Rotation3, Unit, Vector3};
+use nalgebra::{Rotation3, Unit, Vector3};
 
 use crate::error::{Error, Result};
-use crate::so3::maps::{exp, log};
+use crate::so3::maps::exp;
 
-/// How a joint may rotate its bone relative to the parent frame.
+/// How a joint moves the frame it carries relative to its mounted frame.
 #[derive(Clone, Debug, PartialEq)]
 pub enum JointKind {
     /// A ball joint: any rotation omega in R^3 (angle-axis), 3 degrees of freedom.
     Ball,
-    /// A hinge joint: rotations omega = theta * axis about one fixed axis of the parent frame,
-    /// 1 degree of freedom (theta, radians).
+    /// A hinge (URDF revolute or continuous) joint: rotations omega = theta * axis about one
+    /// fixed axis of the mounted frame, 1 degree of freedom (theta, radians).
     Hinge {
-        /// The unit rotation axis in the parent (bone-local) frame.
+        /// The unit rotation axis in the mounted frame.
         axis: Unit<Vector3<f64>>,
     },
+    /// A prismatic (sliding) joint: a translation d * axis along one fixed axis of the mounted
+    /// frame, no rotation, 1 degree of freedom (d, metres).
+    Prismatic {
+        /// The unit sliding axis in the mounted frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// A fixed joint: no motion (a URDF `fixed` joint, kept so that its frame and bone are drawn).
+    Fixed,
+}
+
+/// A unit vector along `axis`, or an input error naming `what` if it cannot be normalised.
+fn unit_axis(axis: Vector3<f64>, what: &str) -> Result<Unit<Vector3<f64>>> {
+    let norm = axis.norm();
+    if !norm.is_finite() || norm < 1e-12 {
+        return Err(Error::input(format!(
+            "{what} axis {:?} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]",
+            [axis.x, axis.y, axis.z]
+        )));
+    }
+    Ok(Unit::new_unchecked(axis / norm))
 }
 
 impl JointKind {
     /// A hinge about `axis` (any non-zero finite vector; it is normalised).
     pub fn hinge(axis: Vector3<f64>) -> Result<Self> {
-        let norm = axis.norm();
-        if !norm.is_finite() || norm < 1e-12 {
-            return Err(Error::input(format!(
-                "hinge axis {axis:?} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]"
-            )));
-        }
         Ok(JointKind::Hinge {
-            axis: Unit::new_unchecked(axis / norm),
+            axis: unit_axis(axis, "hinge")?,
         })
     }
 
-    /// The number of free parameters of this joint: 3 (ball) or 1 (hinge).
+    /// A prismatic joint along `axis` (any non-zero finite vector; it is normalised).
+    pub fn prismatic(axis: Vector3<f64>) -> Result<Self> {
+        Ok(JointKind::Prismatic {
+            axis: unit_axis(axis, "prismatic")?,
+        })
+    }
+
+    /// The number of free parameters of this joint: 3 (ball), 1 (hinge, prismatic) or 0 (fixed).
     pub fn degrees_of_freedom(&self) -> usize {
         match self {
             JointKind::Ball => 3,
-            JointKind::Hinge { .. } => 1,
+            JointKind::Hinge { .. } | JointKind::Prismatic { .. } => 1,
+            JointKind::Fixed => 0,
+        }
+    }
+
+    /// "ball", "hinge", "prismatic" or "fixed".
+    pub fn name(&self) -> &'static str {
+        match self {
+            JointKind::Ball => "ball",
+            JointKind::Hinge { .. } => "hinge",
+            JointKind::Prismatic { .. } => "prismatic",
+            JointKind::Fixed => "fixed",
+        }
+    }
+
+    /// The axis of a hinge or prismatic joint.
+    pub fn axis(&self) -> Option<Unit<Vector3<f64>>> {
+        match self {
+            JointKind::Hinge { axis } | JointKind::Prismatic { axis } => Some(*axis),
+            JointKind::Ball | JointKind::Fixed => None,
+        }
+    }
+
+    /// The unit of the joint's value: "rad" (hinge, ball) or "m" (prismatic); `None` for fixed.
+    pub fn unit(&self) -> Option<&'static str> {
+        match self {
+            JointKind::Ball | JointKind::Hinge { .. } => Some("rad"),
+            JointKind::Prismatic { .. } => Some("m"),
+            JointKind::Fixed => None,
         }
     }
 }
@@ -65,27 +122,85 @@ pub enum Parameterisation {
     Manifold,
 }
 
-/// A kinematic chain: bones, joint kinds, and which parameters are free. Fixed values (base
-/// position, bone lengths) live in the [`Configuration`]; the chain only says what may change.
+/// The range [lower, upper] a hinge angle (radians) or prismatic displacement (metres) must stay
+/// in. An end may be infinite (no limit on that side); lower <= upper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointLimits {
+    /// The smallest allowed value.
+    pub lower: f64,
+    /// The largest allowed value.
+    pub upper: f64,
+}
+
+impl JointLimits {
+    /// The limits [lower, upper]; an input error if either is NaN or lower > upper.
+    pub fn new(lower: f64, upper: f64) -> Result<Self> {
+        if lower.is_nan() || upper.is_nan() || lower > upper {
+            return Err(Error::input(format!(
+                "joint limits [{lower}, {upper}] are not a range: give lower <= upper (infinite ends allowed)"
+            )));
+        }
+        Ok(JointLimits { lower, upper })
+    }
+
+    /// `value` moved into [lower, upper].
+    pub fn clamp(&self, value: f64) -> f64 {
+        value.clamp(self.lower, self.upper)
+    }
+
+    /// Whether lower <= value <= upper.
+    pub fn contains(&self, value: f64) -> bool {
+        self.lower <= value && value <= self.upper
+    }
+
+    /// Whether both ends are finite.
+    pub fn is_finite(&self) -> bool {
+        self.lower.is_finite() && self.upper.is_finite()
+    }
+}
+
+/// One joint of a general serial chain with the bone it carries, as [`Chain::serial`] takes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Segment {
+    /// How the joint moves.
+    pub kind: JointKind,
+    /// Its limits, for a hinge or prismatic joint.
+    pub limits: Option<JointLimits>,
+    /// M_i: the joint's frame in its parent's frame (after the parent's bone), before its motion.
+    pub mount: Rotation3<f64>,
+    /// l_i u_i: the bone from the joint (after its motion) to the next joint or the end effector,
+    /// in the joint's frame. It may be zero (two joints at one point, as URDF arms often have).
+    pub bone: Vector3<f64>,
+}
+
+/// A kinematic chain: joints, how they are mounted, their bones' directions, their limits, and
+/// which parameters are free. Values that may vary (base position, bone lengths) live in the
+/// [`Configuration`]; the chain says what may change.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
     bone_lengths: Vec<f64>,
     joints: Vec<JointKind>,
+    limits: Vec<Option<JointLimits>>,
+    mounts: Vec<Rotation3<f64>>,
+    bone_directions: Vec<Unit<Vector3<f64>>>,
     base_translation: Vector3<f64>,
     movable_base: bool,
     extensible_bones: bool,
 }
 
-/// The values of all twists: T_0, omega_0 .. omega_{n-1} and l_1 .. l_n. Forward kinematics is a
-/// function of this alone.
+/// The values of all joints and bones: T_0, omega_0 .. omega_{n-1}, d_0 .. d_{n-1} and
+/// l_0 .. l_{n-1}. Forward kinematics is a function of this and the chain's fixed geometry.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Configuration {
     /// T_0: the world position of joint 0 (metres).
     pub base_translation: Vector3<f64>,
-    /// omega_i: the rotation of joint i relative to its parent frame, angle-axis (radians). For a
-    /// hinge joint it is theta * axis.
+    /// omega_i: the rotation of joint i relative to its mounted frame, angle-axis (radians). For a
+    /// hinge it is theta * axis; for prismatic and fixed joints it is zero.
     pub joint_rotations: Vec<Vector3<f64>>,
-    /// The length of each bone (metres), bone i from joint i to joint i + 1.
+    /// d_i: the displacement of joint i along its axis (metres), for a prismatic joint; zero for
+    /// the others.
+    pub joint_displacements: Vec<f64>,
+    /// The length of each bone (metres), bone i from joint i to joint i + 1 (or the end effector).
     pub bone_lengths: Vec<f64>,
 }
 
@@ -115,20 +230,69 @@ fn check_finite_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
 }
 
 impl Chain {
-    /// A chain of ball joints with the given bone lengths, base fixed at the origin, bones of fixed
-    /// length. Fails with [`Error::Input`] if a length is zero, negative or not finite.
+    /// The lecture's chain: ball joints with the given bone lengths along each joint's x axis, base
+    /// fixed at the origin, bones of fixed length. Fails with [`Error::Input`] if a length is zero,
+    /// negative or not finite.
     pub fn new(bone_lengths: &[f64]) -> Result<Self> {
         check_bone_lengths(bone_lengths, "bone lengths")?;
+        let n = bone_lengths.len();
         Ok(Chain {
             bone_lengths: bone_lengths.to_vec(),
-            joints: vec![JointKind::Ball; bone_lengths.len()],
+            joints: vec![JointKind::Ball; n],
+            limits: vec![None; n],
+            mounts: vec![Rotation3::identity(); n],
+            bone_directions: vec![Vector3::x_axis(); n],
             base_translation: Vector3::zeros(),
             movable_base: false,
             extensible_bones: false,
         })
     }
 
-    /// Replaces the joint kinds (one per bone: joint i rotates bone i).
+    /// A general serial chain (a URDF arm): joint 0 at `base_translation`, then the segments base
+    /// to tip, with their limits. Fails if there is no segment, a value is not finite, or a limit
+    /// is not a range or is given for a joint that is neither a hinge nor prismatic.
+    pub fn serial(base_translation: Vector3<f64>, segments: Vec<Segment>) -> Result<Self> {
+        if segments.is_empty() {
+            return Err(Error::input(
+                "a serial chain needs at least one joint between its base and its tip",
+            ));
+        }
+        check_finite_vector(&base_translation, "base translation")?;
+        let n = segments.len();
+        let mut chain = Chain {
+            bone_lengths: Vec::with_capacity(n),
+            joints: Vec::with_capacity(n),
+            limits: Vec::with_capacity(n),
+            mounts: Vec::with_capacity(n),
+            bone_directions: Vec::with_capacity(n),
+            base_translation,
+            movable_base: false,
+            extensible_bones: false,
+        };
+        let mut limits = Vec::with_capacity(n);
+        for (i, segment) in segments.into_iter().enumerate() {
+            check_finite_vector(&segment.bone, &format!("bone of joint {i}"))?;
+            if !segment.mount.matrix().iter().all(|c| c.is_finite()) {
+                return Err(Error::input(format!(
+                    "mount rotation of joint {i} has a non-finite entry"
+                )));
+            }
+            let length = segment.bone.norm();
+            chain.bone_lengths.push(length);
+            chain.bone_directions.push(if length > 0.0 {
+                Unit::new_unchecked(segment.bone / length)
+            } else {
+                Vector3::x_axis()
+            });
+            chain.mounts.push(segment.mount);
+            chain.joints.push(segment.kind);
+            chain.limits.push(None);
+            limits.push(segment.limits);
+        }
+        chain.with_joint_limits(limits)
+    }
+
+    /// Replaces the joint kinds (one per bone: joint i moves bone i). Limits are cleared.
     pub fn with_joints(mut self, joints: Vec<JointKind>) -> Result<Self> {
         if joints.len() != self.bone_lengths.len() {
             return Err(Error::input(format!(
@@ -137,7 +301,33 @@ impl Chain {
                 self.bone_lengths.len()
             )));
         }
+        self.limits = vec![None; joints.len()];
         self.joints = joints;
+        Ok(self)
+    }
+
+    /// Sets the limits of every joint (one entry per joint; `Some` only for hinges, in radians, and
+    /// prismatic joints, in metres).
+    pub fn with_joint_limits(mut self, limits: Vec<Option<JointLimits>>) -> Result<Self> {
+        if limits.len() != self.joints.len() {
+            return Err(Error::input(format!(
+                "{} joint limits given for {} joints: give one (or none) per joint",
+                limits.len(),
+                self.joints.len()
+            )));
+        }
+        for (i, (limit, kind)) in limits.iter().zip(&self.joints).enumerate() {
+            if let Some(l) = limit {
+                JointLimits::new(l.lower, l.upper).map_err(|e| Error::input(format!("joint {i}: {e}")))?;
+                if kind.axis().is_none() {
+                    return Err(Error::input(format!(
+                        "joint {i} is a {} joint: only hinge and prismatic joints take limits",
+                        kind.name()
+                    )));
+                }
+            }
+        }
+        self.limits = limits;
         Ok(self)
     }
 
@@ -154,13 +344,14 @@ impl Chain {
         self
     }
 
-    /// Makes every bone length free (prismatic joints, +1 degree of freedom per bone) or fixed.
+    /// Makes every bone length free (the lecture's prismatic bones, +1 degree of freedom per bone)
+    /// or fixed.
     pub fn with_extensible_bones(mut self, extensible: bool) -> Self {
         self.extensible_bones = extensible;
         self
     }
 
-    /// The number of bones n (= the number of rotating joints; the end effector is joint n).
+    /// The number of bones n (= the number of joints; the end effector is joint n).
     pub fn bone_count(&self) -> usize {
         self.bone_lengths.len()
     }
@@ -173,6 +364,26 @@ impl Chain {
     /// The kind of each joint 0 .. n-1.
     pub fn joints(&self) -> &[JointKind] {
         &self.joints
+    }
+
+    /// The limits of each joint 0 .. n-1 (`None`: unlimited).
+    pub fn joint_limits(&self) -> &[Option<JointLimits>] {
+        &self.limits
+    }
+
+    /// Whether any joint has limits.
+    pub fn has_limits(&self) -> bool {
+        self.limits.iter().any(Option::is_some)
+    }
+
+    /// M_i, how each joint is mounted in its parent's frame (the identity in the lecture's chains).
+    pub fn mounts(&self) -> &[Rotation3<f64>] {
+        &self.mounts
+    }
+
+    /// u_i, the direction of each bone in its joint's frame (x in the lecture's chains).
+    pub fn bone_directions(&self) -> &[Unit<Vector3<f64>>] {
+        &self.bone_directions
     }
 
     /// The rest position T_0 of joint 0.
@@ -190,7 +401,15 @@ impl Chain {
         self.extensible_bones
     }
 
-    /// The number of free parameters: sum of joint DOFs, + n if extensible, + 3 if movable base.
+    /// Whether any joint is prismatic.
+    pub fn has_prismatic_joints(&self) -> bool {
+        self.joints
+            .iter()
+            .any(|j| matches!(j, JointKind::Prismatic { .. }))
+    }
+
+    /// The number of free parameters: the joints' degrees of freedom, + n if extensible, + 3 if the
+    /// base is movable.
     pub fn parameter_count(&self) -> usize {
         self.joint_parameter_count()
             + if self.extensible_bones {
@@ -201,235 +420,215 @@ impl Chain {
             + if self.movable_base { 3 } else { 0 }
     }
 
-    /// The number of rotation parameters (3 per ball joint, 1 per hinge).
+    /// The number of joint parameters (3 per ball joint, 1 per hinge or prismatic joint).
     pub(crate) fn joint_parameter_count(&self) -> usize {
         self.joints.iter().map(JointKind::degrees_of_freedom).sum()
     }
 
-    /// The rest pose: every omega_i = 0 (a straight chain along the base x axis), the rest bone
-    /// lengths and the rest base position.
+    /// The rest pose: every omega_i = 0 and d_i = 0 (a lecture chain lies straight along the base x
+    /// axis), clipped into the joint limits, with the rest bone lengths and base position.
     pub fn rest_configuration(&self) -> Configuration {
-        Configuration {
+        let mut config = Configuration {
             base_translation: self.base_translation,
             joint_rotations: vec![Vector3::zeros(); self.bone_count()],
+            joint_displacements: vec![0.0; self.bone_count()],
             bone_lengths: self.bone_lengths.clone(),
+        };
+        self.clamp_to_limits(&mut config);
+        config
+    }
+
+    /// Moves every limited joint value of `config` into its limits (nearest end).
+    pub fn clamp_to_limits(&self, config: &mut Configuration) {
+        for (i, (kind, limits)) in self.joints.iter().zip(&self.limits).enumerate() {
+            let Some(limits) = limits else { continue };
+            match kind {
+                JointKind::Hinge { axis } => {
+                    let theta = axis.dot(&config.joint_rotations[i]);
+                    let clamped = limits.clamp(theta);
+                    if clamped != theta {
+                        config.joint_rotations[i] = axis.into_inner() * clamped;
+                    }
+                }
+                JointKind::Prismatic { .. } => {
+                    let d = &mut config.joint_displacements[i];
+                    *d = limits.clamp(*d);
+                }
+                JointKind::Ball | JointKind::Fixed => {}
+            }
         }
     }
 
-    /// Checks that `config` fits this chain: as many rotations and lengths as bones, finite values,
-    /// positive lengths, hinge rotations along their axis.
+    /// The value of joint `i` in `config`: theta (hinge), d (prismatic); `None` for ball and fixed
+    /// joints.
+    pub fn joint_value(&self, config: &Configuration, i: usize) -> Option<f64> {
+        match &self.joints[i] {
+            JointKind::Hinge { axis } => Some(axis.dot(&config.joint_rotations[i])),
+            JointKind::Prismatic { .. } => Some(config.joint_displacements[i]),
+            JointKind::Ball | JointKind::Fixed => None,
+        }
+    }
+
+    /// The joint values of `config`, base to tip: the 3 angle-axis components of each ball joint,
+    /// theta of each hinge (rad), d of each prismatic joint (m); nothing for fixed joints. These
+    /// are the first [`Chain::parameter_count`] minus lengths and base entries of the parameter
+    /// vector.
+    pub fn joint_values(&self, config: &Configuration) -> Vec<f64> {
+        let mut values = Vec::with_capacity(self.joint_parameter_count());
+        for (i, kind) in self.joints.iter().enumerate() {
+            match kind {
+                JointKind::Ball => values.extend(config.joint_rotations[i].iter()),
+                JointKind::Hinge { .. } | JointKind::Prismatic { .. } => {
+                    values.extend(self.joint_value(config, i));
+                }
+                JointKind::Fixed => {}
+            }
+        }
+        values
+    }
+
+    /// `config` with its joint values replaced by `values` (the order of [`Chain::joint_values`]).
+    /// Fails if the count is wrong or a value is not finite; limits are not applied.
+    pub fn with_joint_values(&self, config: &Configuration, values: &[f64]) -> Result<Configuration> {
+        self.check_configuration(config)?;
+        let expected = self.joint_parameter_count();
+        if values.len() != expected {
+            return Err(Error::input(format!(
+                "{} joint values given, the chain has {expected} (one per hinge or prismatic joint, three per ball \
+                 joint, base to tip)",
+                values.len()
+            )));
+        }
+        if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::input(format!(
+                "joint value {bad} is {}: give finite numbers (rad or m)",
+                values[bad]
+            )));
+        }
+        let mut out = config.clone();
+        let mut k = 0;
+        for (i, kind) in self.joints.iter().enumerate() {
+            match kind {
+                JointKind::Ball => {
+                    out.joint_rotations[i] = Vector3::new(values[k], values[k + 1], values[k + 2]);
+                    k += 3;
+                }
+                JointKind::Hinge { axis } => {
+                    out.joint_rotations[i] = axis.into_inner() * values[k];
+                    k += 1;
+                }
+                JointKind::Prismatic { .. } => {
+                    out.joint_displacements[i] = values[k];
+                    k += 1;
+                }
+                JointKind::Fixed => {}
+            }
+        }
+        Ok(out)
+    }
+
+    /// The joints of `config` outside their limits, as (joint, value, limits).
+    pub fn limit_violations(&self, config: &Configuration) -> Vec<(usize, f64, JointLimits)> {
+        (0..self.bone_count())
+            .filter_map(|i| {
+                let limits = self.limits[i]?;
+                let v = self.joint_value(config, i)?;
+                (!limits.contains(v)).then_some((i, v, limits))
+            })
+            .collect()
+    }
+
+    /// The joints of `config` within `tolerance` of a finite end of their limits.
+    pub fn joints_at_limits(&self, config: &Configuration, tolerance: f64) -> Vec<usize> {
+        (0..self.bone_count())
+            .filter(|&i| {
+                let (Some(limits), Some(v)) = (self.limits[i], self.joint_value(config, i)) else {
+                    return false;
+                };
+                (v - limits.lower).abs() <= tolerance || (limits.upper - v).abs() <= tolerance
+            })
+            .collect()
+    }
+
+    /// Checks that `config` fits this chain: one rotation, displacement and length per joint,
+    /// finite values, non-negative lengths, hinge rotations along their axis, no rotation of a
+    /// prismatic or fixed joint and no displacement of a joint that is not prismatic. Limits are
+    /// not checked here ([`Chain::limit_violations`]): forward kinematics is defined everywhere.
     pub fn check_configuration(&self, config: &Configuration) -> Result<()> {
         let n = self.bone_count();
-        if config.joint_rotations.len() != n || config.bone_lengths.len() != n {
+        if config.joint_rotations.len() != n
+            || config.bone_lengths.len() != n
+            || config.joint_displacements.len() != n
+        {
             return Err(Error::input(format!(
-                "configuration has {} joint rotations and {} bone lengths, the chain has {n} bones: give one of each per bone",
+                "configuration has {} joint rotations, {} joint displacements and {} bone lengths, the chain has \
+                 {n} bones (one per joint): give one of each per joint",
                 config.joint_rotations.len(),
+                config.joint_displacements.len(),
                 config.bone_lengths.len()
             )));
         }
         check_finite_vector(&config.base_translation, "configuration base translation")?;
-        check_bone_lengths(&config.bone_lengths, "configuration bone lengths")?;
-        for (i, (w, kind)) in config.joint_rotations.iter().zip(&self.joints).enumerate() {
+        for (i, &l) in config.bone_lengths.iter().enumerate() {
+            if !(l.is_finite() && l >= 0.0) {
+                return Err(Error::input(format!(
+                    "configuration bone lengths: bone {i} has length {l}; a bone length must be a finite number \
+                     of metres, zero or more"
+                )));
+            }
+        }
+        for (i, ((w, &d), kind)) in config
+            .joint_rotations
+            .iter()
+            .zip(&config.joint_displacements)
+            .zip(&self.joints)
+            .enumerate()
+        {
             check_finite_vector(w, &format!("rotation of joint {i}"))?;
-            if let JointKind::Hinge { axis } = kind {
-                let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();
-                if off_axis > 1e-9 * (1.0 + w.norm()) {
+            if !d.is_finite() {
+                return Err(Error::input(format!(
+                    "displacement {d} of joint {i} is not finite"
+                )));
+            }
+            match kind {
+                JointKind::Hinge { axis } => {
+                    let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();
+                    if off_axis > 1e-9 * (1.0 + w.norm()) {
+                        return Err(Error::input(format!(
+                            "rotation {w:?} of hinge joint {i} is not about its axis {:?}: give theta * axis",
+                            axis.into_inner()
+                        )));
+                    }
+                }
+                JointKind::Prismatic { .. } | JointKind::Fixed if *w != Vector3::zeros() => {
                     return Err(Error::input(format!(
-                        "rotation {w:?} of hinge joint {i} is not about its axis {:?}: give theta * axis",
-                        axis.into_inner()
+                        "joint {i} is a {} joint and cannot rotate: its rotation must be zero, not {w:?}",
+                        kind.name()
                     )));
                 }
+                _ => {}
+            }
+            if d != 0.0 && !matches!(kind, JointKind::Prismatic { .. }) {
+                return Err(Error::input(format!(
+                    "joint {i} is a {} joint and cannot slide: its displacement must be zero, not {d}",
+                    kind.name()
+                )));
             }
         }
         Ok(())
-    }
-
-    /// The free parameters x of `config` in the documented order (angle-axis components for ball
-    /// joints, theta = axis . omega for hinges, then lengths, then T_0). Entries a configuration that
-    /// does not fit the chain ([`Chain::check_configuration`]) lacks are left 0.
-    pub fn parameters(&self, config: &Configuration) -> DVector<f64> {
-        let mut x = DVector::zeros(self.parameter_count());
-        let mut k = 0;
-        for (w, kind) in config.joint_rotations.iter().zip(&self.joints) {
-            match kind {
-                JointKind::Ball => {
-                    x.fixed_rows_mut::<3>(k).copy_from(w);
-                    k += 3;
-                }
-                JointKind::Hinge { axis } => {
-                    x[k] = axis.dot(w);
-                    k += 1;
-                }
-            }
-        }
-        if self.extensible_bones {
-            for &l in config.bone_lengths.iter().take(self.bone_count()) {
-                x[k] = l;
-                k += 1;
-            }
-        }
-        if self.movable_base {
-            x.fixed_rows_mut::<3>(k).copy_from(&config.base_translation);
-        }
-        x
-    }
-
-    /// The configuration with free parameters `x` (the inverse of [`Chain::parameters`]); the fixed
-    /// values are taken from `fixed`. Fails if `x` does not have [`Chain::parameter_count`] entries or
-    /// `fixed` does not fit the chain.
-    pub fn with_parameters(&self, fixed: &Configuration, x: &DVector<f64>) -> Result<Configuration> {
-        self.check_configuration(fixed)?;
-        self.check_parameter_vector(x, "parameter vector")?;
-        Ok(self.with_parameters_unchecked(fixed, x))
-    }
-
-    fn check_parameter_vector(&self, x: &DVector<f64>, what: &str) -> Result<()> {
-        if x.len() != self.parameter_count() {
-            return Err(Error::input(format!(
-                "{what} has {} entries, the chain has {} free parameters",
-                x.len(),
-                self.parameter_count()
-            )));
-        }
-        if !x.iter().all(|v| v.is_finite()) {
-            return Err(Error::input(format!("{what} has a non-finite entry")));
-        }
-        Ok(())
-    }
-
-    /// [`Chain::with_parameters`] without the checks.
-    pub(crate) fn with_parameters_unchecked(&self, fixed: &Configuration, x: &DVector<f64>) -> Configuration {
-        let mut config = fixed.clone();
-        let mut k = 0;
-        for (w, kind) in config.joint_rotations.iter_mut().zip(&self.joints) {
-            match kind {
-                JointKind::Ball => {
-                    *w = x.fixed_rows::<3>(k).into_owned();
-                    k += 3;
-                }
-                JointKind::Hinge { axis } => {
-                    *w = axis.into_inner() * x[k];
-                    k += 1;
-                }
-            }
-        }
-        if self.extensible_bones {
-            for l in config.bone_lengths.iter_mut() {
-                *l = x[k];
-                k += 1;
-            }
-        }
-        if self.movable_base {
-            config.base_translation = x.fixed_rows::<3>(k).into_owned();
-        }
-        config
-    }
-
-    /// Applies the step `dx` to `config`. Ball joints follow `parameterisation` (additive on omega,
-    /// or R_i exp(hat(delta_i)) on the manifold; either way omega is kept with |omega| <= pi by
-    /// re-taking log, which leaves the rotation unchanged); hinges add d theta; lengths and T_0
-    /// add. Extensible lengths are projected to stay >= 1e-9 (a bone cannot pass through zero).
-    /// Fails if `dx` does not have [`Chain::parameter_count`] finite entries or `config` does not fit.
-    pub fn retract(
-        &self,
-        config: &Configuration,
-        dx: &DVector<f64>,
-        parameterisation: Parameterisation,
-    ) -> Result<Configuration> {
-        self.check_configuration(config)?;
-        self.check_parameter_vector(dx, "step")?;
-        Ok(self
-            .retract_with_rotations(config, &config.local_rotations(), dx, parameterisation)
-            .0)
-    }
-
-    /// [`Chain::retract`] given the local rotations R_i = exp(hat(omega_i)) of `config`, returning the
-    /// new configuration and its local rotations. On the manifold the new rotation is the product
-    /// R_i exp(hat(delta_i)) itself (equal to exp(hat(log(...))) up to rounding), which saves the
-    /// solvers one exp per joint and step.
-    pub(crate) fn retract_with_rotations(
-        &self,
-        config: &Configuration,
-        rotations: &[Rotation3<f64>],
-        dx: &DVector<f64>,
-        parameterisation: Parameterisation,
-    ) -> (Configuration, Vec<Rotation3<f64>>) {
-        let mut out = config.clone();
-        let mut new_rotations = Vec::with_capacity(rotations.len());
-        let mut k = 0;
-        for ((w, kind), r) in out.joint_rotations.iter_mut().zip(&self.joints).zip(rotations) {
-            match kind {
-                JointKind::Ball => {
-                    let d = dx.fixed_rows::<3>(k).into_owned();
-                    match parameterisation {
-                        Parameterisation::AngleAxis => {
-                            *w = wrap_angle_axis(&(*w + d));
-                            new_rotations.push(exp(w));
-                        }
-                        Parameterisation::Manifold => {
-                            let moved = r * exp(&d);
-                            *w = log(&moved);
-                            new_rotations.push(moved);
-                        }
-                    }
-                    k += 3;
-                }
-                JointKind::Hinge { axis } => {
-                    *w += axis.into_inner() * dx[k];
-                    new_rotations.push(exp(w));
-                    k += 1;
-                }
-            }
-        }
-        if self.extensible_bones {
-            for l in out.bone_lengths.iter_mut() {
-                *l = (*l + dx[k]).max(1e-9);
-                k += 1;
-            }
-        }
-        if self.movable_base {
-            out.base_translation += dx.fixed_rows::<3>(k);
-        }
-        (out, new_rotations)
-    }
-
-    /// The tangent difference b - a in parameter space, the step that takes a to b on the manifold:
-    /// log(R_a^T R_b) per ball joint, theta_b - theta_a per hinge, then length and T_0 differences.
-    /// Its norm is the step length reported in solver traces.
-    pub fn tangent_difference(&self, a: &Configuration, b: &Configuration) -> DVector<f64> {
-        let mut d = DVector::zeros(self.parameter_count());
-        let mut k = 0;
-        for ((wa, wb), kind) in a.joint_rotations.iter().zip(&b.joint_rotations).zip(&self.joints) {
-            match kind {
-                JointKind::Ball => {
-                    d.fixed_rows_mut::<3>(k).copy_from(&relative_rotation(wa, wb));
-                    k += 3;
-                }
-                JointKind::Hinge { axis } => {
-                    d[k] = axis.dot(&(wb - wa));
-                    k += 1;
-                }
-            }
-        }
-        if self.extensible_bones {
-            for (la, lb) in a.bone_lengths.iter().zip(&b.bone_lengths) {
-                d[k] = lb - la;
-                k += 1;
-            }
-        }
-        if self.movable_base {
-            d.fixed_rows_mut::<3>(k)
-                .copy_from(&(b.base_translation - a.base_translation));
-        }
-        d
     }
 
     /// The interval [r_min, r_max] of distances from joint 0 that the end effector can reach, when
-    /// it is known in closed form: all joints ball joints, base and lengths fixed. With total
-    /// length L and longest bone l_max, r_max = L and r_min = max(0, 2 l_max - L). `None` for
-    /// chains with hinges (whose reachable set is not a shell) or free base/lengths (unbounded).
+    /// it is known in closed form: all joints ball joints along straight bones (the lecture's
+    /// chain), base and lengths fixed. With total length L and longest bone l_max, r_max = L and
+    /// r_min = max(0, 2 l_max - L). `None` for other chains (whose reachable set is not a shell) or
+    /// free base/lengths (unbounded).
     pub fn reach(&self, config: &Configuration) -> Option<(f64, f64)> {
-        if self.movable_base || self.extensible_bones || self.joints.iter().any(|j| *j != JointKind::Ball) {
+        if self.movable_base
+            || self.extensible_bones
+            || self.joints.iter().any(|j| *j != JointKind::Ball)
+            || self.mounts.iter().any(|m| *m != Rotation3::identity())
+        {
             return None;
         }
         let total: f64 = config.bone_lengths.iter().sum();
@@ -438,24 +637,9 @@ impl Chain {
     }
 }
 
-/// log(R_a^T R_b) for angle-axis a, b: the rotation that takes R_a to R_b in R_a's frame.
-pub(crate) fn relative_rotation(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-    log(&(exp(a).transpose() * exp(b)))
-}
-
-/// An angle-axis vector of the same rotation with |omega| <= pi (log(exp(omega)), done only when
-/// |omega| > pi so that ordinary vectors pass through bit-for-bit).
-fn wrap_angle_axis(w: &Vector3<f64>) -> Vector3<f64> {
-    if w.norm() > std::f64::consts::PI {
-        log(&exp(w))
-    } else {
-        *w
-    }
-}
-
 impl Configuration {
-    /// R_i = exp(hat(omega_i)) for every joint.
-    pub fn local_rotations(&self) -> Vec<Rotation3<f64>> {
+    /// R_i = exp(hat(omega_i)) for every joint (the identity for prismatic and fixed joints).
+    pub fn local_rotations(&self) -> Vec<nalgebra::Rotation3<f64>> {
         self.joint_rotations.iter().map(exp).collect()
     }
 }

@@ -484,9 +484,10 @@ impl IkScene {
                 .iter()
                 .map(|j| match j {
                     JointKind::Ball => "ball".to_string(),
-                    JointKind::Hinge { axis } => {
-                        format!("hinge [{:.6}, {:.6}, {:.6}]", axis.x, axis.y, axis.z)
+                    JointKind::Hinge { axis } | JointKind::Prismatic { axis } => {
+                        format!("{} [{:.6}, {:.6}, {:.6}]", j.name(), axis.x, axis.y, axis.z)
                     }
+                    JointKind::Fixed => "fixed".to_string(),
                 })
                 .collect(),
             base: v(&setup.start.base_translation),

@@ -70,6 +70,7 @@ fn turn_joint(
             let angle = a.dot(&f.cross(&t)).atan2(f.dot(&t));
             *w += axis.into_inner() * angle;
         }
+        JointKind::Prismatic { .. } | JointKind::Fixed => {}
     }
 }
 
@@ -89,7 +90,7 @@ pub(super) fn ccd_step(state: &mut SolverState<'_>) -> Proposal {
     let mut config = state.config.clone();
     let q = state.target.position;
     for j in (0..state.chain.bone_count()).rev() {
-        let pose = pose_of(&config);
+        let pose = pose_of(state.chain, &config);
         let p = pose.joint_positions[j];
         turn_joint(state.chain, &mut config, &pose, j, pose.end_effector() - p, q - p);
     }
@@ -138,7 +139,7 @@ pub(super) fn fabrik_step(state: &mut SolverState<'_>) -> Proposal {
     }
     let mut config = state.config.clone();
     for j in 0..n {
-        let pose = pose_of(&config);
+        let pose = pose_of(state.chain, &config);
         let from = pose.joint_frames[j] * Vector3::x();
         turn_joint(
             state.chain,

@@ -411,7 +411,7 @@ impl Candidate {
         rotations: Vec<Rotation3<f64>>,
         step_length: Option<f64>,
     ) -> Candidate {
-        let pose = pose_from_rotations(&config, &rotations);
+        let pose = pose_from_rotations(state.chain, &config, &rotations);
         let residual = Residual::of(&state.target, &pose, state.options.orientation_weight);
         let step_length =
             step_length.unwrap_or_else(|| state.chain.tangent_difference(&state.config, &config).norm());
@@ -486,7 +486,7 @@ impl<'a> SolverState<'a> {
             None => chain.rest_configuration(),
         };
         let rotations = config.local_rotations();
-        let pose = pose_from_rotations(&config, &rotations);
+        let pose = pose_from_rotations(chain, &config, &rotations);
         let residual = Residual::of(target, &pose, options.orientation_weight);
         let reach = if target.orientation.is_none() {
             chain.reach(&config)
@@ -653,6 +653,8 @@ impl<'a> SolverState<'a> {
                     dx[k] = bend;
                     k += 1;
                 }
+                JointKind::Prismatic { .. } => k += 1,
+                JointKind::Fixed => {}
             }
         }
         self.chain
