@@ -7,3 +7,4 @@ mod file;
 mod fk;
 mod jacobian;
 mod solvers;
+mod urdf;
