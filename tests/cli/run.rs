@@ -1,5 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
-//! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames.
+//! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
+//! gallery is its six animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, scratch};
 
@@ -11,12 +12,53 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
     for example in ["interp", "winding"] {
         let m = manifest(&dir.join(example));
         assert_eq!(m["frames"].as_array().map(Vec::len), Some(4), "{example}");
-        assert!(
-            !dir.join(example).join("frame_0000.png").exists(),
-            "--data-only rendered frames"
-        );
+    }
+    let modes = [
+        ("interp", "interp"),
+        ("winding", "winding"),
+        ("ik", "ik"),
+        ("mean", "mean"),
+        ("mean_sweep", "mean-sweep"),
+        ("metrics", "metrics"),
+    ];
+    for (example, mode) in modes {
+        assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
+        let files: Vec<_> = std::fs::read_dir(dir.join(example))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(files, ["manifest.json"], "--data-only wrote more in {example}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_gallery_is_its_six_animations_in_order() {
+    let out = so3anim::cli::OutputOptions {
+        dir: "unused".into(),
+        frames: 4,
+        width: 1280,
+        height: 720,
+        data_only: true,
+        quiet: true,
+        adapter: None,
+        msaa: None,
+    };
+    let animations = so3anim::app::gallery_animations(&out).unwrap();
+    let shape: Vec<(&str, usize)> = animations.iter().map(|a| (a.name(), a.frame_count())).collect();
+    // IK plays every iteration and substep of its longest run (transpose: 1 + 21 x (3 + 1)) and
+    // a 12-frame hold, whatever --frames says; metrics is one picture.
+    assert_eq!(
+        shape,
+        [
+            ("interp", 4),
+            ("winding", 4),
+            ("ik", 97),
+            ("mean", 4),
+            ("mean_sweep", 4),
+            ("metrics", 1),
+        ]
+    );
 }
 
 #[test]
