@@ -4,11 +4,13 @@
 //!
 //! | file | animation |
 //! |------|-----------|
+//! | [`gimbal`] | Euler angles interpolated as typed: gimbal rings, the Euler-rate map's singular values, ghosts of the lost degree of freedom, the (0, 2 pi) topology |
 //! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
 //! | [`mean`] | rotation averaging: noisy samples, every mean, Karcher and median iterations, noise sweep |
 //! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
 //! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
+pub mod gimbal;
 pub mod ik;
 pub mod interp;
 pub mod mean;

@@ -5,6 +5,7 @@
 //! |------|---------|
 //! | [`maps`] | hat, vee, exp (Rodrigues), log (accurate at 0 and pi), the rotation angle, left/right Jacobians and the exact derivative of exp |
 //! | [`euler`] | Euler angles R = Rx(alpha) Ry(beta) Rz(gamma) both ways, gimbal lock detection |
+//! | [`euler_rate`] | the Euler-rate map E (angle rates -> angular velocity; its columns are the gimbal rings' axes) and its SVD in closed form |
 //! | [`quat`] | unit quaternions (w, x, y, z), the double cover and its sign rules, slerp, nlerp |
 //! | [`project`] | projection of a 3x3 matrix onto SO(3) by SVD, with degeneracy reports |
 //! | [`interp`] | interpolation R(l) by SLERP, quaternion slerp, Euler, angle-axis, matrix, nlerp, winding, long way |
@@ -18,6 +19,7 @@
 
 pub mod average;
 pub mod euler;
+pub mod euler_rate;
 pub mod interp;
 pub mod maps;
 pub mod metrics;

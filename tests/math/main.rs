@@ -3,6 +3,7 @@
 //! binary, one module per topic; tests/README.md says where a new test goes.
 
 mod average;
+mod euler_rate;
 mod interp;
 mod maps;
 mod metrics;
