@@ -2,6 +2,7 @@
 //! the `DrawList` of known frames. One test binary, one module per mode, `support` for what they
 //! share; tests/README.md says where a new test goes.
 
+mod gimbal;
 mod ik;
 mod interp;
 mod mean;
