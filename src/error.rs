@@ -42,3 +42,47 @@ impl Error {
 
 /// The crate's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A number as a message quotes it: the shortest digits that read back as `v`, in scientific
+/// notation outside 1e-4 <= |v| < 1e16, so that 1e300 reads "1e300" and not 301 digits.
+pub fn quote_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e16).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A vector as a message quotes it: `[x, y, z]` with every component as [`quote_number`]
+/// (nalgebra's own formatting prints a column vector as `[[x, y, z]]`).
+pub fn quote_vector<'a>(components: impl IntoIterator<Item = &'a f64>) -> String {
+    let parts: Vec<String> = components.into_iter().map(|&c| quote_number(c)).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_numbers_are_short_and_read_back_exactly() {
+        for (v, text) in [
+            (0.0, "0"),
+            (1.0, "1"),
+            (-0.25, "-0.25"),
+            (1e300, "1e300"),
+            (-2.5e-300, "-2.5e-300"),
+            (1e16, "1e16"),
+            (123456.0, "123456"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+        ] {
+            assert_eq!(quote_number(v), text);
+            if v.is_finite() {
+                assert_eq!(text.parse::<f64>().unwrap(), v);
+            }
+        }
+        let v = nalgebra::Vector3::new(0.0, 1e200, -0.5);
+        assert_eq!(quote_vector(v.iter()), "[0, 1e200, -0.5]");
+    }
+}

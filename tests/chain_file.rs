@@ -141,3 +141,221 @@ fn files_are_read_from_disk_and_missing_files_are_input_errors() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn angles_too_large_to_compute_with_are_refused_at_their_line() {
+    // A rotation of 1e300 rad or a hinge angle of 1e300 reached the manifest writer as NaN.
+    let msg = input_error("bones = [1.0, 0.8]\n[start]\nrotations = [[1e300, 0, 0.3], [0, 0, 0]]\n");
+    assert!(
+        msg.contains("line 3, start.rotations[0]") && msg.contains("modulo a full turn"),
+        "{msg}"
+    );
+    let msg = input_error(
+        "bones = [1.0, 0.8]\njoints = [\"ball\", { hinge = [0, 0, 1] }]\n\n[start]\nrotations = [[0, 0, 0], 1e300]\n",
+    );
+    assert!(
+        msg.contains("line 5, start.rotations[1]") && msg.contains("[0, 0, 1e300]"),
+        "{msg}"
+    );
+    // Large angles that still compute are accepted (they wrap).
+    let file = parse_chain_toml("bones = [1.0]\n[start]\nrotations = [[1e100, 0, 0]]\n", "ok.toml").unwrap();
+    let pose = file.chain.forward_kinematics(&file.start).unwrap();
+    assert!(pose.end_effector().iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn hinge_axes_of_any_size_are_their_direction() {
+    let unit = parse_chain_toml("bones = [1.0]\njoints = [{ hinge = [1, 1, 0] }]\n", "a.toml").unwrap();
+    for axis in ["[1e300, 1e300, 0]", "[1e-310, 1e-310, 0]"] {
+        let text = format!("bones = [1.0]\njoints = [{{ hinge = {axis} }}]\n");
+        let file = parse_chain_toml(&text, "a.toml").unwrap();
+        assert_eq!(file.chain.joints(), unit.chain.joints(), "{axis}");
+    }
+}
+
+#[test]
+fn a_chain_file_larger_than_the_cap_is_refused_without_reading_it_all() {
+    use so3anim::chain::file::MAX_CHAIN_FILE_BYTES;
+    let dir = std::env::temp_dir().join(format!("so3anim_chain_cap_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("big.toml");
+    let line = "# padding\n";
+    let fits = format!(
+        "bones = [1.0]\n{}",
+        line.repeat((MAX_CHAIN_FILE_BYTES as usize - 14) / line.len())
+    );
+    assert!(fits.len() as u64 <= MAX_CHAIN_FILE_BYTES);
+    std::fs::write(&path, &fits).unwrap();
+    read_chain_file(&path).unwrap();
+    std::fs::write(&path, format!("{fits}{line}{line}")).unwrap();
+    match read_chain_file(&path) {
+        Err(Error::Input(msg)) => assert!(msg.contains("larger than 1024 KiB"), "{msg}"),
+        other => panic!("{other:?}"),
+    }
+    std::fs::write(&path, b"bones = [1.0]\n# \xff\xfe not UTF-8\n").unwrap();
+    match read_chain_file(&path) {
+        Err(Error::Input(msg)) => assert!(msg.contains("not UTF-8"), "{msg}"),
+        other => panic!("{other:?}"),
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The fuzz harness over chain files: generated files (every field, with extreme, special and
+/// wrongly typed values) and arbitrary text never panic, and give either an input error or a
+/// chain whose every number, start pose and IK manifest is finite.
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+    use so3anim::chain::SolverKind;
+    use so3anim::scene::ik::{Goal, IkScene, IkSetup};
+
+    /// A TOML value where a number is expected: ordinary, extreme, special or of the wrong type.
+    fn number() -> impl Strategy<Value = String> {
+        prop_oneof![
+            24 => (-3.0..3.0f64).prop_map(|v| format!("{v:?}")),
+            8 => prop::sample::select(vec![
+                "0", "-0.0", "1e300", "-1e300", "2e154", "1e154", "1e-320", "5e-324", "1.7976931348623157e308",
+                "1e12", "1.1e12", "inf", "-inf", "nan", "+nan", "3", "-7",
+            ])
+            .prop_map(String::from),
+            3 => any::<f64>().prop_map(|v| if v.is_finite() { format!("{v:?}") } else { "nan".into() }),
+            1 => prop::sample::select(vec!["\"1.0\"", "true", "[]", "{}", "[1.0]"]).prop_map(String::from),
+        ]
+    }
+
+    fn array(len: std::ops::Range<usize>) -> impl Strategy<Value = String> {
+        prop::collection::vec(number(), len).prop_map(|v| format!("[{}]", v.join(", ")))
+    }
+
+    /// A 3-vector, sometimes of the wrong length.
+    fn vector() -> impl Strategy<Value = String> {
+        prop_oneof![6 => array(3..4), 1 => array(0..6)]
+    }
+
+    fn joint() -> impl Strategy<Value = String> {
+        prop_oneof![
+            2 => Just("\"ball\"".to_owned()),
+            3 => vector().prop_map(|a| format!("{{ hinge = {a} }}")),
+            1 => Just("\"hinge\"".to_owned()),
+        ]
+    }
+
+    fn rotation() -> impl Strategy<Value = String> {
+        prop_oneof![3 => vector(), 1 => number()]
+    }
+
+    /// A length: mostly a valid one (so that many files get past the bones), else anything.
+    fn length() -> impl Strategy<Value = String> {
+        prop_oneof![
+            6 => (0.01..3.0f64).prop_map(|v| format!("{v:?}")),
+            1 => prop::sample::select(vec!["1e12", "1.1e12", "1e300", "5e-324", "1e-300"]).prop_map(String::from),
+            1 => number(),
+        ]
+    }
+
+    /// `n` items of `item`, or (one time in eight) a count off by one, so that the count checks
+    /// are exercised without most files failing them.
+    fn about_n<S: Strategy<Value = String> + Clone>(n: usize, item: S) -> impl Strategy<Value = Vec<String>> {
+        prop_oneof![7 => Just(n), 1 => Just(n + 1), 1 => Just(n.saturating_sub(1))]
+            .prop_flat_map(move |k| prop::collection::vec(item.clone(), k))
+    }
+
+    /// A chain file of 0 to 4 bones with each optional part present or not.
+    fn chain_file() -> impl Strategy<Value = String> {
+        prop_oneof![1 => Just(0usize), 8 => 1..5usize]
+            .prop_flat_map(|n| {
+                (
+                    about_n(n, length().boxed()),
+                    prop::option::of(about_n(n, joint().boxed())),
+                    prop::option::of(any::<bool>()),
+                    prop::option::of((vector(), any::<bool>())),
+                    prop::option::of((
+                        prop::option::of(about_n(n, rotation().boxed())),
+                        prop::option::of(
+                            about_n(n, length().boxed()).prop_map(|l| format!("[{}]", l.join(", "))),
+                        ),
+                        prop::option::of(vector()),
+                    )),
+                )
+            })
+            .prop_map(|(bones, joints, extensible, base, start)| {
+                let mut text = format!("bones = [{}]\n", bones.join(", "));
+                if let Some(j) = joints {
+                    text += &format!("joints = [{}]\n", j.join(", "));
+                }
+                if let Some(e) = extensible {
+                    text += &format!("extensible_bones = {e}\n");
+                }
+                if let Some((translation, movable)) = base {
+                    text += &format!("[base]\ntranslation = {translation}\nmovable = {movable}\n");
+                }
+                if let Some((rotations, lengths, translation)) = start {
+                    text += "[start]\n";
+                    if let Some(r) = rotations {
+                        text += &format!("rotations = [{}]\n", r.join(", "));
+                    }
+                    if let Some(l) = lengths {
+                        text += &format!("lengths = {l}\n");
+                    }
+                    if let Some(t) = translation {
+                        text += &format!("translation = {t}\n");
+                    }
+                }
+                text
+            })
+    }
+
+    /// A parsed chain file's own numbers, its start pose and a short IK run's manifest are all
+    /// finite (or the IK scene refuses the setup with an input error).
+    fn assert_finite_everywhere(file: &so3anim::chain::file::ChainFile) {
+        let text = format!("{file:?}");
+        assert!(!text.contains("NaN") && !text.contains("inf"), "{text}");
+        let pose = file
+            .chain
+            .forward_kinematics(&file.start)
+            .expect("a parsed start pose is valid");
+        assert!(pose.end_effector().iter().all(|c| c.is_finite()), "{pose:?}");
+        let setup = IkSetup {
+            chain: file.chain.clone(),
+            start: file.start.clone(),
+            goal: Goal::Point(nalgebra::Vector3::new(0.5, 0.4, 0.3)),
+            solvers: vec![SolverKind::Newton, SolverKind::Fabrik],
+            tolerance: 1e-9,
+            max_iterations: 8,
+            substeps: 1,
+            frames: None,
+        };
+        match IkScene::new(setup) {
+            Ok(scene) => so3anim::output::manifest::check_finite(&scene.manifest((640, 360)))
+                .expect("the IK manifest of an accepted chain is finite"),
+            Err(e) => assert_eq!(e.exit_code(), 2, "{e}"),
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+        #[test]
+        fn generated_chain_files_give_an_input_error_or_a_finite_chain(text in chain_file()) {
+            match parse_chain_toml(&text, "fuzz.toml") {
+                Ok(file) => assert_finite_everywhere(&file),
+                Err(e) => {
+                    prop_assert_eq!(e.exit_code(), 2);
+                    prop_assert!(e.to_string().starts_with("fuzz.toml"), "{}", e);
+                    // Vectors are quoted [x, y, z], not as nalgebra's [[x, y, z]] (TOML's own errors
+                    // quote the file, which may hold nested arrays).
+                    prop_assert!(text.contains("[[") || !e.to_string().contains("[["), "{}", e);
+                }
+            }
+        }
+
+        #[test]
+        fn arbitrary_text_never_panics(text in "\\PC{0,200}", bytes in prop::collection::vec(any::<u8>(), 0..64)) {
+            for t in [text.clone(), String::from_utf8_lossy(&bytes).into_owned(), format!("bones = [1.0]\n{text}")] {
+                if let Ok(file) = parse_chain_toml(&t, "fuzz.toml") {
+                    assert_finite_everywhere(&file);
+                }
+            }
+        }
+    }
+}

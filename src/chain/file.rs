@@ -30,7 +30,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::chain::model::{Chain, Configuration, JointKind};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, quote_number, quote_vector};
 
 /// A chain read from a file, with its start configuration.
 #[derive(Clone, Debug, PartialEq)]
@@ -127,7 +127,10 @@ fn lengths_of(values: &[Spanned<f64>], field: &str, at: &Locator<'_>) -> Result<
                 Err(at.error(
                     l.span(),
                     &format!("{field}[{i}]"),
-                    format!("length {v} is not a positive finite number of metres"),
+                    format!(
+                        "length {} is not a positive finite number of metres",
+                        quote_number(v)
+                    ),
                 ))
             }
         })
@@ -139,7 +142,11 @@ fn finite_vector(value: &Spanned<[f64; 3]>, field: &str, at: &Locator<'_>) -> Re
     if v.iter().all(|c| c.is_finite()) {
         Ok(v)
     } else {
-        Err(at.error(value.span(), field, format!("{v:?} has a non-finite component")))
+        Err(at.error(
+            value.span(),
+            field,
+            format!("{} has a non-finite component", quote_vector(v.iter())),
+        ))
     }
 }
 
@@ -242,9 +249,40 @@ pub fn parse_chain_toml(text: &str, origin: &str) -> Result<ChainFile> {
     Ok(ChainFile { chain, start })
 }
 
-/// Reads and parses a chain file; an unreadable file is an [`Error::Input`] naming the path.
+/// The largest chain file read, in bytes (1 MiB): a chain of thousands of bones with comments
+/// fits many times over, and a wrong path such as `/dev/zero` or a disk image is refused after
+/// reading this much instead of filling the memory.
+pub const MAX_CHAIN_FILE_BYTES: u64 = 1 << 20;
+
+/// The text of the input file `path` (`what` names it in errors, e.g. "chain file"), read up to
+/// `max_bytes`: a longer file, one that is not UTF-8 text or one that cannot be read is an
+/// [`Error::Input`] naming the path and the cap. Reads through a `take`, so an endless file
+/// (a device, a pipe) costs at most `max_bytes` + 1 bytes of memory.
+pub fn read_capped_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
+    use std::io::Read;
+    let cannot = |e: std::io::Error| Error::input(format!("cannot read {what} {}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    let mut bytes = Vec::new();
+    file.take(max_bytes + 1).read_to_end(&mut bytes).map_err(cannot)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(Error::input(format!(
+            "{what} {} is larger than {} KiB, the most so3anim reads; is it the right file?",
+            path.display(),
+            max_bytes / 1024
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        Error::input(format!(
+            "{what} {} is not UTF-8 text (invalid byte at offset {}); give a TOML text file",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+/// Reads and parses a chain file (at most [`MAX_CHAIN_FILE_BYTES`]); an unreadable file is an
+/// [`Error::Input`] naming the path.
 pub fn read_chain_file(path: &Path) -> Result<ChainFile> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input(format!("cannot read chain file {}: {e}", path.display())))?;
+    let text = read_capped_text(path, "chain file", MAX_CHAIN_FILE_BYTES)?;
     parse_chain_toml(&text, &path.display().to_string())
 }

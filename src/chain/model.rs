@@ -16,8 +16,9 @@
 
 use nalgebra::{DVector, Rotation3, Unit, Vector3};
 
-use crate::error::{Error, Result};
-use crate::so3::maps::{exp, log};
+use crate::error::{Error, Result, quote_number, quote_vector};
+use crate::so3::direction::direction;
+use crate::so3::maps::{checked_exp, exp, log};
 
 /// How a joint may rotate its bone relative to the parent frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,17 +34,16 @@ pub enum JointKind {
 }
 
 impl JointKind {
-    /// A hinge about `axis` (any non-zero finite vector; it is normalised).
+    /// A hinge about `axis` (any non-zero finite vector, of any size: it is normalised by
+    /// [`direction`], which scales first, so [1e300, 1e300, 0] is the hinge of [1, 1, 0]).
     pub fn hinge(axis: Vector3<f64>) -> Result<Self> {
-        let norm = axis.norm();
-        if !norm.is_finite() || norm < 1e-12 {
-            return Err(Error::input(format!(
-                "hinge axis {axis:?} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]"
-            )));
-        }
-        Ok(JointKind::Hinge {
-            axis: Unit::new_unchecked(axis / norm),
-        })
+        let (axis, _) = direction(&axis).ok_or_else(|| {
+            Error::input(format!(
+                "hinge axis {} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]",
+                quote_vector(axis.iter())
+            ))
+        })?;
+        Ok(JointKind::Hinge { axis })
     }
 
     /// The number of free parameters of this joint: 3 (ball) or 1 (hinge).
@@ -99,7 +99,8 @@ pub(crate) fn check_bone_lengths(lengths: &[f64], what: &str) -> Result<()> {
     for (i, &l) in lengths.iter().enumerate() {
         if !(l.is_finite() && l > 0.0) {
             return Err(Error::input(format!(
-                "{what}: bone {i} has length {l}; every bone length must be a positive finite number of metres"
+                "{what}: bone {i} has length {}; every bone length must be a positive finite number of metres",
+                quote_number(l)
             )));
         }
     }
@@ -110,7 +111,10 @@ fn check_finite_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
     if v.iter().all(|c| c.is_finite()) {
         Ok(())
     } else {
-        Err(Error::input(format!("{what} {v:?} has a non-finite component")))
+        Err(Error::input(format!(
+            "{what} {} has a non-finite component",
+            quote_vector(v.iter())
+        )))
     }
 }
 
@@ -231,12 +235,14 @@ impl Chain {
         check_bone_lengths(&config.bone_lengths, "configuration bone lengths")?;
         for (i, (w, kind)) in config.joint_rotations.iter().zip(&self.joints).enumerate() {
             check_finite_vector(w, &format!("rotation of joint {i}"))?;
+            checked_exp(w, &format!("rotation of joint {i}"))?;
             if let JointKind::Hinge { axis } = kind {
                 let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();
                 if off_axis > 1e-9 * (1.0 + w.norm()) {
                     return Err(Error::input(format!(
-                        "rotation {w:?} of hinge joint {i} is not about its axis {:?}: give theta * axis",
-                        axis.into_inner()
+                        "rotation {} of hinge joint {i} is not about its axis {}: give theta * axis",
+                        quote_vector(w.iter()),
+                        quote_vector(axis.iter())
                     )));
                 }
             }

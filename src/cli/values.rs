@@ -1,6 +1,7 @@
 //! Parsers of argument values: rotations (ROT), image sizes, method lists. Each returns a
 //! checked value or an [`Error::Input`] that says what was wrong and gives an example.
 
+use crate::so3::direction::direction;
 use crate::so3::interp::Method;
 use crate::so3::{euler, project, quat};
 use crate::{Error, Result};
@@ -12,8 +13,10 @@ pub const MATRIX_ORTHOGONALITY_TOLERANCE: f64 = 1e-6;
 /// Smallest image side the layouts can draw legibly.
 pub const MIN_IMAGE_SIDE: u32 = 64;
 
-/// Parses `WIDTHxHEIGHT`; each side from [`MIN_IMAGE_SIDE`] to 16384 (the adapter's own limit is
-/// checked when it is opened).
+/// Largest image side `--size` accepts (the adapter's own limit is checked when it is opened).
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// Parses `WIDTHxHEIGHT`; each side from [`MIN_IMAGE_SIDE`] to [`MAX_IMAGE_SIDE`].
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {
     let bad = || {
         Error::input(format!(
@@ -21,18 +24,22 @@ pub fn parse_size(s: &str) -> Result<(u32, u32)> {
         ))
     };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let (w, h): (u32, u32) = (
+    // Whole numbers of any sign and size parse, so that -64x64 or 99999999999x1 get the range.
+    let (w, h): (i128, i128) = (
         w.trim().parse().map_err(|_| bad())?,
         h.trim().parse().map_err(|_| bad())?,
     );
-    for side in [w, h] {
-        if !(MIN_IMAGE_SIDE..=16384).contains(&side) {
-            return Err(Error::input(format!(
-                "--size {s}: each side must be from {MIN_IMAGE_SIDE} to 16384 pixels"
-            )));
-        }
-    }
-    Ok((w, h))
+    let side = |v: i128| {
+        u32::try_from(v)
+            .ok()
+            .filter(|v| (MIN_IMAGE_SIDE..=MAX_IMAGE_SIDE).contains(v))
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "--size {s}: each side must be from {MIN_IMAGE_SIDE} to {MAX_IMAGE_SIDE} pixels"
+                ))
+            })
+    };
+    Ok((side(w)?, side(h)?))
 }
 
 /// Parses a comma-separated list of names into values by `parse_one` (which gives its own
@@ -100,19 +107,6 @@ fn numbers(kind: &str, body: &str, n: usize, example: &str) -> Result<Vec<f64>> 
     parse_numbers(kind, body, Some(n), example)
 }
 
-/// `r`, or an error for a rotation whose angle was too large for exp (its squared norm overflows
-/// and the matrix comes out NaN).
-fn finite_rotation(kind: &str, r: Rotation3<f64>) -> Result<Rotation3<f64>> {
-    if r.matrix().iter().all(|v| v.is_finite()) {
-        Ok(r)
-    } else {
-        Err(Error::input(format!(
-            "{kind}: the angle is too large to compute with; give it modulo a full turn \
-             (2 pi radians, 360 degrees)"
-        )))
-    }
-}
-
 /// Parses a ROT argument (see the crate docs for the forms). A `matrix:` must be a rotation
 /// within [`MATRIX_ORTHOGONALITY_TOLERANCE`]; with `project` any non-degenerate matrix is
 /// replaced by its nearest rotation.
@@ -134,28 +128,15 @@ pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
         }
         "rotvec" => {
             let v = numbers("rotvec", body, 3, "rotvec:0,0,1.5708")?;
-            finite_rotation("rotvec", crate::so3::exp(&Vector3::new(v[0], v[1], v[2])))
+            crate::so3::checked_exp(&Vector3::new(v[0], v[1], v[2]), "rotvec")
         }
         "axis-angle" => {
             let v = numbers("axis-angle", body, 4, "axis-angle:0,0,1,90")?;
-            let axis = Vector3::new(v[0], v[1], v[2]);
-            let norm = axis.norm();
-            if norm < 1e-12 {
-                return Err(Error::input(
-                    "axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90",
-                ));
-            }
-            if !norm.is_finite() {
-                return Err(Error::input(format!(
-                    "axis-angle: the axis {},{},{} is too long to normalise; give a shorter direction, \
-                     e.g. axis-angle:0,0,1,90",
-                    v[0], v[1], v[2]
-                )));
-            }
-            finite_rotation(
-                "axis-angle",
-                crate::so3::exp(&(axis * (v[3].to_radians() / norm))),
-            )
+            // Scaled before normalising: an axis of 1e200,0,0 is the x axis (direction's docs).
+            let (axis, _) = direction(&Vector3::new(v[0], v[1], v[2])).ok_or_else(|| {
+                Error::input("axis-angle: the axis is zero; give a direction, e.g. axis-angle:0,0,1,90")
+            })?;
+            crate::so3::checked_exp(&(axis.into_inner() * v[3].to_radians()), "axis-angle")
         }
         "quat" => {
             let v = numbers("quat", body, 4, "quat:1,0,0,0")?;
@@ -194,17 +175,37 @@ mod tests {
 
     #[test]
     fn angles_too_large_for_exp_are_refused_not_nan() {
-        for rot in [
-            "rotvec:1e300,0,0",
-            "axis-angle:1,0,0,1e300",
-            "axis-angle:1e200,0,0,90",
-        ] {
+        for rot in ["rotvec:1e300,0,0", "axis-angle:1,0,0,1e300"] {
             let err = parse_rotation(rot, false).expect_err(rot);
             assert_eq!(err.exit_code(), 2, "{rot}");
-            assert!(err.to_string().contains("give"), "{rot}: {err}");
+            assert!(err.to_string().contains("modulo a full turn"), "{rot}: {err}");
+            assert!(
+                err.to_string().len() < 200,
+                "{rot}: the message echoes a short number: {err}"
+            );
         }
         // Large but representable angles still parse, to a finite rotation.
         let r = parse_rotation("rotvec:1e100,0,0", false).unwrap();
         assert!(r.matrix().iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn huge_and_tiny_axes_and_quaternions_are_scaled_before_normalising() {
+        let quarter_turn_x = parse_rotation("axis-angle:1,0,0,90", false).unwrap();
+        for rot in [
+            "axis-angle:1e200,0,0,90",
+            "axis-angle:1e-320,0,0,90",
+            "quat:1e300,1e300,0,0",
+            "quat:2e-300,2e-300,0,0",
+            "rotvec:1.5707963267948966,0,0",
+        ] {
+            let r = parse_rotation(rot, false).unwrap_or_else(|e| panic!("{rot}: {e}"));
+            assert!(
+                (r.matrix() - quarter_turn_x.matrix()).norm() < 1e-15,
+                "{rot}: {r}"
+            );
+        }
+        let zero = parse_rotation("quat:0,0,0,0", false).unwrap_err().to_string();
+        assert!(zero.contains("[0, 0, 0, 0] is zero"), "{zero}");
     }
 }

@@ -245,7 +245,7 @@ impl Interpolation {
 
     /// Winding about a given world-frame `axis`: R(l) = R1 exp(l (phi + 2 pi turns) u) with
     /// u = R1^T axis / |axis| and phi in [0, 2 pi) the angle with R1 exp(phi u) = R2. Errors if
-    /// the axis is zero or not finite, or if R2 cannot be reached from R1 by turning about it
+    /// the axis is zero or not finite (any other size is fine: it is scaled before normalising), or if R2 cannot be reached from R1 by turning about it
     /// (log(R1^T R2) not parallel to u within 1e-9 rad).
     pub fn winding_about(
         r1: Rotation3<f64>,
@@ -253,13 +253,14 @@ impl Interpolation {
         turns: u32,
         axis: &Vector3<f64>,
     ) -> Result<Self> {
-        let norm = axis.norm();
-        if !norm.is_finite() || norm < 1e-12 {
-            return Err(Error::input(format!(
-                "winding axis {axis:?} must be a finite non-zero vector"
-            )));
-        }
-        let u = r1.inverse() * (axis / norm);
+        // Scaled before normalising (super::direction), so any finite non-zero size works.
+        let (unit_axis, _) = super::direction::direction(axis).ok_or_else(|| {
+            Error::input(format!(
+                "winding axis {} must be a finite non-zero vector",
+                crate::error::quote_vector(axis.iter())
+            ))
+        })?;
+        let u = r1.inverse() * unit_axis.into_inner();
         let relative = log(&(r1.inverse() * r2));
         let theta = relative.norm();
         let phi = if theta < 1e-12 {
@@ -267,10 +268,10 @@ impl Interpolation {
         } else if relative.cross(&u).norm() > 1e-9 {
             return Err(Error::input(format!(
                 "the rotation from R1 to R2 (angle {:.6} deg about {:?} in R1's frame) is not a \
-                 rotation about the winding axis {:?}; choose the axis of R1^T R2 or omit it",
+                 rotation about the winding axis {}; choose the axis of R1^T R2 or omit it",
                 theta.to_degrees(),
-                (relative / theta).as_slice(),
-                axis.as_slice()
+                crate::error::quote_vector((relative / theta).iter()),
+                crate::error::quote_vector(axis.iter())
             )));
         } else if relative.dot(&u) > 0.0 || theta >= PI {
             theta

@@ -3,6 +3,8 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
+use crate::error::{Error, Result, quote_vector};
+
 /// Below this angle (radians) exp, log and the Jacobians use Taylor series instead of the
 /// closed forms, whose ratios like sin(t)/t lose digits as t -> 0.
 pub const SMALL_ANGLE: f64 = 1e-4;
@@ -87,6 +89,23 @@ fn identity_plus_hat_terms(w: &Vector3<f64>, a: f64, b: f64) -> Matrix3<f64> {
 pub fn exp(w: &Vector3<f64>) -> Rotation3<f64> {
     let (a, b) = rodrigues_coefficients(w.norm());
     Rotation3::from_matrix_unchecked(identity_plus_hat_terms(w, a, b))
+}
+
+/// [`exp`] of an angle-axis vector from user input, or [`Error::Input`] naming `what` when the
+/// angle is too large for Rodrigues' formula: |w|^2 overflows beyond |w| of about 1.3e154 rad
+/// (or a component is not finite), and the matrix would come out NaN. Such an angle has no
+/// meaningful digits left modulo a turn anyway; the message asks for it modulo 2 pi.
+pub fn checked_exp(w: &Vector3<f64>, what: &str) -> Result<Rotation3<f64>> {
+    let r = exp(w);
+    if r.matrix().iter().all(|v| v.is_finite()) {
+        Ok(r)
+    } else {
+        Err(Error::input(format!(
+            "{what} {}: the angle is too large to compute with; give it modulo a full turn \
+             (2 pi radians, 360 degrees)",
+            quote_vector(w.iter())
+        )))
+    }
 }
 
 /// The rotation angle theta in [0, pi] of `r`, from both the trace and the skew part,

@@ -5,6 +5,7 @@
 //! |------|---------|
 //! | [`maps`] | hat, vee, exp (Rodrigues), log (accurate at 0 and pi), the rotation angle, left/right Jacobians and the exact derivative of exp |
 //! | [`euler`] | Euler angles R = Rx(alpha) Ry(beta) Rz(gamma) both ways, gimbal lock detection |
+//! | [`direction`] | the direction and length of a vector without overflow: huge or tiny quaternions and axes |
 //! | [`quat`] | unit quaternions (w, x, y, z), the double cover and its sign rules, slerp, nlerp |
 //! | [`project`] | projection of a 3x3 matrix onto SO(3) by SVD, with degeneracy reports |
 //! | [`interp`] | interpolation R(l) by SLERP, quaternion slerp, Euler, angle-axis, matrix, nlerp, winding, long way |
@@ -17,6 +18,7 @@
 //! component positive.
 
 pub mod average;
+pub mod direction;
 pub mod euler;
 pub mod interp;
 pub mod maps;
@@ -26,6 +28,6 @@ pub mod quat;
 pub mod sampling;
 pub use euler::{from_euler_xyz, gimbal_lock_proximity, to_euler_xyz};
 pub use interp::{Interpolation, MatrixBlend, Method};
-pub use maps::{angle, exp, hat, left_jacobian, log, right_jacobian, vee};
+pub use maps::{angle, checked_exp, exp, hat, left_jacobian, log, right_jacobian, vee};
 pub use project::{Projection, orthogonality_error, project_to_so3};
 pub use quat::{from_quaternion_wxyz, to_quaternion};

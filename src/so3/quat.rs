@@ -4,9 +4,11 @@
 //! The types are nalgebra's [`UnitQuaternion`]; this module adds the conversions with an
 //! explicit sign rule, sign alignment, and slerp / nlerp with the sign choice spelled out.
 
-use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
+use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3, Vector4};
 
+use super::direction::direction;
 use super::maps::{SMALL_ANGLE, canonical_half_turn_axis, log, sinc};
+use crate::error::quote_vector;
 use crate::{Error, Result};
 
 /// The unit quaternion of the rotation `r` in the canonical hemisphere: w >= 0. It is built as
@@ -27,29 +29,33 @@ pub fn quaternion_from_rotvec(w: &Vector3<f64>) -> UnitQuaternion<f64> {
     UnitQuaternion::new_unchecked(Quaternion::new(half.cos(), v.x, v.y, v.z))
 }
 
-/// The rotation of a quaternion given as [w, x, y, z], normalised first; q and -q give the same
-/// rotation. Errors if a component is not finite or the norm is below 1e-12 (no rotation).
+/// The rotation of a quaternion given as [w, x, y, z], normalised first (scaled, so any
+/// non-zero finite size works: [`unit_quaternion_wxyz`]); q and -q give the same rotation.
+/// Errors if a component is not finite or all are zero (no rotation).
 pub fn from_quaternion_wxyz(q: [f64; 4]) -> Result<Rotation3<f64>> {
     Ok(unit_quaternion_wxyz(q)?.to_rotation_matrix())
 }
 
-/// The normalised unit quaternion of [w, x, y, z], keeping the sign as given. Errors as
-/// [`from_quaternion_wxyz`].
+/// The normalised unit quaternion of [w, x, y, z], keeping the sign as given. It is
+/// normalised by [`direction`], which scales by the largest component first, so
+/// `[1e300, 1e300, 0, 0]` and `[1e-300, 1e-300, 0, 0]` are the quarter turn about x that
+/// `[1, 1, 0, 0]` is (the plain q / |q| overflows to zeros). Errors as [`from_quaternion_wxyz`].
 pub fn unit_quaternion_wxyz(q: [f64; 4]) -> Result<UnitQuaternion<f64>> {
     if q.iter().any(|c| !c.is_finite()) {
         return Err(Error::input(format!(
-            "quaternion {q:?} has a component that is not a finite number; give four numbers w,x,y,z"
+            "quaternion {} has a component that is not a finite number; give four numbers w,x,y,z",
+            quote_vector(&q)
         )));
     }
-    let quaternion = Quaternion::new(q[0], q[1], q[2], q[3]);
-    let norm = quaternion.norm();
-    if norm < 1e-12 {
-        return Err(Error::input(format!(
-            "quaternion {q:?} has norm {norm:e}, too close to zero to be a rotation; \
-             give w,x,y,z with a non-zero norm (it is normalised)"
-        )));
-    }
-    Ok(UnitQuaternion::new_unchecked(quaternion / norm))
+    let (unit, _) = direction(&Vector4::from(q)).ok_or_else(|| {
+        Error::input(format!(
+            "quaternion {} is zero, which is no rotation; give w,x,y,z with a non-zero \
+             component (it is normalised), e.g. 1,0,0,0 for the identity",
+            quote_vector(&q)
+        ))
+    })?;
+    let [w, x, y, z] = [unit[0], unit[1], unit[2], unit[3]];
+    Ok(UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)))
 }
 
 /// The components [w, x, y, z] of `q` (nalgebra stores them as x, y, z, w).
@@ -166,5 +172,19 @@ mod tests {
         assert!(from_quaternion_wxyz([f64::NAN, 0.0, 0.0, 1.0]).is_err());
         let r = from_quaternion_wxyz([2.0, 0.0, 0.0, 0.0]).unwrap();
         assert!((r.matrix() - nalgebra::Matrix3::identity()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn huge_and_tiny_quaternions_are_the_rotation_of_their_direction() {
+        // The quarter turn about x: (1, 1, 0, 0) / sqrt(2). Unscaled, |q|^2 of the huge ones
+        // overflows (q / |q| = 0) and of the tiny ones underflows (|q| = 0).
+        let quarter_turn_x = exp(&Vector3::new(std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+        for s in [1.0, 2e154, 1e300, f64::MAX, 1e-300, 5e-324] {
+            let r = from_quaternion_wxyz([s, s, 0.0, 0.0]).unwrap();
+            assert!((r.matrix() - quarter_turn_x.matrix()).norm() < 1e-15, "{s}: {r}");
+        }
+        // metrics --to quat:2e154,0,0,0 is the identity, not the zero matrix.
+        let r = from_quaternion_wxyz([2e154, 0.0, 0.0, 0.0]).unwrap();
+        assert_eq!(r.into_inner(), nalgebra::Matrix3::identity());
     }
 }
