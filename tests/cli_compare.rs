@@ -164,3 +164,67 @@ fn unreadable_inputs_and_bad_options_exit_2_with_the_reason() {
     assert_eq!(std::fs::read(&garbage).unwrap(), b"not a png at all");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_diff_must_be_named_png_and_its_folder_is_created() {
+    let dir = fresh_dir("diff-path");
+    let a = save(&dir, "a.png", &picture());
+    // --diff x.jpg wrote a PNG under a JPEG name.
+    let jpg = dir.join("x.jpg").to_string_lossy().into_owned();
+    let args = ["compare", &a, &a, "--diff", &jpg];
+    let out = so3anim(&args);
+    assert_refused(&out, &args, "ending in .png");
+    assert!(out.stdout.is_empty() && !Path::new(&jpg).exists());
+    // --diff into a missing folder failed where --out creates it.
+    let nested = dir.join("new").join("deeper").join("diff.png");
+    let n = nested.to_string_lossy().into_owned();
+    let out = so3anim(&["compare", &a, &a, "--diff", &n]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(image::open(&nested).unwrap().width() > 3 * 96); // three panels and the gaps
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// CRC-32 (IEEE) as PNG chunks carry it.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+#[test]
+fn an_image_too_large_to_compare_is_refused_from_its_header() {
+    // A 60000x60000 PNG header with no pixel data: refused before decoding, naming the cap.
+    let dir = fresh_dir("huge-header");
+    let path = dir.join("huge.png");
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(60_000u32.to_be_bytes());
+    ihdr.extend(60_000u32.to_be_bytes());
+    ihdr.extend([8, 6, 0, 0, 0]); // 8-bit RGBA, deflate, no interlace
+    // An empty zlib stream as the only pixel data (a stored final block of 0 bytes).
+    let mut idat = b"IDAT".to_vec();
+    idat.extend([0x78, 0x01, 0x01, 0x00, 0x00, 0xFF, 0xFF, 0, 0, 0, 1]);
+    let mut bytes = b"\x89PNG\r\n\x1a\n".to_vec();
+    for chunk in [&ihdr[..], &idat[..], b"IEND"] {
+        bytes.extend((chunk.len() as u32 - 4).to_be_bytes());
+        bytes.extend(chunk);
+        bytes.extend(crc32(chunk).to_be_bytes());
+    }
+    std::fs::write(&path, &bytes).unwrap();
+    let p = path.to_string_lossy().into_owned();
+    let args = ["compare", &p, &p];
+    assert_refused(
+        &so3anim(&args),
+        &args,
+        "60000x60000 pixels; so3anim reads images of at most",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

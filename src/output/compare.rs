@@ -67,13 +67,17 @@ impl Tolerance {
         let f = self.max_differing_fraction;
         if !(0.0..=1.0).contains(&f) {
             return Err(Error::input(format!(
-                "--max-differing-fraction must be a fraction in [0, 1], got {f}"
+                "--max-differing-fraction must be a fraction in [0, 1], got {}",
+                crate::error::quote_number(f)
             )));
         }
         if let Some(m) = self.flip_mean
             && !(0.0..=1.0).contains(&m)
         {
-            return Err(Error::input(format!("--flip-mean must be in [0, 1], got {m}")));
+            return Err(Error::input(format!(
+                "--flip-mean must be in [0, 1], got {}",
+                crate::error::quote_number(m.into())
+            )));
         }
         if !(1..=MAX_BLOCK).contains(&self.block) {
             return Err(Error::input(format!(
@@ -414,9 +418,31 @@ pub fn diff_image(expected: &RgbaImage, actual: &RgbaImage, tol: &Tolerance) -> 
     out
 }
 
+/// Checks a diff image path before any work: it must end in `.png` (the diff is written as PNG;
+/// `x.jpg` would be a PNG under a JPEG name), and its folder is created if missing, as `--out`
+/// folders are. [`Error::Input`] for the name, [`Error::Environment`] for a folder that cannot be
+/// made or written.
+pub fn prepare_diff_path(path: &Path) -> Result<()> {
+    let is_png = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !is_png {
+        return Err(Error::input(format!(
+            "--diff {}: the diff image is written as PNG; give a name ending in .png, for example diff.png",
+            path.display()
+        )));
+    }
+    match path.parent() {
+        Some(folder) if !folder.as_os_str().is_empty() => super::ensure_writable_dir(folder),
+        _ => Ok(()),
+    }
+}
+
 /// Reads two image files, compares them under `tol`, and writes the [`diff_image`] to `diff_path`
-/// when given (whatever the verdict). An unreadable or undecodable input, or an invalid tolerance,
-/// is [`Error::Input`] (exit 2); a diff that cannot be written is [`Error::Environment`]. The caller
+/// when given (whatever the verdict; [`prepare_diff_path`] first). An unreadable or undecodable
+/// input, an invalid tolerance or a diff name not ending in `.png` is [`Error::Input`] (exit 2); a
+/// diff that cannot be written is [`Error::Environment`]. The caller
 /// turns a comparison that did not pass into [`Error::CheckFailed`] (exit 1), for example with
 /// [`Comparison::into_result`].
 pub fn compare_files(
@@ -426,6 +452,9 @@ pub fn compare_files(
     tol: &Tolerance,
 ) -> Result<Comparison> {
     tol.validate()?;
+    if let Some(path) = diff_path {
+        prepare_diff_path(path)?;
+    }
     let expected = read_rgba(expected_path)?;
     let actual = read_rgba(actual_path)?;
     let comparison = compare(&expected, &actual, tol);

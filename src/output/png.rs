@@ -113,16 +113,32 @@ pub fn write_png_atomic_with(path: &Path, img: &RgbaImage, settings: PngSettings
     write_atomic(path, |w| encode_png_with(img, settings, w))
 }
 
+/// The most pixels [`read_rgba`] decodes: 2^26 (8192x8192, or 16384x4096). A comparison holds
+/// about 83 bytes per pixel at its peak (two RGBA images, the diff, FLIP's float buffers:
+/// 1.39 GB for two 4096x4096 images), so this keeps `compare` under about 6 GB.
+pub const MAX_READ_PIXELS: u64 = 1 << 26;
+
 /// Reads a PNG (or any format the `image` crate was built with) as RGBA8. A missing or undecodable
-/// file is [`Error::Input`] naming the path.
+/// file, or one of more than [`MAX_READ_PIXELS`] pixels (checked from its header, before any
+/// pixel is decoded), is [`Error::Input`] naming the path.
 pub fn read_rgba(path: &Path) -> Result<RgbaImage> {
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| Error::input(format!("cannot open image {}: {e}", path.display())))?
-        .with_guessed_format()
-        .map_err(|e| Error::input(format!("cannot read image {}: {e}", path.display())))?;
-    let img = reader
-        .decode()
-        .map_err(|e| Error::input(format!("cannot decode image {}: {e}", path.display())))?;
+    let open = || -> Result<image::ImageReader<std::io::BufReader<std::fs::File>>> {
+        image::ImageReader::open(path)
+            .map_err(|e| Error::input(format!("cannot open image {}: {e}", path.display())))?
+            .with_guessed_format()
+            .map_err(|e| Error::input(format!("cannot read image {}: {e}", path.display())))
+    };
+    let undecodable =
+        |e: image::ImageError| Error::input(format!("cannot decode image {}: {e}", path.display()));
+    let (w, h) = open()?.into_dimensions().map_err(undecodable)?;
+    if u64::from(w) * u64::from(h) > MAX_READ_PIXELS {
+        return Err(Error::input(format!(
+            "image {} is {w}x{h} pixels; so3anim reads images of at most {MAX_READ_PIXELS} pixels \
+             (8192x8192): crop or scale it first",
+            path.display()
+        )));
+    }
+    let img = open()?.decode().map_err(undecodable)?;
     Ok(img.into_rgba8())
 }
 

@@ -100,6 +100,9 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
     };
     let filter_text = filter.map(|f| format!("named like {f:?} ")).unwrap_or_default();
     let chosen = adapters.into_iter().find(matches);
+    if let Some(adapter) = &chosen {
+        warn_if_gl_fallback(&adapter.get_info(), filter);
+    }
     chosen.ok_or_else(|| match filter {
         Some(f) if !seen.is_empty() => Error::env(format!(
             "no graphics adapter matches {f:?} (from the adapter option or {ADAPTER_ENV}); adapters seen: \
@@ -112,6 +115,26 @@ pub fn choose_adapter(filter: Option<&str>) -> crate::Result<wgpu::Adapter> {
              {ADAPTER_ENV}=NAME"
         )),
     })
+}
+
+/// Says on stderr that rendering falls back to the GL backend, unless the filter asked for GL:
+/// without a Vulkan driver (or with it hidden) the frames come from another driver, slower and
+/// not byte-identical to Vulkan's, and golden references were made on Vulkan. A warning, so
+/// printed even with `--quiet`.
+fn warn_if_gl_fallback(info: &wgpu::AdapterInfo, filter: Option<&str>) {
+    if info.backend == wgpu::Backend::Gl && !filter.is_some_and(|f| f.contains("gl")) {
+        eprintln!("{}", gl_fallback_warning(&info.name));
+    }
+}
+
+/// The text of [`warn_if_gl_fallback`].
+fn gl_fallback_warning(adapter: &str) -> String {
+    format!(
+        "so3anim: no Vulkan adapter found; rendering with the GL backend on {adapter:?} (slower, \
+         and its pixels differ slightly from Vulkan's). Install a Vulkan driver (without a GPU: \
+         apt-get install mesa-vulkan-drivers libvulkan1), or pass --adapter gl to choose GL and \
+         silence this"
+    )
 }
 
 /// The MSAA sample count: the requested one if colour and depth formats support it; by default
