@@ -61,3 +61,102 @@ fn an_interp_run_writes_frames_contact_sheet_and_manifest_and_a_shorter_rerun_pr
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The lines under "Examples:" in a help text that start with `so3anim`.
+fn examples(help: &str) -> Vec<String> {
+    let Some((_, tail)) = help.split_once("Examples:") else {
+        return Vec::new();
+    };
+    tail.lines()
+        .skip(1)
+        .map(str::trim)
+        .take_while(|l| !l.is_empty())
+        .filter(|l| l.starts_with("so3anim"))
+        .map(str::to_owned)
+        .collect()
+}
+
+#[test]
+fn every_help_has_real_examples_that_parse_and_run() {
+    use clap::CommandFactory;
+    let mut top = so3anim::cli::Cli::command();
+    let mut helps = vec![("so3anim".to_owned(), top.render_long_help().to_string())];
+    for sub in top.get_subcommands_mut().filter(|s| s.get_name() != "help") {
+        helps.push((sub.get_name().to_owned(), sub.render_long_help().to_string()));
+    }
+    assert!(
+        helps.len() >= 9,
+        "{:?}",
+        helps.iter().map(|h| &h.0).collect::<Vec<_>>()
+    );
+    for (name, help) in &helps {
+        let lines = examples(help);
+        assert!(
+            (2..=3).contains(&lines.len()),
+            "{name} --help shows {} examples: {help}",
+            lines.len()
+        );
+        for line in lines {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            assert!(name == "so3anim" || words[1] == name, "{name}: {line}");
+            let cli = <so3anim::cli::Cli as clap::Parser>::try_parse_from(&words)
+                .unwrap_or_else(|e| panic!("{line}: {e}"));
+            cli.into_job().unwrap_or_else(|e| panic!("{line}: {e}"));
+            // The animations run (data only, into a scratch folder instead of theirs).
+            if ["compare", "bench"].contains(&words.get(1).copied().unwrap_or("")) {
+                continue;
+            }
+            let dir = scratch("help-example");
+            let d = dir.to_string_lossy().into_owned();
+            let mut args: Vec<&str> = Vec::new();
+            let mut rest = words[1..].iter();
+            while let Some(&w) = rest.next() {
+                if w == "--out" {
+                    rest.next();
+                } else if w != "--data-only" {
+                    args.push(w);
+                }
+            }
+            args.extend(["--data-only", "--quiet", "--out", &d]);
+            so3anim(&args);
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
+}
+
+#[test]
+fn with_the_vulkan_driver_hidden_the_gl_fallback_is_said_on_stderr() {
+    // It used to switch to the GL backend silently. Where no GL driver exists either, the run
+    // must fail with the no-adapter message instead (CI machines may have only lavapipe).
+    let dir = scratch("gl-fallback");
+    let d = dir.to_string_lossy().into_owned();
+    let out = cli_support::command(&[
+        "metrics",
+        "--from",
+        "euler:0,0,0",
+        "--to",
+        "euler:0,0,90",
+        "--size",
+        "640x360",
+        "--quiet",
+        "--out",
+        &d,
+    ])
+    .env("VK_ICD_FILENAMES", "/nonexistent/icd.json")
+    .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+    .env_remove("SO3ANIM_ADAPTER")
+    .output()
+    .unwrap();
+    let stderr = cli_support::text(&out.stderr);
+    if out.status.success() {
+        assert!(
+            stderr.contains("no Vulkan adapter found; rendering with the GL backend"),
+            "{stderr}"
+        );
+        assert!(dir.join("frame_0000.png").exists());
+    } else {
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("no graphics adapter"), "{stderr}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,7 +1,7 @@
 //! `so3anim compare EXPECTED.png ACTUAL.png`: the arguments of the image comparison and their
 //! checks. The comparison itself is [`crate::output::compare`]; [`crate::app::compare`] runs it.
 
-use crate::output::compare::Tolerance;
+use crate::output::compare::{MAX_BLOCK, Tolerance};
 use crate::{Error, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -17,14 +17,7 @@ const DEFAULT_TOLERANCE: Tolerance = Tolerance {
 /// Compare two images under a tolerance: exit 0 within it, 1 outside it, 2 when an input cannot
 /// be read.
 #[derive(Args, Debug, Clone)]
-#[command(
-    after_help = "A pixel differs when any of its R, G, B, A channels differs by more than \
-                  --max-channel-delta; the images match when their sizes agree, at most \
-                  --max-differing-fraction of the pixels differ and, if --flip-mean is given, the \
-                  mean FLIP error (perceptual, 0 = identical, 1 = opposite) is at most that. With \
-                  --block N every measure is taken on the averages of NxN-pixel blocks. The report \
-                  gives every measure and the 99th percentile of FLIP."
-)]
+#[command(after_help = super::help::COMPARE)]
 pub struct CompareArgs {
     /// The reference image (PNG, or another format the image crate reads).
     pub expected: PathBuf,
@@ -34,8 +27,9 @@ pub struct CompareArgs {
     #[arg(long, value_name = "DIFF.png")]
     pub diff: Option<PathBuf>,
     /// Per-channel difference (0-255) above which a pixel counts as differing.
-    #[arg(long, value_name = "D", default_value_t = DEFAULT_TOLERANCE.max_channel_delta)]
-    pub max_channel_delta: u8,
+    #[arg(long, value_name = "D", allow_negative_numbers = true,
+          default_value_t = DEFAULT_TOLERANCE.max_channel_delta.into())]
+    pub max_channel_delta: i64,
     /// Largest allowed fraction of differing pixels, in [0, 1].
     #[arg(long, value_name = "F", allow_negative_numbers = true,
           default_value_t = DEFAULT_TOLERANCE.max_differing_fraction)]
@@ -45,8 +39,9 @@ pub struct CompareArgs {
     pub flip_mean: Option<f32>,
     /// Compare averages of NxN-pixel blocks instead of pixels (1-64): blind to antialiasing
     /// differences between GPUs, not to moved or missing objects.
-    #[arg(long, value_name = "N", default_value_t = DEFAULT_TOLERANCE.block)]
-    pub block: u32,
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          default_value_t = DEFAULT_TOLERANCE.block.into())]
+    pub block: i64,
 }
 
 /// A validated comparison: two input paths, an optional diff path that is neither input, and a
@@ -73,11 +68,23 @@ impl CompareArgs {
     /// Checks the tolerance ranges ([`Tolerance::validate`]) and that `--diff` would not overwrite
     /// an input; [`Error::Input`] otherwise.
     pub fn into_job(self) -> Result<CompareJob> {
+        let max_channel_delta = u8::try_from(self.max_channel_delta).map_err(|_| {
+            Error::input(format!(
+                "--max-channel-delta {}: give a channel difference from 0 to 255",
+                self.max_channel_delta
+            ))
+        })?;
+        let block = u32::try_from(self.block).map_err(|_| {
+            Error::input(format!(
+                "--block {}: give a block size in pixels from 1 (pixel by pixel) to {MAX_BLOCK}",
+                self.block
+            ))
+        })?;
         let tolerance = Tolerance {
-            max_channel_delta: self.max_channel_delta,
+            max_channel_delta,
             max_differing_fraction: self.max_differing_fraction,
             flip_mean: self.flip_mean,
-            block: self.block,
+            block,
         };
         tolerance.validate()?;
         if let Some(diff) = &self.diff {

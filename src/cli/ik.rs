@@ -11,10 +11,11 @@
 //! the m iterations with K substeps each; the frames left over hold the final pose. Without it the
 //! count is 1 + m (K + 1) + [`HOLD_FRAMES`](crate::scene::ik::HOLD_FRAMES).
 
-use super::OutputOptions;
 use super::values::{parse_name_list, parse_numbers, parse_rotation};
+use super::{OutputOptions, count_in_range};
 use crate::chain::file::read_chain_file;
 use crate::chain::{Chain, Configuration, SolverKind};
+use crate::error::quote_number;
 use crate::scene::ik::{Goal, IkSetup, TargetCircle};
 use crate::so3::log;
 use crate::{Error, Result};
@@ -38,7 +39,7 @@ pub const DEFAULT_PATH_SAMPLES: usize = 36;
 #[derive(Args, Debug, Clone)]
 pub struct IkArgs {
     /// Bone lengths in metres, base to tip, comma-separated (default 1.0,0.8,0.6; ball joints).
-    #[arg(long, conflicts_with = "chain")]
+    #[arg(long, conflicts_with = "chain", allow_hyphen_values = true)]
     pub bones: Option<String>,
     /// The target position X,Y,Z in metres.
     #[arg(long, allow_hyphen_values = true, conflicts_with = "target_path")]
@@ -51,14 +52,14 @@ pub struct IkArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
     /// Iteration cap of each solve.
-    #[arg(long, default_value_t = 100)]
-    pub max_iters: usize,
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
+    pub max_iters: i64,
     /// Converged when ||p - q|| <= this (metres).
-    #[arg(long, default_value = "1e-9")]
+    #[arg(long, default_value = "1e-9", allow_negative_numbers = true)]
     pub tol: f64,
     /// In-between frames per iteration, every joint moving along the geodesic.
-    #[arg(long, default_value_t = 0)]
-    pub substeps: usize,
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    pub substeps: i64,
     /// A chain TOML file: bones = [1.0, 0.8], and optionally joints = ["ball", { hinge = [0, 0, 1] }],
     /// extensible_bones, a base table (translation, movable), a start table (rotations, lengths,
     /// translation).
@@ -112,7 +113,7 @@ pub fn parse_target_path(s: &str) -> Result<TargetCircle> {
     if v[3] <= 0.0 {
         return Err(Error::input(format!(
             "--target-path {s:?}: the radius {} must be positive",
-            v[3]
+            quote_number(v[3])
         )));
     }
     let samples = match v.get(4) {
@@ -120,7 +121,8 @@ pub fn parse_target_path(s: &str) -> Result<TargetCircle> {
         Some(&n) if n.fract() == 0.0 && (3.0..=720.0).contains(&n) => n as usize,
         Some(n) => {
             return Err(Error::input(format!(
-                "--target-path {s:?}: N = {n} samples must be a whole number from 3 to 720"
+                "--target-path {s:?}: N = {} samples must be a whole number from 3 to 720",
+                quote_number(*n)
             )));
         }
     };
@@ -191,24 +193,26 @@ impl IkArgs {
                 ));
             }
         };
-        if self.max_iters == 0 || self.max_iters > MAX_ITERS_LIMIT {
-            return Err(Error::input(format!(
-                "--max-iters {}: give from 1 to {MAX_ITERS_LIMIT} iterations",
-                self.max_iters
-            )));
-        }
+        let max_iterations = count_in_range(
+            "--max-iters",
+            self.max_iters,
+            1,
+            MAX_ITERS_LIMIT,
+            "a number of iterations",
+        )?;
         if !(self.tol.is_finite() && self.tol >= 1e-14) {
             return Err(Error::input(format!(
                 "--tol {}: give a finite tolerance >= 1e-14 metres (round-off is below that)",
-                self.tol
+                quote_number(self.tol)
             )));
         }
-        if self.substeps > MAX_SUBSTEPS {
-            return Err(Error::input(format!(
-                "--substeps {}: give from 0 to {MAX_SUBSTEPS} in-between frames per iteration",
-                self.substeps
-            )));
-        }
+        let substeps = count_in_range(
+            "--substeps",
+            self.substeps,
+            0,
+            MAX_SUBSTEPS,
+            "a number of in-between frames per iteration",
+        )?;
         Ok(IkJob {
             setup: IkSetup {
                 chain,
@@ -216,8 +220,8 @@ impl IkArgs {
                 goal,
                 solvers: parse_solvers(&self.solver)?,
                 tolerance: self.tol,
-                max_iterations: self.max_iters,
-                substeps: self.substeps,
+                max_iterations,
+                substeps,
                 frames,
             },
             output,

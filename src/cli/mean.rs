@@ -2,7 +2,8 @@
 //! [`MeanJob`] and [`MetricsJob`].
 
 use super::values::{parse_name_list, parse_rotation};
-use super::{OutputOptions, flag_error};
+use super::{OutputOptions, count_in_range, flag_error};
+use crate::error::quote_number;
 use crate::scene::mean::MeanParams;
 use crate::so3::average::MeanMethod;
 use crate::so3::metrics::BallPlane;
@@ -18,28 +19,22 @@ pub const DEFAULT_MEAN_METHODS: &str = "euler,axis-angle,matrix,quaternion,karch
 
 /// Arguments of `so3anim mean`.
 #[derive(Args, Debug)]
-#[command(
-    after_help = "Frames: split 2:3:3:2 between the closed-form means (held), Manton's Karcher iterations, \
-                  Weiszfeld's median iterations and every mean at once (held). An iteration stage shows one \
-                  iterate per frame when there are enough frames, else the early steps one by one and the \
-                  tail faster. With --sweep, frame i shows noise level MAXDEG * i / (frames - 1) (one frame: MAXDEG)."
-)]
 pub struct MeanArgs {
     /// The rotation being estimated (ROT).
     #[arg(long)]
     pub truth: String,
     /// Number of noisy estimates, 1 to 5000.
-    #[arg(long, default_value_t = 40)]
-    pub samples: usize,
+    #[arg(long, default_value_t = 40, allow_negative_numbers = true)]
+    pub samples: i64,
     /// Standard deviation of the tangent-space noise per axis, degrees (>= 0).
     #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     pub noise: f64,
     /// How many of the estimates are outliers, uniform on SO(3) (at most --samples).
-    #[arg(long, default_value_t = 0)]
-    pub outliers: usize,
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
+    pub outliers: i64,
     /// Seed of the generator: the same seed gives the same samples.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub seed: i128,
     /// Comma-separated subset of euler,axis-angle,matrix,quaternion,markley,karcher,median.
     #[arg(long, default_value = DEFAULT_MEAN_METHODS)]
     pub methods: String,
@@ -91,38 +86,55 @@ impl MeanArgs {
     /// outliers <= samples, known methods, sweep maximum finite, > 0 and at most 180.
     pub fn into_job(self, output: OutputOptions) -> Result<MeanJob> {
         let truth = parse_rotation(&self.truth, self.project).map_err(|e| flag_error("--truth", e))?;
-        if self.samples == 0 || self.samples > MAX_SAMPLES {
-            return Err(Error::input(format!(
-                "--samples {}: give from 1 to {MAX_SAMPLES} estimates to average",
-                self.samples
-            )));
-        }
+        let samples = count_in_range(
+            "--samples",
+            self.samples,
+            1,
+            MAX_SAMPLES,
+            "a number of estimates to average",
+        )?;
         if !(self.noise.is_finite() && self.noise >= 0.0) {
             return Err(Error::input(format!(
                 "--noise {}: the noise is a standard deviation in degrees, a finite number >= 0 (e.g. 10)",
-                self.noise
+                quote_number(self.noise)
             )));
         }
-        if self.outliers > self.samples {
-            return Err(Error::input(format!(
-                "--outliers {} is more than --samples {}: at most every estimate can be an outlier",
-                self.outliers, self.samples
-            )));
-        }
+        let outliers = match usize::try_from(self.outliers) {
+            Ok(k) if k <= samples => k,
+            Ok(k) => {
+                return Err(Error::input(format!(
+                    "--outliers {k} is more than --samples {samples}: at most every estimate can be an outlier"
+                )));
+            }
+            Err(_) => {
+                return Err(Error::input(format!(
+                    "--outliers {}: give from 0 to --samples {samples} outliers",
+                    self.outliers
+                )));
+            }
+        };
+        let seed = u64::try_from(self.seed).map_err(|_| {
+            Error::input(format!(
+                "--seed {}: give a whole number from 0 to {}",
+                self.seed,
+                u64::MAX
+            ))
+        })?;
         if let Some(max) = self.sweep
             && !(max.is_finite() && max > 0.0 && max <= 180.0)
         {
             return Err(Error::input(format!(
-                "--sweep {max}: give the largest noise level in degrees, above 0 and at most 180"
+                "--sweep {}: give the largest noise level in degrees, above 0 and at most 180",
+                quote_number(max)
             )));
         }
         Ok(MeanJob {
             params: MeanParams {
                 truth,
-                samples: self.samples,
+                samples,
                 noise_deg: self.noise,
-                outliers: self.outliers,
-                seed: self.seed,
+                outliers,
+                seed,
                 methods: parse_mean_methods(&self.methods)?,
             },
             sweep: self.sweep,
@@ -133,12 +145,6 @@ impl MeanArgs {
 
 /// Arguments of `so3anim metrics`.
 #[derive(Args, Debug)]
-#[command(
-    after_help = "Prints d(R1, R2) in every metric on stdout. The image (one frame unless --frames is given) \
-                  shows each metric's distance from R1 over a slice of the angle-axis ball, and each metric \
-                  along exp(t n), n the axis of R1, for t from 0 to 360 degrees; with --frames N a cursor \
-                  moves along t."
-)]
 pub struct MetricsArgs {
     /// R1, also the reference of the heat maps and of the sweep (ROT).
     #[arg(long)]

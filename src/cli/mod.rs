@@ -4,12 +4,14 @@
 //!
 //! | file | content |
 //! |------|---------|
+//! | [`help`] | the examples every command's `--help` ends with |
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
+pub mod help;
 pub mod ik;
 pub mod mean;
 pub mod values;
@@ -26,9 +28,10 @@ use values::{parse_methods, parse_rotation, parse_size};
     name = "so3anim",
     version,
     about = "Headless animations of rotations and kinematic chains, as PNG frame sequences",
-    after_help = "ROT is one of: euler:A,B,G (degrees, R = Rx(A) Ry(B) Rz(G)), rotvec:WX,WY,WZ (radians), \
-                  axis-angle:X,Y,Z,DEG, quat:W,X,Y,Z, matrix:R00,R01,...,R22 (row-major).\n\
-                  With no command, renders the default gallery into ./out."
+    // The options here are the bare gallery's (`so3anim --size 1920x1080`); a command takes
+    // its own after its name, so `so3anim --size 1x1 compare a.png b.png` is refused.
+    args_conflicts_with_subcommands = true,
+    after_help = help::TOP_LEVEL
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -37,36 +40,40 @@ pub struct Cli {
     pub common: CommonArgs,
 }
 
-/// Options every rendering command takes.
-#[derive(Args, Debug, Clone)]
+// Options every rendering command takes (after its name), and the bare gallery. Counts are
+// parsed as signed numbers so that `--frames -1` reaches the range check and its message instead
+// of clap's "unexpected argument '-1'". (Plain comments: clap would show a doc comment here as
+// the top-level help's description.)
+#[derive(Args, Debug, Clone, Default)]
 pub struct CommonArgs {
     /// Number of frames to render (default depends on the command).
-    #[arg(long, global = true)]
-    pub frames: Option<usize>,
+    #[arg(long, allow_negative_numbers = true)]
+    pub frames: Option<i64>,
     /// Image size as WIDTHxHEIGHT, e.g. 1280x720.
-    #[arg(long, global = true, default_value = "1280x720")]
+    #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
     pub size: String,
     /// Output folder (default: out/COMMAND).
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub out: Option<PathBuf>,
     /// Compute and write manifest.json only; open no GPU.
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub data_only: bool,
     /// No progress bar or summary on stderr.
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub quiet: bool,
     /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
-    #[arg(long, global = true)]
+    #[arg(long)]
     pub adapter: Option<String>,
     /// Multisample antialiasing samples, 1 or 4 (default: 4 on a GPU, 1 on a CPU adapter such
     /// as lavapipe, where 4 costs about three times the frame time).
-    #[arg(long, global = true)]
-    pub msaa: Option<u32>,
+    #[arg(long, allow_negative_numbers = true)]
+    pub msaa: Option<i64>,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.
+    #[command(after_help = help::INTERP)]
     Interp {
         /// The start rotation R1 (l = 0), a ROT.
         #[arg(long)]
@@ -80,8 +87,11 @@ pub enum Command {
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
+        #[command(flatten)]
+        common: CommonArgs,
     },
     /// The geodesic from R1 that passes N times through R2 and R1 before ending in R2.
+    #[command(after_help = help::WINDING)]
     Winding {
         /// The start rotation R1, a ROT.
         #[arg(long)]
@@ -89,28 +99,53 @@ pub enum Command {
         /// The end rotation R2, a ROT.
         #[arg(long)]
         to: String,
-        /// Extra passes n: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
-        #[arg(long, default_value_t = 1)]
-        turns: u32,
+        /// Extra passes n, 0 to 20: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+        turns: i64,
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
+        #[command(flatten)]
+        common: CommonArgs,
     },
     /// Average N noisy estimates of a rotation by every method; animate the Karcher mean's and
     /// the median's iterations.
-    Mean(mean::MeanArgs),
+    #[command(after_help = help::MEAN)]
+    Mean {
+        #[command(flatten)]
+        args: mean::MeanArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// The four distances between two rotations, with heat maps over the angle-axis ball.
-    Metrics(mean::MetricsArgs),
+    #[command(after_help = help::METRICS)]
+    Metrics {
+        #[command(flatten)]
+        args: mean::MetricsArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Animate an IK descent: one frame per iteration (plus --substeps in-between frames), one
     /// panel per solver with --solver all; --frames is the total (default: every iteration + a hold).
-    Ik(ik::IkArgs),
+    #[command(after_help = help::IK)]
+    Ik {
+        #[command(flatten)]
+        args: ik::IkArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Render the default gallery (the same as no command).
-    Gallery,
+    #[command(after_help = help::GALLERY)]
+    Gallery {
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Compare two images under a tolerance (golden-image checks): exit 0 within it, 1 outside,
     /// 2 when an input cannot be read.
     Compare(compare::CompareArgs),
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
     /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer).
+    #[command(after_help = help::BENCH)]
     Bench {
         #[arg(value_enum)]
         what: BenchTarget,
@@ -120,6 +155,15 @@ pub enum Command {
         /// Folder of the peer scripts.
         #[arg(long, default_value = "../shared/peers")]
         peer_dir: PathBuf,
+        /// Frames (render, default 120), rotations (mean, default 1000) or targets (ik, default 200).
+        #[arg(long, allow_negative_numbers = true)]
+        frames: Option<i64>,
+        /// Where the render benchmark writes its frames (default out/bench).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
+        #[arg(long)]
+        adapter: Option<String>,
     },
 }
 
@@ -184,65 +228,102 @@ pub enum Job {
 /// Default frame count of an animation when `--frames` is not given.
 pub const DEFAULT_FRAMES: usize = 90;
 
+/// The most frames `--frames` accepts.
+pub const MAX_FRAMES: usize = 100_000;
+
 impl Cli {
     /// Checks every value and turns the arguments into a [`Job`].
     pub fn into_job(self) -> Result<Job> {
-        let common = self.common;
-        let output = |default_dir: &str| output_options(&common, default_dir);
         match self.command {
-            None | Some(Command::Gallery) => Ok(Job::Gallery(output("out")?)),
+            None => Ok(Job::Gallery(output_options(&self.common, "out")?)),
+            Some(Command::Gallery { common }) => Ok(Job::Gallery(output_options(&common, "out")?)),
             Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
                 from,
                 to,
                 methods,
                 project,
+                common,
             }) => Ok(Job::Interp(InterpJob {
                 from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
                 to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
                 methods: parse_methods(&methods)?,
-                output: output("out/interp")?,
+                output: output_options(&common, "out/interp")?,
             })),
-            Some(Command::Bench { what, peer, peer_dir }) => {
-                let out = output("out/bench")?;
-                let count = common.frames.unwrap_or(match what {
-                    BenchTarget::Render => 120,
-                    BenchTarget::Mean => 1000,
-                    BenchTarget::Ik => 200,
-                });
+            Some(Command::Bench {
+                what,
+                peer,
+                peer_dir,
+                frames,
+                out,
+                adapter,
+            }) => {
+                let count = match frames {
+                    None => match what {
+                        BenchTarget::Render => 120,
+                        BenchTarget::Mean => 1000,
+                        BenchTarget::Ik => 200,
+                    },
+                    Some(n) => count_in_range(
+                        "--frames",
+                        n,
+                        1,
+                        MAX_FRAMES,
+                        "benchmark frames, rotations or targets",
+                    )?,
+                };
                 Ok(Job::Bench(BenchJob {
                     what,
                     count,
-                    scratch: out.dir,
-                    adapter: out.adapter,
+                    scratch: out.unwrap_or_else(|| PathBuf::from("out/bench")),
+                    adapter: adapter.or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
                     peer: peer.map(|p| (p, peer_dir)),
                 }))
             }
-            Some(Command::Ik(args)) => Ok(Job::Ik(args.into_job(output("out/ik")?, common.frames)?)),
+            Some(Command::Ik { args, common }) => {
+                let frames = common
+                    .frames
+                    .map(|n| count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count"))
+                    .transpose()?;
+                Ok(Job::Ik(
+                    args.into_job(output_options(&common, "out/ik")?, frames)?,
+                ))
+            }
             Some(Command::Winding {
                 from,
                 to,
                 turns,
                 project,
+                common,
             }) => {
-                if turns > 20 {
-                    return Err(Error::input(format!(
-                        "--turns {turns} is more than 20 passes; a viewer cannot follow that many (use 0 to 20)"
-                    )));
-                }
+                let turns = u32::try_from(count_in_range("--turns", turns, 0, 20, "extra passes")?)
+                    .expect("at most 20");
                 let job = InterpJob {
                     from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
                     to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
                     methods: vec![Method::Slerp, Method::Winding { turns }],
-                    output: output("out/winding")?,
+                    output: output_options(&common, "out/winding")?,
                 };
                 Ok(Job::Winding { job, turns })
             }
-            Some(Command::Mean(args)) => Ok(Job::Mean(args.into_job(output("out/mean")?)?)),
-            Some(Command::Metrics(args)) => Ok(Job::Metrics(
-                args.into_job(output("out/metrics")?, common.frames.is_some())?,
+            Some(Command::Mean { args, common }) => {
+                Ok(Job::Mean(args.into_job(output_options(&common, "out/mean")?)?))
+            }
+            Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
+                args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
             )),
         }
+    }
+}
+
+/// `value` as a count, or [`Error::Input`] "`flag` VALUE: give WHAT from LOW to HIGH" when it is
+/// outside [low, high]. Counts arrive as i64 so that a negative one gets this message.
+pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &str) -> Result<usize> {
+    match usize::try_from(value) {
+        Ok(n) if (low..=high).contains(&n) => Ok(n),
+        _ => Err(Error::input(format!(
+            "{flag} {value}: give {what} from {low} to {high}"
+        ))),
     }
 }
 
@@ -251,12 +332,10 @@ fn flag_error(flag: &str, e: Error) -> Error {
 }
 
 fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOptions> {
-    let frames = common.frames.unwrap_or(DEFAULT_FRAMES);
-    if frames == 0 || frames > 100_000 {
-        return Err(Error::input(format!(
-            "--frames {frames}: give a frame count from 1 to 100000"
-        )));
-    }
+    let frames = match common.frames {
+        None => DEFAULT_FRAMES,
+        Some(n) => count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count")?,
+    };
     let (width, height) = parse_size(&common.size)?;
     Ok(OutputOptions {
         dir: common.out.clone().unwrap_or_else(|| PathBuf::from(default_dir)),
@@ -270,7 +349,8 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: match common.msaa {
-            None | Some(1) | Some(4) => common.msaa,
+            None => None,
+            Some(n @ (1 | 4)) => Some(n as u32),
             Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
         },
     })

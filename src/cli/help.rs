@@ -1,0 +1,92 @@
+//! The text every `--help` ends with (clap's `after_help`): what the options do together, and
+//! two or three example commands that run as written from the repository's root. A test
+//! (`every_help_example_is_a_valid_command` in tests/cli_errors.rs) parses every line that starts
+//! with `so3anim ` under "Examples:" and runs the animations among them with `--data-only`.
+
+/// `so3anim --help`.
+pub const TOP_LEVEL: &str = "\
+ROT is one of: euler:A,B,G (degrees, R = Rx(A) Ry(B) Rz(G)), rotvec:WX,WY,WZ (radians), \
+axis-angle:X,Y,Z,DEG, quat:W,X,Y,Z, matrix:R00,R01,...,R22 (row-major).
+With no command, renders the default gallery into ./out; the options above are the gallery's.
+`so3anim COMMAND --help` gives each command's options and examples.
+
+Examples:
+  so3anim
+  so3anim --size 1920x1080 --out slides
+  so3anim interp --from euler:120,20,60 --to euler:-100,-30,-120";
+
+/// `so3anim interp --help`.
+pub const INTERP: &str = "\
+Every panel shows one method's path R(l) on the sphere, in sync, with its angular speed and its \
+distance from the geodesic plotted against l.
+
+Examples:
+  so3anim interp --from euler:120,20,60 --to euler:-100,-30,-120
+  so3anim interp --from quat:1,0,0,0 --to axis-angle:1,1,0,170 --methods slerp,nlerp --size 1080x1080
+  so3anim interp --from euler:10,20,30 --to euler:150,-60,120 --frames 12 --size 640x360 --out /tmp/e2e";
+
+/// `so3anim winding --help`.
+pub const WINDING: &str = "\
+Examples:
+  so3anim winding --from euler:0,0,0 --to euler:0,0,120 --turns 2
+  so3anim winding --from euler:0,0,0 --to axis-angle:1,1,1,90 --turns 0 --frames 60
+  so3anim winding --from rotvec:0,0,0.5 --to rotvec:0,0,2 --turns 3 --size 1080x1920";
+
+/// `so3anim mean --help`.
+pub const MEAN: &str = "\
+Frames: split 2:3:3:2 between the closed-form means (held), Manton's Karcher iterations, \
+Weiszfeld's median iterations and every mean at once (held). An iteration stage shows one \
+iterate per frame when there are enough frames, else the early steps one by one and the tail \
+faster. With --sweep, frame i shows noise level MAXDEG * i / (frames - 1) (one frame: MAXDEG).
+
+Examples:
+  so3anim mean --truth euler:30,-20,45 --samples 40 --noise 12 --outliers 6 --seed 7
+  so3anim mean --truth euler:30,-20,45 --sweep 40 --methods matrix,karcher,median
+  so3anim mean --truth quat:1,0,0,0 --samples 1000 --noise 30 --data-only";
+
+/// `so3anim metrics --help`.
+pub const METRICS: &str = "\
+Prints d(R1, R2) in every metric on stdout. The image (one frame unless --frames is given) \
+shows each metric's distance from R1 over a slice of the angle-axis ball, and each metric along \
+exp(t n), n the axis of R1, for t from 0 to 360 degrees; with --frames N a cursor moves along t.
+
+Examples:
+  so3anim metrics --from axis-angle:1,0,0,150 --to axis-angle:-1,0,0,150
+  so3anim metrics --from euler:0,0,0 --to euler:90,0,0 --plane yz --frames 60
+  so3anim metrics --from quat:1,0,0,0 --to quat:0,1,0,0 --data-only";
+
+/// `so3anim ik --help`.
+pub const IK: &str = "\
+Examples:
+  so3anim ik --target 1.2,0.9,0.7 --solver all --substeps 3
+  so3anim ik --target-path circle:1.0,0.0,0.8,0.6,48 --solver dls --substeps 2
+  so3anim ik --bones 1,1 --target 0.5,1.2,0.3 --start euler:0,0,30/euler:0,0,-45 --solver newton,ccd";
+
+/// `so3anim gallery --help`.
+pub const GALLERY: &str = "\
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics.
+
+Examples:
+  so3anim gallery
+  so3anim gallery --size 1920x1080 --out slides
+  so3anim gallery --data-only --out /tmp/gallery";
+
+/// `so3anim compare --help`.
+pub const COMPARE: &str = "\
+A pixel differs when any of its R, G, B, A channels differs by more than --max-channel-delta; \
+the images match when their sizes agree, at most --max-differing-fraction of the pixels differ \
+and, if --flip-mean is given, the mean FLIP error (perceptual, 0 = identical, 1 = opposite) is \
+at most that. With --block N every measure is taken on the averages of NxN-pixel blocks. The \
+report gives every measure and the 99th percentile of FLIP.
+
+Examples:
+  so3anim compare tests/golden/interp_640x360.png /tmp/e2e/frame_0005.png --diff /tmp/e2e/diff.png
+  so3anim compare tests/golden/mean_640x360.png out/mean/frame_0000.png --block 4 --max-differing-fraction 0.01
+  so3anim compare tests/golden/interp_640x360.png /tmp/e2e/frame_0005.png --max-channel-delta 2 --flip-mean 0.01";
+
+/// `so3anim bench --help`.
+pub const BENCH: &str = "\
+Examples:
+  so3anim bench render
+  so3anim bench render --peer /tmp/so3peers/bin/python --peer-dir ../shared/peers
+  so3anim bench ik --frames 500";
