@@ -212,7 +212,7 @@ pub fn parse_chain_toml(text: &str, origin: &str) -> Result<ChainFile> {
                 let w = match (rotation.get_ref(), joint) {
                     (RotationToml::AngleAxis(w), _) => Vector3::from(*w),
                     (RotationToml::Angle(theta), JointKind::Hinge { axis }) => axis.into_inner() * *theta,
-                    (RotationToml::Angle(_), JointKind::Ball) => {
+                    (RotationToml::Angle(_), _) => {
                         return Err(at.error(
                             rotation.span(),
                             &field,
@@ -255,25 +255,36 @@ pub fn parse_chain_toml(text: &str, origin: &str) -> Result<ChainFile> {
 pub const MAX_CHAIN_FILE_BYTES: u64 = 1 << 20;
 
 /// The text of the input file `path` (`what` names it in errors, e.g. "chain file"), read up to
-/// `max_bytes`: a longer file, one that is not UTF-8 text or one that cannot be read is an
-/// [`Error::Input`] naming the path and the cap. Reads through a `take`, so an endless file
-/// (a device, a pipe) costs at most `max_bytes` + 1 bytes of memory.
-pub fn read_capped_text(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
+/// `max_bytes`. A longer file (by its size on disk when it has one, else by reading through a
+/// `take`, so that an endless file such as a device or a pipe costs at most `max_bytes` + 1 bytes
+/// of memory) is an [`Error::Input`] "WHAT PATH is larger than SIZE: `too_big_hint`"; so are a
+/// file that is not UTF-8 text and one that cannot be read.
+pub fn read_capped_text(path: &Path, what: &str, max_bytes: u64, too_big_hint: &str) -> Result<String> {
     use std::io::Read;
     let cannot = |e: std::io::Error| Error::input(format!("cannot read {what} {}: {e}", path.display()));
+    let too_big = || {
+        let size = if max_bytes.is_multiple_of(1 << 20) {
+            format!("{} MiB", max_bytes >> 20)
+        } else {
+            format!("{} KiB", max_bytes >> 10)
+        };
+        Error::input(format!(
+            "{what} {} is larger than {size}: {too_big_hint}",
+            path.display()
+        ))
+    };
     let file = std::fs::File::open(path).map_err(cannot)?;
+    if file.metadata().is_ok_and(|m| m.len() > max_bytes) {
+        return Err(too_big());
+    }
     let mut bytes = Vec::new();
     file.take(max_bytes + 1).read_to_end(&mut bytes).map_err(cannot)?;
     if bytes.len() as u64 > max_bytes {
-        return Err(Error::input(format!(
-            "{what} {} is larger than {} KiB, the most so3anim reads; is it the right file?",
-            path.display(),
-            max_bytes / 1024
-        )));
+        return Err(too_big());
     }
     String::from_utf8(bytes).map_err(|e| {
         Error::input(format!(
-            "{what} {} is not UTF-8 text (invalid byte at offset {}); give a TOML text file",
+            "{what} {} is not UTF-8 text (invalid byte at offset {}); check the path",
             path.display(),
             e.utf8_error().valid_up_to()
         ))
@@ -283,6 +294,11 @@ pub fn read_capped_text(path: &Path, what: &str, max_bytes: u64) -> Result<Strin
 /// Reads and parses a chain file (at most [`MAX_CHAIN_FILE_BYTES`]); an unreadable file is an
 /// [`Error::Input`] naming the path.
 pub fn read_chain_file(path: &Path) -> Result<ChainFile> {
-    let text = read_capped_text(path, "chain file", MAX_CHAIN_FILE_BYTES)?;
+    let text = read_capped_text(
+        path,
+        "chain file",
+        MAX_CHAIN_FILE_BYTES,
+        "a chain file lists a few bones and joints, so this is not one; check the path",
+    )?;
     parse_chain_toml(&text, &path.display().to_string())
 }
