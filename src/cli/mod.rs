@@ -1,5 +1,6 @@
 //! Command-line arguments -> validated jobs. Raw clap structs stay in this module; what leaves
-//! it ([`Job`]) has every value checked, so the rest of the crate never re-validates input.
+//! it ([`Task`]: a [`Job`] or a [`BenchJob`]) has every value checked, so the rest of the crate
+//! never re-validates input.
 
 //!
 //! | file | content |
@@ -212,7 +213,17 @@ pub struct InterpJob {
     pub output: OutputOptions,
 }
 
-/// A validated command.
+/// A validated command line: a job for `app`, or a benchmark for `bench` (the last module, which
+/// `main` runs itself so that `app` never calls into it).
+// One value per process, moved once: its size does not matter, so `Job` is not boxed.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum Task {
+    Job(Job),
+    Bench(BenchJob),
+}
+
+/// A validated command that makes or compares images.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Job {
     Gallery(OutputOptions),
@@ -222,7 +233,6 @@ pub enum Job {
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
     Ik(ik::IkJob),
-    Bench(BenchJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -232,9 +242,9 @@ pub const DEFAULT_FRAMES: usize = 90;
 pub const MAX_FRAMES: usize = 100_000;
 
 impl Cli {
-    /// Checks every value and turns the arguments into a [`Job`].
-    pub fn into_job(self) -> Result<Job> {
-        match self.command {
+    /// Checks every value and turns the arguments into a [`Task`].
+    pub fn into_task(self) -> Result<Task> {
+        let job = match self.command {
             None => Ok(Job::Gallery(output_options(&self.common, "out")?)),
             Some(Command::Gallery { common }) => Ok(Job::Gallery(output_options(&common, "out")?)),
             Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
@@ -272,13 +282,13 @@ impl Cli {
                         "benchmark frames, rotations or targets",
                     )?,
                 };
-                Ok(Job::Bench(BenchJob {
+                return Ok(Task::Bench(BenchJob {
                     what,
                     count,
                     scratch: out.unwrap_or_else(|| PathBuf::from("out/bench")),
                     adapter: adapter.or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
                     peer: peer.map(|p| (p, peer_dir)),
-                }))
+                }));
             }
             Some(Command::Ik { args, common }) => {
                 let frames = common
@@ -312,7 +322,8 @@ impl Cli {
             Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
                 args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
             )),
-        }
+        };
+        job.map(Task::Job)
     }
 }
 

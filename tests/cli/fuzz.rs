@@ -245,8 +245,9 @@ proptest! {
         let Ok(cli) = <so3anim::cli::Cli as clap::Parser>::try_parse_from(&argv) else {
             return Ok(()); // clap's own refusal (exit 2): an unknown value such as --frames abc
         };
-        match cli.into_job() {
-            Ok(job) => {
+        match cli.into_task() {
+            Ok(so3anim::cli::Task::Bench(job)) => panic!("{text}: no bench is generated, got {job:?}"),
+            Ok(so3anim::cli::Task::Job(job)) => {
                 let shown = format!("{job:?}");
                 prop_assert!(!shown.contains("NaN") && !shown.contains("inf"), "{}: {}", text, shown);
                 match so3anim::app::run(job) {
