@@ -141,3 +141,61 @@ fn files_are_read_from_disk_and_missing_files_are_input_errors() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn angles_too_large_to_compute_with_are_refused_at_their_line() {
+    // A rotation of 1e300 rad or a hinge angle of 1e300 reached the manifest writer as NaN.
+    let msg = input_error("bones = [1.0, 0.8]\n[start]\nrotations = [[1e300, 0, 0.3], [0, 0, 0]]\n");
+    assert!(
+        msg.contains("line 3, start.rotations[0]") && msg.contains("modulo a full turn"),
+        "{msg}"
+    );
+    let msg = input_error(
+        "bones = [1.0, 0.8]\njoints = [\"ball\", { hinge = [0, 0, 1] }]\n\n[start]\nrotations = [[0, 0, 0], 1e300]\n",
+    );
+    assert!(
+        msg.contains("line 5, start.rotations[1]") && msg.contains("[0, 0, 1e300]"),
+        "{msg}"
+    );
+    // Large angles that still compute are accepted (they wrap).
+    let file = parse_chain_toml("bones = [1.0]\n[start]\nrotations = [[1e100, 0, 0]]\n", "ok.toml").unwrap();
+    let pose = file.chain.forward_kinematics(&file.start).unwrap();
+    assert!(pose.end_effector().iter().all(|c| c.is_finite()));
+}
+
+#[test]
+fn hinge_axes_of_any_size_are_their_direction() {
+    let unit = parse_chain_toml("bones = [1.0]\njoints = [{ hinge = [1, 1, 0] }]\n", "a.toml").unwrap();
+    for axis in ["[1e300, 1e300, 0]", "[1e-310, 1e-310, 0]"] {
+        let text = format!("bones = [1.0]\njoints = [{{ hinge = {axis} }}]\n");
+        let file = parse_chain_toml(&text, "a.toml").unwrap();
+        assert_eq!(file.chain.joints(), unit.chain.joints(), "{axis}");
+    }
+}
+
+#[test]
+fn a_chain_file_larger_than_the_cap_is_refused_without_reading_it_all() {
+    use so3anim::chain::file::MAX_CHAIN_FILE_BYTES;
+    let dir = std::env::temp_dir().join(format!("so3anim_chain_cap_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("big.toml");
+    let line = "# padding\n";
+    let fits = format!(
+        "bones = [1.0]\n{}",
+        line.repeat((MAX_CHAIN_FILE_BYTES as usize - 14) / line.len())
+    );
+    assert!(fits.len() as u64 <= MAX_CHAIN_FILE_BYTES);
+    std::fs::write(&path, &fits).unwrap();
+    read_chain_file(&path).unwrap();
+    std::fs::write(&path, format!("{fits}{line}{line}")).unwrap();
+    match read_chain_file(&path) {
+        Err(Error::Input(msg)) => assert!(msg.contains("larger than 1 MiB"), "{msg}"),
+        other => panic!("{other:?}"),
+    }
+    std::fs::write(&path, b"bones = [1.0]\n# \xff\xfe not UTF-8\n").unwrap();
+    match read_chain_file(&path) {
+        Err(Error::Input(msg)) => assert!(msg.contains("not UTF-8"), "{msg}"),
+        other => panic!("{other:?}"),
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -5,6 +5,7 @@
 mod bench;
 mod file;
 mod fk;
+mod fuzz;
 mod jacobian;
 mod solvers;
 mod urdf;

@@ -410,7 +410,7 @@ fn broken_files_are_refused_with_what_is_wrong_and_where() {
             ),
             None,
             None,
-            vec!["line 11", "joint 'j2'", "axis [0.0, 0.0, 0.0] is zero"],
+            vec!["line 11", "joint 'j2'", "axis [0, 0, 0] is zero"],
         ),
         (
             two(
@@ -522,4 +522,55 @@ fn files_too_big_unreadable_or_not_text_are_refused_before_parsing() {
         .to_string();
     assert!(msg.contains("cannot read URDF file"), "{msg}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn fuzz_findings_a_path_of_fixed_joints_and_a_huge_origin_are_refused_not_a_panic_or_infinity() {
+    use so3anim::chain::SolverKind;
+    use so3anim::scene::ik::{Goal, IkScene, IkSetup};
+    // Found by tests/chain/fuzz.rs. Only fixed joints: the solvers took the SVD of a Jacobian with
+    // no columns and panicked.
+    let fixed = robot(
+        &["a", "b"],
+        &[("j", "fixed", "a", "b", r#"<origin xyz="0.5 0 0"/>"#)],
+    );
+    let arm = parse_urdf(&fixed, "arm.urdf", None, None).unwrap();
+    for solver in SolverKind::ALL {
+        let setup = IkSetup {
+            chain: arm.chain.clone(),
+            start: arm.start.clone(),
+            goal: Goal::Point(Vector3::new(1.0, 0.0, 0.0)),
+            solvers: vec![solver],
+            tolerance: 1e-9,
+            max_iterations: 10,
+            substeps: 0,
+            frames: None,
+        };
+        let msg = IkScene::new(setup)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(msg.contains("no free parameter"), "{solver}: {msg:?}");
+    }
+    // An origin of (1.7e308, 1.7e308, 0) made a bone of infinite length (|xyz|^2 overflowed
+    // even where |xyz| would not have; here |xyz| itself is beyond f64::MAX).
+    let huge = robot(
+        &["a", "b", "c"],
+        &[
+            ("j1", "continuous", "a", "b", r#"<axis xyz="0 0 1"/>"#),
+            (
+                "j2",
+                "continuous",
+                "b",
+                "c",
+                r#"<origin xyz="1.7e308 1.7e308 0"/><axis xyz="0 0 1"/>"#,
+            ),
+        ],
+    );
+    assert!(refused(&huge, None, None).contains("too long to compute with"));
+    // (1e300, 1e300, 0) is long but measurable: its length is 1.414e300, along the diagonal.
+    let long = huge.replace("1.7e308 1.7e308 0", "1e300 1e300 0");
+    let arm = parse_urdf(&long, "arm.urdf", None, None).unwrap();
+    let length = arm.chain.bone_lengths()[0];
+    assert!((length / (1e300 * 2f64.sqrt()) - 1.0).abs() < 1e-15, "{length:e}");
 }
