@@ -11,7 +11,7 @@ use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use so3anim::draw::plot::{Marker, Plot, Series};
 use so3anim::draw::primitives::{along_with_side, sphere, triad};
 use so3anim::draw::style::{self, Sizes};
-use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
+use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, TextStyle, Tube};
 use so3anim::output::compare::Tolerance;
 
 /// A pixel differs when a channel moves by more than 8 (3 % of the range: blending and sRGB
@@ -107,17 +107,17 @@ fn primitives_list() -> DrawList {
             .camera
             .project(&p, &viewport)
             .expect("in front of the camera");
-        list.overlay
-            .text(text, at, Anchor::Center, 9.0, Weight::Bold, style::MUTED_INK);
+        list.overlay.text(
+            text,
+            at,
+            TextStyle::bold(9.0, style::MUTED_INK).anchored(Anchor::Center),
+        );
     }
     list.scenes.push(scene);
     list.overlay.text(
         "Primitives: triad, bone, spheres, tube",
         [4.0, 9.0],
-        Anchor::CenterLeft,
-        10.0,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(10.0, style::INK).anchored(Anchor::CenterLeft),
     );
     plot(Rect::new(158.0, 18.0, 158.0, 158.0), s.scale)
         .draw(&mut list.overlay)

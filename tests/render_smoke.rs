@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix3, Point3, Rotation3, Vector3};
 use so3anim::draw::primitives::{arrow, cylinder, sphere, triad, wire_sphere};
-use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
+use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, TextStyle, Tube};
 use so3anim::render::{Renderer, RendererOptions};
 
 fn renderer() -> Renderer {
@@ -119,18 +119,12 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
         list.overlay.text(
             *name,
             [i as f32 * pw + pw / 2.0, 6.0 * sz],
-            Anchor::TopCenter,
-            18.0 * sz,
-            Weight::Bold,
-            [0.1, 0.1, 0.12, 1.0],
+            TextStyle::bold(18.0 * sz, [0.1, 0.1, 0.12, 1.0]).anchored(Anchor::TopCenter),
         );
         list.overlay.text(
             format!("θ = {:.1}°", 126.0 * l),
             [i as f32 * pw + pw / 2.0, 30.0 * sz + ph - 4.0],
-            Anchor::BottomCenter,
-            13.0 * sz,
-            Weight::Regular,
-            [0.2, 0.2, 0.25, 1.0],
+            TextStyle::regular(13.0 * sz, [0.2, 0.2, 0.25, 1.0]).anchored(Anchor::BottomCenter),
         );
     }
     // The plot panel: frame, axes, ticks, curves, legend, cursor.
@@ -152,10 +146,7 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
         list.overlay.text(
             format!("{:.1}", k as f32 / 10.0),
             [x, y1 + 7.0],
-            Anchor::TopCenter,
-            12.0 * sz,
-            Weight::Regular,
-            [0.2, 0.2, 0.2, 1.0],
+            TextStyle::regular(12.0 * sz, [0.2, 0.2, 0.2, 1.0]).anchored(Anchor::TopCenter),
         );
     }
     for k in 0..=4 {
@@ -165,10 +156,7 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
         list.overlay.text(
             format!("{:.1}", 0.5 * k as f32),
             [x0 - 8.0, y],
-            Anchor::CenterRight,
-            12.0 * sz,
-            Weight::Regular,
-            [0.2, 0.2, 0.2, 1.0],
+            TextStyle::regular(12.0 * sz, [0.2, 0.2, 0.2, 1.0]).anchored(Anchor::CenterRight),
         );
     }
     let colors = [
@@ -195,10 +183,7 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
         list.overlay.text(
             names[m],
             [x1 - 118.0 * sz, ly],
-            Anchor::CenterLeft,
-            12.0 * sz,
-            Weight::Regular,
-            [0.1, 0.1, 0.1, 1.0],
+            TextStyle::regular(12.0 * sz, [0.1, 0.1, 0.1, 1.0]).anchored(Anchor::CenterLeft),
         );
     }
     let cx = x0 + (x1 - x0) * l;
@@ -207,18 +192,12 @@ fn interp_frame(l: f32, width: u32, height: u32) -> DrawList {
     list.overlay.text(
         "λ",
         [x1, y1 + 22.0 * sz],
-        Anchor::TopRight,
-        14.0 * sz,
-        Weight::Bold,
-        [0.1, 0.1, 0.1, 1.0],
+        TextStyle::bold(14.0 * sz, [0.1, 0.1, 0.1, 1.0]).anchored(Anchor::TopRight),
     );
     list.overlay.text(
         "angular speed ‖ω‖ (rad per unit λ)",
         [x0, y0 - 4.0],
-        Anchor::BottomLeft,
-        13.0 * sz,
-        Weight::Regular,
-        [0.1, 0.1, 0.1, 1.0],
+        TextStyle::regular(13.0 * sz, [0.1, 0.1, 0.1, 1.0]).anchored(Anchor::BottomLeft),
     );
     list
 }

@@ -10,6 +10,7 @@
 //! joint frames, joints as spheres with small RGB frame triads, and the path of the end effector
 //! p so far.
 
+use super::TextStyle;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
 use super::style::{self, Sizes, lighten, with_alpha};
@@ -380,18 +381,12 @@ fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, 
     list.overlay.text(
         title,
         [margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        title_size,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(title_size, style::INK).anchored(Anchor::CenterLeft),
     );
     list.overlay.text(
         progress,
         [w - margin, header_h * 0.5],
-        Anchor::CenterRight,
-        progress_size,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(progress_size, style::INK).anchored(Anchor::CenterRight),
     );
 }
 
@@ -521,10 +516,9 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         list.overlay.text(
             text,
             [col.x + pad, col.y + pad + line_h * (k as f32 + 0.5)],
-            Anchor::CenterLeft,
-            size,
-            weight,
-            c,
+            TextStyle::regular(size, c)
+                .weighted(weight)
+                .anchored(Anchor::CenterLeft),
         );
     }
     height
@@ -556,10 +550,8 @@ impl IkDrawing<'_> {
             list.overlay.text(
                 name,
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-                Anchor::Center,
-                fitted(name, s.heading, rect.w - 8.0, Weight::Bold),
-                Weight::Bold,
-                color,
+                TextStyle::bold(fitted(name, s.heading, rect.w - 8.0, Weight::Bold), color)
+                    .anchored(Anchor::Center),
             );
             let (status, status_c, weight) = if state.finished {
                 (run.status.label(), status_color(&run.status), Weight::Bold)
@@ -589,10 +581,9 @@ impl IkDrawing<'_> {
                 list.overlay.text(
                     text,
                     [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
-                    Anchor::Center,
-                    size,
-                    weight,
-                    c,
+                    TextStyle::regular(size, c)
+                        .weighted(weight)
+                        .anchored(Anchor::Center),
                 );
             }
             viewport
@@ -635,20 +626,14 @@ impl IkDrawing<'_> {
             list.overlay.text(
                 "q",
                 [x + offset, y - offset],
-                Anchor::BottomLeft,
-                label_px * 1.1,
-                Weight::Bold,
-                TARGET_COLOR,
+                TextStyle::bold(label_px * 1.1, TARGET_COLOR).anchored(Anchor::BottomLeft),
             );
         }
         if let Some([x, y]) = camera.project(&tip, &viewport) {
             list.overlay.text(
                 "p",
                 [x - offset, y + offset],
-                Anchor::TopRight,
-                label_px * 1.1,
-                Weight::Bold,
-                color,
+                TextStyle::bold(label_px * 1.1, color).anchored(Anchor::TopRight),
             );
         }
     }

@@ -5,6 +5,7 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
+use super::TextStyle;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
@@ -57,10 +58,7 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     list.overlay.text(
         title,
         [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        s.title,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(s.title, style::INK).anchored(Anchor::CenterLeft),
     );
     list.overlay.text(
         format!(
@@ -69,10 +67,7 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
             scene.geodesic_angle().to_degrees()
         ),
         [w - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        s.heading,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(s.heading, style::INK).anchored(Anchor::CenterRight),
     );
 
     let n = scene.curves.len().max(1);
@@ -227,10 +222,7 @@ fn method_panel(
     list.overlay.text(
         method.label(),
         [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
-        Anchor::Center,
-        title_size,
-        Weight::Bold,
-        color,
+        TextStyle::bold(title_size, color).anchored(Anchor::Center),
     );
 
     let camera = sphere_camera(viewport.w / viewport.h);
@@ -244,8 +236,11 @@ fn method_panel(
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay
-                .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+            list.overlay.text(
+                label,
+                p,
+                TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center),
+            );
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
@@ -277,10 +272,7 @@ fn method_panel(
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }

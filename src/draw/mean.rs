@@ -8,6 +8,7 @@
 //! The noise sweep ([`draw_sweep_frame`]) keeps the 3D panel (the samples at the frame's noise
 //! level and their converged means) and plots each method's error against the noise.
 
+use super::TextStyle;
 use super::plot::{LegendPlacement, Plot, Series, nice_step};
 use super::primitives::{sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
@@ -192,18 +193,12 @@ fn header(list: &mut DrawList, title: &str, right_text: &str, s: &Sizes, t: &Tex
     list.overlay.text(
         title,
         [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        t.title,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(t.title, style::INK).anchored(Anchor::CenterLeft),
     );
     list.overlay.text(
         right_text,
         [list.width as f32 - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        t.body,
-        Weight::Regular,
-        style::MUTED_INK,
+        TextStyle::regular(t.body, style::MUTED_INK).anchored(Anchor::CenterRight),
     );
     header_h
 }
@@ -283,10 +278,7 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
     list.overlay.text(
         caption,
         [rect.x + rect.w * 0.5, rect.y + title_h * 0.5],
-        Anchor::Center,
-        t.heading,
-        Weight::Bold,
-        caption_color,
+        TextStyle::bold(t.heading, caption_color).anchored(Anchor::Center),
     );
     let camera = camera_for(&scene.params.truth, viewport.w / viewport.h);
     let mut scene3d = Scene3d::new(viewport, camera);
@@ -415,10 +407,7 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 5.0 * s.scale + k as f32 * (t.small + 4.0 * s.scale),
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }
@@ -521,14 +510,8 @@ fn place_labels(
             Rect::new(x - 2.0, y, w + 4.0, h),
             with_alpha(style::PANEL_BACKGROUND, 0.8),
         ));
-        list.overlay.text(
-            label.text,
-            [x, y],
-            Anchor::TopLeft,
-            size,
-            Weight::Bold,
-            label.color,
-        );
+        list.overlay
+            .text(label.text, [x, y], TextStyle::bold(size, label.color));
     }
 }
 
@@ -578,10 +561,7 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "x-axis tips, zoomed on the truth's",
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        t.body,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(t.body, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.body + 8.0;
     let side = (rect.w - 2.0 * pad - tick_w).min(rect.y + rect.h - pad - 2.0 * t.small - 10.0 - top);
@@ -613,18 +593,12 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             label.clone(),
             [x, area.y + side + 3.0],
-            Anchor::TopCenter,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
         o.text(
             label,
             [area.x - 4.0, y],
-            Anchor::CenterRight,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
     let (x0, y0, x1, y1) = (area.x, area.y, area.x + side, area.y + side);
@@ -636,10 +610,7 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "degrees towards the truth's y axis →   (↑ towards z)",
         [area.x + side * 0.5, area.y + side + t.small + 6.0],
-        Anchor::TopCenter,
-        t.small,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(t.small, style::INK).anchored(Anchor::TopCenter),
     );
     let dot = |o: &mut super::Overlay, p: [f32; 2], d: f32, c: Color| {
         o.line(vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]], d, c);
@@ -747,10 +718,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "Geodesic error to the truth, d(R̄, R_truth)",
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        t.heading,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(t.heading, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.heading + 10.0 * s.scale;
     let axis_h = t.small + 8.0;
@@ -771,19 +739,13 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             method_label(mean.method),
             [bar_x - 10.0, y + row_h * 0.5],
-            Anchor::CenterRight,
-            t.body,
-            Weight::Regular,
-            style::INK,
+            TextStyle::regular(t.body, style::INK).anchored(Anchor::CenterRight),
         );
         if !scene.shows(mean.method, frame) {
             o.text(
                 "its iterations come next",
                 [bar_x, y + row_h * 0.5],
-                Anchor::CenterLeft,
-                t.small,
-                Weight::Regular,
-                style::MUTED_INK,
+                TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterLeft),
             );
             continue;
         }
@@ -797,10 +759,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             format!("{deg:.2}°"),
             [bar_x + len + 6.0, y + row_h * 0.5],
-            Anchor::CenterLeft,
-            t.body,
-            Weight::Regular,
-            style::INK,
+            TextStyle::regular(t.body, style::INK).anchored(Anchor::CenterLeft),
         );
     }
     // A degree axis under the bars.
@@ -819,10 +778,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             format!("{}°", trim_number(v)),
             [x, axis_y + 5.0],
-            Anchor::TopCenter,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }

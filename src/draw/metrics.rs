@@ -6,6 +6,7 @@
 //!
 //! The heat maps are overlay rectangles, one per cell, on whole-pixel boundaries (no seams).
 
+use super::TextStyle;
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
 use super::text::measure;
@@ -226,18 +227,18 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
     list.overlay.text(
         title,
         [s.margin, row_h * 0.5],
-        Anchor::CenterLeft,
-        title_px,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(title_px, style::INK).anchored(Anchor::CenterLeft),
     );
     let (pos, anchor) = if fits {
         ([w - s.margin, row_h * 0.5], Anchor::CenterRight)
     } else {
         ([s.margin, row_h - 2.0], Anchor::TopLeft)
     };
-    list.overlay
-        .text(summary, pos, anchor, small, Weight::Regular, style::MUTED_INK);
+    list.overlay.text(
+        summary,
+        pos,
+        TextStyle::regular(small, style::MUTED_INK).anchored(anchor),
+    );
 
     let n = scene.slices.len() as f32;
     let panel_w = (w - s.margin * (n + 1.0)) / n;
@@ -363,18 +364,12 @@ fn heat_map_panel(
     o.text(
         name,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        heading,
-        Weight::Bold,
-        metric_color(slice.metric),
+        TextStyle::bold(heading, metric_color(slice.metric)).anchored(Anchor::TopCenter),
     );
     o.text(
         formula,
         [rect.x + rect.w * 0.5, rect.y + pad + heading + 2.0],
-        Anchor::TopCenter,
-        small,
-        Weight::Regular,
-        style::MUTED_INK,
+        TextStyle::regular(small, style::MUTED_INK).anchored(Anchor::TopCenter),
     );
     let v_label_y = rect.y + pad + heading + small + 6.0 * s.scale.max(0.6);
     let top = v_label_y + tick + 4.0;
@@ -450,37 +445,25 @@ fn heat_map_panel(
         o.text(
             label,
             [x, y0 + side + 6.0],
-            Anchor::TopCenter,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
         let [_, y] = plane_px(0.0, value);
         o.line(vec![[x0 - 4.0, y], [x0, y]], 1.0, style::MUTED_INK);
         o.text(
             label,
             [x0 - 7.0, y],
-            Anchor::CenterRight,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
     o.text(
         format!("{u_name} (rad) →"),
         [x0 + side * 0.5, y0 + side + tick + 6.0],
-        Anchor::TopCenter,
-        small,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(small, style::INK).anchored(Anchor::TopCenter),
     );
     o.text(
         format!("↑ {v_name}"),
         [x0 - y_tick_w, v_label_y],
-        Anchor::TopLeft,
-        tick,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(tick, style::INK),
     );
     // Marks: R1, R2 (projected when off the plane) and the swept rotation.
     let mark = |o: &mut Overlay, w: &nalgebra::Vector3<f64>, label: &str, color: Color| {
@@ -511,10 +494,7 @@ fn heat_map_panel(
                     format!("{label}′")
                 },
                 pos,
-                anchor,
-                small,
-                Weight::Bold,
-                [1.0, 1.0, 1.0, 1.0],
+                TextStyle::bold(small, [1.0, 1.0, 1.0, 1.0]).anchored(anchor),
             );
         }
     };
@@ -542,10 +522,7 @@ fn heat_map_panel(
         o.text(
             super::plot::format_tick(v, bar_step),
             [x, bar_y + bar_h + 1.0],
-            Anchor::TopCenter,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
     // What the marks mean, where there is room below the colour bar.
@@ -563,10 +540,7 @@ fn heat_map_panel(
         o.text(
             note,
             [rect.x + rect.w * 0.5, note_y],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
     Ok(HeatMapLayout {

@@ -27,6 +27,8 @@ pub mod sphere_view;
 pub mod style;
 pub mod text;
 
+pub use text::TextStyle;
+
 use nalgebra::{Matrix4, Point3, Vector3};
 
 /// sRGB colour with straight alpha, each channel in [0, 1].
@@ -234,24 +236,9 @@ pub struct Overlay {
 }
 
 impl Overlay {
-    /// Adds a label.
-    pub fn text(
-        &mut self,
-        text: impl Into<String>,
-        pos: [f32; 2],
-        anchor: Anchor,
-        size_px: f32,
-        weight: Weight,
-        color: Color,
-    ) {
-        self.labels.push(Label {
-            text: text.into(),
-            pos,
-            anchor,
-            size_px,
-            weight,
-            color,
-        });
+    /// Adds a label of `text` at `pos` in `style`.
+    pub fn text(&mut self, text: impl Into<String>, pos: [f32; 2], style: text::TextStyle) {
+        self.labels.push(style.label(text, pos));
     }
 
     /// Adds a polyline.

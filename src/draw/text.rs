@@ -1,7 +1,7 @@
 //! Text: the shipped font (DejaVu Sans from the `dejavu` crate, never a system font), its
 //! metrics, and the layout of a label into positioned glyphs. Rasterisation is the renderer's.
 
-use super::{Anchor, Label, Weight};
+use super::{Anchor, Color, Label, Weight};
 use ab_glyph::{Font as _, FontRef, GlyphId, ScaleFont as _};
 use std::sync::OnceLock;
 
@@ -16,6 +16,80 @@ pub fn font(weight: Weight) -> &'static FontRef<'static> {
     cell.get_or_init(|| {
         FontRef::try_from_slice(bytes).expect("the DejaVu font shipped by the dejavu crate parses")
     })
+}
+
+/// How a line of text looks and which point of its box its position names: size (line height
+/// in pixels, see [`Label`]), weight, colour and anchor. Every label of every layout is given one
+/// ([`super::Overlay::text`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TextStyle {
+    pub size_px: f32,
+    pub weight: Weight,
+    pub color: Color,
+    pub anchor: Anchor,
+}
+
+impl TextStyle {
+    /// Regular text of `size_px` in `color`, anchored at its top-left corner.
+    pub const fn regular(size_px: f32, color: Color) -> Self {
+        TextStyle {
+            size_px,
+            weight: Weight::Regular,
+            color,
+            anchor: Anchor::TopLeft,
+        }
+    }
+
+    /// Bold text of `size_px` in `color`, anchored at its top-left corner.
+    pub const fn bold(size_px: f32, color: Color) -> Self {
+        TextStyle {
+            weight: Weight::Bold,
+            ..Self::regular(size_px, color)
+        }
+    }
+
+    /// The same style anchored at `anchor`.
+    pub const fn anchored(self, anchor: Anchor) -> Self {
+        TextStyle { anchor, ..self }
+    }
+
+    /// The same style at `size_px`.
+    pub const fn sized(self, size_px: f32) -> Self {
+        TextStyle { size_px, ..self }
+    }
+
+    /// The same style in `color`.
+    pub const fn colored(self, color: Color) -> Self {
+        TextStyle { color, ..self }
+    }
+
+    /// The same style in `weight`.
+    pub const fn weighted(self, weight: Weight) -> Self {
+        TextStyle { weight, ..self }
+    }
+
+    /// Width and height of `text` in this style ([`measure`]).
+    pub fn measure(&self, text: &str) -> [f32; 2] {
+        measure(text, self.size_px, self.weight)
+    }
+
+    /// The same style shrunk, if needed, so that `text` is at most `max_width` wide
+    /// ([`fit_size`]).
+    pub fn fitted(self, text: &str, max_width: f32) -> Self {
+        self.sized(fit_size(text, self.size_px, self.weight, max_width))
+    }
+
+    /// A label of `text` at `pos` in this style.
+    pub fn label(&self, text: impl Into<String>, pos: [f32; 2]) -> Label {
+        Label {
+            text: text.into(),
+            pos,
+            anchor: self.anchor,
+            size_px: self.size_px,
+            weight: self.weight,
+            color: self.color,
+        }
+    }
 }
 
 /// A glyph placed on the pixel grid: `origin` is its pen position on the baseline.
@@ -51,6 +125,27 @@ pub fn fit_size(text: &str, size_px: f32, weight: Weight, max_width: f32) -> f32
     } else {
         size_px
     }
+}
+
+/// `text` at `size`, shrunk (not below `floor`, or `size` if that is smaller) to fit
+/// `max_width`, then cut with an ellipsis if it still does not fit. Returns the text and its size.
+pub fn fit_text(text: &str, size: f32, weight: Weight, max_width: f32, floor: f32) -> (String, f32) {
+    let width = measure(text, size, weight)[0];
+    if width <= max_width || text.is_empty() {
+        return (text.to_owned(), size);
+    }
+    let shrunk = (size * max_width / width).max(floor.min(size));
+    if measure(text, shrunk, weight)[0] <= max_width {
+        return (text.to_owned(), shrunk);
+    }
+    let chars: Vec<char> = text.chars().collect();
+    for keep in (0..chars.len()).rev() {
+        let cut: String = chars[..keep].iter().collect::<String>().trim_end().to_owned() + "…";
+        if measure(&cut, shrunk, weight)[0] <= max_width {
+            return (cut, shrunk);
+        }
+    }
+    ("…".to_owned(), shrunk)
 }
 
 /// Where an anchor sits on a text box, as fractions `[fx, fy]` of its width and height from the

@@ -468,8 +468,8 @@ impl FramePlan {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw::TextStyle;
     use crate::draw::primitives::{sphere, triad, wire_sphere};
-    use crate::draw::{Anchor, Weight};
     use nalgebra::Matrix3;
 
     fn list() -> DrawList {
@@ -487,14 +487,8 @@ mod tests {
         l.scenes.push(s.clone());
         s.viewport = Rect::new(160.0, 0.0, 160.0, 180.0);
         l.scenes.push(s);
-        l.overlay.text(
-            "slerp",
-            [10.0, 10.0],
-            Anchor::TopLeft,
-            14.0,
-            Weight::Bold,
-            [0.0, 0.0, 0.0, 1.0],
-        );
+        l.overlay
+            .text("slerp", [10.0, 10.0], TextStyle::bold(14.0, [0.0, 0.0, 0.0, 1.0]));
         l.overlay
             .line(vec![[0.0, 170.0], [300.0, 170.0]], 2.0, [0.0, 0.0, 0.0, 1.0]);
         l

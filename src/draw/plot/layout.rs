@@ -1,0 +1,362 @@
+//! Layout: a pure function of a [`Plot`] that returns where everything goes ([`PlotLayout`]):
+//! the title and axis labels, the plot area left after them, the axes and their ticks, the
+//! legend's box and the curves clipped (and dashed) to the area, all in pixels. Painting
+//! ([`super::paint`]) only emits what the layout decided.
+
+use super::clip::{curve_runs, dash_runs, segment_hits};
+use super::sizes::PlotSizes;
+use super::ticks::{Axis, check_range, linear_axis, log_axis, mapped_extent};
+use super::{Corner, LegendPlacement, Plot, Series};
+use crate::draw::text::{fit_text, measure};
+use crate::draw::{Rect, Weight};
+use crate::{Error, Result};
+
+/// A tick: its data value, its pixel coordinate along the axis, and its label.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tick {
+    pub value: f64,
+    pub px: f32,
+    pub label: String,
+}
+
+/// A line of text the layout placed: its text, its anchor point and its size in pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlacedText {
+    pub text: String,
+    pub pos: [f32; 2],
+    pub size_px: f32,
+}
+
+/// Where [`Plot::draw`] puts things: what [`Plot::layout`] returns, for the painter, callers and
+/// tests.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotLayout {
+    /// The plot area (inside the frame) that data maps onto.
+    pub area: Rect,
+    /// The data ranges actually drawn (for a log axis, in data units, not exponents).
+    pub x_range: (f64, f64),
+    pub y_range: (f64, f64),
+    pub x_ticks: Vec<Tick>,
+    pub y_ticks: Vec<Tick>,
+    /// The legend box, if drawn, and whether it lies outside the plot area.
+    pub legend: Option<(Rect, bool)>,
+    /// One entry per series, in order.
+    pub legend_entries: usize,
+    /// How many polylines of curves (after clipping and dashing) are drawn.
+    pub curve_polylines: usize,
+    /// The sizes everything is drawn with.
+    pub sizes: PlotSizes,
+    /// The title (top centre, bold), shrunk or cut to fit; `None` for an empty title.
+    pub title: Option<PlacedText>,
+    /// The y label's top-left corner (above the y axis), the x label's bottom centre.
+    pub y_label: Option<PlacedText>,
+    pub x_label: Option<PlacedText>,
+    /// Pixel y of every minor (unlabelled) y tick.
+    pub y_minor_px: Vec<f32>,
+    /// Per series, in order: its curve as pixel polylines, clipped so that even the round caps
+    /// stay inside the area, and dashed where the series is.
+    pub curves: Vec<Vec<Vec<[f32; 2]>>>,
+    pub(super) x_axis: Axis,
+    pub(super) y_axis: Axis,
+}
+
+impl PlotLayout {
+    /// The pixel position of the data point (x, y); `None` when it cannot be drawn (not finite,
+    /// not positive on a log axis). It may lie outside the area.
+    pub fn to_px(&self, x: f64, y: f64) -> Option<[f32; 2]> {
+        let area = &self.area;
+        let (fx, fy) = (self.x_axis.fraction(x)?, self.y_axis.fraction(y)?);
+        let p = [area.x + fx as f32 * area.w, area.y + area.h - fy as f32 * area.h];
+        (p[0].is_finite() && p[1].is_finite()).then_some(p)
+    }
+
+    /// Whether pixel `p` lies in the plot area (edges included).
+    pub fn inside(&self, p: [f32; 2]) -> bool {
+        let a = &self.area;
+        p[0] >= a.x && p[0] <= a.x + a.w && p[1] >= a.y && p[1] <= a.y + a.h
+    }
+
+    /// The pixel x of the data x `x` when it lies within the x range.
+    pub fn x_px_within(&self, x: f64) -> Option<f32> {
+        let fx = self.x_axis.fraction(x)?;
+        (0.0..=1.0)
+            .contains(&fx)
+            .then(|| self.area.x + fx as f32 * self.area.w)
+    }
+}
+
+/// The size of the legend box: swatch + widest name, one row per series.
+pub(super) fn legend_size(series: &[Series], sz: &PlotSizes) -> [f32; 2] {
+    let widest = series
+        .iter()
+        .map(|s| measure(&s.name, sz.tick, Weight::Regular)[0])
+        .fold(0.0, f32::max);
+    let row = legend_row(sz);
+    [
+        sz.legend_swatch + (6.0 + 12.0) * sz.unit + widest,
+        row * series.len() as f32 + 8.0 * sz.unit,
+    ]
+}
+
+/// The height of one legend row.
+pub(super) fn legend_row(sz: &PlotSizes) -> f32 {
+    measure("Ag", sz.tick, Weight::Regular)[1] + 3.0 * sz.unit
+}
+
+/// The layout of `plot`: see [`Plot::layout`].
+pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
+    if !(plot.scale.is_finite() && plot.scale > 0.0) {
+        return Err(Error::input(format!(
+            "plot scale {} must be a positive number (1 = sizes designed for 1280x720)",
+            plot.scale
+        )));
+    }
+    if let Some(r) = plot.x_range {
+        check_range(r, false, "x")?;
+    }
+    if let Some(r) = plot.y_range {
+        check_range(r, plot.log_y, "y")?;
+    }
+    let r = plot.rect;
+    if !(r.x.is_finite() && r.y.is_finite() && r.w.is_finite() && r.h.is_finite()) {
+        return Err(Error::input(format!("plot rectangle {r:?} must be finite")));
+    }
+    let sz = plot.sizes();
+    let u = sz.unit;
+    let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
+    let (title, title_px) = fit_text(
+        &plot.title,
+        sz.title,
+        Weight::Bold,
+        r.w - 2.0 * sz.pad,
+        super::MIN_TEXT_PX,
+    );
+    let title_h = if title.is_empty() {
+        0.0
+    } else {
+        measure(&title, title_px, Weight::Bold)[1]
+    };
+    let title_w = measure(&title, title_px, Weight::Bold)[0];
+    let y_label_w = measure(&plot.y_label, sz.axis_label, Weight::Regular)[0];
+    let y_label_h = if plot.y_label.is_empty() {
+        0.0
+    } else {
+        text_h(sz.axis_label)
+    };
+    let x_label_h = if plot.x_label.is_empty() {
+        0.0
+    } else {
+        text_h(sz.axis_label) + 2.0 * u
+    };
+    let tick_h = text_h(sz.tick);
+
+    // The y label sits above the y axis; it shares the title's row when both fit.
+    let shares_row = sz.pad + y_label_w + 12.0 * u < r.w / 2.0 - title_w / 2.0;
+    let top_band = if shares_row {
+        title_h.max(y_label_h)
+    } else {
+        title_h + if y_label_h > 0.0 { y_label_h + 4.0 * u } else { 0.0 }
+    };
+    let top = r.y + sz.pad + top_band + 6.0 * u;
+    let bottom = r.y + r.h - sz.pad - x_label_h - tick_h - sz.tick_len - 2.0 * u;
+    let area_h = bottom - top;
+    if area_h < 20.0 {
+        return Err(Error::input(format!(
+            "plot panel {}x{} is too small: its plot area would be {area_h:.0} px high; give it at \
+             least {:.0} px of height",
+            r.w,
+            r.h,
+            r.h - area_h + 20.0
+        )));
+    }
+
+    let y_data = mapped_extent(
+        plot.series.iter().flat_map(|s| s.points.iter().map(|p| p[1])),
+        plot.log_y,
+    );
+    let x_data = mapped_extent(
+        plot.series.iter().flat_map(|s| s.points.iter().map(|p| p[0])),
+        false,
+    );
+    let y_target = ((area_h / sz.y_tick_spacing).round() as usize).clamp(2, 8);
+    let y_axis = if plot.log_y {
+        log_axis(plot.y_range, y_data, y_target)
+    } else {
+        linear_axis(plot.y_range, y_data, y_target, true)
+    };
+    y_axis.check("y")?;
+    let y_tick_w = y_axis
+        .ticks
+        .iter()
+        .map(|(_, l)| measure(l, sz.tick, Weight::Regular)[0])
+        .fold(0.0, f32::max);
+    let left = r.x + sz.pad + y_tick_w + sz.tick_len + 4.0 * u;
+
+    // Plot area for a given right edge; the x axis depends on its width.
+    let layout_x = |right: f32| {
+        let target = (((right - left) / sz.x_tick_spacing).round() as usize).clamp(2, 10);
+        let axis = linear_axis(plot.x_range, x_data, target, false);
+        let last_w = axis
+            .ticks
+            .last()
+            .map_or(0.0, |(_, l)| measure(l, sz.tick, Weight::Regular)[0]);
+        (axis, last_w / 2.0)
+    };
+    let full_right = r.x + r.w - sz.pad;
+    let (x_axis, half_last) = layout_x(full_right);
+    let inside_right = full_right - half_last;
+    let legend_size = legend_size(&plot.series, &sz);
+    let want_legend = plot.legend != LegendPlacement::Hidden && !plot.series.is_empty();
+
+    let mut area = Rect::new(left, top, inside_right - left, area_h);
+    let mut axes = (x_axis, y_axis);
+    let mut legend: Option<(Rect, bool)> = None;
+    if want_legend {
+        let inset = 6.0 * u;
+        let corner_box = |area: &Rect, corner: Corner| {
+            let (w, h) = (legend_size[0], legend_size[1]);
+            let x = match corner {
+                Corner::TopLeft | Corner::BottomLeft => area.x + inset,
+                Corner::TopRight | Corner::BottomRight => area.x + area.w - inset - w,
+            };
+            let y = match corner {
+                Corner::TopLeft | Corner::TopRight => area.y + inset,
+                Corner::BottomLeft | Corner::BottomRight => area.y + area.h - inset - h,
+            };
+            Rect::new(x, y, w, h)
+        };
+        let fits_inside = legend_size[0] + 2.0 * inset <= area.w && legend_size[1] + 2.0 * inset <= area.h;
+        match plot.legend {
+            LegendPlacement::Inside(corner) => legend = Some((corner_box(&area, corner), false)),
+            LegendPlacement::Auto if fits_inside => {
+                let runs = curve_runs(&plot.series, &axes.0, &axes.1, &area);
+                let corners = [
+                    Corner::TopRight,
+                    Corner::TopLeft,
+                    Corner::BottomRight,
+                    Corner::BottomLeft,
+                ];
+                let margin = 3.0 * u;
+                legend = corners.iter().map(|&c| corner_box(&area, c)).find_map(|b| {
+                    let grown = Rect::new(b.x - margin, b.y - margin, b.w + 2.0 * margin, b.h + 2.0 * margin);
+                    let crossed = runs
+                        .iter()
+                        .flatten()
+                        .any(|run| run.windows(2).any(|w| segment_hits(w[0], w[1], &grown)));
+                    (!crossed).then_some((b, false))
+                });
+            }
+            _ => {}
+        }
+        if legend.is_none() {
+            // Outside, to the right: shrink the plot area and lay the x axis out again.
+            let right = full_right - legend_size[0] - 10.0 * u;
+            let (x_axis, half_last) = layout_x(right);
+            let area_w = right - half_last - left;
+            if area_w >= 40.0 {
+                area = Rect::new(left, top, area_w, area_h);
+                axes.0 = x_axis;
+                let x = full_right - legend_size[0];
+                legend = Some((Rect::new(x, top, legend_size[0], legend_size[1]), true));
+            } else if plot.legend == LegendPlacement::Outside {
+                return Err(Error::input(format!(
+                    "plot panel {}x{} is too narrow for its legend ({:.0} px wide); widen it or use \
+                     LegendPlacement::Inside",
+                    r.w, r.h, legend_size[0]
+                )));
+            }
+            // Auto with no room outside either: the plot goes without a legend.
+        }
+    }
+    if area.w < 20.0 {
+        return Err(Error::input(format!(
+            "plot panel {}x{} is too narrow: its plot area would be {:.0} px wide",
+            r.w, r.h, area.w
+        )));
+    }
+    let (x_axis, y_axis) = axes;
+    x_axis.check("x")?;
+    let px = |axis: &Axis, c: f64, horizontal: bool| -> f32 {
+        let f = ((c - axis.lo) / (axis.hi - axis.lo)) as f32;
+        if horizontal {
+            area.x + f * area.w
+        } else {
+            area.y + area.h - f * area.h
+        }
+    };
+    let x_ticks = (x_axis.ticks.iter())
+        .map(|(v, label)| Tick {
+            value: *v,
+            px: px(&x_axis, *v, true),
+            label: label.clone(),
+        })
+        .collect();
+    let y_ticks = (y_axis.ticks.iter())
+        .map(|(c, label)| Tick {
+            value: if y_axis.log { 10f64.powf(*c) } else { *c },
+            px: px(&y_axis, *c, false),
+            label: label.clone(),
+        })
+        .collect();
+    let y_minor_px = y_axis.minor.iter().map(|c| px(&y_axis, *c, false)).collect();
+
+    // Labels and title.
+    let title = (!title.is_empty()).then(|| PlacedText {
+        text: title,
+        pos: [r.x + r.w / 2.0, r.y + sz.pad],
+        size_px: title_px,
+    });
+    let y_label = (!plot.y_label.is_empty()).then(|| PlacedText {
+        text: plot.y_label.clone(),
+        pos: if shares_row {
+            [r.x + sz.pad, r.y + sz.pad + (top_band - y_label_h) / 2.0]
+        } else {
+            [r.x + sz.pad, r.y + sz.pad + title_h + 4.0 * u]
+        },
+        size_px: sz.axis_label,
+    });
+    let x_label = (!plot.x_label.is_empty()).then(|| PlacedText {
+        text: plot.x_label.clone(),
+        pos: [area.x + area.w / 2.0, r.y + r.h - sz.pad],
+        size_px: sz.axis_label,
+    });
+
+    // Curves, clipped so that even their round caps stay inside the area.
+    let half = sz.curve_width / 2.0;
+    let clip = Rect::new(
+        area.x + half,
+        area.y + half,
+        area.w - sz.curve_width,
+        area.h - sz.curve_width,
+    );
+    let curves: Vec<Vec<Vec<[f32; 2]>>> = curve_runs(&plot.series, &x_axis, &y_axis, &clip)
+        .into_iter()
+        .zip(&plot.series)
+        .map(|(runs, series)| {
+            if series.dashed {
+                dash_runs(&runs, sz.dash.0, sz.dash.1)
+            } else {
+                runs
+            }
+        })
+        .collect();
+
+    Ok(PlotLayout {
+        area,
+        x_range: x_axis.data_range(),
+        y_range: y_axis.data_range(),
+        x_ticks,
+        y_ticks,
+        legend,
+        legend_entries: if legend.is_some() { plot.series.len() } else { 0 },
+        curve_polylines: curves.iter().map(Vec::len).sum(),
+        sizes: sz,
+        title,
+        y_label,
+        x_label,
+        y_minor_px,
+        curves,
+        x_axis,
+        y_axis,
+    })
+}
