@@ -11,10 +11,11 @@
 //! p so far.
 
 use super::TextStyle;
+use super::header::{self, HeaderLayout};
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
 use super::style::{self, Sizes, lighten, with_alpha};
-use super::text::{fit_size, measure};
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{Anchor, Camera, Color, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
 use crate::Result;
 use crate::chain::{Pose, SolverKind};
@@ -26,9 +27,6 @@ pub const GHOSTS: usize = 6;
 
 /// The least height in pixels the residual plot is given next to the single-solver info block.
 pub const MIN_PLOT_HEIGHT: f32 = 110.0;
-
-/// Smallest text size in pixels, so that small images stay readable.
-pub const MIN_TEXT_PX: f32 = 10.5;
 
 /// The residual drawn for an exact zero on the log plot (metres).
 pub const RESIDUAL_FLOOR: f64 = 1e-16;
@@ -67,10 +65,10 @@ fn status_color(status: &RunStatus) -> Color {
     }
 }
 
-/// A text size no larger than `size` (and no smaller than [`MIN_TEXT_PX`] unless needed, never
-/// below 6 px) at which `text` fits in `max_w` pixels: [`fit_size`] from `size` raised to the floor.
-fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
-    fit_size(text, size.max(MIN_TEXT_PX), weight, max_w).max(6.0)
+/// `text` at a size no larger than `size` that fits in `max_w` pixels, cut with an ellipsis where
+/// it does not fit at [`MIN_TEXT_PX`]: [`fit_text`].
+fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> (String, f32) {
+    fit_text(text, size, weight, max_w, MIN_TEXT_PX)
 }
 
 /// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
@@ -205,9 +203,11 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
 }
 
 /// Where a frame's parts go at one image size; the same for every frame of an animation.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Grid {
     sizes: Sizes,
+    /// The header, laid out with the widest status (the last frame's).
+    header: HeaderLayout,
     width: f32,
     height: f32,
     header_h: f32,
@@ -223,15 +223,19 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(panels: usize, width: u32, height: u32) -> Grid {
+    fn new(scene: &IkScene, width: u32, height: u32) -> Grid {
+        let panels = scene.runs.len();
         let sizes = Sizes::for_height(height);
         let (w, h) = (width as f32, height as f32);
-        let header_h = (40.0 * sizes.scale).max(24.0);
+        let widest = progress(scene, scene.steps());
+        let header = header::layout(w, &title(scene), &widest, &progress_style(&sizes), &sizes);
+        let header_h = header.height;
         let margin = sizes.margin.max(6.0);
         // Two rows of cells, panels first; the plot takes the cells left in the second row.
         let cols = (panels + 1).div_ceil(2).max(2);
         Grid {
             sizes,
+            header,
             width: w,
             height: h,
             header_h,
@@ -307,7 +311,7 @@ pub struct IkDrawing<'a> {
 impl<'a> IkDrawing<'a> {
     /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
     pub fn new(scene: &'a IkScene, width: u32, height: u32) -> Self {
-        let grid = Grid::new(scene.runs.len(), width, height);
+        let grid = Grid::new(scene, width, height);
         // Every panel has the viewport size of the first.
         let viewport = grid.viewport(0);
         let ws = world_sizes(scene);
@@ -330,7 +334,8 @@ impl<'a> IkDrawing<'a> {
         let s = &g.sizes;
         let mut list = DrawList::new(g.width as u32, g.height as u32, style::BACKGROUND);
         let (header_h, margin) = (g.header_h, g.margin);
-        header(&mut list, scene, frame, header_h, margin, s);
+        let status = progress(scene, frame.step);
+        header::paint(&mut list, &g.header, &status, progress_style(s), s);
         for m in 0..g.panels {
             self.chain_panel(&mut list, m, index);
         }
@@ -359,9 +364,9 @@ impl<'a> IkDrawing<'a> {
     }
 }
 
-fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, margin: f32, s: &Sizes) {
-    let w = list.width as f32;
-    let title = match (scene.tracking(), scene.runs.len()) {
+/// The header's title: the solver, or how many run, and whether the target moves.
+fn title(scene: &IkScene) -> String {
+    match (scene.tracking(), scene.runs.len()) {
         (true, 1) => format!(
             "Reaching for a moving target: {}",
             solver_label(scene.runs[0].solver)
@@ -369,25 +374,21 @@ fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, 
         (true, _) => "Reaching for a moving target, warm-started".to_string(),
         (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
         (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
-    };
-    let progress = if scene.tracking() {
-        format!("target sample {} of {}", frame.step, scene.steps())
+    }
+}
+
+/// The header's status at step `step`: the iteration or target sample of all.
+fn progress(scene: &IkScene, step: usize) -> String {
+    if scene.tracking() {
+        format!("target sample {step} of {}", scene.steps())
     } else {
-        format!("iteration {} of {}", frame.step, scene.steps())
-    };
-    let progress_size = (s.heading).max(MIN_TEXT_PX);
-    let progress_w = measure(&progress, progress_size, Weight::Regular)[0];
-    let title_size = fitted(&title, s.title, w - 3.0 * margin - progress_w, Weight::Bold);
-    list.overlay.text(
-        title,
-        [margin, header_h * 0.5],
-        TextStyle::bold(title_size, style::INK).anchored(Anchor::CenterLeft),
-    );
-    list.overlay.text(
-        progress,
-        [w - margin, header_h * 0.5],
-        TextStyle::regular(progress_size, style::INK).anchored(Anchor::CenterRight),
-    );
+        format!("iteration {step} of {}", scene.steps())
+    }
+}
+
+/// The style of the header's status.
+fn progress_style(s: &Sizes) -> TextStyle {
+    TextStyle::regular(s.heading, style::INK)
 }
 
 /// The single-solver info column: name, status, the numbers of the step under way, the target and
@@ -512,7 +513,7 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         .rects
         .push((Rect::new(col.x, col.y, 3.0 * s.scale.max(0.67), height), color));
     for (k, (text, weight, c, size)) in lines.into_iter().enumerate() {
-        let size = fitted(&text, size, col.w - 2.0 * pad, weight);
+        let (text, size) = fitted(&text, size, col.w - 2.0 * pad, weight);
         list.overlay.text(
             text,
             [col.x + pad, col.y + pad + line_h * (k as f32 + 0.5)],
@@ -546,12 +547,11 @@ impl IkDrawing<'_> {
             list.overlay
                 .rects
                 .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
-            let name = solver_label(run.solver);
+            let (name, name_px) = fitted(solver_label(run.solver), s.heading, rect.w - 8.0, Weight::Bold);
             list.overlay.text(
                 name,
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-                TextStyle::bold(fitted(name, s.heading, rect.w - 8.0, Weight::Bold), color)
-                    .anchored(Anchor::Center),
+                TextStyle::bold(name_px, color).anchored(Anchor::Center),
             );
             let (status, status_c, weight) = if state.finished {
                 (run.status.label(), status_color(&run.status), Weight::Bold)
@@ -577,7 +577,7 @@ impl IkDrawing<'_> {
             .into_iter()
             .enumerate()
             {
-                let size = fitted(&text, s.small, rect.w - 8.0, weight);
+                let (text, size) = fitted(&text, s.small, rect.w - 8.0, weight);
                 list.overlay.text(
                     text,
                     [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],

@@ -6,6 +6,7 @@
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
 use super::TextStyle;
+use super::header;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
@@ -45,7 +46,6 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
-    let header_h = 40.0 * s.scale;
     let winding = scene
         .curves
         .iter()
@@ -55,20 +55,13 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     } else {
         "Interpolating between two rotations"
     };
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        TextStyle::bold(s.title, style::INK).anchored(Anchor::CenterLeft),
+    let status = format!(
+        "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
+        frame.lambda,
+        scene.geodesic_angle().to_degrees()
     );
-    list.overlay.text(
-        format!(
-            "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
-            frame.lambda,
-            scene.geodesic_angle().to_degrees()
-        ),
-        [w - s.margin, header_h * 0.5],
-        TextStyle::regular(s.heading, style::INK).anchored(Anchor::CenterRight),
-    );
+    let status_style = TextStyle::regular(s.heading, style::INK);
+    let header_h = header::draw(&mut list, title, &status, status_style, &s).height;
 
     let n = scene.curves.len().max(1);
     let panel_w = ((w - s.margin) / n as f32 - s.margin).min(h * 0.62);

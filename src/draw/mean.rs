@@ -9,11 +9,12 @@
 //! level and their converged means) and plots each method's error against the noise.
 
 use super::TextStyle;
+use super::header;
 use super::plot::{LegendPlacement, Plot, Series, nice_step};
 use super::primitives::{sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten, with_alpha};
-use super::text::measure;
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{AXIS_COLORS, Anchor, Camera, Color, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::mean::{MeanFrame, MeanScene, NoiseSweep, Stage};
@@ -74,9 +75,9 @@ pub fn method_label(method: MeanMethod) -> &'static str {
     }
 }
 
-/// Text sizes of this layout: the house sizes, never below a legible floor.
+/// Text sizes of this layout's panels: the house sizes, kept a little larger on small images
+/// (the 3D panel's labels and the bars' names must stay readable beside dense geometry).
 struct Text {
-    title: f32,
     heading: f32,
     body: f32,
     small: f32,
@@ -85,7 +86,6 @@ struct Text {
 impl Text {
     fn new(s: &Sizes) -> Self {
         Text {
-            title: s.title.max(13.0),
             heading: s.heading.max(11.5),
             body: s.body.max(10.5),
             small: s.small.max(10.0),
@@ -187,23 +187,8 @@ fn trim_number(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// Title on the left, `right_text` on the right; returns the header's height.
-fn header(list: &mut DrawList, title: &str, right_text: &str, s: &Sizes, t: &Text) -> f32 {
-    let header_h = (40.0 * s.scale).max(t.title + 6.0);
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        TextStyle::bold(t.title, style::INK).anchored(Anchor::CenterLeft),
-    );
-    list.overlay.text(
-        right_text,
-        [list.width as f32 - s.margin, header_h * 0.5],
-        TextStyle::regular(t.body, style::MUTED_INK).anchored(Anchor::CenterRight),
-    );
-    header_h
-}
-
 /// The page both averaging layouts start from: a `width` x `height` list with the [`header`]
+/// row
 /// (`title`, `right_text`) and the 3D panel of `frame` in the left [`columns`] column; returns the
 /// list and the right column, which the caller fills.
 fn sphere_page(
@@ -215,7 +200,8 @@ fn sphere_page(
     (s, t): (&Sizes, &Text),
 ) -> (DrawList, Rect) {
     let mut list = DrawList::new(width, height, style::BACKGROUND);
-    let header_h = header(&mut list, title, right_text, s, t);
+    let status_style = TextStyle::regular(t.body, style::MUTED_INK);
+    let header_h = header::draw(&mut list, title, right_text, status_style, s).height;
     let (left, right) = columns(width as f32, height as f32, header_h, s);
     sphere_panel(&mut list, scene, frame, left, s, t);
     (list, right)
@@ -399,10 +385,9 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
     ];
     for (k, line) in lines.iter().enumerate() {
         // Shrunk to the panel's width where it would not fit.
-        let width = measure(line, t.small, Weight::Regular)[0];
-        let size = (t.small * ((rect.w - 8.0) / width).min(1.0)).max(7.0);
+        let (line, size) = fit_text(line, t.small, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 5.0 * s.scale + k as f32 * (t.small + 4.0 * s.scale),

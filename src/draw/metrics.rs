@@ -7,9 +7,10 @@
 //! The heat maps are overlay rectangles, one per cell, on whole-pixel boundaries (no seams).
 
 use super::TextStyle;
+use super::header;
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
-use super::text::measure;
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
 use crate::scene::metrics::MetricsScene;
 use crate::so3::metrics::{BallSlice, Metric};
@@ -202,7 +203,6 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
     }
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
-    let title_px = s.title.max(13.0);
     let small = s.small.max(10.0);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
     let title = "Metrics on SO(3): distance from R₁";
@@ -218,27 +218,8 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
         scene.distances[0].1.to_degrees()
     );
     // The summary sits right of the title when both fit, else on a second line.
-    let row_h = (40.0 * s.scale).max(title_px + 6.0);
-    let fits = measure(title, title_px, Weight::Bold)[0]
-        + measure(&summary, small, Weight::Regular)[0]
-        + 4.0 * s.margin
-        < w;
-    let header_h = if fits { row_h } else { row_h + small + 2.0 };
-    list.overlay.text(
-        title,
-        [s.margin, row_h * 0.5],
-        TextStyle::bold(title_px, style::INK).anchored(Anchor::CenterLeft),
-    );
-    let (pos, anchor) = if fits {
-        ([w - s.margin, row_h * 0.5], Anchor::CenterRight)
-    } else {
-        ([s.margin, row_h - 2.0], Anchor::TopLeft)
-    };
-    list.overlay.text(
-        summary,
-        pos,
-        TextStyle::regular(small, style::MUTED_INK).anchored(anchor),
-    );
+    let summary_style = TextStyle::regular(small, style::MUTED_INK);
+    let header_h = header::draw(&mut list, title, &summary, summary_style, &s).height;
 
     let n = scene.slices.len() as f32;
     let panel_w = (w - s.margin * (n + 1.0)) / n;
@@ -357,7 +338,7 @@ fn heat_map_panel(
 ) -> Result<HeatMapLayout> {
     let heading = s.heading.max(11.5);
     let small = s.small.max(10.0);
-    let tick = (12.0 * s.scale).max(9.5);
+    let tick = (12.0 * s.scale).max(MIN_TEXT_PX);
     o.rects.push((rect, style::PANEL_BACKGROUND));
     let (name, formula) = metric_title(slice.metric);
     let pad = 6.0 * s.scale.max(0.6);
@@ -536,7 +517,7 @@ fn heat_map_panel(
     let note_y = bar_y + bar_h + tick + 4.0;
     if !notes.is_empty() && note_y + tick <= rect.y + rect.h - 2.0 {
         let note = notes.join("   ");
-        let size = (tick * ((rect.w - 8.0) / measure(&note, tick, Weight::Regular)[0]).min(1.0)).max(7.0);
+        let (note, size) = fit_text(&note, tick, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
         o.text(
             note,
             [rect.x + rect.w * 0.5, note_y],

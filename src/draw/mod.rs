@@ -7,6 +7,7 @@
 //!
 //! | file | content |
 //! |------|---------|
+//! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
 //! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
 //! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
@@ -17,6 +18,7 @@
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod header;
 pub mod ik;
 pub mod interp;
 pub mod mean;

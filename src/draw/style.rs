@@ -1,6 +1,7 @@
 //! The house style shared by every layout: background, ink, method colours, sizes scaled to
 //! the image height (designed at 1280x720).
 
+use super::text::MIN_TEXT_PX;
 use super::{Color, DrawList, Rect};
 
 /// Image background: a warm off-white that prints well and reads on projectors.
@@ -27,9 +28,6 @@ pub const PALETTE: [Color; 8] = [
     [0.549, 0.337, 0.294, 1.0],
     [0.890, 0.467, 0.761, 1.0],
 ];
-
-/// The smallest line height of any label, in pixels (about 8 px em for DejaVu Sans).
-pub const MIN_TEXT_PX: f32 = 9.5;
 
 /// Pixel sizes for an image of height `h`, scaled from the 720-pixel design.
 #[derive(Clone, Copy, Debug)]

@@ -18,6 +18,12 @@ pub fn font(weight: Weight) -> &'static FontRef<'static> {
     })
 }
 
+/// The smallest line height of any label of any layout, in pixels (about 8 px em for DejaVu
+/// Sans): sizes scaled to small images stop here ([`super::style::Sizes`],
+/// [`super::plot::PlotSizes`]), and text that does not fit at it is cut with an ellipsis
+/// ([`fit_text`]) rather than shrunk further.
+pub const MIN_TEXT_PX: f32 = 9.5;
+
 /// How a line of text looks and which point of its box its position names: size (line height
 /// in pixels, see [`Label`]), weight, colour and anchor. Every label of every layout is given one
 /// ([`super::Overlay::text`]).
@@ -127,8 +133,9 @@ pub fn fit_size(text: &str, size_px: f32, weight: Weight, max_width: f32) -> f32
     }
 }
 
-/// `text` at `size`, shrunk (not below `floor`, or `size` if that is smaller) to fit
-/// `max_width`, then cut with an ellipsis if it still does not fit. Returns the text and its size.
+/// `text` at `size`, shrunk (not below `floor`, or `size` if that is smaller; layouts pass
+/// [`MIN_TEXT_PX`]) to fit `max_width`, then cut with an ellipsis if it still does not fit.
+/// Returns the text and its size.
 pub fn fit_text(text: &str, size: f32, weight: Weight, max_width: f32, floor: f32) -> (String, f32) {
     let width = measure(text, size, weight)[0];
     if width <= max_width || text.is_empty() {

@@ -7,7 +7,7 @@ use super::clip::{curve_runs, dash_runs, segment_hits};
 use super::sizes::PlotSizes;
 use super::ticks::{Axis, check_range, linear_axis, log_axis, mapped_extent};
 use super::{Corner, LegendPlacement, Plot, Series};
-use crate::draw::text::{fit_text, measure};
+use crate::draw::text::{MIN_TEXT_PX, fit_text, measure};
 use crate::draw::{Rect, Weight};
 use crate::{Error, Result};
 
@@ -81,7 +81,7 @@ impl PlotLayout {
         let fx = self.x_axis.fraction(x)?;
         (0.0..=1.0)
             .contains(&fx)
-            .then(|| self.area.x + fx as f32 * self.area.w)
+            .then_some(self.area.x + fx as f32 * self.area.w)
     }
 }
 
@@ -129,7 +129,7 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
         sz.title,
         Weight::Bold,
         r.w - 2.0 * sz.pad,
-        super::MIN_TEXT_PX,
+        MIN_TEXT_PX,
     );
     let title_h = if title.is_empty() {
         0.0

@@ -31,9 +31,7 @@ pub mod ticks;
 
 pub use layout::{PlacedText, PlotLayout, Tick};
 pub use paint::CURSOR;
-pub use sizes::{
-    AXIS_LABEL_PX, CURVE_WIDTH, DASH, MIN_CURVE_PX, MIN_LINE_PX, MIN_TEXT_PX, PlotSizes, TICK_PX, TITLE_PX,
-};
+pub use sizes::{AXIS_LABEL_PX, CURVE_WIDTH, DASH, MIN_CURVE_PX, MIN_LINE_PX, PlotSizes, TICK_PX, TITLE_PX};
 pub use ticks::{format_decade, format_tick, nice_step, ticks_in};
 
 use super::{Color, Overlay, Rect};
@@ -193,7 +191,7 @@ impl Plot {
 mod tests {
     use super::clip::segment_hits;
     use super::*;
-    use crate::draw::text::{fit_text, measure};
+    use crate::draw::text::{MIN_TEXT_PX, fit_text, measure};
     use crate::draw::{Anchor, Weight};
 
     fn all_points(overlay: &Overlay) -> impl Iterator<Item = [f32; 2]> + '_ {
@@ -510,7 +508,7 @@ mod tests {
 
     #[test]
     fn a_scaled_plot_draws_every_label_at_its_scaled_size() {
-        for (scale, w, h) in [(0.25, 155.0, 76.0), (0.5, 311.0, 150.0), (1.5, 930.0, 420.0)] {
+        for (scale, w, h) in [(0.25, 155.0, 90.0), (0.5, 311.0, 150.0), (1.5, 930.0, 420.0)] {
             let mut plot = sample_plot();
             plot.rect = Rect::new(3.0, 5.0, w, h);
             plot.scale = scale;

@@ -1,6 +1,8 @@
 //! The pixel sizes of a plot: the design sizes for a 1280x720 image, scaled, with legibility
 //! floors.
 
+use crate::draw::text::MIN_TEXT_PX;
+
 /// Title size in pixels (bold) at scale 1.
 pub const TITLE_PX: f32 = 16.0;
 /// Axis label size in pixels at scale 1.
@@ -47,8 +49,6 @@ pub struct PlotSizes {
     pub x_tick_spacing: f32,
 }
 
-/// The smallest text a plot draws, in pixels, at any scale (DejaVu Sans stays readable at 8 px).
-pub const MIN_TEXT_PX: f32 = 8.0;
 /// The thinnest line a plot draws, in pixels, at any scale.
 pub const MIN_LINE_PX: f32 = 1.0;
 /// The thinnest curve a plot draws, in pixels, at any scale (thinner curves lose their colour).
