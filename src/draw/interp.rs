@@ -11,7 +11,7 @@ use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::text::fit_size;
+use super::text::{MIN_TEXT_PX, fit_text};
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
@@ -211,9 +211,15 @@ fn method_panel(
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
-    let title_size = fit_size(method.label(), s.heading, Weight::Bold, rect.w - 8.0 * s.scale);
-    list.overlay.text(
+    let (title, title_size) = fit_text(
         method.label(),
+        s.heading,
+        Weight::Bold,
+        rect.w - 8.0 * s.scale,
+        MIN_TEXT_PX,
+    );
+    list.overlay.text(
+        title,
         [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
         TextStyle::bold(title_size, color).anchored(Anchor::Center),
     );
@@ -258,9 +264,9 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let size = fit_size(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale);
+        let (line, size) = fit_text(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale, MIN_TEXT_PX);
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
