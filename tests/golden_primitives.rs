@@ -46,7 +46,7 @@ fn scene(viewport: Rect) -> (Scene3d, Vec<(Point3<f32>, &'static str)>) {
     s.meshes.push(MeshInstance {
         shape: Shape::Bone,
         transform: bone,
-        color: style::PALETTE[4],
+        color: so3anim::draw::identity::PALETTE[4],
     });
     s.meshes.push(sphere(tip, 0.12, style::BODY));
     s.meshes.push(sphere(origin, 0.07, style::INK));
@@ -59,7 +59,7 @@ fn scene(viewport: Rect) -> (Scene3d, Vec<(Point3<f32>, &'static str)>) {
     s.tubes.push(Tube {
         points: helix,
         radius: 0.025,
-        color: style::PALETTE[0],
+        color: so3anim::draw::identity::PALETTE[0],
     });
     let labels = vec![
         (tip + Vector3::new(0.0, 0.0, 0.22), "tip"),
@@ -78,12 +78,12 @@ fn plot(rect: Rect, scale: f32) -> Plot {
     plot.series = vec![
         Series::new(
             "sin t",
-            style::PALETTE[0],
+            so3anim::draw::identity::PALETTE[0],
             xs.clone().map(|t| [t, t.sin()]).collect(),
         ),
         Series::new(
             "damped",
-            style::PALETTE[1],
+            so3anim::draw::identity::PALETTE[1],
             xs.map(|t| [t, (-0.3 * t).exp() * t.cos()]).collect(),
         )
         .dashed(),
@@ -91,7 +91,7 @@ fn plot(rect: Rect, scale: f32) -> Plot {
     plot.cursor_x = Some(2.0);
     plot.markers.push(Marker {
         at: [std::f64::consts::PI, 0.0],
-        color: style::PALETTE[3],
+        color: so3anim::draw::identity::PALETTE[3],
         label: Some("π".into()),
     });
     plot

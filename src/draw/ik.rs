@@ -12,6 +12,7 @@
 
 use super::TextStyle;
 use super::header::{self, HeaderLayout};
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
 use super::style::{self, Sizes, lighten, with_alpha};
@@ -37,31 +38,32 @@ pub const TARGET_COLOR: Color = [0.80, 0.12, 0.55, 1.0];
 /// Bones of the current pose.
 pub const BONE_COLOR: Color = style::BODY;
 
-/// The palette colour of a solver (stable across runs and layouts).
+/// The colour of a solver: its registry colour ([`Identified::identity`]).
 pub fn solver_color(solver: SolverKind) -> Color {
-    let index = SolverKind::ALL.iter().position(|&k| k == solver).unwrap_or(0);
-    style::PALETTE[index]
+    solver.identity().color
 }
 
-/// The name a panel shows for a solver.
+/// The name a panel shows for a solver: its registry label.
 pub fn solver_label(solver: SolverKind) -> &'static str {
-    match solver {
-        SolverKind::Newton => "Newton (pseudo-inverse)",
-        SolverKind::Transpose => "Jacobian transpose",
-        SolverKind::Dls => "Damped least squares",
-        SolverKind::Ccd => "CCD",
-        SolverKind::Fabrik => "FABRIK",
-    }
+    solver.identity().label
 }
 
-/// The colour of a finished run's status label: green converged, orange stopped, red unreachable.
+/// Status text of a run that converged (or tracked every sample): green.
+pub const CONVERGED_COLOR: Color = [0.173, 0.627, 0.173, 1.0];
+/// Status text of a run that stopped before converging: orange.
+pub const STOPPED_COLOR: Color = [1.000, 0.498, 0.055, 1.0];
+/// Status text of an unreachable target: red.
+pub const UNREACHABLE_COLOR: Color = [0.839, 0.153, 0.157, 1.0];
+
+/// The colour of a finished run's status label: green converged, orange stopped, red unreachable
+/// (the words say it too; these are status colours, not a solver's).
 fn status_color(status: &RunStatus) -> Color {
     match status {
-        RunStatus::Converged { .. } => style::PALETTE[2],
-        RunStatus::Stopped { .. } => style::PALETTE[1],
-        RunStatus::Unreachable { .. } => style::PALETTE[3],
-        RunStatus::Tracked { .. } if status.succeeded() => style::PALETTE[2],
-        RunStatus::Tracked { .. } => style::PALETTE[1],
+        RunStatus::Converged { .. } => CONVERGED_COLOR,
+        RunStatus::Stopped { .. } => STOPPED_COLOR,
+        RunStatus::Unreachable { .. } => UNREACHABLE_COLOR,
+        RunStatus::Tracked { .. } if status.succeeded() => CONVERGED_COLOR,
+        RunStatus::Tracked { .. } => STOPPED_COLOR,
     }
 }
 
@@ -397,15 +399,16 @@ fn progress_style(s: &Sizes) -> TextStyle {
 fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, s: &Sizes) -> f32 {
     let run = &scene.runs[0];
     let state = &frame.solvers[0];
-    let color = solver_color(run.solver);
+    let identity = run.solver.identity();
+    let color = identity.color;
     let pad = 10.0 * s.scale;
     let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
     let body = s.body.max(MIN_TEXT_PX);
     let mut lines: Vec<(String, Weight, Color, f32)> = Vec::new();
     lines.push((
-        solver_label(run.solver).to_string(),
+        identity.label.to_string(),
         Weight::Bold,
-        color,
+        identity.ink(),
         s.heading,
     ));
     if state.finished {
@@ -551,7 +554,7 @@ impl IkDrawing<'_> {
             list.overlay.text(
                 name,
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-                TextStyle::bold(name_px, color).anchored(Anchor::Center),
+                TextStyle::bold(name_px, run.solver.identity().ink()).anchored(Anchor::Center),
             );
             let (status, status_c, weight) = if state.finished {
                 (run.status.label(), status_color(&run.status), Weight::Bold)
@@ -633,7 +636,7 @@ impl IkDrawing<'_> {
             list.overlay.text(
                 "p",
                 [x - offset, y + offset],
-                TextStyle::bold(label_px * 1.1, color).anchored(Anchor::TopRight),
+                TextStyle::bold(label_px * 1.1, run.solver.identity().ink()).anchored(Anchor::TopRight),
             );
         }
     }

@@ -7,6 +7,7 @@
 
 use super::TextStyle;
 use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
@@ -17,21 +18,6 @@ use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
-
-/// The palette colour of a method (stable across runs and layouts).
-pub fn method_color(method: Method) -> super::Color {
-    let index = match method {
-        Method::Slerp => 0,
-        Method::Euler => 1,
-        Method::AxisAngle => 2,
-        Method::Matrix => 3,
-        Method::Nlerp => 4,
-        Method::QuatSlerp => 5,
-        Method::Winding { .. } => 6,
-        Method::LongWay => 7,
-    };
-    style::PALETTE[index]
-}
 
 fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
     r.matrix().map(|v| v as f32)
@@ -128,8 +114,8 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             (scene.curves.iter())
                 .map(|c| {
                     Series::new(
-                        c.method.label(),
-                        method_color(c.method),
+                        c.method.identity().label,
+                        c.method.identity().color,
                         dense_points(values(c), scale),
                     )
                 })
@@ -155,7 +141,7 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             let series = (scene.curves.iter())
                 .filter(|c| matches!(c.method, Method::Winding { .. }))
                 .flat_map(|c| {
-                    let color = method_color(c.method);
+                    let color = c.method.identity().color;
                     [
                         Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
                         Series::new(
@@ -194,7 +180,8 @@ fn method_panel(
     rect: Rect,
     s: &Sizes,
 ) {
-    let color = method_color(method);
+    let identity = method.identity();
+    let color = identity.color;
     let title_h = 30.0 * s.scale;
     let lines = info_lines(state);
     let line_h = s.small * 1.2;
@@ -212,7 +199,7 @@ fn method_panel(
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
     let (title, title_size) = fit_text(
-        method.label(),
+        identity.label,
         s.heading,
         Weight::Bold,
         rect.w - 8.0 * s.scale,
@@ -221,7 +208,7 @@ fn method_panel(
     list.overlay.text(
         title,
         [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
-        TextStyle::bold(title_size, color).anchored(Anchor::Center),
+        TextStyle::bold(title_size, identity.ink()).anchored(Anchor::Center),
     );
 
     let camera = sphere_camera(viewport.w / viewport.h);
@@ -264,7 +251,13 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let (line, size) = fit_text(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale, MIN_TEXT_PX);
+        let (line, size) = fit_text(
+            line,
+            s.small,
+            Weight::Regular,
+            rect.w - 8.0 * s.scale,
+            MIN_TEXT_PX,
+        );
         list.overlay.text(
             line,
             [

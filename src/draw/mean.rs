@@ -10,6 +10,7 @@
 
 use super::TextStyle;
 use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series, nice_step};
 use super::primitives::{sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
@@ -47,32 +48,10 @@ fn check_size(width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-/// The colour of an averaging method (chosen away from the red, green and blue of the axes
-/// where the palette allows).
-pub fn method_color(method: MeanMethod) -> Color {
-    let index = match method {
-        MeanMethod::Euler => 1,
-        MeanMethod::AxisAngle => 4,
-        MeanMethod::Matrix => 6,
-        MeanMethod::Quaternion => 5,
-        MeanMethod::Markley => 7,
-        MeanMethod::Karcher => 0,
-        MeanMethod::Median => 2,
-    };
-    style::PALETTE[index]
-}
-
-/// The short label of a method, as drawn next to its frame and bar.
+/// The label of a method, as drawn next to its frame and bar: its registry label
+/// ([`Identified::identity`]).
 pub fn method_label(method: MeanMethod) -> &'static str {
-    match method {
-        MeanMethod::Euler => "Euler angles",
-        MeanMethod::AxisAngle => "angle-axis",
-        MeanMethod::Matrix => "matrix (chordal)",
-        MeanMethod::Quaternion => "quaternion",
-        MeanMethod::Markley => "Markley",
-        MeanMethod::Karcher => "Karcher",
-        MeanMethod::Median => "median",
-    }
+    method.identity().label
 }
 
 /// Text sizes of this layout's panels: the house sizes, kept a little larger on small images
@@ -260,7 +239,7 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
     let info_h = 2.0 * t.small + 14.0 * s.scale;
     let viewport = style::panel_strips(list, rect, title_h, info_h);
     let (caption, active) = stage_caption(scene, frame);
-    let caption_color = active.map_or(style::INK, method_color);
+    let caption_color = active.map_or(style::INK, |m| m.identity().ink());
     list.overlay.text(
         caption,
         [rect.x + rect.w * 0.5, rect.y + title_h * 0.5],
@@ -318,7 +297,8 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
         if !scene.shows(mean.method, frame) {
             continue;
         }
-        let color = method_color(mean.method);
+        let identity = mean.method.identity();
+        let color = identity.color;
         let (rotation, _) = scene.shown_rotation(mean, frame);
         let r = to_f32(&rotation);
         let bold = match active {
@@ -337,7 +317,11 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
                 (Some(_), Some(k)) => format!("{} k = {k}", method_label(mean.method)),
                 _ => method_label(mean.method).to_string(),
             };
-            labels.push((Point3::from(r.column(0).into_owned() * 1.08), text, color));
+            labels.push((
+                Point3::from(r.column(0).into_owned() * 1.08),
+                text,
+                identity.ink(),
+            ));
         }
         // The path of the iterates so far, during the method's own stage.
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
@@ -632,7 +616,8 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         if !scene.shows(mean.method, frame) {
             continue;
         }
-        let color = method_color(mean.method);
+        let identity = mean.method.identity();
+        let color = identity.color;
         let bold = active.is_none_or(|m| m == mean.method);
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
             let path: Vec<[f32; 2]> = it.iterates[..=k]
@@ -655,8 +640,8 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
                 dot(o, p, 8.0, color);
                 labels.push(PendingLabel {
                     anchor: p,
-                    text: method_label(mean.method).to_string(),
-                    color,
+                    text: identity.label.to_string(),
+                    color: identity.ink(),
                 });
             } else {
                 dot(o, p, 7.0, with_alpha(color, 0.6));
@@ -720,7 +705,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     let scale = bar_scale_deg(scene);
     for (i, mean) in scene.means.iter().enumerate() {
         let y = top + i as f32 * row_h;
-        let color = method_color(mean.method);
+        let color = mean.method.identity().color;
         o.text(
             method_label(mean.method),
             [bar_x - 10.0, y + row_h * 0.5],
@@ -792,7 +777,7 @@ fn convergence_plot(scene: &MeanScene, frame: &MeanFrame, rect: Rect, scale: f32
                 "median (Weiszfeld)"
             };
             plot.series
-                .push(Series::new(name, method_color(mean.method), points));
+                .push(Series::new(name, mean.method.identity().color, points));
         }
     }
     plot.cursor_x = frame.iteration.map(|k| k as f64);
@@ -843,8 +828,11 @@ pub fn draw_sweep_frame(
             .zip(errors)
             .map(|(l, e)| [*l, e.unwrap_or(f64::NAN)])
             .collect();
-        plot.series
-            .push(Series::new(method_label(*method), method_color(*method), points));
+        plot.series.push(Series::new(
+            method_label(*method),
+            method.identity().color,
+            points,
+        ));
     }
     plot.cursor_x = Some(noise);
     plot.draw(&mut list.overlay)?;

@@ -8,6 +8,7 @@
 
 use super::TextStyle;
 use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
 use super::text::{MIN_TEXT_PX, fit_text, measure};
@@ -46,27 +47,21 @@ pub fn colormap(t: f64) -> Color {
     ]
 }
 
-/// The colour of a metric in the sweep plot and its heat map's title.
+/// The colour of a metric in the sweep plot and its heat map's title: its registry colour.
 pub fn metric_color(metric: Metric) -> Color {
-    let index = match metric {
-        Metric::Geodesic => 0,
-        Metric::Hyperbolic => 1,
-        Metric::Frobenius => 2,
-        Metric::Quaternion => 4,
-        Metric::QuaternionLecture => 3,
-    };
-    style::PALETTE[index]
+    metric.identity().color
 }
 
-/// The title and formula of a metric.
+/// The name (the registry label) and formula of a metric.
 pub fn metric_title(metric: Metric) -> (&'static str, &'static str) {
-    match metric {
-        Metric::Geodesic => ("geodesic", "d_R = ‖log(R₁ᵀR)‖ = θ"),
-        Metric::Hyperbolic => ("hyperbolic", "d_H = ‖log R − log R₁‖_F"),
-        Metric::Frobenius => ("Frobenius", "d_F = ‖R − R₁‖_F"),
-        Metric::Quaternion => ("quaternion", "d_Q = min ‖q ∓ q₁‖"),
-        Metric::QuaternionLecture => ("lecture quaternion", "‖q − q₁‖, w ≥ 0"),
-    }
+    let formula = match metric {
+        Metric::Geodesic => "d_R = ‖log(R₁ᵀR)‖ = θ",
+        Metric::Hyperbolic => "d_H = ‖log R − log R₁‖_F",
+        Metric::Frobenius => "d_F = ‖R − R₁‖_F",
+        Metric::Quaternion => "d_Q = min ‖q ∓ q₁‖",
+        Metric::QuaternionLecture => "‖q − q₁‖, w ≥ 0",
+    };
+    (metric.identity().label, formula)
 }
 
 /// One contour segment in grid coordinates (column, row as fractional cell-centre indices).
@@ -345,7 +340,7 @@ fn heat_map_panel(
     o.text(
         name,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        TextStyle::bold(heading, metric_color(slice.metric)).anchored(Anchor::TopCenter),
+        TextStyle::bold(heading, slice.metric.identity().ink()).anchored(Anchor::TopCenter),
     );
     o.text(
         formula,

@@ -7,9 +7,10 @@
 //!
 //! | file | content |
 //! |------|---------|
+//! | [`identity`] | the registry of display identity: each method's, solver's and metric's label and colour; the palette |
 //! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
-//! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
+//! | [`style`] | house style: background, ink, guides, sizes scaled to the image height |
 //! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
 //! | [`interp`] | the interpolation comparison layout (also winding) |
 //! | [`mean`] | the rotation-averaging layout and its noise sweep |
@@ -19,6 +20,7 @@
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod header;
+pub mod identity;
 pub mod ik;
 pub mod interp;
 pub mod mean;

@@ -1,5 +1,5 @@
-//! The house style shared by every layout: background, ink, method colours, sizes scaled to
-//! the image height (designed at 1280x720).
+//! The house style shared by every layout: background, ink, guides, sizes scaled to
+//! the image height (designed at 1280x720). Method colours are in [`super::identity`].
 
 use super::text::MIN_TEXT_PX;
 use super::{Color, DrawList, Rect};
@@ -16,18 +16,6 @@ pub const MUTED_INK: Color = [0.38, 0.40, 0.44, 1.0];
 pub const GUIDE: Color = [0.78, 0.80, 0.84, 1.0];
 /// The oriented body.
 pub const BODY: Color = [0.93, 0.74, 0.30, 1.0];
-
-/// A qualitative palette (Tableau 10) for methods, solvers and series; indexed cyclically.
-pub const PALETTE: [Color; 8] = [
-    [0.122, 0.467, 0.706, 1.0],
-    [1.000, 0.498, 0.055, 1.0],
-    [0.173, 0.627, 0.173, 1.0],
-    [0.839, 0.153, 0.157, 1.0],
-    [0.580, 0.404, 0.741, 1.0],
-    [0.090, 0.745, 0.812, 1.0],
-    [0.549, 0.337, 0.294, 1.0],
-    [0.890, 0.467, 0.761, 1.0],
-];
 
 /// Pixel sizes for an image of height `h`, scaled from the 720-pixel design.
 #[derive(Clone, Copy, Debug)]
