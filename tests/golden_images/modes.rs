@@ -1,0 +1,329 @@
+//! Golden images of one frame of every animation mode, drawn through the library exactly as the
+//! binary draws it (scene -> draw::*::draw_frame -> renderer), compared with the references in
+//! tests/golden/ (see tests/golden_images/support.rs for the adapter policy and UPDATE_GOLDEN=1).
+//!
+//! Adding a mode (IK, rotation averaging): write a `fn NAME_frame(width, height) -> Result<DrawList>`
+//! below and add one line `NAME: NAME_frame, (W, H), TOLERANCE;` to `golden_modes!`; then create
+//! its reference with `UPDATE_GOLDEN=1 cargo test --test golden_images modes::NAME`, look at it, and commit
+//! tests/golden/NAME_WxH.png with its .adapter.txt.
+
+use crate::support::{self, Policy, cross_adapter, render, renderer};
+use nalgebra::{Rotation3, Unit, Vector3};
+use so3anim::Result;
+use so3anim::chain::{Chain, SolverKind};
+use so3anim::draw::DrawList;
+use so3anim::output::compare::{Comparison, Tolerance, compare};
+use so3anim::output::golden::default_golden_dir;
+use so3anim::output::png::read_rgba;
+use so3anim::scene::ik::{Goal, IkScene, IkSetup};
+use so3anim::scene::interp::InterpScene;
+use so3anim::scene::mean::{MeanParams, MeanScene};
+use so3anim::scene::metrics::MetricsScene;
+use so3anim::so3::euler::from_euler_xyz_degrees;
+use so3anim::so3::interp::Method;
+use so3anim::so3::metrics::BallPlane;
+
+/// The tolerance of every mode frame: a pixel differs when a channel moves by more than 8 (3 % of
+/// the range: rounding of blending and of sRGB encoding between lavapipe builds), and at most
+/// 0.1 % of the pixels (230 of a 640x360 frame, the antialiased rim of a few thin lines or glyphs)
+/// may differ. Tighter than `Tolerance::default` because the frames are larger; a 0.5 degree
+/// change of one rotation differs in well over 1 % of the pixels (see
+/// `half_a_degree_on_one_rotation_fails_the_interp_tolerance`), so this catches it.
+const MODE_TOLERANCE: Tolerance = Tolerance {
+    max_channel_delta: 8,
+    max_differing_fraction: 0.001,
+    flip_mean: None,
+    block: 1,
+};
+
+/// The interp comparison of the CLI's example (`so3anim interp --from euler:10,20,30 --to
+/// euler:150,-60,120`, all five default methods), frame 5 of 12 (l = 5/11): every method visibly
+/// apart, the plots with their cursor, the matrix method's determinant line.
+const INTERP_FROM: [f64; 3] = [10.0, 20.0, 30.0];
+const INTERP_TO: [f64; 3] = [150.0, -60.0, 120.0];
+const INTERP_FRAMES: usize = 12;
+const INTERP_FRAME: usize = 5;
+
+fn interp_scene(to: Rotation3<f64>) -> InterpScene {
+    let [a, b, g] = INTERP_FROM;
+    let methods = [
+        Method::Slerp,
+        Method::Euler,
+        Method::AxisAngle,
+        Method::Matrix,
+        Method::Nlerp,
+    ];
+    InterpScene::new(from_euler_xyz_degrees(a, b, g), to, &methods, INTERP_FRAMES)
+}
+
+fn interp_to() -> Rotation3<f64> {
+    let [a, b, g] = INTERP_TO;
+    from_euler_xyz_degrees(a, b, g)
+}
+
+fn interp_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME, width, height)
+}
+
+/// The winding animation of the gallery (identity to Rz(120 deg), one extra turn), frame 15 of 24:
+/// past the first pass through R2, so the pass counters and the long trail show.
+fn winding_frame(width: u32, height: u32) -> Result<DrawList> {
+    let methods = [Method::Slerp, Method::Winding { turns: 1 }];
+    let scene = InterpScene::new(
+        Rotation3::identity(),
+        from_euler_xyz_degrees(0.0, 0.0, 120.0),
+        &methods,
+        24,
+    );
+    so3anim::draw::interp::draw_frame(&scene, 15, width, height)
+}
+
+/// The IK chain of the CLI's default (bones 1.0, 0.8, 0.6 from the rest pose) reaching for
+/// (1.2, 0.9, 0.7) with `solvers`, `substeps` in-between frames per iteration.
+fn ik_scene(solvers: &[SolverKind], substeps: usize) -> IkScene {
+    let chain = Chain::new(&[1.0, 0.8, 0.6]).expect("positive bones");
+    let start = chain.rest_configuration();
+    IkScene::new(IkSetup {
+        chain,
+        start,
+        goal: Goal::Point(Vector3::new(1.2, 0.9, 0.7)),
+        solvers: solvers.to_vec(),
+        tolerance: 1e-9,
+        max_iterations: 40,
+        substeps,
+        frames: None,
+    })
+    .expect("a valid IK setup")
+}
+
+/// Newton, frame 5 with 2 substeps: two thirds of the way from iteration 1 to iteration 2, so the
+/// in-between pose, the ghosts and the residual cursor all show.
+fn ik_newton_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::ik::draw_frame(&ik_scene(&[SolverKind::Newton], 2), 5, width, height)
+}
+
+/// Every solver in sync, frame 9 with 1 substep: the five panels mid-descent and the shared plot.
+fn ik_all_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::ik::draw_frame(&ik_scene(&SolverKind::ALL, 1), 9, width, height)
+}
+
+/// The gallery's averaging example (40 samples, 12 deg noise, 6 outliers, seed 7), frame 45 of 90:
+/// the median's first iterations, every mean's error bar, the zoom and the step-norm plot.
+fn mean_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::mean::draw_frame(
+        &MeanScene::new(MeanParams::gallery_example(), 90)?,
+        45,
+        width,
+        height,
+    )
+}
+
+/// The metrics image of the gallery's pair (150 deg about +x and about -x): the five heat maps and
+/// the angle sweep where the log wraps.
+fn metrics_frame(width: u32, height: u32) -> Result<DrawList> {
+    let about_x = |deg: f64| so3anim::so3::exp(&(Vector3::x() * deg.to_radians()));
+    let scene = MetricsScene::new(about_x(150.0), about_x(-150.0), BallPlane::Xy, 1, true)?;
+    so3anim::draw::metrics::draw_frame(&scene, 0, width, height)
+}
+
+/// One golden test per mode. 640x360 rather than 320x180: at 180 pixels the layout's own panel
+/// text is 3-6 px high and the check would judge unreadable smudges.
+macro_rules! golden_modes {
+    ($($name:ident: $draw:ident, ($w:expr, $h:expr), $tol:expr;)*) => {$(
+        #[test]
+        fn $name() {
+            let mut r = renderer();
+            let list = $draw($w, $h).unwrap_or_else(|e| panic!("{}: {e}", stringify!($name)));
+            let image = render(&mut r, &list);
+            support::check(&r, &format!("{}_{}x{}", stringify!($name), $w, $h), &image, &$tol);
+        }
+    )*};
+}
+
+golden_modes! {
+    interp: interp_frame, (640, 360), MODE_TOLERANCE;
+    winding: winding_frame, (640, 360), MODE_TOLERANCE;
+    ik_newton: ik_newton_frame, (320, 180), Tolerance::default();
+    ik_all: ik_all_frame, (480, 270), Tolerance::default();
+    mean: mean_frame, (640, 360), MODE_TOLERANCE;
+    metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
+}
+
+/// `r` turned further by `degrees` about a fixed oblique axis.
+fn turned(r: &Rotation3<f64>, degrees: f64) -> Rotation3<f64> {
+    let axis = Unit::new_normalize(Vector3::new(1.0, -2.0, 0.5));
+    Rotation3::from_axis_angle(&axis, degrees.to_radians()) * r
+}
+
+fn report(what: &str, c: &Comparison) {
+    eprintln!("{what}:\n{c}");
+}
+
+/// Proof that the golden check can fail: the interp frame with its end rotation R2 turned by
+/// 0.5 degrees, compared under the interp test's own tolerance, is reported as different, both
+/// against a fresh render of the unchanged frame (same adapter, so always meaningful) and against
+/// the committed reference when this run is on the reference adapter family.
+#[test]
+fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
+    let mut r = renderer();
+    let (w, h) = (640, 360);
+    let unchanged = render(&mut r, &interp_frame(w, h).unwrap());
+    let moved_list =
+        so3anim::draw::interp::draw_frame(&interp_scene(turned(&interp_to(), 0.5)), INTERP_FRAME, w, h)
+            .unwrap();
+    let moved = render(&mut r, &moved_list);
+    let fresh = compare(&unchanged, &moved, &MODE_TOLERANCE);
+    report("unchanged vs R2 turned by 0.5 deg", &fresh);
+    assert!(!fresh.passed(), "a 0.5 degree change went unnoticed:\n{fresh}");
+    let d = fresh.differences.expect("same size");
+    assert!(
+        d.differing_fraction() > 5.0 * MODE_TOLERANCE.max_differing_fraction,
+        "the change should be far outside the tolerance, not at its edge:\n{fresh}"
+    );
+    // The unchanged frame itself is reproducible: rendering it again passes exactly.
+    let again = render(&mut r, &interp_frame(w, h).unwrap());
+    assert!(compare(&unchanged, &again, &Tolerance::EXACT).passed());
+
+    let golden_dir = default_golden_dir();
+    let name = "interp_640x360";
+    let reference = so3anim::output::golden::reference_path(&golden_dir, name);
+    let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
+    let description = support::adapter_description(&r);
+    if reference.exists() && support::policy(recorded.as_deref(), &description, false) == Policy::Reference {
+        let expected = read_rgba(&reference).unwrap();
+        let against_reference = compare(&expected, &moved, &MODE_TOLERANCE);
+        report("reference vs R2 turned by 0.5 deg", &against_reference);
+        assert!(!against_reference.passed(), "{against_reference}");
+    } else {
+        eprintln!(
+            "golden: not on the reference adapter (or no reference yet): the 0.5 degree change was \
+             checked against a fresh render only"
+        );
+    }
+}
+
+/// What the coarse cross-adapter policy still catches and what it lets through, measured here:
+/// the same frame from two other rasterisers one machine offers, llvmpipe's GL backend (when it
+/// is installed) and lavapipe with 4x MSAA, passes it while failing the tight tolerance; the next
+/// frame of the animation and a frame with a missing 3D panel fail it.
+#[test]
+fn coarse_policy_still_catches_a_wrong_picture() {
+    let coarse = cross_adapter(&MODE_TOLERANCE);
+    let (w, h) = (640, 360);
+    let mut r = renderer();
+    let base = render(&mut r, &interp_frame(w, h).unwrap());
+    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(4))];
+    for (filter, msaa) in others {
+        let options = so3anim::render::RendererOptions {
+            adapter: Some(filter.into()),
+            msaa,
+        };
+        let mut other = match so3anim::render::Renderer::new(&options) {
+            Ok(other) if other.adapter() != r.adapter() || other.msaa() != r.msaa() => other,
+            Ok(_) => {
+                eprintln!("golden: {filter:?} with MSAA {msaa:?} is what this run renders with; skipped");
+                continue;
+            }
+            Err(e) => {
+                eprintln!("golden: no {filter:?} adapter to compare with ({e}); skipped");
+                continue;
+            }
+        };
+        let description = support::adapter_description(&other);
+        let what = format!(
+            "{} (MSAA {})",
+            description.lines().next().unwrap_or(""),
+            other.msaa()
+        );
+        let image = render(&mut other, &interp_frame(w, h).unwrap());
+        let c = compare(&base, &image, &coarse);
+        report(&format!("{what} under the coarse policy"), &c);
+        assert!(c.passed(), "{c}");
+        let tight = compare(&base, &image, &MODE_TOLERANCE);
+        report(&format!("{what} under the tight tolerance"), &tight);
+        assert!(
+            !tight.passed(),
+            "another rasteriser should fail the tight tolerance"
+        );
+    }
+
+    let next = so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME + 1, w, h).unwrap();
+    let c = compare(&base, &render(&mut r, &next), &coarse);
+    report("frame 5 vs frame 6 under the coarse policy", &c);
+    assert!(!c.passed(), "{c}");
+
+    let mut missing = interp_frame(w, h).unwrap();
+    missing.scenes.remove(2);
+    let c = compare(&base, &render(&mut r, &missing), &coarse);
+    report("a missing 3D panel under the coarse policy", &c);
+    assert!(!c.passed(), "{c}");
+}
+
+/// The binary draws the same picture as the library: `so3anim interp` with the interp case's
+/// arguments writes a frame 5 that `so3anim compare` finds within the interp tolerance of the
+/// reference (the coarse policy's on another adapter).
+#[test]
+fn the_binary_renders_the_interp_reference_and_compare_accepts_it() {
+    let r = renderer();
+    let golden_dir = default_golden_dir();
+    let name = "interp_640x360";
+    let reference = so3anim::output::golden::reference_path(&golden_dir, name);
+    assert!(
+        reference.exists(),
+        "no reference {}: run the interp test with UPDATE_GOLDEN=1",
+        reference.display()
+    );
+    let recorded = so3anim::output::golden::recorded_adapter(&golden_dir, name);
+    let description = support::adapter_description(&r);
+    let tol = match support::policy(recorded.as_deref(), &description, false) {
+        Policy::Reference => MODE_TOLERANCE,
+        Policy::CrossAdapter => cross_adapter(&MODE_TOLERANCE),
+    };
+    let dir = std::env::temp_dir().join(format!("so3anim-golden-cli-{}", std::process::id()));
+    let run = |args: &[&str]| {
+        crate::cli_support::command(args)
+            .env("SO3ANIM_ADAPTER", r.adapter().name.clone())
+            .output()
+            .expect("the binary runs")
+    };
+    let euler = |e: [f64; 3]| format!("euler:{},{},{}", e[0], e[1], e[2]);
+    let (from, to) = (euler(INTERP_FROM), euler(INTERP_TO));
+    let frames = INTERP_FRAMES.to_string();
+    let out_dir = dir.to_string_lossy().into_owned();
+    let rendered = run(&[
+        "interp", "--from", &from, "--to", &to, "--frames", &frames, "--size", "640x360", "--out", &out_dir,
+        "--quiet",
+    ]);
+    assert_eq!(
+        rendered.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&rendered.stderr)
+    );
+    let frame = so3anim::output::png::frame_path(&dir, INTERP_FRAME);
+    let (delta, fraction, block) = (
+        tol.max_channel_delta.to_string(),
+        tol.max_differing_fraction.to_string(),
+        tol.block.to_string(),
+    );
+    let compared = run(&[
+        "compare",
+        &reference.to_string_lossy(),
+        &frame.to_string_lossy(),
+        "--max-channel-delta",
+        &delta,
+        "--max-differing-fraction",
+        &fraction,
+        "--block",
+        &block,
+    ]);
+    let report = String::from_utf8_lossy(&compared.stdout);
+    assert_eq!(
+        compared.status.code(),
+        Some(0),
+        "{report}{}",
+        String::from_utf8_lossy(&compared.stderr)
+    );
+    assert!(report.contains("PASS"), "{report}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
