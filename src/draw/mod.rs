@@ -7,6 +7,7 @@
 //!
 //! | file | content |
 //! |------|---------|
+//! | [`animation`] | the [`animation::Animation`] trait: a mode's scene drawn at one size, one per mode |
 //! | [`identity`] | the registry of display identity: each method's, solver's and metric's label and colour; the palette |
 //! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
@@ -19,6 +20,7 @@
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
+pub mod animation;
 pub mod header;
 pub mod identity;
 pub mod ik;
