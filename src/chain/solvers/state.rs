@@ -101,15 +101,22 @@ pub struct SolverState<'a> {
 }
 
 impl<'a> SolverState<'a> {
-    /// Checks the inputs and sets up the start (iteration 0). Errors: non-finite target, bad
-    /// options, a start configuration that does not fit the chain, an orientation target for a
+    /// Checks the inputs and sets up the start (iteration 0). Errors: a chain with no free
+    /// parameter, non-finite target, bad options, a start configuration that does not fit the chain, an orientation target for a
     /// solver without a Jacobian (ccd, fabrik).
     pub fn new(chain: &'a Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Self> {
         options.check()?;
+        if chain.parameter_count() == 0 {
+            // Nothing can move (a URDF path of fixed joints): the Jacobian would have no columns.
+            return Err(Error::input(format!(
+                "the chain has no free parameter (every joint is fixed, the bones and the base too): \
+                 there is nothing for {kind} to solve; choose a path with a movable joint"
+            )));
+        }
         if !target.position.iter().all(|c| c.is_finite()) {
             return Err(Error::input(format!(
-                "target {:?} has a non-finite coordinate",
-                target.position
+                "target {} has a non-finite coordinate",
+                crate::error::quote_vector(target.position.iter())
             )));
         }
         if let Some(r) = &target.orientation
