@@ -172,6 +172,15 @@ fn median_starting_on_a_sample_that_is_optimal_takes_no_step() {
     let median = geodesic_median(&samples, None, &IterativeOptions::default()).expect("converges");
     assert_eq!(median.iterations(), 0);
     assert!(geodesic(&median.rotation, &Rotation3::identity()) < 1e-14);
+    // The same with pairs about all three axes: seven samples, so the coincident one (I) goes
+    // through the four-sample inner loop, not only the one-sample route.
+    let mut samples = vec![Rotation3::identity()];
+    for (x, y, z) in [(0.3, 0.0, 0.0), (0.0, 0.4, 0.0), (0.0, 0.0, 0.2)] {
+        samples.extend([rot(x, y, z), rot(-x, -y, -z)]);
+    }
+    let median = geodesic_median(&samples, None, &IterativeOptions::default()).expect("converges");
+    assert_eq!(median.iterations(), 0);
+    assert!(geodesic(&median.rotation, &Rotation3::identity()) < 1e-14);
 }
 
 #[test]

@@ -25,6 +25,10 @@ use super::maps::{exp, log};
 use super::project::{Projection, project_to_so3};
 use super::quat::to_quaternion as canonical_quaternion;
 use crate::{Error, Result};
+use relative_logs::{QuaternionSamples, TangentView};
+use wide::{CmpLt, f64x4};
+
+mod relative_logs;
 
 /// Stopping rule of the iterative means.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -308,119 +312,20 @@ pub fn karcher_mean(
     weights: Option<&[f64]>,
     options: &IterativeOptions,
 ) -> Result<IterativeMean> {
-    iterate_in_tangent_space("Karcher mean", samples, weights, options, |view, w| {
-        Step::Move(
-            view.logs()
-                .zip(w)
-                .fold(Vector3::zeros(), |acc, (v, wi)| acc + v * *wi),
-        )
+    iterate_in_tangent_space("Karcher mean", samples, weights, options, |view| {
+        // sum w_i log(R^T R_i), log = vector numerator / denominator.
+        let (mut lanes, mut rest) = ([f64x4::ZERO; 3], Vector3::zeros());
+        view.for_each(
+            |p| {
+                let k = p.numerator * p.weight / p.denominator;
+                for (sum, v) in lanes.iter_mut().zip(&p.vector) {
+                    *sum += *v * k;
+                }
+            },
+            |p, wi| rest += p.vector * (p.numerator * wi / p.denominator),
+        );
+        Step::Move(Vector3::from(lanes.map(|l| l.reduce_add())) + rest)
     })
-}
-
-/// The samples as unit quaternions (w, x, y, z) for the inner loops of the iterative means.
-/// log(R^T R_i) through quaternions costs about a third of the matrix route (no 3x3 product, one
-/// atan2), and the quaternion log is well conditioned all the way to pi, so one formula serves.
-struct QuaternionSamples(Vec<[f64; 4]>);
-
-impl QuaternionSamples {
-    fn new(samples: &[Rotation3<f64>]) -> Self {
-        QuaternionSamples(samples.iter().map(quaternion_array).collect())
-    }
-
-    /// The tangent space at `r`, where the samples are seen as log(R^T R_i).
-    fn at(&self, r: &Rotation3<f64>) -> TangentView<'_> {
-        TangentView {
-            samples: self,
-            at: quaternion_array(r),
-        }
-    }
-}
-
-/// The samples seen from one rotation R.
-struct TangentView<'a> {
-    samples: &'a QuaternionSamples,
-    at: [f64; 4],
-}
-
-impl TangentView<'_> {
-    /// log(R^T R_i) for each sample i.
-    fn logs(&self) -> impl Iterator<Item = Vector3<f64>> + '_ {
-        self.samples.0.iter().map(|qi| relative_log(&self.at, qi))
-    }
-}
-
-/// The unit quaternion of `r` as (w, x, y, z), either sign.
-fn quaternion_array(r: &Rotation3<f64>) -> [f64; 4] {
-    let q = UnitQuaternion::from_rotation_matrix(r);
-    [q.w, q.i, q.j, q.k]
-}
-
-/// log(R_a^T R_b) from unit quaternions a, b of R_a, R_b: p = conj(a) b, made w >= 0 (the double
-/// cover), then the angle-axis vector
-///
-/// ```text
-/// omega = 2 atan2(|v|, w) v / |v|,   p = (w, v)
-/// ```
-///
-/// with atan(t) / t = 1 - t^2 / 3 + t^4 / 5 (t = |v| / w) below 1e-4, and [`half_angle`] for
-/// atan2.
-#[inline]
-fn relative_log(a: &[f64; 4], b: &[f64; 4]) -> Vector3<f64> {
-    let (aw, ax, ay, az) = (a[0], a[1], a[2], a[3]);
-    let (bw, bx, by, bz) = (b[0], b[1], b[2], b[3]);
-    let w = aw * bw + ax * bx + ay * by + az * bz;
-    let x = aw * bx - ax * bw - ay * bz + az * by;
-    let y = aw * by + ax * bz - ay * bw - az * bx;
-    let z = aw * bz - ax * by + ay * bx - az * bw;
-    let sign = if w < 0.0 { -1.0 } else { 1.0 };
-    let (w, s) = (w * sign, (x * x + y * y + z * z).sqrt());
-    let factor = if s < 1e-4 * w {
-        let t2 = (s / w) * (s / w);
-        2.0 / w * (1.0 - t2 / 3.0 + t2 * t2 / 5.0)
-    } else {
-        2.0 * half_angle(s, w) / s
-    };
-    Vector3::new(x, y, z) * (factor * sign)
-}
-
-/// Cephes' rational approximation atan(x) = x + x z P(z) / Q(z), z = x^2, for |x| <= 0.66
-/// (S. L. Moshier, Cephes Math Library, atan.c), digits as published there.
-#[allow(clippy::excessive_precision)]
-const ATAN_P: [f64; 5] = [
-    -8.750608600031904122785e-1,
-    -1.615753718733365076637e1,
-    -7.500855792314704667340e1,
-    -1.228866684490136173410e2,
-    -6.485021904942025371773e1,
-];
-#[allow(clippy::excessive_precision)]
-const ATAN_Q: [f64; 5] = [
-    2.485846490142306297962e1,
-    1.650270098316988542046e2,
-    4.328810604912902668951e2,
-    4.853903996359136964868e2,
-    1.945506571482613964425e2,
-];
-
-/// atan2(s, w) for s, w >= 0 (not both 0), the half angle of a quaternion with w >= 0, within
-/// 2 ulp of `f64::atan2` and about twice as fast: the inner loops of the means spend most of
-/// their time here. Reduces to t = min(s, w) / max(s, w) in [0, 1], then to |x| <= 0.66 by
-/// atan(t) = pi / 4 + atan((t - 1) / (t + 1)), then Cephes' rational approximation.
-#[inline]
-fn half_angle(s: f64, w: f64) -> f64 {
-    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-    let swapped = s > w;
-    let t = if swapped { w / s } else { s / w };
-    let (offset, x) = if t > 0.66 {
-        (FRAC_PI_4, (t - 1.0) / (t + 1.0))
-    } else {
-        (0.0, t)
-    };
-    let z = x * x;
-    let p = (((ATAN_P[0] * z + ATAN_P[1]) * z + ATAN_P[2]) * z + ATAN_P[3]) * z + ATAN_P[4];
-    let q = ((((z + ATAN_Q[0]) * z + ATAN_Q[1]) * z + ATAN_Q[2]) * z + ATAN_Q[3]) * z + ATAN_Q[4];
-    let atan_t = offset + (x + x * z * p / q);
-    if swapped { FRAC_PI_2 - atan_t } else { atan_t }
 }
 
 /// What one iteration of a tangent-space method decided.
@@ -438,7 +343,7 @@ fn iterate_in_tangent_space(
     samples: &[Rotation3<f64>],
     weights: Option<&[f64]>,
     options: &IterativeOptions,
-    mut step: impl FnMut(&TangentView, &[f64]) -> Step,
+    mut step: impl FnMut(&TangentView) -> Step,
 ) -> Result<IterativeMean> {
     if !(options.tol > 0.0 && options.tol.is_finite()) {
         return Err(Error::input(format!(
@@ -449,12 +354,12 @@ fn iterate_in_tangent_space(
     let w = normalised_weights(samples, weights)?;
     // A degenerate matrix mean still gives a rotation, a fine place to start from.
     let mut r = project_to_so3(&weighted_matrix_sum(samples, &w)).rotation;
-    let quaternions = QuaternionSamples::new(samples);
+    let quaternions = QuaternionSamples::new(samples, w);
     let mut iterates = Vec::with_capacity(16);
     let mut step_norms = Vec::with_capacity(16);
     iterates.push(r);
     loop {
-        let delta = match step(&quaternions.at(&r), &w) {
+        let delta = match step(&quaternions.at(&r)) {
             Step::Optimal => {
                 step_norms.push(0.0);
                 break;
@@ -511,17 +416,41 @@ pub fn geodesic_median(
     options: &IterativeOptions,
 ) -> Result<IterativeMean> {
     let coincident = options.tol;
-    iterate_in_tangent_space("geodesic median", samples, weights, options, |view, w| {
+    iterate_in_tangent_space("geodesic median", samples, weights, options, |view| {
+        // log = v n / m, d_i = |log| = s n / m with s = |v|: one division r = w_i / (s n)
+        // gives both w_i / d_i = m r and w_i log / d_i = v n r. A sample closer than
+        // `coincident` (s n < coincident m) adds its weight to eta instead.
+        let tol = f64x4::splat(coincident);
+        let mut lanes = ([f64x4::ZERO; 3], f64x4::ZERO, f64x4::ZERO);
         let (mut pull, mut inverse_distances, mut eta) = (Vector3::zeros(), 0.0, 0.0);
-        for (v, wi) in view.logs().zip(w) {
-            let d = v.norm();
-            if d < coincident {
-                eta += wi;
-            } else {
-                pull += v * (wi / d);
-                inverse_distances += wi / d;
-            }
-        }
+        view.for_each(
+            |p| {
+                let [x, y, z] = p.vector;
+                let s = (x * x + y * y + z * z).sqrt();
+                let near = (s * p.numerator).cmp_lt(tol * p.denominator);
+                let r = near.blend(f64x4::ZERO, p.weight / (s * p.numerator));
+                let (sums, inverse, coincident_weight) = &mut lanes;
+                for (sum, v) in sums.iter_mut().zip(&p.vector) {
+                    *sum += *v * (p.numerator * r);
+                }
+                *inverse += p.denominator * r;
+                *coincident_weight += near.blend(p.weight, f64x4::ZERO);
+            },
+            |p, wi| {
+                let s = p.vector.norm();
+                if s * p.numerator < coincident * p.denominator {
+                    eta += wi;
+                } else {
+                    let r = wi / (s * p.numerator);
+                    pull += p.vector * (p.numerator * r);
+                    inverse_distances += p.denominator * r;
+                }
+            },
+        );
+        let (sums, inverse, coincident_weight) = lanes;
+        pull += Vector3::from(sums.map(|l| l.reduce_add()));
+        inverse_distances += inverse.reduce_add();
+        eta += coincident_weight.reduce_add();
         if inverse_distances == 0.0 {
             return Step::Optimal; // every sample coincides with R
         }
@@ -536,46 +465,4 @@ pub fn geodesic_median(
             Step::Move(weiszfeld * (1.0 - eta / pull_norm))
         }
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn half_angle_is_within_two_ulp_of_atan2_on_the_quarter_circle() {
-        let n = 200_000;
-        let mut worst = 0.0f64;
-        for k in 0..=n {
-            let phi = std::f64::consts::FRAC_PI_2 * k as f64 / n as f64;
-            let (s, w) = (phi.sin(), phi.cos());
-            let (fast, libm) = (half_angle(s, w), s.atan2(w));
-            if libm > 0.0 {
-                worst = worst.max((fast - libm).abs() / libm);
-            } else {
-                assert_eq!(fast, 0.0);
-            }
-        }
-        assert!(worst <= 2.0 * f64::EPSILON, "relative error {worst:e}");
-        // Unnormalised arguments too (the quaternion product is unit only to rounding).
-        assert!((half_angle(3.0, 4.0) - 3f64.atan2(4.0)).abs() < 1e-16);
-        assert!((half_angle(1.0, 0.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-16);
-    }
-
-    #[test]
-    fn relative_log_matches_the_matrix_log_everywhere_it_is_unique() {
-        let a = Rotation3::from_scaled_axis(Vector3::new(0.3, -0.4, 0.9));
-        for w in [
-            Vector3::zeros(),
-            Vector3::new(1e-9, 0.0, 0.0),
-            Vector3::new(1e-5, -2e-5, 0.0),
-            Vector3::new(0.5, 0.2, -0.1),
-            Vector3::new(-1.0, 2.0, 0.5),
-            Vector3::new(0.0, 0.0, std::f64::consts::PI - 1e-7),
-        ] {
-            let b = a * exp(&w);
-            let fast = relative_log(&quaternion_array(&a), &quaternion_array(&b));
-            assert!((fast - log(&(a.inverse() * b))).norm() < 1e-13, "{w}");
-        }
-    }
 }
