@@ -24,8 +24,9 @@
 
 use nalgebra::{Rotation3, Unit, Vector3};
 
-use crate::error::{Error, Result};
-use crate::so3::maps::exp;
+use crate::error::{Error, Result, quote_number, quote_vector};
+use crate::so3::direction::direction;
+use crate::so3::maps::{checked_exp, exp};
 
 /// How a joint moves the frame it carries relative to its mounted frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -48,20 +49,20 @@ pub enum JointKind {
     Fixed,
 }
 
-/// A unit vector along `axis`, or an input error naming `what` if it cannot be normalised.
+/// A unit vector along `axis`, or an input error naming `what` if it cannot be normalised. Any
+/// non-zero finite size works: [`direction`] scales before normalising, so [1e300, 1e300, 0] is
+/// the axis of [1, 1, 0] (its squared norm would overflow).
 fn unit_axis(axis: Vector3<f64>, what: &str) -> Result<Unit<Vector3<f64>>> {
-    let norm = axis.norm();
-    if !norm.is_finite() || norm < 1e-12 {
-        return Err(Error::input(format!(
-            "{what} axis {:?} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]",
-            [axis.x, axis.y, axis.z]
-        )));
-    }
-    Ok(Unit::new_unchecked(axis / norm))
+    direction(&axis).map(|(unit, _)| unit).ok_or_else(|| {
+        Error::input(format!(
+            "{what} axis {} cannot be normalised: give a non-zero finite vector such as [0, 0, 1]",
+            quote_vector(axis.iter())
+        ))
+    })
 }
 
 impl JointKind {
-    /// A hinge about `axis` (any non-zero finite vector; it is normalised).
+    /// A hinge about `axis` (any non-zero finite vector, of any size; it is normalised).
     pub fn hinge(axis: Vector3<f64>) -> Result<Self> {
         Ok(JointKind::Hinge {
             axis: unit_axis(axis, "hinge")?,
@@ -214,7 +215,8 @@ pub(crate) fn check_bone_lengths(lengths: &[f64], what: &str) -> Result<()> {
     for (i, &l) in lengths.iter().enumerate() {
         if !(l.is_finite() && l > 0.0) {
             return Err(Error::input(format!(
-                "{what}: bone {i} has length {l}; every bone length must be a positive finite number of metres"
+                "{what}: bone {i} has length {}; every bone length must be a positive finite number of metres",
+                quote_number(l)
             )));
         }
     }
@@ -225,7 +227,10 @@ fn check_finite_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
     if v.iter().all(|c| c.is_finite()) {
         Ok(())
     } else {
-        Err(Error::input(format!("{what} {v:?} has a non-finite component")))
+        Err(Error::input(format!(
+            "{what} {} has a non-finite component",
+            quote_vector(v.iter())
+        )))
     }
 }
 
@@ -277,13 +282,18 @@ impl Chain {
                     "mount rotation of joint {i} has a non-finite entry"
                 )));
             }
-            let length = segment.bone.norm();
+            // Scaled before normalising: a bone of (1e300, 1e300, 0) has a direction and a length
+            // (|bone|^2 would overflow); only beyond f64::MAX is the length itself infinite.
+            let (direction, length) = direction(&segment.bone).unwrap_or((Vector3::x_axis(), 0.0));
+            if !length.is_finite() {
+                return Err(Error::input(format!(
+                    "bone of joint {i} {} is too long to compute with (its length overflows); give \
+                     the lengths in a larger unit (kilometres, say)",
+                    quote_vector(segment.bone.iter())
+                )));
+            }
             chain.bone_lengths.push(length);
-            chain.bone_directions.push(if length > 0.0 {
-                Unit::new_unchecked(segment.bone / length)
-            } else {
-                Vector3::x_axis()
-            });
+            chain.bone_directions.push(direction);
             chain.mounts.push(segment.mount);
             chain.joints.push(segment.kind);
             chain.limits.push(None);
@@ -572,8 +582,9 @@ impl Chain {
         for (i, &l) in config.bone_lengths.iter().enumerate() {
             if !(l.is_finite() && l >= 0.0) {
                 return Err(Error::input(format!(
-                    "configuration bone lengths: bone {i} has length {l}; a bone length must be a finite number \
-                     of metres, zero or more"
+                    "configuration bone lengths: bone {i} has length {}; a bone length must be a finite number \
+                     of metres, zero or more",
+                    quote_number(l)
                 )));
             }
         }
@@ -585,9 +596,11 @@ impl Chain {
             .enumerate()
         {
             check_finite_vector(w, &format!("rotation of joint {i}"))?;
+            checked_exp(w, &format!("rotation of joint {i}"))?;
             if !d.is_finite() {
                 return Err(Error::input(format!(
-                    "displacement {d} of joint {i} is not finite"
+                    "displacement {} of joint {i} is not finite",
+                    quote_number(d)
                 )));
             }
             match kind {
@@ -595,23 +608,26 @@ impl Chain {
                     let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();
                     if off_axis > 1e-9 * (1.0 + w.norm()) {
                         return Err(Error::input(format!(
-                            "rotation {w:?} of hinge joint {i} is not about its axis {:?}: give theta * axis",
-                            axis.into_inner()
+                            "rotation {} of hinge joint {i} is not about its axis {}: give theta * axis",
+                            quote_vector(w.iter()),
+                            quote_vector(axis.iter())
                         )));
                     }
                 }
                 JointKind::Prismatic { .. } | JointKind::Fixed if *w != Vector3::zeros() => {
                     return Err(Error::input(format!(
-                        "joint {i} is a {} joint and cannot rotate: its rotation must be zero, not {w:?}",
-                        kind.name()
+                        "joint {i} is a {} joint and cannot rotate: its rotation must be zero, not {}",
+                        kind.name(),
+                        quote_vector(w.iter())
                     )));
                 }
                 _ => {}
             }
             if d != 0.0 && !matches!(kind, JointKind::Prismatic { .. }) {
                 return Err(Error::input(format!(
-                    "joint {i} is a {} joint and cannot slide: its displacement must be zero, not {d}",
-                    kind.name()
+                    "joint {i} is a {} joint and cannot slide: its displacement must be zero, not {}",
+                    kind.name(),
+                    quote_number(d)
                 )));
             }
         }

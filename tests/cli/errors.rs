@@ -4,15 +4,23 @@
 use crate::cli_support::{assert_refused, refused_data_only, run_ok, scratch, so3anim};
 
 /// Runs a command that must be refused (see [`refused_data_only`], the scratch folder named after
-/// the arguments); returns its stderr.
+/// the arguments: their start and a hash of all of them, so that two commands sharing a long
+/// start get folders of their own); returns its stderr.
 fn refused(args: &[&str], expect_in_message: &str) -> String {
-    let name = args
+    use std::hash::{Hash, Hasher};
+    let mut hasher = std::collections::hash_map::DefaultHasher::new();
+    args.hash(&mut hasher);
+    let start = args
         .join("_")
         .replace(['/', ':', ','], "-")
         .chars()
         .take(40)
         .collect::<String>();
-    refused_data_only(&name, args, expect_in_message)
+    refused_data_only(
+        &format!("{start}-{:016x}", hasher.finish()),
+        args,
+        expect_in_message,
+    )
 }
 
 /// An interpolation that is fine in itself: a quarter turn about z.
@@ -118,5 +126,307 @@ fn an_adapter_that_does_not_exist_is_an_environment_error_listing_the_choices() 
         "the message should list the adapters to choose from: {stderr}"
     );
     assert!(!dir.join("frame_0000.png").exists() && !dir.join("manifest.json").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The largest difference between a manifest's row-major 3x3 `value` and `expected`.
+fn matrix_distance(value: &serde_json::Value, expected: [[f64; 3]; 3]) -> f64 {
+    let mut worst = 0.0_f64;
+    for (i, row) in expected.iter().enumerate() {
+        for (j, e) in row.iter().enumerate() {
+            let v = value[i][j].as_f64().unwrap_or(f64::NAN);
+            worst = worst
+                .max((v - e).abs())
+                .max(if v.is_nan() { f64::INFINITY } else { 0.0 });
+        }
+    }
+    worst
+}
+
+/// Rx(90 deg), the rotation of the quaternion (1, 1, 0, 0) / sqrt(2), row-major.
+const QUARTER_TURN_X: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]];
+
+/// Runs `args --out DIR --data-only --quiet` (DIR the scratch folder `name`), which must succeed;
+/// returns its stdout and its manifest.
+fn data_only(name: &str, args: &[&str]) -> (String, serde_json::Value) {
+    let dir = scratch(name);
+    let d = dir.to_string_lossy().into_owned();
+    let out = run_ok(&[args, &["--out", &d, "--data-only", "--quiet"]].concat());
+    let manifest = crate::cli_support::manifest(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    (crate::cli_support::text(&out.stdout), manifest)
+}
+
+#[test]
+fn huge_quaternions_are_the_rotation_of_their_direction_in_every_command() {
+    // |q|^2 overflowed: metrics printed a half turn from the identity to quat:2e154,0,0,0 and
+    // wrote a zero matrix as `to`.
+    let (stdout, m) = data_only(
+        "huge-quat-metrics",
+        &["metrics", "--from", "euler:0,0,0", "--to", "quat:2e154,0,0,0"],
+    );
+    assert!(
+        stdout.contains("geodesic             0.000000000 rad"),
+        "{stdout}"
+    );
+    let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(matrix_distance(&m["to"], identity) < 1e-15, "{}", m["to"]);
+    // interp rendered zero matrices from quat:1e300,1e300,0,0.
+    let (_, m) = data_only(
+        "huge-quat-interp",
+        &[
+            "interp",
+            "--from",
+            "quat:1e300,1e300,0,0",
+            "--to",
+            "euler:0,0,90",
+            "--frames",
+            "3",
+        ],
+    );
+    let first = &m["frames"][0]["rotations"]["slerp"];
+    assert!(matrix_distance(first, QUARTER_TURN_X) < 1e-15, "{first}");
+    // ik turned joint 0 into Rx(pi) instead of Rx(90 deg).
+    let (_, m) = data_only(
+        "huge-quat-ik",
+        &[
+            "ik",
+            "--target",
+            "1,1,1",
+            "--start",
+            "quat:1e300,1e300,0,0/euler:0,0,0/euler:0,0,0",
+        ],
+    );
+    let joint0 = &m["solvers"]["newton"]["iterations"][0]["joint_rotations"][0];
+    let w: Vec<f64> = (0..3).map(|i| joint0[i].as_f64().unwrap()).collect();
+    assert!(
+        (w[0] - std::f64::consts::FRAC_PI_2).abs() < 1e-12 && w[1] == 0.0 && w[2] == 0.0,
+        "{joint0}"
+    );
+    // mean blamed the samples for a truth of zeros.
+    let (_, m) = data_only(
+        "huge-quat-mean",
+        &["mean", "--truth", "quat:1e300,1e300,0,0", "--samples", "5"],
+    );
+    assert!(
+        matrix_distance(&m["truth"], QUARTER_TURN_X) < 1e-15,
+        "{}",
+        m["truth"]
+    );
+}
+
+#[test]
+fn an_endless_or_huge_chain_file_is_refused_after_a_bounded_read() {
+    // --chain /dev/zero grew to 12 GB in 10 s.
+    let started = std::time::Instant::now();
+    let msg = refused(
+        &["ik", "--target", "1,1,1", "--chain", "/dev/zero"],
+        "larger than 1 MiB",
+    );
+    assert!(msg.contains("/dev/zero"), "{msg}");
+    assert!(
+        started.elapsed().as_secs() < 20,
+        "reading took {:?}",
+        started.elapsed()
+    );
+    let dir = crate::cli_support::fresh_dir("big-chain");
+    let big = dir.join("big.toml");
+    let mut text = String::from("bones = [1.0]\n");
+    while text.len() <= 1 << 20 {
+        text.push_str("# a comment line to make the file long\n");
+    }
+    std::fs::write(&big, text).unwrap();
+    refused(
+        &["ik", "--target", "1,1,1", "--chain", &big.to_string_lossy()],
+        "larger than 1 MiB",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_chain_file_angle_too_large_is_refused_at_its_line() {
+    // Both reached the manifest writer ("refusing to write JSON with a non-finite number").
+    let dir = crate::cli_support::fresh_dir("chain-angles");
+    for (name, text, line) in [
+        (
+            "rotvec.toml",
+            "bones = [1.0, 0.8, 0.6]\n[start]\nrotations = [[1e300, 0, 0.3], [0, 0, 0], [0, 0, 0]]\n",
+            "line 3, start.rotations[0]",
+        ),
+        (
+            "hinge.toml",
+            "bones = [1.0, 0.8, 0.6]\njoints = [\"ball\", { hinge = [0.0, 0.0, 1.0] }, \"ball\"]\n\
+             [start]\nrotations = [[0, 0, 0.3], 1e300, [0, 0, 0]]\n",
+            "line 4, start.rotations[1]",
+        ),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let msg = refused(
+            &["ik", "--target", "1,1,1", "--chain", &path.to_string_lossy()],
+            line,
+        );
+        assert!(
+            msg.contains("modulo a full turn") && !msg.contains("bug"),
+            "{msg}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn negative_numbers_after_a_space_get_the_programs_range_message() {
+    // These got clap's "unexpected argument '-1' found".
+    for (args, expect) in [
+        (
+            vec![
+                "winding",
+                "--from",
+                "euler:0,0,0",
+                "--to",
+                "euler:0,0,1",
+                "--turns",
+                "-1",
+            ],
+            "--turns -1: give extra passes from 0 to 20",
+        ),
+        (
+            [QUARTER_TURN.as_slice(), &["--frames", "-1"]].concat(),
+            "--frames -1: give a frame count from 1",
+        ),
+        (
+            [QUARTER_TURN.as_slice(), &["--msaa", "-4"]].concat(),
+            "--msaa -4: give 1 or 4",
+        ),
+        (
+            [QUARTER_TURN.as_slice(), &["--size", "-64x64"]].concat(),
+            "--size -64x64: each side must be from 64",
+        ),
+        (
+            vec!["ik", "--bones", "-1,1,1", "--target", "1,1,1"],
+            "bone 0 has length -1",
+        ),
+        (
+            vec!["ik", "--target", "1,1,1", "--tol", "-1"],
+            "--tol -1: give a finite tolerance",
+        ),
+        (
+            vec!["ik", "--target", "1,1,1", "--max-iters", "-3"],
+            "--max-iters -3: give a number of iterations from 1",
+        ),
+        (
+            vec!["ik", "--target", "1,1,1", "--substeps", "-2"],
+            "--substeps -2: give a number of in-between frames",
+        ),
+        (
+            vec!["mean", "--truth", "euler:0,0,0", "--samples", "-5"],
+            "--samples -5: give a number of estimates",
+        ),
+        (
+            vec!["mean", "--truth", "euler:0,0,0", "--outliers", "-1"],
+            "--outliers -1: give from 0 to --samples 40",
+        ),
+        (
+            vec!["mean", "--truth", "euler:0,0,0", "--seed", "-7"],
+            "--seed -7: give a whole number from 0",
+        ),
+    ] {
+        refused(&args, expect);
+    }
+    for (args, expect) in [
+        (
+            vec!["compare", "a.png", "b.png", "--block", "-1"],
+            "--block -1: give a block size",
+        ),
+        (
+            vec!["compare", "a.png", "b.png", "--max-channel-delta", "-1"],
+            "--max-channel-delta -1: give a channel difference",
+        ),
+        (
+            vec!["bench", "ik", "--frames", "-1"],
+            "--frames -1: give benchmark frames",
+        ),
+    ] {
+        assert_refused(&so3anim(&args), &args, expect);
+    }
+}
+
+#[test]
+fn compare_and_bench_take_only_their_own_options() {
+    // compare accepted and ignored --size 1x1 --msaa 3 --frames 0 --out /proc/x (exit 0).
+    let golden = "tests/golden/interp_640x360.png";
+    for extra in [
+        ["--size", "1x1"],
+        ["--msaa", "3"],
+        ["--frames", "0"],
+        ["--out", "/proc/x"],
+    ] {
+        let args = [&["compare", golden, golden], extra.as_slice()].concat();
+        assert_refused(
+            &so3anim(&args),
+            &args,
+            &format!("unexpected argument '{}'", extra[0]),
+        );
+        let before = [extra.as_slice(), &["compare", golden, golden]].concat();
+        assert_refused(&so3anim(&before), &before, "cannot be used with");
+    }
+    let args = ["bench", "mean", "--size", "640x360"];
+    assert_refused(&so3anim(&args), &args, "unexpected argument '--size'");
+    // The rendering commands still take them.
+    let dir = scratch("own-options");
+    let d = dir.to_string_lossy().into_owned();
+    run_ok(
+        &[
+            QUARTER_TURN.as_slice(),
+            &["--frames", "2", "--msaa", "1", "--data-only", "--out", &d],
+        ]
+        .concat(),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn messages_quote_vectors_once_bracketed_and_huge_numbers_short() {
+    let dir = crate::cli_support::fresh_dir("quoting");
+    let path = dir.join("zero-hinge.toml");
+    std::fs::write(&path, "bones = [1.0]\njoints = [{ hinge = [0.0, 0.0, 0.0] }]\n").unwrap();
+    let msg = refused(
+        &["ik", "--target", "1,1,1", "--chain", &path.to_string_lossy()],
+        "hinge axis [0, 0, 0] cannot",
+    );
+    assert!(!msg.contains("[["), "{msg}");
+    // A long axis is a direction now; a huge tolerance or noise is quoted in a few characters.
+    let (_, m) = data_only(
+        "long-axis",
+        &[
+            "metrics",
+            "--from",
+            "euler:0,0,0",
+            "--to",
+            "axis-angle:1e200,0,0,90",
+        ],
+    );
+    assert!(matrix_distance(&m["to"], QUARTER_TURN_X) < 1e-15, "{}", m["to"]);
+    for (args, expect) in [
+        (
+            vec!["ik", "--target", "1,1,1", "--tol", "1e-300"],
+            "--tol 1e-300:",
+        ),
+        (
+            vec!["mean", "--truth", "euler:0,0,0", "--noise", "-1e300"],
+            "--noise -1e300:",
+        ),
+        (
+            vec!["mean", "--truth", "euler:0,0,0", "--sweep", "1e300"],
+            "--sweep 1e300:",
+        ),
+        (
+            vec!["interp", "--from", "rotvec:1e300,0,0", "--to", "euler:0,0,0"],
+            "rotvec [1e300, 0, 0]",
+        ),
+    ] {
+        let msg = refused(&args, expect);
+        assert!(msg.len() < 300, "{msg}");
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -7,6 +7,7 @@ mod cli_support;
 
 mod compare;
 mod errors;
+mod fuzz;
 mod ik;
 mod mean_and_metrics;
 mod run;
