@@ -6,9 +6,12 @@
 //!
 //! The heat maps are overlay rectangles, one per cell, on whole-pixel boundaries (no seams).
 
+use super::TextStyle;
+use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
-use super::text::measure;
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
 use crate::scene::metrics::MetricsScene;
 use crate::so3::metrics::{BallSlice, Metric};
@@ -44,27 +47,21 @@ pub fn colormap(t: f64) -> Color {
     ]
 }
 
-/// The colour of a metric in the sweep plot and its heat map's title.
+/// The colour of a metric in the sweep plot and its heat map's title: its registry colour.
 pub fn metric_color(metric: Metric) -> Color {
-    let index = match metric {
-        Metric::Geodesic => 0,
-        Metric::Hyperbolic => 1,
-        Metric::Frobenius => 2,
-        Metric::Quaternion => 4,
-        Metric::QuaternionLecture => 3,
-    };
-    style::PALETTE[index]
+    metric.identity().color
 }
 
-/// The title and formula of a metric.
+/// The name (the registry label) and formula of a metric.
 pub fn metric_title(metric: Metric) -> (&'static str, &'static str) {
-    match metric {
-        Metric::Geodesic => ("geodesic", "d_R = ‖log(R₁ᵀR)‖ = θ"),
-        Metric::Hyperbolic => ("hyperbolic", "d_H = ‖log R − log R₁‖_F"),
-        Metric::Frobenius => ("Frobenius", "d_F = ‖R − R₁‖_F"),
-        Metric::Quaternion => ("quaternion", "d_Q = min ‖q ∓ q₁‖"),
-        Metric::QuaternionLecture => ("lecture quaternion", "‖q − q₁‖, w ≥ 0"),
-    }
+    let formula = match metric {
+        Metric::Geodesic => "d_R = ‖log(R₁ᵀR)‖ = θ",
+        Metric::Hyperbolic => "d_H = ‖log R − log R₁‖_F",
+        Metric::Frobenius => "d_F = ‖R − R₁‖_F",
+        Metric::Quaternion => "d_Q = min ‖q ∓ q₁‖",
+        Metric::QuaternionLecture => "‖q − q₁‖, w ≥ 0",
+    };
+    (metric.identity().label, formula)
 }
 
 /// One contour segment in grid coordinates (column, row as fractional cell-centre indices).
@@ -201,7 +198,6 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
     }
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
-    let title_px = s.title.max(13.0);
     let small = s.small.max(10.0);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
     let title = "Metrics on SO(3): distance from R₁";
@@ -217,27 +213,8 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
         scene.distances[0].1.to_degrees()
     );
     // The summary sits right of the title when both fit, else on a second line.
-    let row_h = (40.0 * s.scale).max(title_px + 6.0);
-    let fits = measure(title, title_px, Weight::Bold)[0]
-        + measure(&summary, small, Weight::Regular)[0]
-        + 4.0 * s.margin
-        < w;
-    let header_h = if fits { row_h } else { row_h + small + 2.0 };
-    list.overlay.text(
-        title,
-        [s.margin, row_h * 0.5],
-        Anchor::CenterLeft,
-        title_px,
-        Weight::Bold,
-        style::INK,
-    );
-    let (pos, anchor) = if fits {
-        ([w - s.margin, row_h * 0.5], Anchor::CenterRight)
-    } else {
-        ([s.margin, row_h - 2.0], Anchor::TopLeft)
-    };
-    list.overlay
-        .text(summary, pos, anchor, small, Weight::Regular, style::MUTED_INK);
+    let summary_style = TextStyle::regular(small, style::MUTED_INK);
+    let header_h = header::draw(&mut list, title, &summary, summary_style, &s).height;
 
     let n = scene.slices.len() as f32;
     let panel_w = (w - s.margin * (n + 1.0)) / n;
@@ -356,25 +333,19 @@ fn heat_map_panel(
 ) -> Result<HeatMapLayout> {
     let heading = s.heading.max(11.5);
     let small = s.small.max(10.0);
-    let tick = (12.0 * s.scale).max(9.5);
+    let tick = (12.0 * s.scale).max(MIN_TEXT_PX);
     o.rects.push((rect, style::PANEL_BACKGROUND));
     let (name, formula) = metric_title(slice.metric);
     let pad = 6.0 * s.scale.max(0.6);
     o.text(
         name,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        heading,
-        Weight::Bold,
-        metric_color(slice.metric),
+        TextStyle::bold(heading, slice.metric.identity().ink()).anchored(Anchor::TopCenter),
     );
     o.text(
         formula,
         [rect.x + rect.w * 0.5, rect.y + pad + heading + 2.0],
-        Anchor::TopCenter,
-        small,
-        Weight::Regular,
-        style::MUTED_INK,
+        TextStyle::regular(small, style::MUTED_INK).anchored(Anchor::TopCenter),
     );
     let v_label_y = rect.y + pad + heading + small + 6.0 * s.scale.max(0.6);
     let top = v_label_y + tick + 4.0;
@@ -450,37 +421,25 @@ fn heat_map_panel(
         o.text(
             label,
             [x, y0 + side + 6.0],
-            Anchor::TopCenter,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
         let [_, y] = plane_px(0.0, value);
         o.line(vec![[x0 - 4.0, y], [x0, y]], 1.0, style::MUTED_INK);
         o.text(
             label,
             [x0 - 7.0, y],
-            Anchor::CenterRight,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
     o.text(
         format!("{u_name} (rad) →"),
         [x0 + side * 0.5, y0 + side + tick + 6.0],
-        Anchor::TopCenter,
-        small,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(small, style::INK).anchored(Anchor::TopCenter),
     );
     o.text(
         format!("↑ {v_name}"),
         [x0 - y_tick_w, v_label_y],
-        Anchor::TopLeft,
-        tick,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(tick, style::INK),
     );
     // Marks: R1, R2 (projected when off the plane) and the swept rotation.
     let mark = |o: &mut Overlay, w: &nalgebra::Vector3<f64>, label: &str, color: Color| {
@@ -511,10 +470,7 @@ fn heat_map_panel(
                     format!("{label}′")
                 },
                 pos,
-                anchor,
-                small,
-                Weight::Bold,
-                [1.0, 1.0, 1.0, 1.0],
+                TextStyle::bold(small, [1.0, 1.0, 1.0, 1.0]).anchored(anchor),
             );
         }
     };
@@ -542,10 +498,7 @@ fn heat_map_panel(
         o.text(
             super::plot::format_tick(v, bar_step),
             [x, bar_y + bar_h + 1.0],
-            Anchor::TopCenter,
-            tick,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
     // What the marks mean, where there is room below the colour bar.
@@ -559,14 +512,11 @@ fn heat_map_panel(
     let note_y = bar_y + bar_h + tick + 4.0;
     if !notes.is_empty() && note_y + tick <= rect.y + rect.h - 2.0 {
         let note = notes.join("   ");
-        let size = (tick * ((rect.w - 8.0) / measure(&note, tick, Weight::Regular)[0]).min(1.0)).max(7.0);
+        let (note, size) = fit_text(&note, tick, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
         o.text(
             note,
             [rect.x + rect.w * 0.5, note_y],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
     Ok(HeatMapLayout {
