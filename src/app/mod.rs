@@ -6,10 +6,12 @@
 //! | file | commands |
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
+//! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery example |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
+pub mod gimbal;
 pub mod ik;
 pub mod mean;
 
@@ -74,6 +76,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Metrics(job) => animate(&mut session, &mean::metrics(&job)?, &job.output),
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
+        Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
     }
 }
 
@@ -98,7 +101,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`.
+/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -128,5 +131,6 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         Box::new(ik::gallery_example(out)?),
     ];
     animations.extend(mean::gallery_examples(out)?);
+    animations.push(Box::new(gimbal::gallery_example(out)));
     Ok(animations)
 }

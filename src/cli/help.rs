@@ -62,9 +62,22 @@ Examples:
   so3anim ik --target-path circle:1.0,0.0,0.8,0.6,48 --solver dls --substeps 2
   so3anim ik --bones 1,1 --target 0.5,1.2,0.3 --start euler:0,0,30/euler:0,0,-45 --solver newton,ccd";
 
+/// `so3anim gimbal --help`.
+pub const GIMBAL: &str = "\
+The Euler angles go linearly from --from to --to as typed, (1 - l) e1 + l e2, with \
+R = Rx(alpha) Ry(beta) Rz(gamma). A ROT that is not euler: is converted to its canonical triple \
+(alpha, gamma in [-180, 180], beta in [-90, 90], gamma = 0 at the lock). Gimbal lock is \
+beta = +-90 deg: pass through it exactly by putting it on a frame, e.g. beta from 0 to 180 \
+with an odd --frames.
+
+Examples:
+  so3anim gimbal --from euler:0,0,90 --to euler:90,180,0 --frames 91
+  so3anim gimbal --from euler:170,20,0 --to euler:-170,60,30 --size 1080x1080
+  so3anim gimbal --from euler:0,0,0 --to quat:0.7071,0,0.7071,0 --frames 30 --data-only";
+
 /// `so3anim gallery --help`.
 pub const GALLERY: &str = "\
-Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics.
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal.
 
 Examples:
   so3anim gallery

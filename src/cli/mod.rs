@@ -8,10 +8,12 @@
 //! | [`help`] | the examples every command's `--help` ends with |
 //! | [`values`] | parsers of argument values: ROT, WxH, method lists |
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
+//! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
+pub mod gimbal;
 pub mod help;
 pub mod ik;
 pub mod mean;
@@ -135,6 +137,16 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
+    /// Euler angles and gimbal lock: three nested gimbal rings along a linear path of Euler
+    /// angles as typed, the Euler-rate map's singular values, the lost degree of freedom at
+    /// beta = +-90 deg and the (0, 2 pi) topology.
+    #[command(after_help = help::GIMBAL)]
+    Gimbal {
+        #[command(flatten)]
+        args: gimbal::GimbalArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Render the default gallery (the same as no command).
     #[command(after_help = help::GALLERY)]
     Gallery {
@@ -233,6 +245,7 @@ pub enum Job {
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
     Ik(ik::IkJob),
+    Gimbal(gimbal::GimbalJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -319,6 +332,9 @@ impl Cli {
             Some(Command::Mean { args, common }) => {
                 Ok(Job::Mean(args.into_job(output_options(&common, "out/mean")?)?))
             }
+            Some(Command::Gimbal { args, common }) => Ok(Job::Gimbal(
+                args.into_job(output_options(&common, "out/gimbal")?)?,
+            )),
             Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
                 args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
             )),

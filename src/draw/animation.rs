@@ -11,12 +11,15 @@
 //! | [`MeanAnimation`] | `mean` |
 //! | [`SweepAnimation`] | `mean --sweep` (`mean_sweep`) |
 //! | [`MetricsAnimation`] | `metrics` |
+//! | [`GimbalAnimation`] | `gimbal` |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
 
 use super::DrawList;
+use super::gimbal::GimbalDrawing;
 use super::ik::IkDrawing;
 use crate::Result;
+use crate::scene::gimbal::GimbalScene;
 use crate::scene::ik::IkScene;
 use crate::scene::interp::InterpScene;
 use crate::scene::mean::{MeanScene, NoiseSweep};
@@ -30,7 +33,7 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 /// every number drawn.
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
-    /// `ik`, `mean`, `mean_sweep`, `metrics`.
+    /// `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.
@@ -245,5 +248,46 @@ impl Animation for MetricsAnimation {
 
     fn draw(&self, index: usize) -> Result<DrawList> {
         super::metrics::draw_frame(&self.scene, index, self.width, self.height)
+    }
+}
+
+/// Euler angles and gimbal lock ([`GimbalDrawing`], which lays the frame out once).
+pub struct GimbalAnimation {
+    drawing: GimbalDrawing,
+    width: u32,
+    height: u32,
+}
+
+impl GimbalAnimation {
+    /// `scene` at `width` x `height`.
+    pub fn new(scene: GimbalScene, width: u32, height: u32) -> Self {
+        GimbalAnimation {
+            drawing: GimbalDrawing::new(scene, width, height),
+            width,
+            height,
+        }
+    }
+
+    /// The scene drawn.
+    pub fn scene(&self) -> &GimbalScene {
+        self.drawing.scene()
+    }
+}
+
+impl Animation for GimbalAnimation {
+    fn name(&self) -> &'static str {
+        "gimbal"
+    }
+
+    fn frame_count(&self) -> usize {
+        self.scene().frame_count
+    }
+
+    fn manifest(&self) -> Manifest<'_> {
+        Box::new(self.scene().manifest((self.width, self.height)))
+    }
+
+    fn draw(&self, index: usize) -> Result<DrawList> {
+        self.drawing.frame(index)
     }
 }

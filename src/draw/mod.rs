@@ -17,10 +17,12 @@
 //! | [`mean`] | the rotation-averaging layout and its noise sweep |
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
+//! | [`gimbal`] | Euler angles and gimbal lock: the rings, the Euler-rate map's singular values, three triples of one rotation, the (0, 2 pi) dial |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod animation;
+pub mod gimbal;
 pub mod header;
 pub mod identity;
 pub mod ik;

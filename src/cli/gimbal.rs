@@ -1,0 +1,54 @@
+//! The `gimbal` subcommand: its raw arguments and their validation into a [`GimbalJob`].
+
+use super::values::{parse_numbers, parse_rotation};
+use super::{OutputOptions, flag_error};
+use crate::Result;
+use crate::scene::gimbal::EulerEnd;
+use clap::Args;
+
+/// Arguments of `so3anim gimbal`.
+#[derive(Args, Debug)]
+pub struct GimbalArgs {
+    /// The start (l = 0): `euler:A,B,G` in degrees, interpolated as typed; any other ROT is
+    /// converted to its canonical triple (the panel says so).
+    #[arg(long, allow_hyphen_values = true)]
+    pub from: String,
+    /// The end (l = 1), as --from.
+    #[arg(long, allow_hyphen_values = true)]
+    pub to: String,
+    /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
+    #[arg(long)]
+    pub project: bool,
+}
+
+/// A validated `gimbal` command.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GimbalJob {
+    pub from: EulerEnd,
+    pub to: EulerEnd,
+    pub output: OutputOptions,
+}
+
+impl GimbalArgs {
+    /// Checks both ends.
+    pub fn into_job(self, output: OutputOptions) -> Result<GimbalJob> {
+        Ok(GimbalJob {
+            from: euler_end(&self.from, self.project).map_err(|e| flag_error("--from", e))?,
+            to: euler_end(&self.to, self.project).map_err(|e| flag_error("--to", e))?,
+            output,
+        })
+    }
+}
+
+/// A ROT as an end of the Euler path: `euler:A,B,G` keeps its angles as typed; another form is
+/// parsed and replaced by its canonical triple, remembering the text given.
+pub fn euler_end(s: &str, project: bool) -> Result<EulerEnd> {
+    let rotation = parse_rotation(s, project)?;
+    match s.split_once(':') {
+        Some((kind, body)) if kind.trim() == "euler" => {
+            let v = parse_numbers("euler", body, Some(3), "euler:30,45,60")?;
+            Ok(EulerEnd::typed([v[0], v[1], v[2]]))
+        }
+        _ => Ok(EulerEnd::converted(&rotation, s.trim())),
+    }
+}
