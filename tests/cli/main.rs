@@ -8,6 +8,7 @@ mod cli_support;
 mod compare;
 mod errors;
 mod fuzz;
+mod gimbal;
 mod ik;
 mod mean_and_metrics;
 mod run;

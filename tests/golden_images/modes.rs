@@ -12,9 +12,11 @@ use nalgebra::{Rotation3, Unit, Vector3};
 use so3anim::Result;
 use so3anim::chain::{Chain, SolverKind};
 use so3anim::draw::DrawList;
+use so3anim::draw::gimbal::GimbalDrawing;
 use so3anim::output::compare::{Comparison, Tolerance, compare};
 use so3anim::output::golden::default_golden_dir;
 use so3anim::output::png::read_rgba;
+use so3anim::scene::gimbal::{EulerEnd, GimbalScene};
 use so3anim::scene::ik::{Goal, IkScene, IkSetup};
 use so3anim::scene::interp::InterpScene;
 use so3anim::scene::mean::{MeanParams, MeanScene};
@@ -126,6 +128,21 @@ fn metrics_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::metrics::draw_frame(&scene, 0, width, height)
 }
 
+/// The gimbal at the lock: the gallery's path from (0, 0, 90) to (90, 180, 0) in 91 frames, frame
+/// 45 = (45, 90, 45): the glowing coinciding axes, the coinciding ghosts, sigma_3 = 0 in the plot,
+/// the three triples and the dial half way round.
+fn gimbal_scene() -> GimbalScene {
+    GimbalScene::new(
+        EulerEnd::typed([0.0, 0.0, 90.0]),
+        EulerEnd::typed([90.0, 180.0, 0.0]),
+        91,
+    )
+}
+
+fn gimbal_frame(width: u32, height: u32) -> Result<DrawList> {
+    GimbalDrawing::new(gimbal_scene(), width, height).frame(45)
+}
+
 /// One golden test per mode. 640x360 rather than 320x180: at 180 pixels the layout's own panel
 /// text is 3-6 px high and the check would judge unreadable smudges.
 macro_rules! golden_modes {
@@ -147,6 +164,26 @@ golden_modes! {
     ik_all: ik_all_frame, (480, 270), Tolerance::default();
     mean: mean_frame, (640, 360), MODE_TOLERANCE;
     metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
+    gimbal: gimbal_frame, (640, 360), MODE_TOLERANCE;
+}
+
+/// Proof that the gimbal's golden check can fail: the frame one step before the lock (beta 88
+/// instead of 90 deg) differs from the lock frame by far more than the tolerance.
+#[test]
+fn two_degrees_before_the_lock_fails_the_gimbal_tolerance() {
+    let mut r = renderer();
+    let lock = render(&mut r, &gimbal_frame(640, 360).unwrap());
+    let before = render(
+        &mut r,
+        &GimbalDrawing::new(gimbal_scene(), 640, 360).frame(44).unwrap(),
+    );
+    let c = compare(&lock, &before, &MODE_TOLERANCE);
+    report("gimbal frame 45 vs 44", &c);
+    let d = c.differences.as_ref().expect("same size");
+    assert!(
+        d.differing_fraction() > 5.0 * MODE_TOLERANCE.max_differing_fraction,
+        "the step before the lock should be far outside the tolerance:\n{c}"
+    );
 }
 
 /// `r` turned further by `degrees` about a fixed oblique axis.

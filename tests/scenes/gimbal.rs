@@ -237,3 +237,226 @@ fn the_manifest_has_every_field_the_frames_draw() {
     assert!((json["topology"]["euler_path_turned_deg"].as_f64().unwrap() - 340.0).abs() < 1e-9);
     assert!((json["topology"]["geodesic_angle_deg"].as_f64().unwrap() - 20.0).abs() < 1e-9);
 }
+
+mod drawing {
+    use super::through_the_lock;
+    use crate::support::assert_labels_inside;
+    use so3anim::draw::gimbal::GimbalDrawing;
+    use so3anim::draw::gimbal::model::LOCK;
+    use so3anim::draw::text::label_box;
+    use so3anim::draw::{DrawList, Rect, Shape};
+    use so3anim::scene::gimbal::{EulerEnd, GimbalScene};
+    use so3anim::so3::euler::from_euler_xyz_degrees;
+
+    const LOCK_CAPTION: &str = "gimbal lock: α and γ turn about the same axis";
+
+    fn texts(list: &DrawList) -> Vec<&str> {
+        list.overlay.labels.iter().map(|l| l.text.as_str()).collect()
+    }
+
+    fn halos(list: &DrawList) -> usize {
+        let main = &list.scenes[0];
+        main.meshes
+            .iter()
+            .filter(|m| m.shape == Shape::Cylinder && m.color[..3] == LOCK[..3])
+            .count()
+    }
+
+    #[test]
+    fn the_lock_caption_and_highlight_show_at_the_lock_only() {
+        let drawing = GimbalDrawing::new(through_the_lock(91), 1280, 720);
+        let lock = drawing.frame(45).unwrap();
+        assert!(texts(&lock).contains(&LOCK_CAPTION), "{:?}", texts(&lock));
+        assert_eq!(halos(&lock), 2, "the outer and inner axes glow");
+        // Two degrees away: "near", with the angle, and a fainter glow.
+        let near = drawing.frame(44).unwrap();
+        assert!(!texts(&near).contains(&LOCK_CAPTION));
+        assert!(
+            texts(&near).contains(&"near gimbal lock: outer and inner axes 2.0° apart"),
+            "{:?}",
+            texts(&near)
+        );
+        let alpha = |list: &DrawList| {
+            list.scenes[0]
+                .meshes
+                .iter()
+                .find(|m| m.color[..3] == LOCK[..3])
+                .unwrap()
+                .color[3]
+        };
+        assert!(alpha(&near) < alpha(&lock));
+        // Far away: no glow, the plain angle.
+        let far = drawing.frame(10).unwrap();
+        assert_eq!(halos(&far), 0);
+        assert!(
+            texts(&far)
+                .iter()
+                .any(|t| t.starts_with("outer and inner axes 70.0° apart"))
+        );
+        assert!(
+            texts(&far).iter().any(|t| t.starts_with("λ = 0.111")),
+            "{:?}",
+            texts(&far)
+        );
+    }
+
+    #[test]
+    fn the_three_triples_show_one_body_in_three_different_gimbals() {
+        let list = GimbalDrawing::new(through_the_lock(3), 1280, 720)
+            .frame(0)
+            .unwrap();
+        // Scene 0 is the main gimbal, 1..=3 the triples.
+        let views = &list.scenes[1..4];
+        let body = |k: usize| -> Vec<_> {
+            views[k]
+                .meshes
+                .iter()
+                .filter(|m| m.shape == Shape::Cube)
+                .map(|m| m.transform)
+                .collect()
+        };
+        for k in 1..3 {
+            let (a, b) = (body(0), body(k));
+            assert_eq!(a.len(), b.len());
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).norm() < 1e-5, "the body of triple {k} differs");
+            }
+        }
+        // The outer rings differ: (45, 90, 45) and (90, 90, 0) have different alphas.
+        let outer_ring = |k: usize| views[k].tubes[0].points.clone();
+        assert!(
+            outer_ring(0)
+                .iter()
+                .zip(&outer_ring(1))
+                .any(|(p, q)| (p - q).norm() > 0.1)
+        );
+        for label in ["(45°, 90°, 45°)", "(90°, 90°, 0°)", "(0°, 90°, 90°)"] {
+            assert!(texts(&list).contains(&label));
+        }
+    }
+
+    #[test]
+    fn the_dial_counts_340_degrees_for_the_euler_path_and_20_for_the_geodesic() {
+        let drawing = GimbalDrawing::new(through_the_lock(5), 1280, 720);
+        let end = drawing.frame(4).unwrap();
+        assert!(
+            texts(&end).contains(&"Euler α 170° → −170°: turned 340°"),
+            "{:?}",
+            texts(&end)
+        );
+        assert!(texts(&end).contains(&"geodesic Rx(170°) → Rx(190°): turned 20°"));
+    }
+
+    #[test]
+    fn a_converted_end_is_said_on_the_panel() {
+        let to = EulerEnd::converted(&from_euler_xyz_degrees(0.0, 30.0, 0.0), "axis-angle:0,1,0,30");
+        let scene = GimbalScene::new(EulerEnd::typed([0.0, 0.0, 0.0]), to, 2);
+        let list = GimbalDrawing::new(scene, 1280, 720).frame(1).unwrap();
+        assert!(
+            texts(&list).contains(&"R₂ = axis-angle:0,1,0,30: canonical triple (0.0°, 30.0°, 0.0°)"),
+            "{:?}",
+            texts(&list)
+        );
+    }
+
+    fn overlap(a: [f32; 4], b: [f32; 4]) -> f32 {
+        let w = a[2].min(b[2]) - a[0].max(b[0]);
+        let h = a[3].min(b[3]) - a[1].max(b[1]);
+        if w > 0.0 && h > 0.0 { w * h } else { 0.0 }
+    }
+
+    fn inside(r: &Rect, w: u32, h: u32) -> bool {
+        r.x >= 0.0 && r.y >= 0.0 && r.x + r.w <= w as f32 + 0.01 && r.y + r.h <= h as f32 + 0.01
+    }
+
+    #[test]
+    fn every_slide_shape_lays_out_without_overlap() {
+        for (w, h) in [
+            (1280, 720),
+            (1920, 1080),
+            (3840, 2160),
+            (1024, 768),
+            (1080, 1080),
+            (720, 1280),
+            (640, 360),
+        ] {
+            let drawing = GimbalDrawing::new(through_the_lock(91), w, h);
+            let layout = drawing.layout();
+            assert_eq!(layout.landscape, w as f32 / h as f32 >= 1.5, "{w}x{h}");
+            let panels = layout.panels();
+            for (i, p) in panels.iter().enumerate() {
+                assert!(
+                    inside(p, w, h) && p.w > 40.0 && p.h > 40.0,
+                    "{w}x{h}: panel {i} {p:?}"
+                );
+                for q in &panels[i + 1..] {
+                    let (a, b) = ([p.x, p.y, p.x + p.w, p.y + p.h], [q.x, q.y, q.x + q.w, q.y + q.h]);
+                    assert_eq!(overlap(a, b), 0.0, "{w}x{h}: panels {p:?} and {q:?} overlap");
+                }
+                assert!(
+                    p.y >= layout.header.height - 0.01,
+                    "{w}x{h}: panel {i} under the header"
+                );
+            }
+            for index in [0, 44, 45, 90] {
+                let list = drawing.frame(index).unwrap();
+                assert_labels_inside(&list);
+                for s in &list.scenes {
+                    assert!(inside(&s.viewport, w, h), "{w}x{h}: viewport {:?}", s.viewport);
+                }
+                let boxes: Vec<_> = list.overlay.labels.iter().map(|l| (l, label_box(l))).collect();
+                for (i, (la, a)) in boxes.iter().enumerate() {
+                    assert!(la.size_px >= so3anim::draw::text::MIN_TEXT_PX - 1e-3, "{la:?}");
+                    for (lb, b) in &boxes[i + 1..] {
+                        // Boxes are whole line boxes (ascent to descent): the tick labels at a
+                        // plot's origin touch corners by about a pixel (under 1 % of a box),
+                        // which no glyph reaches.
+                        let smaller = ((a[2] - a[0]) * (a[3] - a[1])).min((b[2] - b[0]) * (b[3] - b[1]));
+                        assert!(
+                            overlap(*a, *b) < 0.02 * smaller,
+                            "{w}x{h} frame {index}: {:?} {a:?} and {:?} {b:?} overlap",
+                            la.text,
+                            lb.text
+                        );
+                    }
+                }
+                // No caption is cut at the 1280 x 720 design size and up.
+                if w >= 1280 && h >= 720 {
+                    assert!(
+                        list.overlay.labels.iter().all(|l| !l.text.contains('…')),
+                        "{w}x{h}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_gallery_example_passes_through_the_lock_at_any_frame_count() {
+    for n in (1..=40).chain([89, 90, 91, 120, 1001]) {
+        let out = so3anim::cli::OutputOptions {
+            dir: "unused".into(),
+            frames: n,
+            width: 640,
+            height: 360,
+            data_only: true,
+            quiet: true,
+            adapter: None,
+            msaa: None,
+        };
+        let example = so3anim::app::gimbal::gallery_example(&out);
+        let scene = example.scene();
+        let locks = scene.lock_frames();
+        assert_eq!(locks.len(), 1, "{n} frames: {locks:?}");
+        let lock = scene.frame(locks[0]);
+        for k in 0..3 {
+            assert!(
+                (lock.gimbal.euler_deg[k] - [45.0, 90.0, 45.0][k]).abs() < 1e-9,
+                "{n}: {:?}",
+                lock.gimbal.euler_deg
+            );
+        }
+        assert_eq!(scene.frame_count, n);
+    }
+}

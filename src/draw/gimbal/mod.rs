@@ -190,7 +190,12 @@ fn info_lines(scene: &GimbalScene, frame: &GimbalFrame) -> Vec<InfoLine> {
         "−"
     };
     let undo_sign = if gamma_sign == "+" { "−" } else { "+" };
-    let [ca, cg] = ghost_colors().map(|c| style::with_alpha(c, 1.0));
+    // The swatches look like the translucent ghosts over the white panel.
+    let [ca, cg] = ghost_colors().map(|c| {
+        let mut opaque = style::lighten(c, 1.0 - c[3]);
+        opaque[3] = 1.0;
+        opaque
+    });
     let ghost_line = InfoLine {
         pieces: vec![
             (Some(ca), format!("α + {d}"), style::INK),
@@ -302,7 +307,7 @@ fn draw_gimbal_panel(
 /// in its axis colour.
 fn ring_legend(list: &mut DrawList, strip: Rect, s: &Sizes) {
     let (rect, title_h) = (strip, strip.h);
-    let texts = ["outer ring α about x", "middle β about y′", "inner γ about z″"];
+    let texts = ["outer α about x", "middle β about y′", "inner γ about z″"];
     let gap = 14.0 * s.scale;
     let max_w = rect.w - 8.0 * s.scale;
     let base = TextStyle::bold(s.body, style::INK);

@@ -45,6 +45,8 @@ pub fn ring_colors() -> [Color; 3] {
         })
     })
 }
+/// Radii of the outer, middle and inner pivot rods.
+const ROD_RADII: [f32; 3] = [0.014, 0.017, 0.022];
 /// The stand's colour.
 const STAND: Color = [0.70, 0.70, 0.68, 1.0];
 /// The highlight of the two axes that meet at the lock, and of every caption about it: an
@@ -129,7 +131,11 @@ pub fn add_gimbal(scene: &mut Scene3d, state: &GimbalState, highlight: f32, deta
         let axis = column(&frames[k], k);
         let reach = holders[k] + 0.1;
         let (tail, head) = (Point3::from(-axis * reach), Point3::from(axis * (reach + 0.1)));
-        scene.meshes.extend(arrow(tail, head, 0.016 * t, AXIS_COLORS[k]));
+        // Inner rods are thicker, so that at the lock the inner (blue) rod shows on the outer
+        // (red) one instead of hiding in it.
+        scene
+            .meshes
+            .extend(arrow(tail, head, ROD_RADII[k] * t, AXIS_COLORS[k]));
         for sign in [-1.0, 1.0] {
             let pin = Point3::from(axis * holders[k] * sign);
             scene
@@ -138,7 +144,7 @@ pub fn add_gimbal(scene: &mut Scene3d, state: &GimbalState, highlight: f32, deta
         }
     }
     if highlight > 0.0 {
-        let color = with_alpha(LOCK, 0.22 + 0.33 * highlight);
+        let color = with_alpha(LOCK, 0.18 + 0.22 * highlight);
         for k in [0, 2] {
             let axis = column(&frames[k], k);
             let reach = holders[k] + 0.18;
