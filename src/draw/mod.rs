@@ -17,6 +17,7 @@
 //! | [`mean`] | the rotation-averaging layout and its noise sweep |
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
+//! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
@@ -25,6 +26,7 @@ pub mod header;
 pub mod identity;
 pub mod ik;
 pub mod interp;
+pub mod labels;
 pub mod mean;
 pub mod metrics;
 pub mod plot;
