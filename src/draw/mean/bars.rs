@@ -39,7 +39,14 @@ fn bar_scale_deg(scene: &MeanScene) -> f64 {
 
 /// One horizontal bar per method: d_R(truth, mean) in degrees (the current iterate's during an
 /// iterative stage; "not yet" before it).
-pub(super) fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: Rect, s: &Sizes, t: &Text) {
+pub(super) fn error_bars(
+    list: &mut DrawList,
+    scene: &MeanScene,
+    frame: &MeanFrame,
+    rect: Rect,
+    s: &Sizes,
+    t: &Text,
+) {
     let o = &mut list.overlay;
     o.rects.push((rect, style::PANEL_BACKGROUND));
     let pad = 10.0 * s.scale.max(0.6);

@@ -55,7 +55,14 @@ fn format_step(v: f64) -> String {
 }
 
 /// The frames-at-the-origin panel: samples, truth, the means on screen, iterate paths, labels.
-pub(super) fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: Rect, s: &Sizes, t: &Text) {
+pub(super) fn sphere_panel(
+    list: &mut DrawList,
+    scene: &MeanScene,
+    frame: &MeanFrame,
+    rect: Rect,
+    s: &Sizes,
+    t: &Text,
+) {
     let title_h = t.heading + 14.0 * s.scale;
     let info_h = 2.0 * t.small + 14.0 * s.scale;
     let viewport = style::panel_strips(list, rect, title_h, info_h);

@@ -47,7 +47,14 @@ fn zoom_half_width(scene: &MeanScene) -> f64 {
 /// The x tips near the truth's, magnified: samples as dots (outliers grey), the truth as a
 /// cross, the means on screen as labelled dots, and during an iterative stage the path of its
 /// iterates so far.
-pub(super) fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: Rect, s: &Sizes, t: &Text) {
+pub(super) fn x_tip_zoom(
+    list: &mut DrawList,
+    scene: &MeanScene,
+    frame: &MeanFrame,
+    rect: Rect,
+    s: &Sizes,
+    t: &Text,
+) {
     let truth = scene.params.truth;
     let half = zoom_half_width(scene);
     let pad = 8.0 * s.scale.max(0.6);

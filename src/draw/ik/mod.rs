@@ -1,0 +1,217 @@
+//! The inverse-kinematics layout. One solver: a large 3D view on the left and, on the right, the
+//! solver's numbers and a plot of the residual against iteration. Several solvers (`--solver
+//! all`): a row of 3D panels, one per solver, each labelled with how its run ended, and below them
+//! one residual plot with a curve per solver. Every plot is log-scaled with a cursor at the
+//! current iteration.
+//!
+//! Each 3D view, from one fixed camera that frames everything the animation ever draws: a
+//! ground grid, the target q (a translucent sphere with a cross and a drop line to the floor),
+//! faded ghosts of the last [`GHOSTS`] keyframes, the bones as solid octahedra rolled with their
+//! joint frames, joints as spheres with small RGB frame triads, and the path of the end effector
+//! p so far.
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`camera`](mod@camera) | the fixed camera that frames the whole animation, world sizes |
+//! | [`grid`] | where the header, panels, info column and plot go at one image size |
+//! | [`world`] | the 3D content: ground, stand, target, bones, joints, ghosts |
+//! | [`panels`] | the info column and the panels' title and status strips |
+//! | [`residual`] | the residual plot |
+
+mod camera;
+mod grid;
+mod panels;
+mod residual;
+mod world;
+
+pub use camera::{FILL, VIEW_ANGLES, ik_camera};
+
+use crate::Result;
+use crate::chain::SolverKind;
+use crate::draw::TextStyle;
+use crate::draw::header::{self};
+use crate::draw::identity::Identified;
+use crate::draw::style::{self, Sizes};
+use crate::draw::text::{MIN_TEXT_PX, fit_text};
+use crate::draw::{Camera, Color, DrawList, Rect, Weight};
+use crate::scene::ik::{IkScene, RunStatus};
+use camera::{WorldSizes, fitted_camera, world_sizes};
+use grid::Grid;
+use nalgebra::{Point3, Vector3};
+use panels::info_block;
+use residual::residual_plot;
+
+/// How many earlier keyframes are drawn as translucent ghosts.
+pub const GHOSTS: usize = 6;
+
+/// The least height in pixels the residual plot is given next to the single-solver info block.
+pub const MIN_PLOT_HEIGHT: f32 = 110.0;
+
+/// The residual drawn for an exact zero on the log plot (metres).
+pub const RESIDUAL_FLOOR: f64 = 1e-16;
+
+/// The colour of the target marker.
+pub const TARGET_COLOR: Color = [0.80, 0.12, 0.55, 1.0];
+
+/// Bones of the current pose.
+pub const BONE_COLOR: Color = style::BODY;
+
+/// The colour of a solver: its registry colour ([`Identified::identity`]).
+pub fn solver_color(solver: SolverKind) -> Color {
+    solver.identity().color
+}
+
+/// The name a panel shows for a solver: its registry label.
+pub fn solver_label(solver: SolverKind) -> &'static str {
+    solver.identity().label
+}
+
+/// Status text of a run that converged (or tracked every sample): green.
+pub const CONVERGED_COLOR: Color = [0.173, 0.627, 0.173, 1.0];
+
+/// Status text of a run that stopped before converging: orange.
+pub const STOPPED_COLOR: Color = [1.000, 0.498, 0.055, 1.0];
+
+/// Status text of an unreachable target: red.
+pub const UNREACHABLE_COLOR: Color = [0.839, 0.153, 0.157, 1.0];
+
+/// The colour of a finished run's status label: green converged, orange stopped, red unreachable
+/// (the words say it too; these are status colours, not a solver's).
+fn status_color(status: &RunStatus) -> Color {
+    match status {
+        RunStatus::Converged { .. } => CONVERGED_COLOR,
+        RunStatus::Stopped { .. } => STOPPED_COLOR,
+        RunStatus::Unreachable { .. } => UNREACHABLE_COLOR,
+        RunStatus::Tracked { .. } if status.succeeded() => CONVERGED_COLOR,
+        RunStatus::Tracked { .. } => STOPPED_COLOR,
+    }
+}
+
+/// `text` at a size no larger than `size` that fits in `max_w` pixels, cut with an ellipsis where
+/// it does not fit at [`MIN_TEXT_PX`]: [`fit_text`].
+fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> (String, f32) {
+    fit_text(text, size, weight, max_w, MIN_TEXT_PX)
+}
+
+/// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
+pub fn metres(d: f64) -> String {
+    if d == 0.0 {
+        "0 m".to_string()
+    } else if d >= 0.01 {
+        format!("{d:.3} m")
+    } else {
+        format!("{d:.1e} m")
+    }
+}
+
+fn point(v: &Vector3<f64>) -> Point3<f32> {
+    Point3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+/// Everything frame `index` of `scene` shows, at `width` x `height`: [`IkDrawing::frame`] of a
+/// drawing made for this one frame (of a copy of the scene).
+///
+/// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    IkDrawing::new(scene.clone(), width, height).frame(index)
+}
+
+/// One IK animation drawn at one image size. What every frame shares is computed once here: the
+/// layout, the world sizes and the fixed camera, which frames every frame of the animation (so
+/// fitting it per frame would make drawing the animation quadratic in its length). It owns its
+/// scene, so that an animation can be built and kept before it is rendered.
+pub struct IkDrawing {
+    scene: IkScene,
+    grid: Grid,
+    ws: WorldSizes,
+    camera: Camera,
+}
+
+impl IkDrawing {
+    /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
+    pub fn new(scene: IkScene, width: u32, height: u32) -> Self {
+        let grid = Grid::new(&scene, width, height);
+        // Every panel has the viewport size of the first.
+        let viewport = grid.viewport(0);
+        let ws = world_sizes(&scene);
+        let camera = fitted_camera(&scene, ws, viewport.w / viewport.h);
+        IkDrawing {
+            scene,
+            grid,
+            ws,
+            camera,
+        }
+    }
+
+    /// The scene drawn.
+    pub fn scene(&self) -> &IkScene {
+        &self.scene
+    }
+
+    /// Everything frame `index` shows (the last frame for an index past the end).
+    ///
+    /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+    pub fn frame(&self, index: usize) -> Result<DrawList> {
+        let scene = &self.scene;
+        let g = &self.grid;
+        let index = index.min(scene.frames.len().saturating_sub(1));
+        let frame = &scene.frames[index];
+        let s = &g.sizes;
+        let mut list = DrawList::new(g.width as u32, g.height as u32, style::BACKGROUND);
+        let (header_h, margin) = (g.header_h, g.margin);
+        let status = progress(scene, frame.step);
+        header::paint(&mut list, &g.header, &status, progress_style(s), s);
+        for m in 0..g.panels {
+            self.chain_panel(&mut list, m, index);
+        }
+        let (w, h) = (g.width, g.height);
+        if !g.labelled() {
+            let col_x = g.view_w;
+            let col_w = w - col_x - margin;
+            // The info block gives up its last lines before the plot drops below MIN_PLOT_HEIGHT.
+            let info_room = h - header_h - 2.0 * margin - MIN_PLOT_HEIGHT;
+            let info_h = info_block(
+                &mut list,
+                scene,
+                frame,
+                Rect::new(col_x, header_h, col_w, info_room),
+                s,
+            );
+            let plot_top = header_h + info_h + margin;
+            let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
+            residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
+        } else {
+            let first = g.cell(g.panels);
+            let plot = Rect::new(first.x, first.y, w - margin - first.x, g.cell_h);
+            residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
+        }
+        Ok(list)
+    }
+}
+
+/// The header's title: the solver, or how many run, and whether the target moves.
+fn title(scene: &IkScene) -> String {
+    match (scene.tracking(), scene.runs.len()) {
+        (true, 1) => format!(
+            "Reaching for a moving target: {}",
+            solver_label(scene.runs[0].solver)
+        ),
+        (true, _) => "Reaching for a moving target, warm-started".to_string(),
+        (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
+        (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
+    }
+}
+
+/// The header's status at step `step`: the iteration or target sample of all.
+fn progress(scene: &IkScene, step: usize) -> String {
+    if scene.tracking() {
+        format!("target sample {step} of {}", scene.steps())
+    } else {
+        format!("iteration {step} of {}", scene.steps())
+    }
+}
+
+/// The style of the header's status.
+fn progress_style(s: &Sizes) -> TextStyle {
+    TextStyle::regular(s.heading, style::INK)
+}
