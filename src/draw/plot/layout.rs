@@ -103,6 +103,57 @@ pub(super) fn legend_row(sz: &PlotSizes) -> f32 {
     measure("Ag", sz.tick, Weight::Regular)[1] + 3.0 * sz.unit
 }
 
+/// The legend box of `size` in `corner` of `area`, inset by 6 design pixels.
+fn corner_box(area: &Rect, corner: Corner, size: [f32; 2], sz: &PlotSizes) -> Rect {
+    let inset = 6.0 * sz.unit;
+    let (w, h) = (size[0], size[1]);
+    let x = match corner {
+        Corner::TopLeft | Corner::BottomLeft => area.x + inset,
+        Corner::TopRight | Corner::BottomRight => area.x + area.w - inset - w,
+    };
+    let y = match corner {
+        Corner::TopLeft | Corner::TopRight => area.y + inset,
+        Corner::BottomLeft | Corner::BottomRight => area.y + area.h - inset - h,
+    };
+    Rect::new(x, y, w, h)
+}
+
+/// The legend's box inside the plot area, if it goes there: the given corner for
+/// [`LegendPlacement::Inside`]; for [`LegendPlacement::Auto`], when it fits, the first corner
+/// (top-right, top-left, bottom-right, bottom-left) whose box, grown by 3 design pixels, no curve
+/// crosses. `None` otherwise (outside or hidden).
+fn legend_inside(
+    plot: &Plot,
+    sz: &PlotSizes,
+    area: &Rect,
+    (x_axis, y_axis): (&Axis, &Axis),
+    size: [f32; 2],
+) -> Option<Rect> {
+    let inset = 6.0 * sz.unit;
+    let fits_inside = size[0] + 2.0 * inset <= area.w && size[1] + 2.0 * inset <= area.h;
+    match plot.legend {
+        LegendPlacement::Inside(corner) => Some(corner_box(area, corner, size, sz)),
+        LegendPlacement::Auto if fits_inside => {
+            let runs = curve_runs(&plot.series, x_axis, y_axis, area);
+            let corners = [
+                Corner::TopRight,
+                Corner::TopLeft,
+                Corner::BottomRight,
+                Corner::BottomLeft,
+            ];
+            let margin = 3.0 * sz.unit;
+            corners.iter().map(|&c| corner_box(area, c, size, sz)).find(|b| {
+                let grown = Rect::new(b.x - margin, b.y - margin, b.w + 2.0 * margin, b.h + 2.0 * margin);
+                !runs
+                    .iter()
+                    .flatten()
+                    .any(|run| run.windows(2).any(|w| segment_hits(w[0], w[1], &grown)))
+            })
+        }
+        _ => None,
+    }
+}
+
 /// The layout of `plot`: see [`Plot::layout`].
 pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
     if !(plot.scale.is_finite() && plot.scale > 0.0) {
@@ -212,42 +263,7 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
     let mut axes = (x_axis, y_axis);
     let mut legend: Option<(Rect, bool)> = None;
     if want_legend {
-        let inset = 6.0 * u;
-        let corner_box = |area: &Rect, corner: Corner| {
-            let (w, h) = (legend_size[0], legend_size[1]);
-            let x = match corner {
-                Corner::TopLeft | Corner::BottomLeft => area.x + inset,
-                Corner::TopRight | Corner::BottomRight => area.x + area.w - inset - w,
-            };
-            let y = match corner {
-                Corner::TopLeft | Corner::TopRight => area.y + inset,
-                Corner::BottomLeft | Corner::BottomRight => area.y + area.h - inset - h,
-            };
-            Rect::new(x, y, w, h)
-        };
-        let fits_inside = legend_size[0] + 2.0 * inset <= area.w && legend_size[1] + 2.0 * inset <= area.h;
-        match plot.legend {
-            LegendPlacement::Inside(corner) => legend = Some((corner_box(&area, corner), false)),
-            LegendPlacement::Auto if fits_inside => {
-                let runs = curve_runs(&plot.series, &axes.0, &axes.1, &area);
-                let corners = [
-                    Corner::TopRight,
-                    Corner::TopLeft,
-                    Corner::BottomRight,
-                    Corner::BottomLeft,
-                ];
-                let margin = 3.0 * u;
-                legend = corners.iter().map(|&c| corner_box(&area, c)).find_map(|b| {
-                    let grown = Rect::new(b.x - margin, b.y - margin, b.w + 2.0 * margin, b.h + 2.0 * margin);
-                    let crossed = runs
-                        .iter()
-                        .flatten()
-                        .any(|run| run.windows(2).any(|w| segment_hits(w[0], w[1], &grown)));
-                    (!crossed).then_some((b, false))
-                });
-            }
-            _ => {}
-        }
+        legend = legend_inside(plot, &sz, &area, (&axes.0, &axes.1), legend_size).map(|b| (b, false));
         if legend.is_none() {
             // Outside, to the right: shrink the plot area and lay the x axis out again.
             let right = full_right - legend_size[0] - 10.0 * u;
