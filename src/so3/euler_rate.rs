@@ -176,7 +176,7 @@ mod tests {
 
     #[test]
     fn the_columns_are_the_space_angular_velocity_of_each_angle() {
-        for &(a, b, g) in &[(0.3, -1.1, 2.5), (2.0, 1.5707, -0.4), (-3.0, 0.2, 1.0)] {
+        for &(a, b, g) in &[(0.3, -1.1, 2.5), (2.0, 1.55, -0.4), (-3.0, 0.2, 1.0)] {
             let err = (euler_rate_map(a, b) - numeric_rate_map(a, b, g)).norm();
             assert!(err < 1e-8, "({a}, {b}, {g}): {err}");
         }

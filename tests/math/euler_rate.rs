@@ -53,9 +53,9 @@ fn e_matches_scipy_differences_and_scipy_ring_axes() {
             "{deg:?}: E vs SciPy differences {by_differences:e}"
         );
         let axes = ring_axes(a, b);
-        for k in 0..3 {
-            assert_eq!(axes[k], e.column(k).into_owned());
-            assert!((axes[k].norm() - 1.0).abs() < 1e-15);
+        for (k, axis) in axes.iter().enumerate() {
+            assert_eq!(*axis, e.column(k).into_owned());
+            assert!((axis.norm() - 1.0).abs() < 1e-15);
         }
     }
 }

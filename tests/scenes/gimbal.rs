@@ -20,6 +20,11 @@ fn through_the_lock(frames: usize) -> GimbalScene {
     )
 }
 
+/// The largest difference between two triples.
+fn max_diff(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f64::max)
+}
+
 fn numbers(v: &Value) -> Vec<f64> {
     match v {
         Value::Array(items) => items.iter().flat_map(numbers).collect(),
@@ -39,9 +44,7 @@ fn the_angles_are_interpolated_as_typed() {
         let f = scene.frame(i);
         let l = i as f64 / 10.0;
         let expected = [90.0 * l, 180.0 * l, 90.0 - 90.0 * l];
-        for k in 0..3 {
-            assert!((f.gimbal.euler_deg[k] - expected[k]).abs() < 1e-12, "frame {i}");
-        }
+        assert!(max_diff(f.gimbal.euler_deg, expected) < 1e-12, "frame {i}");
         let [a, b, g] = expected;
         assert!(geodesic(&f.gimbal.rotation, &from_euler_xyz_degrees(a, b, g)) < 1e-12);
     }
@@ -56,9 +59,7 @@ fn the_middle_frame_is_the_lock_and_only_it() {
     let lock = scene.frame(45);
     let g = &lock.gimbal;
     assert!(g.locked);
-    for k in 0..3 {
-        assert!((g.euler_deg[k] - [45.0, 90.0, 45.0][k]).abs() < 1e-12);
-    }
+    assert!(max_diff(g.euler_deg, [45.0, 90.0, 45.0]) < 1e-12);
     assert!(g.svd.singular_values[2] < 1e-15, "{:?}", g.svd.singular_values);
     assert!(g.outer_inner_axis_angle_deg < 1e-12);
     assert!(
@@ -450,13 +451,8 @@ fn the_gallery_example_passes_through_the_lock_at_any_frame_count() {
         let locks = scene.lock_frames();
         assert_eq!(locks.len(), 1, "{n} frames: {locks:?}");
         let lock = scene.frame(locks[0]);
-        for k in 0..3 {
-            assert!(
-                (lock.gimbal.euler_deg[k] - [45.0, 90.0, 45.0][k]).abs() < 1e-9,
-                "{n}: {:?}",
-                lock.gimbal.euler_deg
-            );
-        }
+        let e = lock.gimbal.euler_deg;
+        assert!(max_diff(e, [45.0, 90.0, 45.0]) < 1e-9, "{n}: {e:?}");
         assert_eq!(scene.frame_count, n);
     }
 }

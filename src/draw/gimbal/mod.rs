@@ -274,10 +274,7 @@ fn draw_gimbal_panel(
     }
     ring_legend(list, parts.title, s);
 
-    let detail = Detail {
-        thickness: 1.0,
-        stand: true,
-    };
+    let detail = Detail::MAIN;
     let viewport = parts.viewport;
     let mut scene3d = Scene3d::new(viewport, gimbal_camera(viewport.w / viewport.h, detail));
     scene3d.background = Some(style::PANEL_BACKGROUND);

@@ -63,6 +63,17 @@ pub struct Detail {
 }
 
 impl Detail {
+    /// The main view: the stand, rods and rings at their design thickness.
+    pub const MAIN: Detail = Detail {
+        thickness: 1.0,
+        stand: true,
+    };
+    /// Small views: no stand, everything thicker so that it stays visible.
+    pub const SMALL: Detail = Detail {
+        thickness: 1.6,
+        stand: false,
+    };
+
     /// What the camera of a view with this detail must frame: the stand and its foot, or the
     /// rings with their pivot axes.
     pub fn framed_radius(&self) -> f32 {
@@ -221,65 +232,44 @@ mod tests {
     use super::*;
     use crate::draw::{Rect, Shape};
 
-    #[test]
-    fn at_the_lock_the_outer_and_inner_rods_lie_on_one_line() {
-        let state = GimbalState::new([45.0, 90.0, 45.0]);
+    /// The main view of the gimbal at `euler_deg` with the lock highlight at `highlight`.
+    fn drawn(euler_deg: [f64; 3], highlight: f32) -> Scene3d {
         let mut scene = Scene3d::new(
             Rect::new(0.0, 0.0, 100.0, 100.0),
-            gimbal_camera(
-                1.0,
-                Detail {
-                    thickness: 1.0,
-                    stand: true,
-                },
-            ),
+            gimbal_camera(1.0, Detail::MAIN),
         );
-        add_gimbal(
-            &mut scene,
-            &state,
-            1.0,
-            Detail {
-                thickness: 1.0,
-                stand: true,
-            },
-        );
-        // The shaft of a rod is a cylinder whose local z runs along the axis.
-        let shafts: Vec<(Color, Vector3<f32>)> = scene
-            .meshes
-            .iter()
-            .filter(|m| m.shape == Shape::Cylinder)
-            .map(|m| (m.color, m.transform.fixed_view::<3, 1>(0, 2).normalize()))
-            .collect();
-        let rod = |c: Color| shafts.iter().find(|(color, _)| *color == c).unwrap().1;
-        let (outer, inner) = (rod(AXIS_COLORS[0]), rod(AXIS_COLORS[2]));
+        add_gimbal(&mut scene, &GimbalState::new(euler_deg), highlight, Detail::MAIN);
+        scene
+    }
+
+    /// The directions of the outer (red) and inner (blue) rods: a rod's shaft is a cylinder whose
+    /// local z runs along its axis.
+    fn rods(scene: &Scene3d) -> (Vector3<f32>, Vector3<f32>) {
+        let rod = |c: Color| {
+            let shaft = scene
+                .meshes
+                .iter()
+                .find(|m| m.shape == Shape::Cylinder && m.color == c)
+                .unwrap();
+            shaft.transform.fixed_view::<3, 1>(0, 2).normalize()
+        };
+        (rod(AXIS_COLORS[0]), rod(AXIS_COLORS[2]))
+    }
+
+    #[test]
+    fn at_the_lock_the_outer_and_inner_rods_lie_on_one_line() {
+        let lock = drawn([45.0, 90.0, 45.0], 1.0);
+        let (outer, inner) = rods(&lock);
         assert!(outer.cross(&inner).norm() < 1e-5, "{outer:?} vs {inner:?}");
-        assert!(
-            shafts.iter().filter(|(c, _)| c[3] < 1.0).count() == 2,
-            "two halos"
-        );
-        let away = GimbalState::new([45.0, 30.0, 45.0]);
-        let mut plain = Scene3d::new(
-            Rect::new(0.0, 0.0, 100.0, 100.0),
-            gimbal_camera(
-                1.0,
-                Detail {
-                    thickness: 1.0,
-                    stand: true,
-                },
-            ),
-        );
-        add_gimbal(
-            &mut plain,
-            &away,
-            0.0,
-            Detail {
-                thickness: 1.0,
-                stand: true,
-            },
-        );
+        let halos = lock.meshes.iter().filter(|m| m.color[3] < 1.0).count();
+        assert_eq!(halos, 2, "two halos");
+        let plain = drawn([45.0, 30.0, 45.0], 0.0);
         assert!(
             plain.meshes.iter().all(|m| m.color[3] == 1.0),
             "no halo away from the lock"
         );
+        // 60 deg apart at beta = 30 deg (acos |sin beta|).
+        let (outer, inner) = rods(&plain);
+        assert!((outer.dot(&inner).abs().acos().to_degrees() - 60.0).abs() < 1e-3);
     }
 }

@@ -30,6 +30,18 @@ pub fn fitted_choice(list: &mut DrawList, choices: &[&str], pos: [f32; 2], style
     list.overlay.text(chosen.0, pos, style.sized(chosen.1));
 }
 
+/// A plot against l in `rect` (titled when drawn, [`draw_titled`]) with the cursor at the frame's
+/// l, at the house scale.
+fn lambda_plot(rect: Rect, y_label: &str, frame: &GimbalFrame, s: &Sizes) -> Plot {
+    let mut plot = Plot::new(rect, "");
+    plot.x_label = "λ".into();
+    plot.y_label = y_label.into();
+    plot.x_range = Some((0.0, 1.0));
+    plot.cursor_x = Some(frame.lambda);
+    plot.scale = s.scale;
+    plot
+}
+
 /// `plot` drawn with the first of `titles` that its layout does not cut.
 fn draw_titled(list: &mut DrawList, mut plot: Plot, titles: &[&str]) -> Result<()> {
     for title in titles {
@@ -78,7 +90,7 @@ pub fn draw_plots(
         "β (middle, about y′)",
         "γ (inner, about z″)",
     ];
-    let mut angles = Plot::new(layout.angles, "Euler angles, linear in λ as typed");
+    let mut angles = lambda_plot(layout.angles, "degrees", frame, s);
     angles.series = (0..3)
         .map(|k| Series::new(names[k], AXIS_COLORS[k], along(&|d| d.euler_deg[k])))
         .collect();
@@ -100,18 +112,13 @@ pub fn draw_plots(
             .series
             .push(Series::new("β at the lock (±90°)", style::with_alpha(LOCK, 0.8), levels).dashed());
     }
-    angles.x_label = "λ".into();
-    angles.y_label = "degrees".into();
-    angles.x_range = Some((0.0, 1.0));
-    angles.cursor_x = Some(frame.lambda);
-    angles.scale = s.scale;
     draw_titled(
         list,
         angles,
         &["Euler angles, linear in λ as typed", "Euler angles as typed"],
     )?;
 
-    let mut sigmas = Plot::new(layout.singular_values, "Singular values of the Euler-rate map E");
+    let mut sigmas = lambda_plot(layout.singular_values, "|ω| per unit |(α̇, β̇, γ̇)|", frame, s);
     let colors = [style::INK, MUTED_INK, LOCK];
     let labels = ["σ₁ = √(1 + |sin β|)", "σ₂ = 1", "σ₃ = |cos β| / σ₁"];
     sigmas.series = (0..3)
@@ -127,12 +134,7 @@ pub fn draw_plots(
             label: Some("lock".into()),
         })
         .collect();
-    sigmas.x_label = "λ".into();
-    sigmas.y_label = "|ω| per unit |(α̇, β̇, γ̇)|".into();
-    sigmas.x_range = Some((0.0, 1.0));
     sigmas.y_range = Some((0.0, 2.0));
-    sigmas.cursor_x = Some(frame.lambda);
-    sigmas.scale = s.scale;
     draw_titled(
         list,
         sigmas,
@@ -161,10 +163,7 @@ pub fn draw_triples(list: &mut DrawList, rect: Rect, s: &Sizes) {
     let text = TextStyle::regular(s.small, style::INK).anchored(Anchor::TopCenter);
     for (k, triple) in ONE_ROTATION_TRIPLES.iter().enumerate() {
         let viewport = Rect::new(rect.x + k as f32 * view_w, top, view_w, view_h);
-        let detail = Detail {
-            thickness: 1.6,
-            stand: false,
-        };
+        let detail = Detail::SMALL;
         let mut scene = Scene3d::new(viewport, gimbal_camera(viewport.w / viewport.h, detail));
         scene.background = Some(style::PANEL_BACKGROUND);
         add_gimbal(&mut scene, &GimbalState::new(*triple), 0.0, detail);
