@@ -2,8 +2,8 @@
 
 use super::values::{parse_numbers, parse_rotation};
 use super::{OutputOptions, flag_error};
-use crate::Result;
 use crate::scene::gimbal::EulerEnd;
+use crate::{Error, Result};
 use clap::Args;
 
 /// Arguments of `so3anim gimbal`.
@@ -40,6 +40,10 @@ impl GimbalArgs {
     }
 }
 
+/// The largest |angle| of a typed Euler triple, in degrees (100 turns): a path across more than
+/// that cannot be followed frame by frame, and far beyond it the angle rates overflow.
+pub const MAX_TYPED_ANGLE_DEG: f64 = 36_000.0;
+
 /// A ROT as an end of the Euler path: `euler:A,B,G` keeps its angles as typed; another form is
 /// parsed and replaced by its canonical triple, remembering the text given.
 pub fn euler_end(s: &str, project: bool) -> Result<EulerEnd> {
@@ -47,6 +51,12 @@ pub fn euler_end(s: &str, project: bool) -> Result<EulerEnd> {
     match s.split_once(':') {
         Some((kind, body)) if kind.trim() == "euler" => {
             let v = parse_numbers("euler", body, Some(3), "euler:30,45,60")?;
+            if let Some(big) = v.iter().find(|a| a.abs() > MAX_TYPED_ANGLE_DEG) {
+                return Err(Error::input(format!(
+                    "{s}: the angle {big} is beyond ±{MAX_TYPED_ANGLE_DEG}° (100 turns); give the \
+                     angles modulo 360, e.g. euler:30,45,60"
+                )));
+            }
             Ok(EulerEnd::typed([v[0], v[1], v[2]]))
         }
         _ => Ok(EulerEnd::converted(&rotation, s.trim())),

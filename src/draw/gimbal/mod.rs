@@ -227,7 +227,7 @@ fn info_lines(scene: &GimbalScene, frame: &GimbalFrame) -> Vec<InfoLine> {
     let slowest = InfoLine::plain(
         if s1 - s3 < 1e-9 {
             // sin beta = 0: E = Rx(alpha) [x y +-z] is orthogonal, no direction is slower.
-            "E is orthogonal here: every (α̇, β̇, γ̇) turns the body as fast".to_owned()
+            "E is orthogonal here: |ω| = |(α̇, β̇, γ̇)| for every rate".to_owned()
         } else {
             format!(
                 "slowest (α̇, β̇, γ̇) ∝ ({}, {}, {}): |ω| = σ₃ = {s3:.3}",
