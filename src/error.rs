@@ -34,9 +34,24 @@ impl Error {
         Error::Environment(msg.into())
     }
 
-    /// An IO failure on `path`, phrased as an environment error with the path in it.
+    /// An IO failure on `path`, phrased as an environment error with the path in it (and, for a
+    /// full disk, what to do: [`full_disk_advice`]).
     pub fn io(path: &std::path::Path, err: std::io::Error) -> Self {
-        Error::Environment(format!("cannot write or read {}: {err}", path.display()))
+        Error::Environment(format!(
+            "cannot write or read {}: {err}{}",
+            path.display(),
+            full_disk_advice(&err)
+        ))
+    }
+}
+
+/// What a message about the IO failure `err` adds: for a full disk, that it is full and what to
+/// do (an animation folder keeps its previous run then); nothing otherwise.
+pub fn full_disk_advice(err: &std::io::Error) -> &'static str {
+    if err.kind() == std::io::ErrorKind::StorageFull {
+        "; the disk is full: free some space or write elsewhere with --out (the folder keeps what it held)"
+    } else {
+        ""
     }
 }
 

@@ -33,8 +33,11 @@ pub fn matrix_from_rows(rows: &[[f64; 3]; 3]) -> Matrix3<f64> {
 pub fn write_json_atomic(path: &Path, value: &impl Serialize) -> Result<()> {
     check_finite(value)?;
     write_atomic(path, |w| {
-        serde_json::to_writer_pretty(&mut *w, value)
-            .map_err(|e| Error::env(format!("cannot serialize JSON for {}: {e}", path.display())))?;
+        serde_json::to_writer_pretty(&mut *w, value).map_err(|e| match e.io_error_kind() {
+            // The disk, not the data: a full disk reads "No space left on device".
+            Some(kind) => Error::io(path, std::io::Error::new(kind, e)),
+            None => Error::env(format!("cannot serialize JSON for {}: {e}", path.display())),
+        })?;
         w.write_all(b"\n").map_err(|e| Error::io(path, e))
     })
 }

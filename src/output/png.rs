@@ -109,9 +109,13 @@ pub fn write_png_atomic(path: &Path, img: &RgbaImage) -> Result<()> {
     write_png_atomic_with(path, img, PngSettings::FAST)
 }
 
-/// [`write_png_atomic`] with explicit encoder settings.
+/// [`write_png_atomic`] with explicit encoder settings. The PNG is encoded in memory first and
+/// then written: the `png` crate turns a failed write into a string, so an error of the file
+/// itself (a full disk) keeps its kind and advice only when so3anim writes the bytes.
 pub fn write_png_atomic_with(path: &Path, img: &RgbaImage, settings: PngSettings) -> Result<()> {
-    write_atomic(path, |w| encode_png_with(img, settings, w))
+    let mut bytes = Vec::new();
+    encode_png_with(img, settings, &mut bytes)?;
+    write_atomic(path, |w| w.write_all(&bytes).map_err(|e| Error::io(path, e)))
 }
 
 /// The most pixels [`read_rgba`] decodes: 2^26 (8192x8192, or 16384x4096). A comparison holds
