@@ -1,5 +1,6 @@
 //! The `so3anim` binary: parse the arguments, run the job, map errors to exit codes
-//! (0 success, 1 a comparison or check failed, 2 bad input or environment).
+//! (0 success, 1 a comparison or check failed, 2 bad input or environment; 130 / 143 when
+//! stopped by SIGINT / SIGTERM, after removing the unfinished run's files).
 
 use clap::Parser;
 use so3anim::cli::Task;
@@ -15,6 +16,11 @@ fn main() {
     std::panic::set_hook(Box::new(|info| {
         eprintln!("so3anim: internal error ({info}); please report it with the command line that caused it");
     }));
+    // After the environment is set (the handler's thread starts here): SIGINT and SIGTERM remove
+    // the unfinished run's staging folder before the process exits (output::interrupt).
+    if let Err(e) = so3anim::output::interrupt::install() {
+        eprintln!("so3anim: {e}; an interrupted run may leave temporary files for the next run to sweep");
+    }
     let cli = match so3anim::cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => e.exit(), // --help/--version exit 0, usage errors exit 2

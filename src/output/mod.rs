@@ -6,6 +6,8 @@
 //! | file | content |
 //! |------|---------|
 //! | [`writer`] | [`writer::AnimationWriter`]: one animation into one folder, the manifest last |
+//! | [`folder`] | what an animation folder guarantees after a failed or interrupted run: staging, the swap, the sweep of dead runs' leftovers |
+//! | [`interrupt`] | SIGINT / SIGTERM: the unfinished run's files removed, exit 130 / 143 |
 //! | [`sink`] | the [`sink::FrameSink`] trait every output format implements |
 //! | [`png`] | atomic PNG writing, [`png::FrameWriter`] (encoder threads with back-pressure), the PNG sequence sink |
 //! | [`manifest`] | atomic pretty JSON that refuses NaN / infinity, rotation matrices as row-major arrays |
@@ -18,7 +20,9 @@
 
 pub mod compare;
 pub mod contact_sheet;
+pub mod folder;
 pub mod golden;
+pub mod interrupt;
 pub mod manifest;
 pub mod png;
 pub mod sink;

@@ -1,17 +1,17 @@
 //! [`AnimationWriter`]: one animation into one folder. It draws the first frame before the GPU
 //! opens (a layout that cannot fit fails fast), drives [`Renderer::render_sequence`], hands every
-//! frame to its [`FrameSink`]s with a progress bar on a terminal, removes the frames an earlier run
-//! left, and writes `manifest.json` last: a manifest means "this run finished and these are its
-//! files", so a run that fails anywhere before leaves the folder's old manifest (or none).
+//! frame to its [`FrameSink`]s with a progress bar on a terminal, all into the run's staging
+//! folder, and then swaps the finished run into place with `manifest.json` last
+//! ([`super::folder`]): a manifest means "this run finished and these are its files", and a run
+//! that fails or is interrupted anywhere leaves the folder as it was.
 
 use super::contact_sheet::ContactSheetSink;
-use super::manifest::write_json_atomic;
-use super::png::{PngSequence, frame_index};
+use super::folder::Staging;
+use super::png::PngSequence;
 use super::sink::{FrameSink, Sequence};
 use crate::draw::animation::Animation;
 use crate::render::Renderer;
 use crate::{Error, Result};
-use std::collections::HashSet;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -60,7 +60,8 @@ impl AnimationWriter {
         self
     }
 
-    /// `--data-only`: write the manifest alone; draw nothing, open no GPU, touch no frame files.
+    /// `--data-only`: write the manifest alone; draw nothing, open no GPU. The files of an
+    /// earlier run in the folder go (its manifest described them; this one describes none).
     pub fn data_only(mut self, data_only: bool) -> Self {
         self.data_only = data_only;
         self
@@ -72,43 +73,38 @@ impl AnimationWriter {
         self
     }
 
-    /// Writes `animation`: the sinks' files, then `manifest.json`; returns every path written,
-    /// the manifest last. `renderer` is called once, after the first frame is drawn, and never
-    /// with [`data_only`](Self::data_only).
+    /// Writes `animation`: the sinks' files into the staging folder, then the swap into the
+    /// folder with `manifest.json` last; returns every path written, the manifest last.
+    /// `renderer` is called once, after the first frame is drawn, and never with
+    /// [`data_only`](Self::data_only).
     pub fn write<'r>(
         mut self,
         animation: &dyn Animation,
         renderer: impl FnOnce() -> Result<&'r mut Renderer>,
     ) -> Result<Vec<PathBuf>> {
-        let dir = self.dir.clone();
-        std::fs::create_dir_all(&dir).map_err(|e| {
-            Error::env(format!(
-                "cannot create the output folder {}: {e}; pass a writable --out",
-                dir.display()
-            ))
-        })?;
-        let mut files = Vec::new();
-        if !self.data_only {
-            files = self.render(animation, renderer)?;
-            remove_stale_frames(&dir, &files)?;
-        }
-        let manifest = dir.join(super::MANIFEST_FILE);
-        write_json_atomic(&manifest, &animation.manifest())?;
-        files.push(manifest);
+        let staging = Staging::begin(&self.dir)?;
+        let files = if self.data_only {
+            Vec::new()
+        } else {
+            self.render(animation, renderer, staging.path())?
+        };
+        let written = staging.commit(&files, &animation.manifest())?;
         if !self.quiet {
-            eprintln!("so3anim: wrote {}", dir.display());
+            eprintln!("so3anim: wrote {}", self.dir.display());
             for line in animation.summary() {
                 eprintln!("so3anim: {line}");
             }
         }
-        Ok(files)
+        Ok(written)
     }
 
-    /// Renders every frame into the sinks; the files they wrote.
+    /// Renders every frame into the sinks, writing in `folder` (the staging folder); the files
+    /// they wrote.
     fn render<'r>(
         &mut self,
         animation: &dyn Animation,
         renderer: impl FnOnce() -> Result<&'r mut Renderer>,
+        folder: &Path,
     ) -> Result<Vec<PathBuf>> {
         let frame_count = animation.frame_count();
         if frame_count == 0 {
@@ -124,7 +120,7 @@ impl AnimationWriter {
         let mut first = Some(first);
         let renderer = renderer()?;
         let sequence = Sequence {
-            dir: &self.dir,
+            dir: folder,
             name: animation.name(),
             width,
             height,
@@ -158,7 +154,7 @@ impl AnimationWriter {
         })?;
         let mut files = Vec::new();
         for sink in &mut self.sinks {
-            files.extend(sink.finish(&self.dir)?);
+            files.extend(sink.finish(folder)?);
         }
         progress.finish_and_clear();
         Ok(files)
@@ -179,20 +175,4 @@ fn progress_bar(dir: &Path, quiet: bool, n: u64) -> indicatif::ProgressBar {
     bar.set_style(style.progress_chars("=> "));
     bar.set_message(dir.display().to_string());
     bar
-}
-
-/// Removes every frame file (`frame_NNNN.png`, [`frame_index`]) in `dir` that is not among
-/// `written`: it was left by an earlier run (a longer one, or one that wrote frames when this one
-/// writes none).
-fn remove_stale_frames(dir: &Path, written: &[PathBuf]) -> Result<()> {
-    let kept: HashSet<&std::ffi::OsStr> = written.iter().filter_map(|p| p.file_name()).collect();
-    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-    for entry in entries.flatten() {
-        let name = entry.file_name();
-        let is_frame = name.to_str().and_then(frame_index).is_some();
-        if is_frame && !kept.contains(name.as_os_str()) {
-            std::fs::remove_file(entry.path()).map_err(|e| Error::io(&entry.path(), e))?;
-        }
-    }
-    Ok(())
 }

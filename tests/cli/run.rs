@@ -201,3 +201,243 @@ fn with_the_vulkan_driver_hidden_the_gl_fallback_is_said_on_stderr() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Every entry of `dir`, sorted.
+fn entries(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// What a run leaves only while it runs: `NAME.tmp-PID` files and `.so3anim-run-PID` folders.
+fn leftovers(dir: &std::path::Path) -> Vec<String> {
+    entries(dir)
+        .into_iter()
+        .filter(|n| n.contains(".tmp-") || n.starts_with(".so3anim-"))
+        .collect()
+}
+
+/// The promise of an animation folder: when it holds a manifest, the manifest's `files` are
+/// exactly the files beside it (leftovers of a run that is no more aside), every frame a PNG of
+/// the manifest's size. Returns the listed files (empty without a manifest).
+fn assert_manifest_agrees_with_the_folder(dir: &std::path::Path) -> Vec<String> {
+    let on_disk: Vec<String> = entries(dir)
+        .into_iter()
+        .filter(|n| n != "manifest.json" && !n.contains(".tmp-") && !n.starts_with(".so3anim-"))
+        .collect();
+    if !dir.join("manifest.json").exists() {
+        return Vec::new();
+    }
+    let m = manifest(dir);
+    let mut listed: Vec<String> = m["files"]
+        .as_array()
+        .expect("the manifest lists its files")
+        .iter()
+        .map(|f| f.as_str().unwrap().to_owned())
+        .collect();
+    listed.sort();
+    assert_eq!(
+        listed,
+        on_disk,
+        "the manifest of {} lists other files than it holds",
+        dir.display()
+    );
+    let size = (
+        m["width"].as_u64().unwrap() as u32,
+        m["height"].as_u64().unwrap() as u32,
+    );
+    for frame in listed.iter().filter(|f| f.starts_with("frame_")) {
+        let image = image::open(dir.join(frame)).expect("a listed frame decodes");
+        assert_eq!((image.width(), image.height()), size, "{frame}");
+    }
+    listed
+}
+
+/// `interp` over a quarter turn into `dir` with `frames` frames of `size`, quiet.
+fn interp_args<'a>(dir: &'a str, frames: &'a str, size: &'a str, to: &'a str) -> Vec<&'a str> {
+    vec![
+        "interp",
+        "--from",
+        "euler:0,0,0",
+        "--to",
+        to,
+        "--frames",
+        frames,
+        "--size",
+        size,
+        "--quiet",
+        "--out",
+        dir,
+    ]
+}
+
+/// How many finished frames the staging folder of the run `pid` in `dir` holds.
+fn staged_frames(dir: &std::path::Path, pid: u32) -> usize {
+    std::fs::read_dir(dir.join(format!(".so3anim-run-{pid}")))
+        .map(|entries| {
+            entries
+                .flatten()
+                .filter(|e| e.file_name().to_string_lossy().ends_with(".png"))
+                .count()
+        })
+        .unwrap_or(0)
+}
+
+#[cfg(unix)]
+#[test]
+fn a_rerun_killed_at_a_random_frame_leaves_the_earlier_run_and_the_next_run_no_leftover() {
+    use std::os::unix::process::ExitStatusExt;
+    let dir = scratch("killed-rerun");
+    let d = dir.to_string_lossy().into_owned();
+    for (signal, name) in [
+        (libc::SIGKILL, "SIGKILL"),
+        (libc::SIGINT, "SIGINT"),
+        (libc::SIGTERM, "SIGTERM"),
+    ] {
+        // The earlier run: 4 frames at 320x180.
+        so3anim(&interp_args(&d, "4", "320x180", "euler:0,0,90"));
+        let earlier = assert_manifest_agrees_with_the_folder(&dir);
+        let earlier_bytes: Vec<Vec<u8>> = earlier
+            .iter()
+            .map(|f| std::fs::read(dir.join(f)).unwrap())
+            .collect();
+        // A longer, larger rerun, stopped when its k-th frame is written (k random, printed).
+        let k = rand::random_range(1..=12);
+        eprintln!("{name} after frame {k}");
+        let child = crate::cli_support::command(&interp_args(&d, "150", "640x360", "euler:0,0,120"))
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let started = std::time::Instant::now();
+        while staged_frames(&dir, child.id()) < k {
+            assert!(
+                started.elapsed().as_secs() < 120,
+                "{name}: no frame {k} after 2 minutes"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        // SAFETY: a signal to our own child process.
+        assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
+        let out = child.wait_with_output().unwrap();
+        let stderr = crate::cli_support::text(&out.stderr);
+        // Whatever the signal, the folder's manifest is the earlier run's and agrees with its files.
+        assert_eq!(assert_manifest_agrees_with_the_folder(&dir), earlier, "{name}");
+        for (file, bytes) in earlier.iter().zip(&earlier_bytes) {
+            assert_eq!(
+                &std::fs::read(dir.join(file)).unwrap(),
+                bytes,
+                "{name}: {file} changed"
+            );
+        }
+        if signal == libc::SIGKILL {
+            assert_eq!(out.status.signal(), Some(libc::SIGKILL));
+        } else {
+            // Caught: the staging folder is removed and the exit status is 128 + the signal.
+            assert_eq!(out.status.code(), Some(128 + signal), "{name}: {stderr}");
+            assert!(stderr.contains(&format!("stopped by {name}")), "{stderr}");
+            assert!(leftovers(&dir).is_empty(), "{name}: {:?}", leftovers(&dir));
+        }
+        // The next run sweeps what a killed run left, and writes a folder that keeps its promise.
+        so3anim(&interp_args(&d, "6", "320x180", "euler:0,0,60"));
+        assert!(leftovers(&dir).is_empty(), "{name}: {:?}", leftovers(&dir));
+        assert_eq!(
+            assert_manifest_agrees_with_the_folder(&dir).len(),
+            6 + 1,
+            "{name}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A tmpfs mounted at a folder for as long as it lives (unmounted and removed on drop).
+struct Tmpfs(std::path::PathBuf);
+
+impl Tmpfs {
+    /// Mounts a tmpfs of `kib` KiB at a new scratch folder `name`; `None` where mounting is not
+    /// allowed (not root, or no mount command).
+    fn mount(name: &str, kib: u64) -> Option<Tmpfs> {
+        let dir = scratch(name);
+        std::fs::create_dir_all(&dir).ok()?;
+        let mounted = std::process::Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={kib}k"), "tmpfs"])
+            .arg(&dir)
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        if mounted {
+            Some(Tmpfs(dir))
+        } else {
+            let _ = std::fs::remove_dir(&dir);
+            None
+        }
+    }
+}
+
+impl Drop for Tmpfs {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("umount").arg(&self.0).status();
+        let _ = std::fs::remove_dir(&self.0);
+    }
+}
+
+#[test]
+fn a_disk_full_during_a_rerun_leaves_the_earlier_run_whole() {
+    // 640x360 frames of this rerun take about 121 KB each, the earlier 320x180 run 371 KB in
+    // all: a disk of the earlier run plus four and a half frames fills at about frame 4.
+    let Some(disk) = Tmpfs::mount("full-disk", 371 + 545) else {
+        eprintln!(
+            "cannot mount a tmpfs here (not root?): the full disk is covered by the injected \
+             failure of tests/render/frames.rs (a_rerun_that_fails_half_way_leaves_the_earlier_run_whole)"
+        );
+        return;
+    };
+    let dir = disk.0.join("interp");
+    let d = dir.to_string_lossy().into_owned();
+    so3anim(&interp_args(&d, "4", "320x180", "euler:0,0,90"));
+    let earlier = assert_manifest_agrees_with_the_folder(&dir);
+    let before: Vec<Vec<u8>> = earlier
+        .iter()
+        .map(|f| std::fs::read(dir.join(f)).unwrap())
+        .collect();
+    let args = interp_args(&d, "40", "640x360", "euler:0,0,120");
+    let out = crate::cli_support::so3anim(&args);
+    let stderr = crate::cli_support::text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("No space left on device") && stderr.contains("the disk is full"),
+        "{stderr}"
+    );
+    assert_eq!(assert_manifest_agrees_with_the_folder(&dir), earlier);
+    for (file, bytes) in earlier.iter().zip(&before) {
+        assert_eq!(&std::fs::read(dir.join(file)).unwrap(), bytes, "{file} changed");
+    }
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    // A full disk while the manifest itself is written says so too (it read "cannot serialize
+    // JSON"): fill the disk, then write a data-only manifest into a new folder.
+    let mut filler = std::fs::File::create(disk.0.join("filler")).unwrap();
+    while std::io::Write::write_all(&mut filler, &[0u8; 4096]).is_ok() {}
+    drop(filler);
+    let fresh = disk.0.join("data");
+    let f = fresh.to_string_lossy().into_owned();
+    let out = crate::cli_support::so3anim(
+        &[
+            interp_args(&f, "40", "640x360", "euler:0,0,120").as_slice(),
+            &["--data-only"],
+        ]
+        .concat(),
+    );
+    let stderr = crate::cli_support::text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("No space left on device") && !stderr.contains("serialize"),
+        "{stderr}"
+    );
+    assert!(
+        !fresh.exists(),
+        "the failed run left its new folder: {:?}",
+        entries(&fresh)
+    );
+}

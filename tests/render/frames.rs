@@ -383,7 +383,9 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     ]);
     assert_eq!(files, expected, "sinks' files in sink order, the manifest last");
     let log = log.borrow();
-    assert_eq!(log.begins, vec![(dir.clone(), "flat".to_string(), 64, 48, 5)]);
+    // The sinks write into the run's staging folder; the writer swaps their files in.
+    let staging = dir.join(format!(".so3anim-run-{}", std::process::id()));
+    assert_eq!(log.begins, vec![(staging, "flat".to_string(), 64, 48, 5)]);
     let indices: Vec<usize> = log.frames.iter().map(|(i, _)| *i).collect();
     assert_eq!(indices, vec![0, 1, 2, 3, 4], "every frame once, in order");
     for (i, pixel) in &log.frames {
@@ -423,7 +425,9 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     let manifest = std::fs::read_to_string(dir.join(MANIFEST_FILE)).unwrap();
     assert_eq!(
         manifest,
-        "{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5\n}\n"
+        "{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5,\n  \"files\": [\n    \"frame_0000.png\",\n    \
+         \"frame_0001.png\",\n    \"frame_0002.png\",\n    \"frame_0003.png\",\n    \"frame_0004.png\",\n    \
+         \"contact_sheet.png\",\n    \"recorded.txt\"\n  ]\n}\n"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -486,6 +490,7 @@ fn data_only_writes_the_manifest_alone_and_a_bad_first_frame_or_manifest_writes_
     let dir = scratch("animation-writer-data-only");
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(frame_path(&dir, 9), b"earlier frame").unwrap();
+    std::fs::write(dir.join(CONTACT_SHEET_FILE), b"earlier sheet").unwrap();
     let log = Rc::new(RefCell::new(Log::default()));
     let no_gpu = || -> so3anim::Result<&mut Renderer> { Err(Error::env("the GPU was opened")) };
     let files = AnimationWriter::new(&dir)
@@ -495,11 +500,10 @@ fn data_only_writes_the_manifest_alone_and_a_bad_first_frame_or_manifest_writes_
         .write(&Flat::new(4), no_gpu)
         .unwrap();
     assert_eq!(files, vec![dir.join(MANIFEST_FILE)]);
-    assert_eq!(
-        names_in(&dir),
-        ["frame_0009.png", "manifest.json"],
-        "frames are left alone"
-    );
+    // The earlier run's frames and contact sheet go: the new manifest describes no frames.
+    assert_eq!(names_in(&dir), ["manifest.json"]);
+    let manifest = std::fs::read_to_string(dir.join(MANIFEST_FILE)).unwrap();
+    assert!(manifest.ends_with("\"files\": []\n}\n"), "{manifest}");
     assert!(log.borrow().begins.is_empty(), "a sink was begun in --data-only");
 
     // A first frame that cannot be laid out fails before the GPU opens; a non-finite manifest
@@ -520,7 +524,10 @@ fn data_only_writes_the_manifest_alone_and_a_bad_first_frame_or_manifest_writes_
         .write(&nan, no_gpu)
         .unwrap_err();
     assert!(err.to_string().contains("$.value = NaN"), "{err}");
-    assert!(names_in(&fresh).is_empty(), "{:?}", names_in(&fresh));
+    assert!(
+        !fresh.exists(),
+        "the folder the failed runs created is removed again"
+    );
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&fresh);
 }
@@ -594,4 +601,80 @@ fn encode_timings() {
         );
         let _ = std::fs::remove_dir_all(&dir);
     }
+}
+
+/// The names in `dir` that a run of so3anim leaves only while it runs: `NAME.tmp-PID` files and
+/// `.so3anim-run-PID` staging folders.
+fn leftovers(dir: &Path) -> Vec<String> {
+    names_in(dir)
+        .into_iter()
+        .filter(|n| n.contains(".tmp-") || n.starts_with(".so3anim-"))
+        .collect()
+}
+
+/// Every file of `dir` with its bytes.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    names_in(dir)
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(dir.join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect()
+}
+
+#[test]
+fn a_rerun_that_fails_half_way_leaves_the_earlier_run_whole() {
+    // The injected form of the full-disk test (tests/cli/run.rs fills a real tmpfs where it can
+    // mount one): a sink that fails at frame 4 of a larger, longer rerun over a finished run. Its
+    // frames, contact sheet and manifest used to be left beside a mix of new frames.
+    let dir = scratch("animation-writer-rerun-fails");
+    let mut renderer = gpu();
+    AnimationWriter::new(&dir)
+        .quiet(true)
+        .write(&Flat::new(3), || Ok(&mut renderer))
+        .unwrap();
+    let before = snapshot(&dir);
+    assert_eq!(before.len(), 3 + 2, "{:?}", names_in(&dir));
+    let log = Rc::new(RefCell::new(Log::default()));
+    let failing = Recorder {
+        fail_at: Some(4),
+        ..Recorder::new(&log)
+    };
+    let bigger = Flat {
+        size: (96, 64),
+        value: 0.25,
+        ..Flat::new(8)
+    };
+    let err = AnimationWriter::new(&dir)
+        .quiet(true)
+        .sink(failing)
+        .write(&bigger, || Ok(&mut renderer))
+        .unwrap_err();
+    assert!(err.to_string().contains("fails at frame 4"), "{err}");
+    assert_eq!(log.borrow().frames.len(), 4, "frames 0 to 3 reached the sinks");
+    assert_eq!(snapshot(&dir), before, "the earlier run is whole, byte for byte");
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_run_sweeps_what_dead_runs_left_and_keeps_what_running_ones_write() {
+    let dir = scratch("animation-writer-sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    // Linux's pid_max is at most 2^22: a larger process id is never running. Process 1 always is.
+    let dead = 4_194_304 + 99;
+    std::fs::write(dir.join(format!("frame_0002.png.tmp-{dead}")), b"half a frame").unwrap();
+    std::fs::write(dir.join(format!("manifest.json.tmp-{dead}")), b"{").unwrap();
+    std::fs::create_dir(dir.join(format!(".so3anim-run-{dead}"))).unwrap();
+    std::fs::write(dir.join(format!(".so3anim-run-{dead}/frame_0000.png")), b"x").unwrap();
+    std::fs::write(dir.join("frame_0001.png.tmp-1"), b"a running process's").unwrap();
+    let no_gpu = || -> so3anim::Result<&mut Renderer> { Err(Error::env("the GPU was opened")) };
+    AnimationWriter::new(&dir)
+        .data_only(true)
+        .quiet(true)
+        .write(&Flat::new(2), no_gpu)
+        .unwrap();
+    assert_eq!(names_in(&dir), ["frame_0001.png.tmp-1", "manifest.json"]);
+    let _ = std::fs::remove_dir_all(&dir);
 }
