@@ -23,16 +23,10 @@ pub fn mean(job: &MeanJob) -> Result<Box<dyn Animation>> {
     Ok(Box::new(MeanAnimation::new(scene, out.width, out.height)))
 }
 
-/// Prints the distances between the job's rotations on stdout; the animation of the heat maps
-/// and the sweep (computed only when images will be drawn, not for `--data-only`).
+/// The job's scene as an animation: the distances between its rotations (the scene's report,
+/// which `so3anim metrics` prints), and the heat maps and the sweep, computed only when images
+/// will be drawn (not for `--data-only`).
 pub fn metrics(job: &MetricsJob) -> Result<MetricsAnimation> {
-    let animation = metrics_animation(job)?;
-    print!("{}", animation.scene().report());
-    Ok(animation)
-}
-
-/// The job's scene as an animation; its slices and sweep only when images will be drawn.
-fn metrics_animation(job: &MetricsJob) -> Result<MetricsAnimation> {
     let out = &job.output;
     let scene = MetricsScene::new(job.from, job.to, job.plane, out.frames, !out.data_only)?;
     Ok(MetricsAnimation::new(scene, out.width, out.height))
@@ -65,6 +59,6 @@ pub fn gallery_examples(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> 
     Ok(vec![
         mean(&mean_job(None))?,
         mean(&mean_job(Some(40.0)))?,
-        Box::new(metrics_animation(&metrics_job)?),
+        Box::new(metrics(&metrics_job)?),
     ])
 }

@@ -71,7 +71,14 @@ pub fn run(job: Job) -> Result<()> {
         Job::Interp(job) => animate(&mut session, &interp(&job, "interp"), &job.output),
         Job::Winding { job, .. } => animate(&mut session, &interp(&job, "winding"), &job.output),
         Job::Mean(job) => animate(&mut session, mean::mean(&job)?.as_ref(), &job.output),
-        Job::Metrics(job) => animate(&mut session, &mean::metrics(&job)?, &job.output),
+        Job::Metrics(job) => {
+            // The distances are printed once the files are written: a --size the picture cannot
+            // use fails before anything is printed.
+            let animation = mean::metrics(&job)?;
+            animate(&mut session, &animation, &job.output)?;
+            print!("{}", animation.scene().report());
+            Ok(())
+        }
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
     }
@@ -85,9 +92,18 @@ pub fn interp(job: &InterpJob, mode: &'static str) -> InterpAnimation {
 }
 
 /// The default gallery: every example of [`gallery_animations`], each in its folder
-/// `out.dir/NAME`, built first and then written in order.
+/// `out.dir/NAME`, built first, every one's first frame laid out (so that a `--size` too small
+/// for any example fails before a single frame is written), and then written in order.
 pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
-    for animation in gallery_animations(out)? {
+    let animations = gallery_animations(out)?;
+    if !out.data_only {
+        for animation in &animations {
+            animation
+                .draw(0)
+                .map_err(|e| Error::input(format!("the gallery's {} example: {e}", animation.name())))?;
+        }
+    }
+    for animation in animations {
         let sub = OutputOptions {
             dir: out.dir.join(animation.name()),
             ..out.clone()

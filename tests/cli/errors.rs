@@ -430,3 +430,40 @@ fn messages_quote_vectors_once_bracketed_and_huge_numbers_short() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_size_too_small_for_a_layout_prints_nothing_and_leaves_no_folder() {
+    // metrics printed its distances and then exited 2 for the --size; the gallery rendered interp
+    // completely before failing at winding and left an empty winding/.
+    let dir = scratch("layout-too-small");
+    let d = dir.to_string_lossy().into_owned();
+    let args = [
+        "metrics",
+        "--from",
+        "euler:0,0,0",
+        "--to",
+        "euler:0,0,90",
+        "--size",
+        "64x64",
+        "--out",
+        &d,
+    ];
+    let out = so3anim(&args);
+    assert_refused(&out, &args, "--size 64x64");
+    assert!(out.stdout.is_empty(), "{}", crate::cli_support::text(&out.stdout));
+    assert!(!dir.exists(), "a refused run left its folder");
+    for size in ["64x64", "320x180"] {
+        let args = ["--size", size, "--quiet", "--out", &d];
+        let out = so3anim(&args);
+        if out.status.success() {
+            continue; // every example fits at this size (the layouts may grow to it)
+        }
+        assert_refused(&out, &args, "the gallery's");
+        assert!(
+            !dir.exists(),
+            "--size {size}: the gallery wrote {:?}",
+            std::fs::read_dir(&dir).map(|r| r.count())
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
