@@ -5,31 +5,19 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
+use super::TextStyle;
+use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::text::fit_size;
+use super::text::{MIN_TEXT_PX, fit_text};
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
-
-/// The palette colour of a method (stable across runs and layouts).
-pub fn method_color(method: Method) -> super::Color {
-    let index = match method {
-        Method::Slerp => 0,
-        Method::Euler => 1,
-        Method::AxisAngle => 2,
-        Method::Matrix => 3,
-        Method::Nlerp => 4,
-        Method::QuatSlerp => 5,
-        Method::Winding { .. } => 6,
-        Method::LongWay => 7,
-    };
-    style::PALETTE[index]
-}
 
 fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
     r.matrix().map(|v| v as f32)
@@ -44,7 +32,6 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
-    let header_h = 40.0 * s.scale;
     let winding = scene
         .curves
         .iter()
@@ -54,26 +41,13 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     } else {
         "Interpolating between two rotations"
     };
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        s.title,
-        Weight::Bold,
-        style::INK,
+    let status = format!(
+        "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
+        frame.lambda,
+        scene.geodesic_angle().to_degrees()
     );
-    list.overlay.text(
-        format!(
-            "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
-            frame.lambda,
-            scene.geodesic_angle().to_degrees()
-        ),
-        [w - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        s.heading,
-        Weight::Regular,
-        style::INK,
-    );
+    let status_style = TextStyle::regular(s.heading, style::INK);
+    let header_h = header::draw(&mut list, title, &status, status_style, &s).height;
 
     let n = scene.curves.len().max(1);
     let panel_w = ((w - s.margin) / n as f32 - s.margin).min(h * 0.62);
@@ -140,8 +114,8 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             (scene.curves.iter())
                 .map(|c| {
                     Series::new(
-                        c.method.label(),
-                        method_color(c.method),
+                        c.method.identity().label,
+                        c.method.identity().color,
                         dense_points(values(c), scale),
                     )
                 })
@@ -167,7 +141,7 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             let series = (scene.curves.iter())
                 .filter(|c| matches!(c.method, Method::Winding { .. }))
                 .flat_map(|c| {
-                    let color = method_color(c.method);
+                    let color = c.method.identity().color;
                     [
                         Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
                         Series::new(
@@ -206,7 +180,8 @@ fn method_panel(
     rect: Rect,
     s: &Sizes,
 ) {
-    let color = method_color(method);
+    let identity = method.identity();
+    let color = identity.color;
     let title_h = 30.0 * s.scale;
     let lines = info_lines(state);
     let line_h = s.small * 1.2;
@@ -223,14 +198,17 @@ fn method_panel(
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
-    let title_size = fit_size(method.label(), s.heading, Weight::Bold, rect.w - 8.0 * s.scale);
-    list.overlay.text(
-        method.label(),
-        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
-        Anchor::Center,
-        title_size,
+    let (title, title_size) = fit_text(
+        identity.label,
+        s.heading,
         Weight::Bold,
-        color,
+        rect.w - 8.0 * s.scale,
+        MIN_TEXT_PX,
+    );
+    list.overlay.text(
+        title,
+        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
+        TextStyle::bold(title_size, identity.ink()).anchored(Anchor::Center),
     );
 
     let camera = sphere_camera(viewport.w / viewport.h);
@@ -244,8 +222,11 @@ fn method_panel(
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay
-                .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+            list.overlay.text(
+                label,
+                p,
+                TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center),
+            );
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
@@ -270,17 +251,20 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let size = fit_size(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale);
+        let (line, size) = fit_text(
+            line,
+            s.small,
+            Weight::Regular,
+            rect.w - 8.0 * s.scale,
+            MIN_TEXT_PX,
+        );
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }

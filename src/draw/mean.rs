@@ -8,11 +8,14 @@
 //! The noise sweep ([`draw_sweep_frame`]) keeps the 3D panel (the samples at the frame's noise
 //! level and their converged means) and plots each method's error against the noise.
 
+use super::TextStyle;
+use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series, nice_step};
 use super::primitives::{sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten, with_alpha};
-use super::text::measure;
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{AXIS_COLORS, Anchor, Camera, Color, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::mean::{MeanFrame, MeanScene, NoiseSweep, Stage};
@@ -45,37 +48,15 @@ fn check_size(width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-/// The colour of an averaging method (chosen away from the red, green and blue of the axes
-/// where the palette allows).
-pub fn method_color(method: MeanMethod) -> Color {
-    let index = match method {
-        MeanMethod::Euler => 1,
-        MeanMethod::AxisAngle => 4,
-        MeanMethod::Matrix => 6,
-        MeanMethod::Quaternion => 5,
-        MeanMethod::Markley => 7,
-        MeanMethod::Karcher => 0,
-        MeanMethod::Median => 2,
-    };
-    style::PALETTE[index]
-}
-
-/// The short label of a method, as drawn next to its frame and bar.
+/// The label of a method, as drawn next to its frame and bar: its registry label
+/// ([`Identified::identity`]).
 pub fn method_label(method: MeanMethod) -> &'static str {
-    match method {
-        MeanMethod::Euler => "Euler angles",
-        MeanMethod::AxisAngle => "angle-axis",
-        MeanMethod::Matrix => "matrix (chordal)",
-        MeanMethod::Quaternion => "quaternion",
-        MeanMethod::Markley => "Markley",
-        MeanMethod::Karcher => "Karcher",
-        MeanMethod::Median => "median",
-    }
+    method.identity().label
 }
 
-/// Text sizes of this layout: the house sizes, never below a legible floor.
+/// Text sizes of this layout's panels: the house sizes, kept a little larger on small images
+/// (the 3D panel's labels and the bars' names must stay readable beside dense geometry).
 struct Text {
-    title: f32,
     heading: f32,
     body: f32,
     small: f32,
@@ -84,7 +65,6 @@ struct Text {
 impl Text {
     fn new(s: &Sizes) -> Self {
         Text {
-            title: s.title.max(13.0),
             heading: s.heading.max(11.5),
             body: s.body.max(10.5),
             small: s.small.max(10.0),
@@ -186,29 +166,8 @@ fn trim_number(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
-/// Title on the left, `right_text` on the right; returns the header's height.
-fn header(list: &mut DrawList, title: &str, right_text: &str, s: &Sizes, t: &Text) -> f32 {
-    let header_h = (40.0 * s.scale).max(t.title + 6.0);
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        t.title,
-        Weight::Bold,
-        style::INK,
-    );
-    list.overlay.text(
-        right_text,
-        [list.width as f32 - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        t.body,
-        Weight::Regular,
-        style::MUTED_INK,
-    );
-    header_h
-}
-
 /// The page both averaging layouts start from: a `width` x `height` list with the [`header`]
+/// row
 /// (`title`, `right_text`) and the 3D panel of `frame` in the left [`columns`] column; returns the
 /// list and the right column, which the caller fills.
 fn sphere_page(
@@ -220,7 +179,8 @@ fn sphere_page(
     (s, t): (&Sizes, &Text),
 ) -> (DrawList, Rect) {
     let mut list = DrawList::new(width, height, style::BACKGROUND);
-    let header_h = header(&mut list, title, right_text, s, t);
+    let status_style = TextStyle::regular(t.body, style::MUTED_INK);
+    let header_h = header::draw(&mut list, title, right_text, status_style, s).height;
     let (left, right) = columns(width as f32, height as f32, header_h, s);
     sphere_panel(&mut list, scene, frame, left, s, t);
     (list, right)
@@ -279,14 +239,11 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
     let info_h = 2.0 * t.small + 14.0 * s.scale;
     let viewport = style::panel_strips(list, rect, title_h, info_h);
     let (caption, active) = stage_caption(scene, frame);
-    let caption_color = active.map_or(style::INK, method_color);
+    let caption_color = active.map_or(style::INK, |m| m.identity().ink());
     list.overlay.text(
         caption,
         [rect.x + rect.w * 0.5, rect.y + title_h * 0.5],
-        Anchor::Center,
-        t.heading,
-        Weight::Bold,
-        caption_color,
+        TextStyle::bold(t.heading, caption_color).anchored(Anchor::Center),
     );
     let camera = camera_for(&scene.params.truth, viewport.w / viewport.h);
     let mut scene3d = Scene3d::new(viewport, camera);
@@ -340,7 +297,8 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
         if !scene.shows(mean.method, frame) {
             continue;
         }
-        let color = method_color(mean.method);
+        let identity = mean.method.identity();
+        let color = identity.color;
         let (rotation, _) = scene.shown_rotation(mean, frame);
         let r = to_f32(&rotation);
         let bold = match active {
@@ -359,7 +317,11 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
                 (Some(_), Some(k)) => format!("{} k = {k}", method_label(mean.method)),
                 _ => method_label(mean.method).to_string(),
             };
-            labels.push((Point3::from(r.column(0).into_owned() * 1.08), text, color));
+            labels.push((
+                Point3::from(r.column(0).into_owned() * 1.08),
+                text,
+                identity.ink(),
+            ));
         }
         // The path of the iterates so far, during the method's own stage.
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
@@ -407,18 +369,14 @@ fn sphere_panel(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect:
     ];
     for (k, line) in lines.iter().enumerate() {
         // Shrunk to the panel's width where it would not fit.
-        let width = measure(line, t.small, Weight::Regular)[0];
-        let size = (t.small * ((rect.w - 8.0) / width).min(1.0)).max(7.0);
+        let (line, size) = fit_text(line, t.small, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 5.0 * s.scale + k as f32 * (t.small + 4.0 * s.scale),
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }
@@ -521,14 +479,8 @@ fn place_labels(
             Rect::new(x - 2.0, y, w + 4.0, h),
             with_alpha(style::PANEL_BACKGROUND, 0.8),
         ));
-        list.overlay.text(
-            label.text,
-            [x, y],
-            Anchor::TopLeft,
-            size,
-            Weight::Bold,
-            label.color,
-        );
+        list.overlay
+            .text(label.text, [x, y], TextStyle::bold(size, label.color));
     }
 }
 
@@ -578,10 +530,7 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "x-axis tips, zoomed on the truth's",
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        t.body,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(t.body, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.body + 8.0;
     let side = (rect.w - 2.0 * pad - tick_w).min(rect.y + rect.h - pad - 2.0 * t.small - 10.0 - top);
@@ -613,18 +562,12 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             label.clone(),
             [x, area.y + side + 3.0],
-            Anchor::TopCenter,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
         o.text(
             label,
             [area.x - 4.0, y],
-            Anchor::CenterRight,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
     let (x0, y0, x1, y1) = (area.x, area.y, area.x + side, area.y + side);
@@ -636,10 +579,7 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "degrees towards the truth's y axis →   (↑ towards z)",
         [area.x + side * 0.5, area.y + side + t.small + 6.0],
-        Anchor::TopCenter,
-        t.small,
-        Weight::Regular,
-        style::INK,
+        TextStyle::regular(t.small, style::INK).anchored(Anchor::TopCenter),
     );
     let dot = |o: &mut super::Overlay, p: [f32; 2], d: f32, c: Color| {
         o.line(vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]], d, c);
@@ -676,7 +616,8 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         if !scene.shows(mean.method, frame) {
             continue;
         }
-        let color = method_color(mean.method);
+        let identity = mean.method.identity();
+        let color = identity.color;
         let bold = active.is_none_or(|m| m == mean.method);
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
             let path: Vec<[f32; 2]> = it.iterates[..=k]
@@ -699,8 +640,8 @@ fn x_tip_zoom(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
                 dot(o, p, 8.0, color);
                 labels.push(PendingLabel {
                     anchor: p,
-                    text: method_label(mean.method).to_string(),
-                    color,
+                    text: identity.label.to_string(),
+                    color: identity.ink(),
                 });
             } else {
                 dot(o, p, 7.0, with_alpha(color, 0.6));
@@ -747,10 +688,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     o.text(
         "Geodesic error to the truth, d(R̄, R_truth)",
         [rect.x + rect.w * 0.5, rect.y + pad],
-        Anchor::TopCenter,
-        t.heading,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(t.heading, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.heading + 10.0 * s.scale;
     let axis_h = t.small + 8.0;
@@ -767,23 +705,17 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
     let scale = bar_scale_deg(scene);
     for (i, mean) in scene.means.iter().enumerate() {
         let y = top + i as f32 * row_h;
-        let color = method_color(mean.method);
+        let color = mean.method.identity().color;
         o.text(
             method_label(mean.method),
             [bar_x - 10.0, y + row_h * 0.5],
-            Anchor::CenterRight,
-            t.body,
-            Weight::Regular,
-            style::INK,
+            TextStyle::regular(t.body, style::INK).anchored(Anchor::CenterRight),
         );
         if !scene.shows(mean.method, frame) {
             o.text(
                 "its iterations come next",
                 [bar_x, y + row_h * 0.5],
-                Anchor::CenterLeft,
-                t.small,
-                Weight::Regular,
-                style::MUTED_INK,
+                TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterLeft),
             );
             continue;
         }
@@ -797,10 +729,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             format!("{deg:.2}°"),
             [bar_x + len + 6.0, y + row_h * 0.5],
-            Anchor::CenterLeft,
-            t.body,
-            Weight::Regular,
-            style::INK,
+            TextStyle::regular(t.body, style::INK).anchored(Anchor::CenterLeft),
         );
     }
     // A degree axis under the bars.
@@ -819,10 +748,7 @@ fn error_bars(list: &mut DrawList, scene: &MeanScene, frame: &MeanFrame, rect: R
         o.text(
             format!("{}°", trim_number(v)),
             [x, axis_y + 5.0],
-            Anchor::TopCenter,
-            t.small,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }
@@ -851,7 +777,7 @@ fn convergence_plot(scene: &MeanScene, frame: &MeanFrame, rect: Rect, scale: f32
                 "median (Weiszfeld)"
             };
             plot.series
-                .push(Series::new(name, method_color(mean.method), points));
+                .push(Series::new(name, mean.method.identity().color, points));
         }
     }
     plot.cursor_x = frame.iteration.map(|k| k as f64);
@@ -902,8 +828,11 @@ pub fn draw_sweep_frame(
             .zip(errors)
             .map(|(l, e)| [*l, e.unwrap_or(f64::NAN)])
             .collect();
-        plot.series
-            .push(Series::new(method_label(*method), method_color(*method), points));
+        plot.series.push(Series::new(
+            method_label(*method),
+            method.identity().color,
+            points,
+        ));
     }
     plot.cursor_x = Some(noise);
     plot.draw(&mut list.overlay)?;

@@ -8,8 +8,10 @@
 //! | file | content |
 //! |------|---------|
 //! | [`animation`] | the [`animation::Animation`] trait: a mode's scene drawn at one size, one per mode |
+//! | [`identity`] | the registry of display identity: each method's, solver's and metric's label and colour; the palette |
+//! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
-//! | [`style`] | house style: background, ink, palette, sizes scaled to the image height |
+//! | [`style`] | house style: background, ink, guides, sizes scaled to the image height |
 //! | [`sphere_view`] | the camera and unit-sphere backdrop of every frames-at-the-origin view |
 //! | [`interp`] | the interpolation comparison layout (also winding) |
 //! | [`mean`] | the rotation-averaging layout and its noise sweep |
@@ -19,6 +21,8 @@
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod animation;
+pub mod header;
+pub mod identity;
 pub mod ik;
 pub mod interp;
 pub mod mean;
@@ -28,6 +32,8 @@ pub mod primitives;
 pub mod sphere_view;
 pub mod style;
 pub mod text;
+
+pub use text::TextStyle;
 
 use nalgebra::{Matrix4, Point3, Vector3};
 
@@ -236,24 +242,9 @@ pub struct Overlay {
 }
 
 impl Overlay {
-    /// Adds a label.
-    pub fn text(
-        &mut self,
-        text: impl Into<String>,
-        pos: [f32; 2],
-        anchor: Anchor,
-        size_px: f32,
-        weight: Weight,
-        color: Color,
-    ) {
-        self.labels.push(Label {
-            text: text.into(),
-            pos,
-            anchor,
-            size_px,
-            weight,
-            color,
-        });
+    /// Adds a label of `text` at `pos` in `style`.
+    pub fn text(&mut self, text: impl Into<String>, pos: [f32; 2], style: text::TextStyle) {
+        self.labels.push(style.label(text, pos));
     }
 
     /// Adds a polyline.
