@@ -103,25 +103,29 @@ pub(super) fn legend_row(sz: &PlotSizes) -> f32 {
     measure("Ag", sz.tick, Weight::Regular)[1] + 3.0 * sz.unit
 }
 
-/// The layout of `plot`: see [`Plot::layout`].
-pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
-    if !(plot.scale.is_finite() && plot.scale > 0.0) {
-        return Err(Error::input(format!(
-            "plot scale {} must be a positive number (1 = sizes designed for 1280x720)",
-            plot.scale
-        )));
-    }
-    if let Some(r) = plot.x_range {
-        check_range(r, false, "x")?;
-    }
-    if let Some(r) = plot.y_range {
-        check_range(r, plot.log_y, "y")?;
-    }
+/// The smallest width and height of a plot's area, in pixels: less cannot show a curve.
+pub(super) const MIN_AREA_SIDE: f32 = 20.0;
+
+/// What a plot puts above and below its area at its width: the title (cut to fit) and the y
+/// label above, the tick labels and the x label below.
+pub(super) struct VerticalBands {
+    pub title: String,
+    pub title_px: f32,
+    pub title_h: f32,
+    pub y_label_h: f32,
+    /// Whether the y label shares the title's row.
+    pub shares_row: bool,
+    /// The height of the title row(s).
+    pub top_band: f32,
+    /// From the panel's top to the area's top.
+    pub above: f32,
+    /// From the area's bottom to the panel's bottom.
+    pub below: f32,
+}
+
+/// The [`VerticalBands`] of `plot` at its rect's width.
+pub(super) fn vertical_bands(plot: &Plot, sz: &PlotSizes) -> VerticalBands {
     let r = plot.rect;
-    if !(r.x.is_finite() && r.y.is_finite() && r.w.is_finite() && r.h.is_finite()) {
-        return Err(Error::input(format!("plot rectangle {r:?} must be finite")));
-    }
-    let sz = plot.sizes();
     let u = sz.unit;
     let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
     let (title, title_px) = fit_text(
@@ -149,7 +153,6 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
         text_h(sz.axis_label) + 2.0 * u
     };
     let tick_h = text_h(sz.tick);
-
     // The y label sits above the y axis; it shares the title's row when both fit.
     let shares_row = sz.pad + y_label_w + 12.0 * u < r.w / 2.0 - title_w / 2.0;
     let top_band = if shares_row {
@@ -157,16 +160,52 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
     } else {
         title_h + if y_label_h > 0.0 { y_label_h + 4.0 * u } else { 0.0 }
     };
-    let top = r.y + sz.pad + top_band + 6.0 * u;
-    let bottom = r.y + r.h - sz.pad - x_label_h - tick_h - sz.tick_len - 2.0 * u;
+    VerticalBands {
+        title,
+        title_px,
+        title_h,
+        y_label_h,
+        shares_row,
+        top_band,
+        above: sz.pad + top_band + 6.0 * u,
+        below: sz.pad + x_label_h + tick_h + sz.tick_len + 2.0 * u,
+    }
+}
+
+/// The layout of `plot`: see [`Plot::layout`].
+pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
+    if !(plot.scale.is_finite() && plot.scale > 0.0) {
+        return Err(Error::input(format!(
+            "plot scale {} must be a positive number (1 = sizes designed for 1280x720)",
+            plot.scale
+        )));
+    }
+    if let Some(r) = plot.x_range {
+        check_range(r, false, "x")?;
+    }
+    if let Some(r) = plot.y_range {
+        check_range(r, plot.log_y, "y")?;
+    }
+    let r = plot.rect;
+    if !(r.x.is_finite() && r.y.is_finite() && r.w.is_finite() && r.h.is_finite()) {
+        return Err(Error::input(format!("plot rectangle {r:?} must be finite")));
+    }
+    let sz = plot.sizes();
+    let u = sz.unit;
+    let bands = vertical_bands(plot, &sz);
+    let (title, title_px) = (bands.title.clone(), bands.title_px);
+    let (title_h, y_label_h, shares_row, top_band) =
+        (bands.title_h, bands.y_label_h, bands.shares_row, bands.top_band);
+    let top = r.y + bands.above;
+    let bottom = r.y + r.h - bands.below;
     let area_h = bottom - top;
-    if area_h < 20.0 {
+    if area_h < MIN_AREA_SIDE {
         return Err(Error::input(format!(
             "plot panel {}x{} is too small: its plot area would be {area_h:.0} px high; give it at \
              least {:.0} px of height",
             r.w,
             r.h,
-            r.h - area_h + 20.0
+            bands.above + bands.below + MIN_AREA_SIDE
         )));
     }
 
@@ -268,7 +307,7 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
             // Auto with no room outside either: the plot goes without a legend.
         }
     }
-    if area.w < 20.0 {
+    if area.w < MIN_AREA_SIDE {
         return Err(Error::input(format!(
             "plot panel {}x{} is too narrow: its plot area would be {:.0} px wide",
             r.w, r.h, area.w

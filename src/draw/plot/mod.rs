@@ -177,6 +177,13 @@ impl Plot {
         layout::layout(self)
     }
 
+    /// The least height this plot needs at its width: its title, labels and tick labels plus the
+    /// smallest plot area. A layout gives a plot at least this much or fails.
+    pub fn min_height(&self) -> f32 {
+        let bands = layout::vertical_bands(self, &self.sizes());
+        bands.above + bands.below + layout::MIN_AREA_SIDE
+    }
+
     /// Appends the plot to `overlay` ([`Plot::layout`], then painting) and returns where things
     /// went. Series are drawn in reverse order, so the first listed series lies on top (give the
     /// reference curve first); the legend lists them in order. Errors as [`Plot::layout`].
