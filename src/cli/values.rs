@@ -14,7 +14,7 @@ pub const MATRIX_ORTHOGONALITY_TOLERANCE: f64 = 1e-6;
 pub const MIN_IMAGE_SIDE: u32 = 64;
 
 /// Largest image side `--size` accepts (the adapter's own limit is checked when it is opened).
-pub const MAX_IMAGE_SIDE: u32 = 16384;
+pub use crate::draw::fit::MAX_IMAGE_SIDE;
 
 /// Parses `WIDTHxHEIGHT`; each side from [`MIN_IMAGE_SIDE`] to [`MAX_IMAGE_SIDE`].
 pub fn parse_size(s: &str) -> Result<(u32, u32)> {

@@ -92,7 +92,7 @@ impl Animation for InterpAnimation {
 
 /// An IK descent: one frame per iteration and substep of every solver ([`IkDrawing`]).
 pub struct IkAnimation {
-    drawing: IkDrawing,
+    drawing: IkDrawing<'static>,
     width: u32,
     height: u32,
 }

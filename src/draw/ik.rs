@@ -11,6 +11,7 @@
 //! p so far.
 
 use super::TextStyle;
+use super::fit;
 use super::header::{self, HeaderLayout};
 use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
@@ -22,6 +23,7 @@ use crate::Result;
 use crate::chain::{Pose, SolverKind};
 use crate::scene::ik::{IkFrame, IkScene, Keyframe, RunStatus, SolverFrame};
 use nalgebra::{Matrix3, Point3, Unit, Vector3};
+use std::borrow::Cow;
 
 /// How many earlier keyframes are drawn as translucent ghosts.
 pub const GHOSTS: usize = 6;
@@ -197,11 +199,11 @@ fn world_sizes(scene: &IkScene) -> WorldSizes {
 }
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`: [`IkDrawing::frame`] of a
-/// drawing made for this one frame (of a copy of the scene).
+/// drawing made for this one frame (borrowing the scene).
 ///
 /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
 pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
-    IkDrawing::new(scene.clone(), width, height).frame(index)
+    IkDrawing::of(Cow::Borrowed(scene), width, height).frame(index)
 }
 
 /// Where a frame's parts go at one image size; the same for every frame of an animation.
@@ -303,17 +305,24 @@ impl Grid {
 /// One IK animation drawn at one image size. What every frame shares is computed once here: the
 /// layout, the world sizes and the fixed camera, which frames every frame of the animation (so
 /// fitting it per frame would make drawing the animation quadratic in its length). It owns its
-/// scene, so that an animation can be built and kept before it is rendered.
-pub struct IkDrawing {
-    scene: IkScene,
+/// scene (`IkDrawing<'static>`, from [`IkDrawing::new`]), so that an animation can be built and
+/// kept before it is rendered; a drawing that borrows one tries the layout at other sizes.
+pub struct IkDrawing<'a> {
+    scene: Cow<'a, IkScene>,
     grid: Grid,
     ws: WorldSizes,
     camera: Camera,
 }
 
-impl IkDrawing {
+impl IkDrawing<'static> {
     /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
     pub fn new(scene: IkScene, width: u32, height: u32) -> Self {
+        IkDrawing::of(Cow::Owned(scene), width, height)
+    }
+}
+
+impl<'a> IkDrawing<'a> {
+    fn of(scene: Cow<'a, IkScene>, width: u32, height: u32) -> Self {
         let grid = Grid::new(&scene, width, height);
         // Every panel has the viewport size of the first.
         let viewport = grid.viewport(0);
@@ -334,9 +343,26 @@ impl IkDrawing {
 
     /// Everything frame `index` shows (the last frame for an index past the end).
     ///
-    /// Errors ([`crate::Error::Input`]) when the image is too small for the plot's labels.
+    /// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
+    /// smallest `--size` of the same shape that fits ([`fit::too_small`]).
     pub fn frame(&self, index: usize) -> Result<DrawList> {
-        let scene = &self.scene;
+        self.lay_out_frame(index).map_err(|cause| {
+            let (width, height) = (self.grid.width as u32, self.grid.height as u32);
+            let layout = match self.scene.runs.len() {
+                1 => "the ik layout of one solver".to_owned(),
+                n => format!("the ik layout of {n} solvers"),
+            };
+            fit::too_small(&layout, width, height, &cause, |w, h| {
+                IkDrawing::of(Cow::Borrowed(self.scene()), w, h)
+                    .lay_out_frame(index)
+                    .is_ok()
+            })
+        })
+    }
+
+    /// [`IkDrawing::frame`] without the size search: the layout's own error when it does not fit.
+    fn lay_out_frame(&self, index: usize) -> Result<DrawList> {
+        let scene: &IkScene = &self.scene;
         let g = &self.grid;
         let index = index.min(scene.frames.len().saturating_sub(1));
         let frame = &scene.frames[index];
@@ -541,11 +567,11 @@ fn shown_keyframe<'a>(keyframes: &'a [Keyframe], state: &SolverFrame) -> &'a Key
     &keyframes[k.min(keyframes.len() - 1)]
 }
 
-impl IkDrawing {
+impl IkDrawing<'_> {
     /// Run `run_index`'s 3D panel at frame `frame_index` (with a title and a status strip when
     /// the grid is labelled).
     fn chain_panel(&self, list: &mut DrawList, run_index: usize, frame_index: usize) {
-        let (scene, ws, camera) = (&self.scene, self.ws, self.camera);
+        let (scene, ws, camera): (&IkScene, _, _) = (&self.scene, self.ws, self.camera);
         let (rect, s) = (self.grid.panel(run_index), &self.grid.sizes);
         let run = &scene.runs[run_index];
         let frame = &scene.frames[frame_index];

@@ -6,6 +6,7 @@
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
 use super::TextStyle;
+use super::fit;
 use super::header;
 use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
@@ -25,17 +26,43 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`.
 ///
-/// Errors ([`crate::Error::Input`]) when the image is too small for the plots' labels.
+/// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
+/// smallest `--size` of the same shape that fits ([`fit::too_small`]).
 pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    lay_out_frame(scene, index, width, height).map_err(|cause| {
+        let n = scene.curves.len();
+        let layout = if is_winding(scene) {
+            "the winding animation".to_owned()
+        } else if n == 1 {
+            "the interp comparison of one method".to_owned()
+        } else {
+            format!("the interp comparison of {n} methods")
+        };
+        fit::too_small(&layout, width, height, &cause, |w, h| {
+            lay_out_frame(scene, index, w, h).is_ok()
+        })
+    })
+}
+
+/// Whether `scene` is the winding animation (it has the winding method).
+fn is_winding(scene: &InterpScene) -> bool {
+    scene
+        .curves
+        .iter()
+        .any(|c| matches!(c.method, Method::Winding { .. }))
+}
+
+/// The smallest height of a method's 3D panel, in pixels: less shows no sphere worth reading.
+const MIN_PANEL_HEIGHT: f32 = 48.0;
+
+/// [`draw_frame`] without the size search: the layout's own error when it does not fit.
+fn lay_out_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
-    let winding = scene
-        .curves
-        .iter()
-        .any(|c| matches!(c.method, Method::Winding { .. }));
+    let winding = is_winding(scene);
     let title = if winding {
         "Winding: the geodesic that passes through R₂ and R₁ again"
     } else {
@@ -54,7 +81,33 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let row_w = n as f32 * (panel_w + s.margin) - s.margin;
     let x0 = (w - row_w) * 0.5;
     let panel_top = header_h;
-    let panel_h = (h * 0.56).min(panel_w * 1.45);
+    let plot_w = (w - 3.0 * s.margin) / 2.0;
+    let kinds = if winding {
+        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    } else {
+        [PlotKind::Speed, PlotKind::Deviation]
+    };
+    let plots = kinds.map(|kind| {
+        let mut plot = plot_of(scene, &frame, Rect::new(0.0, 0.0, plot_w, 0.0), kind);
+        // Text and lines follow the image height. The deviation plot has the speed plot's series
+        // and colours (the panel titles carry them too), so one legend is enough.
+        plot.scale = s.scale;
+        if kind == PlotKind::Deviation {
+            plot.legend = LegendPlacement::Hidden;
+        }
+        plot
+    });
+    // The panels are as tall as their width and the image allow, leaving the plots below at
+    // least the height their labels need (a single method's wide panel used to starve them).
+    let plots_min_h = plots.iter().map(Plot::min_height).fold(0.0, f32::max);
+    let panel_h = (h * 0.56)
+        .min(panel_w * 1.45)
+        .min(h - panel_top - 2.0 * s.margin - plots_min_h - 1.0); // a pixel against rounding
+    if panel_h < MIN_PANEL_HEIGHT || panel_w < MIN_PANEL_HEIGHT {
+        return Err(crate::Error::input(format!(
+            "the method panels would be {panel_w:.0}x{panel_h:.0} px, below {MIN_PANEL_HEIGHT} px"
+        )));
+    }
     for (m, (curve, state)) in scene.curves.iter().zip(&frame.methods).enumerate() {
         let rect = Rect::new(x0 + m as f32 * (panel_w + s.margin), panel_top, panel_w, panel_h);
         method_panel(&mut list, scene, m, curve.method, state, &frame, rect, &s);
@@ -62,26 +115,13 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
 
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
-    let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let kinds = if winding {
-        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
-    } else {
-        [PlotKind::Speed, PlotKind::Deviation]
-    };
-    for (k, kind) in kinds.into_iter().enumerate() {
-        let rect = Rect::new(
+    for (k, mut plot) in plots.into_iter().enumerate() {
+        plot.rect = Rect::new(
             s.margin + k as f32 * (plot_w + s.margin),
             plot_top,
             plot_w,
             plot_h,
         );
-        let mut plot = plot_of(scene, &frame, rect, kind);
-        // Text and lines follow the image height. The deviation plot has the speed plot's series
-        // and colours (the panel titles carry them too), so one legend is enough.
-        plot.scale = s.scale;
-        if kind == PlotKind::Deviation {
-            plot.legend = LegendPlacement::Hidden;
-        }
         plot.draw(&mut list.overlay)?;
     }
     Ok(list)

@@ -9,6 +9,7 @@
 //! level and their converged means) and plots each method's error against the noise.
 
 use super::TextStyle;
+use super::fit;
 use super::header;
 use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series, nice_step};
@@ -81,6 +82,15 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 /// Errors ([`crate::Error::Input`]) when the image is smaller than [`MIN_SIZE`].
 pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     check_size(width, height)?;
+    lay_out_frame(scene, index, width, height).map_err(|cause| {
+        fit::too_small("the averaging layout", width, height, &cause, |w, h| {
+            check_size(w, h).is_ok() && lay_out_frame(scene, index, w, h).is_ok()
+        })
+    })
+}
+
+/// [`draw_frame`] past the size check, without the size search.
+fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let t = Text::new(&s);
@@ -437,7 +447,9 @@ fn place_labels(
         .collect();
     placed.sort_by(|a, b| (a.1[1] - centre[1]).abs().total_cmp(&(b.1[1] - centre[1]).abs()));
     let (gap, h) = (2.0, line_h);
-    let (top, bottom) = (viewport.y + 2.0, viewport.y + viewport.h - h - 2.0);
+    // A label taller than the viewport's room sits at its top (bottom < top would make clamp panic).
+    let top = viewport.y + 2.0;
+    let bottom = (viewport.y + viewport.h - h - 2.0).max(top);
     let mut boxes: Vec<Rect> = Vec::new();
     for (label, anchor, w) in placed {
         let right = anchor[0] >= centre[0];
@@ -795,6 +807,21 @@ pub fn draw_sweep_frame(
     height: u32,
 ) -> Result<DrawList> {
     check_size(width, height)?;
+    lay_out_sweep_frame(sweep, index, count, width, height).map_err(|cause| {
+        fit::too_small("the noise sweep layout", width, height, &cause, |w, h| {
+            check_size(w, h).is_ok() && lay_out_sweep_frame(sweep, index, count, w, h).is_ok()
+        })
+    })
+}
+
+/// [`draw_sweep_frame`] past the size check, without the size search.
+fn lay_out_sweep_frame(
+    sweep: &NoiseSweep,
+    index: usize,
+    count: usize,
+    width: u32,
+    height: u32,
+) -> Result<DrawList> {
     let noise = sweep.noise_at(index, count);
     let mut params = sweep.params.clone();
     params.noise_deg = noise;

@@ -7,6 +7,7 @@
 //! The heat maps are overlay rectangles, one per cell, on whole-pixel boundaries (no seams).
 
 use super::TextStyle;
+use super::fit;
 use super::header;
 use super::identity::Identified;
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
@@ -185,6 +186,16 @@ pub const MIN_SIZE: (u32, u32) = (600, 340);
 /// Frame `index` of the metrics picture at `width` x `height`. Errors when the image is
 /// smaller than [`MIN_SIZE`] or the scene was computed without its images.
 pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    check_frame(scene, width, height)?;
+    lay_out_frame(scene, index, width, height).map_err(|cause| {
+        fit::too_small("the metrics layout", width, height, &cause, |w, h| {
+            check_frame(scene, w, h).is_ok() && lay_out_frame(scene, index, w, h).is_ok()
+        })
+    })
+}
+
+/// Refuses an image smaller than [`MIN_SIZE`] and a scene computed without its images.
+fn check_frame(scene: &MetricsScene, width: u32, height: u32) -> Result<()> {
     if width < MIN_SIZE.0 || height < MIN_SIZE.1 {
         return Err(Error::input(format!(
             "--size {width}x{height} is too small for the metrics layout: give at least {}x{}",
@@ -196,6 +207,11 @@ pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -
             "the metrics scene was computed for --data-only; it has no slices to draw",
         ));
     }
+    Ok(())
+}
+
+/// [`draw_frame`] past its checks, without the size search.
+fn lay_out_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
     let small = s.small.max(10.0);

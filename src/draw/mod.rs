@@ -9,6 +9,7 @@
 //! |------|---------|
 //! | [`animation`] | the [`animation::Animation`] trait: a mode's scene drawn at one size, one per mode |
 //! | [`identity`] | the registry of display identity: each method's, solver's and metric's label and colour; the palette |
+//! | [`fit`] | the smallest `--size` a layout fits, for the message when it does not |
 //! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
 //! | [`style`] | house style: background, ink, guides, sizes scaled to the image height |
@@ -21,6 +22,7 @@
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod animation;
+pub mod fit;
 pub mod header;
 pub mod identity;
 pub mod ik;

@@ -6,4 +6,5 @@ mod ik;
 mod interp;
 mod mean;
 mod metrics;
+mod sizes;
 mod support;

@@ -351,3 +351,18 @@ fn the_zoom_measures_x_tip_deflections_in_degrees_from_the_truths() {
     // The far hemisphere has no place in the zoom.
     assert!(x_tip_offset(&truth, &(truth * so3anim::so3::exp(&(Vector3::z() * 2.0)))).is_none());
 }
+
+#[test]
+fn a_tall_image_lays_out_or_names_a_size_and_never_panics() {
+    // Found by the size search of draw::fit: on tall images (600x4096, and the wider sizes the
+    // search then tries) a label line was taller than the label placer's room, and
+    // f32::clamp(top, bottom) with bottom < top panicked.
+    let scene = MeanScene::new(params(40, 12.0, 6, 7), 12).unwrap();
+    for (width, height) in [(600, 4096), (600, 16384), (3000, 9000)] {
+        for index in [0, 11] {
+            if let Err(e) = draw_frame(&scene, index, width, height) {
+                assert!(e.to_string().contains("give at least"), "{width}x{height}: {e}");
+            }
+        }
+    }
+}
