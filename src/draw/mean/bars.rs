@@ -3,7 +3,7 @@
 
 use super::{Text, method_label, trim_number};
 use crate::draw::identity::Identified;
-use crate::draw::plot::nice_step;
+use crate::draw::plot::{nice_ceil, nice_step};
 use crate::draw::style::{self, Sizes};
 use crate::draw::text::measure;
 use crate::draw::{Anchor, DrawList, Rect, TextStyle, Weight};
@@ -33,8 +33,7 @@ fn bar_scale_deg(scene: &MeanScene) -> f64 {
     if largest <= 0.0 {
         return 1.0;
     }
-    let step = nice_step(largest, 4);
-    (largest / step).ceil() * step
+    nice_ceil(largest, 4)
 }
 
 /// One horizontal bar per method: d_R(truth, mean) in degrees (the current iterate's during an

@@ -4,7 +4,7 @@
 use super::{OUTLIER_COLOR, TRUTH_COLOR, TRUTH_LABEL, Text, trim_number};
 use crate::draw::identity::Identified;
 use crate::draw::labels::{PointLabel, place_labels};
-use crate::draw::plot::{nice_step, ticks_in};
+use crate::draw::plot::{nice_ceil, nice_step, ticks_in};
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
 use crate::draw::text::measure;
 use crate::draw::{AXIS_COLORS, Anchor, Color, DrawList, Overlay, Rect, TextStyle, Weight};
@@ -40,8 +40,7 @@ fn zoom_half_width(scene: &MeanScene) -> f64 {
         .map(|o| o[0].abs().max(o[1].abs()))
         .fold(0.0f64, f64::max);
     let wanted = (largest / 0.75).max(1.0);
-    let step = nice_step(wanted, 1);
-    (wanted / step).ceil() * step
+    nice_ceil(wanted, 1)
 }
 
 /// The x tips near the truth's, magnified: samples as dots (outliers grey), the truth as a

@@ -32,7 +32,7 @@ pub mod ticks;
 pub use layout::{PlacedText, PlotLayout, Tick};
 pub use paint::CURSOR;
 pub use sizes::{AXIS_LABEL_PX, CURVE_WIDTH, DASH, MIN_CURVE_PX, MIN_LINE_PX, PlotSizes, TICK_PX, TITLE_PX};
-pub use ticks::{format_decade, format_tick, nice_step, ticks_in};
+pub use ticks::{format_decade, format_tick, nice_ceil, nice_step, ticks_in};
 
 use super::{Color, Overlay, Rect};
 use crate::Result;

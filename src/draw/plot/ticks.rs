@@ -21,6 +21,13 @@ pub fn nice_step(span: f64, target: usize) -> f64 {
     factor * magnitude
 }
 
+/// `value` rounded up to a multiple of its [`nice_step`] for `target` intervals:
+/// ceil(value / step) * step (a scale's end that reads well).
+pub fn nice_ceil(value: f64, target: usize) -> f64 {
+    let step = nice_step(value, target);
+    (value / step).ceil() * step
+}
+
 /// The multiples k * step within [min, max] (with a tolerance of 1e-9 step at the ends), computed
 /// as k * step so they carry no accumulated rounding.
 pub fn ticks_in(min: f64, max: f64, step: f64) -> Vec<f64> {
