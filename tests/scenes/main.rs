@@ -7,4 +7,5 @@ mod ik;
 mod interp;
 mod mean;
 mod metrics;
+mod sizes;
 mod support;

@@ -153,11 +153,11 @@ fn shown_keyframe<'a>(keyframes: &'a [Keyframe], state: &SolverFrame) -> &'a Key
     &keyframes[k.min(keyframes.len() - 1)]
 }
 
-impl IkDrawing {
+impl IkDrawing<'_> {
     /// Run `run_index`'s 3D panel at frame `frame_index` (with a title and a status strip when
     /// the grid is labelled).
     pub(super) fn chain_panel(&self, list: &mut DrawList, run_index: usize, frame_index: usize) {
-        let (scene, ws, camera) = (&self.scene, self.ws, self.camera);
+        let (scene, ws, camera): (&IkScene, _, _) = (&self.scene, self.ws, self.camera);
         let (rect, s) = (self.grid.panel(run_index), &self.grid.sizes);
         let run = &scene.runs[run_index];
         let frame = &scene.frames[frame_index];

@@ -24,6 +24,7 @@ pub use sphere::camera_for;
 pub use zoom::x_tip_offset;
 
 use super::TextStyle;
+use super::fit;
 use super::header;
 use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
@@ -99,9 +100,19 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 
 /// Frame `index` of the averaging animation at `width` x `height`.
 ///
-/// Errors ([`crate::Error::Input`]) when the image is smaller than [`MIN_SIZE`].
+/// Errors ([`crate::Error::Input`]) when the image is smaller than [`MIN_SIZE`], or too small for
+/// the layout in another way, naming a `--size` that fits ([`fit::too_small`]).
 pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     check_size(width, height)?;
+    lay_out_frame(scene, index, width, height).map_err(|cause| {
+        fit::too_small("the averaging layout", width, height, &cause, |w, h| {
+            check_size(w, h).is_ok() && lay_out_frame(scene, index, w, h).is_ok()
+        })
+    })
+}
+
+/// [`draw_frame`] past the size check, without the size search.
+fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let t = Text::new(&s);
@@ -259,6 +270,21 @@ pub fn draw_sweep_frame(
     height: u32,
 ) -> Result<DrawList> {
     check_size(width, height)?;
+    lay_out_sweep_frame(sweep, index, count, width, height).map_err(|cause| {
+        fit::too_small("the noise sweep layout", width, height, &cause, |w, h| {
+            check_size(w, h).is_ok() && lay_out_sweep_frame(sweep, index, count, w, h).is_ok()
+        })
+    })
+}
+
+/// [`draw_sweep_frame`] past the size check, without the size search.
+fn lay_out_sweep_frame(
+    sweep: &NoiseSweep,
+    index: usize,
+    count: usize,
+    width: u32,
+    height: u32,
+) -> Result<DrawList> {
     let noise = sweep.noise_at(index, count);
     let mut params = sweep.params.clone();
     params.noise_deg = noise;

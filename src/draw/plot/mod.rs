@@ -32,7 +32,7 @@ pub mod ticks;
 pub use layout::{PlacedText, PlotLayout, Tick};
 pub use paint::CURSOR;
 pub use sizes::{AXIS_LABEL_PX, CURVE_WIDTH, DASH, MIN_CURVE_PX, MIN_LINE_PX, PlotSizes, TICK_PX, TITLE_PX};
-pub use ticks::{format_decade, format_tick, nice_step, ticks_in};
+pub use ticks::{format_decade, format_tick, nice_ceil, nice_step, ticks_in};
 
 use super::{Color, Overlay, Rect};
 use crate::Result;
@@ -175,6 +175,13 @@ impl Plot {
     /// small for its labels.
     pub fn layout(&self) -> Result<PlotLayout> {
         layout::layout(self)
+    }
+
+    /// The least height this plot needs at its width: its title, labels and tick labels plus the
+    /// smallest plot area. A layout gives a plot at least this much or fails.
+    pub fn min_height(&self) -> f32 {
+        let bands = layout::vertical_bands(self, &self.sizes());
+        bands.above + bands.below + layout::MIN_AREA_SIDE
     }
 
     /// Appends the plot to `overlay` ([`Plot::layout`], then painting) and returns where things
