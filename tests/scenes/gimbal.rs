@@ -371,6 +371,25 @@ mod drawing {
     }
 
     #[test]
+    fn a_size_too_small_names_one_that_fits() {
+        for (w, h) in [(320, 180), (400, 400), (1600, 200)] {
+            let err = GimbalDrawing::new(through_the_lock(3), w, h)
+                .frame(1)
+                .unwrap_err()
+                .to_string();
+            let (_, tail) = err
+                .split_once("give at least ")
+                .unwrap_or_else(|| panic!("{err}"));
+            let size = tail.split_whitespace().next().unwrap();
+            let (sw, sh) = size.split_once('x').unwrap();
+            let (sw, sh): (u32, u32) = (sw.parse().unwrap(), sh.parse().unwrap());
+            assert!(sw >= w && sh >= h, "{err}");
+            let list = GimbalDrawing::new(through_the_lock(3), sw, sh).frame(1).unwrap();
+            assert_labels_inside(&list);
+        }
+    }
+
+    #[test]
     fn every_slide_shape_lays_out_without_overlap() {
         for (w, h) in [
             (1280, 720),

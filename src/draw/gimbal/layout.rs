@@ -10,6 +10,10 @@ use crate::draw::Rect;
 use crate::draw::header::{self, HeaderLayout};
 use crate::draw::style::Sizes;
 use crate::draw::text::{MIN_TEXT_PX, TextStyle};
+use crate::{Error, Result};
+
+/// The smallest side of the gimbal's 3D view, in pixels: less shows no ring worth reading.
+pub const MIN_VIEW_PX: f32 = 60.0;
 
 /// From this width / height on (16:9, not 4:3) the layout puts the gimbal beside the grid
 /// instead of above it.
@@ -58,6 +62,8 @@ pub struct GimbalLayout {
     pub topology: Rect,
     /// Whether the gimbal panel is beside the grid (landscape) or above it.
     pub landscape: bool,
+    /// The widest info line at the house small size, for [`GimbalLayout::check`].
+    widest_info: f32,
 }
 
 /// The height of the 1280 x 720 design with the same area as `width` x `height`: the house
@@ -114,7 +120,47 @@ impl GimbalLayout {
             triples: Rect::new(grid.x, lower, triples_w, cell_h),
             topology: Rect::new(grid.x + triples_w + m, lower, grid.w - triples_w - m, cell_h),
             landscape,
+            widest_info: texts.widest_info,
         }
+    }
+
+    /// An error ([`crate::Error::Input`]) naming the first part too small to read: a gimbal
+    /// view under [`MIN_VIEW_PX`] on a side, or a grid cell under three text lines high.
+    pub fn check(&self) -> Result<()> {
+        let v = self.gimbal_parts.viewport;
+        if v.w < MIN_VIEW_PX || v.h < MIN_VIEW_PX {
+            return Err(Error::input(format!(
+                "the gimbal view {:.0}x{:.0} is under {MIN_VIEW_PX} px on a side",
+                v.w, v.h
+            )));
+        }
+        let s = &self.sizes;
+        let floor = TextStyle::regular(MIN_TEXT_PX, crate::draw::style::INK);
+        let info = self.gimbal_parts.info;
+        if self.widest_info * MIN_TEXT_PX / s.small > info.w - 8.0 * s.scale {
+            return Err(Error::input(format!(
+                "the gimbal panel's info lines do not fit its {:.0} px even at the text floor",
+                info.w
+            )));
+        }
+        let (title_h, line_h) = strip_heights(s);
+        let view_w = self.triples.w / 3.0;
+        if floor.measure(TRIPLE_LABEL)[0] > view_w - 2.0
+            || self.triples.h < title_h + 2.4 * line_h + MIN_VIEW_PX * 0.5
+        {
+            return Err(Error::input(format!(
+                "the triples panel {:.0}x{:.0} is too small for three views and their labels",
+                self.triples.w, self.triples.h
+            )));
+        }
+        let label_h = dial_label_size(s)[1];
+        let radius = dial(self.topology, s).radius;
+        if radius < 3.0 * label_h {
+            return Err(Error::input(format!(
+                "the topology dial's radius {radius:.0} px is under three label heights"
+            )));
+        }
+        Ok(())
     }
 
     /// Every panel rectangle, in drawing order.
@@ -156,3 +202,39 @@ pub fn gimbal_panel(rect: Rect, texts: &LayoutTexts, s: &Sizes) -> GimbalPanel {
         }
     }
 }
+
+/// Where the (0, 2 pi) dial goes in the topology panel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dial {
+    pub center: [f32; 2],
+    pub radius: f32,
+}
+
+/// The height of the topology panel's three caption lines.
+pub fn dial_info_height(s: &Sizes) -> f32 {
+    3.0 * strip_heights(s).1 + 4.0 * s.scale
+}
+
+/// The dial of the topology panel `rect`: centred between the title strip and the captions, as
+/// large as leaves room for the tick labels outside its ticks (at 1.07 r) on all four sides.
+pub fn dial(rect: Rect, s: &Sizes) -> Dial {
+    let (title_h, _) = strip_heights(s);
+    let area_h = rect.h - title_h - dial_info_height(s);
+    let [label_w, label_h] = dial_label_size(s);
+    let gap = 2.0 * s.scale;
+    let radius = ((rect.w * 0.5 - label_w - gap) / 1.07)
+        .min((area_h * 0.5 - label_h - gap) / 1.07)
+        .max(0.0);
+    Dial {
+        center: [rect.x + rect.w * 0.5, rect.y + title_h + area_h * 0.5],
+        radius,
+    }
+}
+
+/// The size of the widest tick label of the dial.
+fn dial_label_size(s: &Sizes) -> [f32; 2] {
+    TextStyle::regular(s.small, crate::draw::style::MUTED_INK).measure("−90°")
+}
+
+/// The widest label under a triple's view.
+pub const TRIPLE_LABEL: &str = "(45°, 90°, 45°)";

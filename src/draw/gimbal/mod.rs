@@ -23,10 +23,10 @@ pub mod panels;
 use self::layout::{GimbalLayout, GimbalPanel, LayoutTexts, strip_heights};
 use self::model::{Detail, add_ghosts, add_gimbal, ghost_colors, gimbal_camera};
 use self::panels::{degrees, draw_plots, draw_topology, draw_triples, fitted_text};
-use super::header;
 use super::style::{self, MUTED_INK, Sizes};
 use super::text::{MIN_TEXT_PX, TextStyle};
 use super::{AXIS_COLORS, Anchor, Color, DrawList, Rect, Scene3d, Weight};
+use super::{fit, header};
 use crate::Result;
 use crate::scene::gimbal::{EulerEnd, GimbalFrame, GimbalScene};
 
@@ -85,9 +85,24 @@ impl GimbalDrawing {
         &self.layout
     }
 
-    /// Everything frame `index` shows. Errors ([`crate::Error::Input`]) when the image is too
-    /// small for the plots' labels.
+    /// Everything frame `index` shows.
+    ///
+    /// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
+    /// smallest `--size` that fits ([`fit::too_small`]).
     pub fn frame(&self, index: usize) -> Result<DrawList> {
+        self.lay_out_frame(index).map_err(|cause| {
+            fit::too_small("the gimbal layout", self.width, self.height, &cause, |w, h| {
+                GimbalDrawing::new(self.scene.clone(), w, h)
+                    .lay_out_frame(index)
+                    .is_ok()
+            })
+        })
+    }
+
+    /// [`GimbalDrawing::frame`] without the size search: the layout's own error when it does not
+    /// fit.
+    fn lay_out_frame(&self, index: usize) -> Result<DrawList> {
+        self.layout.check()?;
         let frame = self.scene.frame(index);
         let l = &self.layout;
         let s = &l.sizes;

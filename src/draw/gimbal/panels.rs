@@ -1,7 +1,7 @@
 //! The grid beside the gimbal: the plots of the angles and of E's singular values against l, the
 //! lecture's three triples of one rotation, and the (0, 2 pi) dial.
 
-use super::layout::{GimbalLayout, strip_heights};
+use super::layout::{Dial, GimbalLayout, dial, dial_info_height, strip_heights};
 use super::model::{Detail, LOCK, add_gimbal, gimbal_camera};
 use crate::Result;
 use crate::draw::identity::Identified;
@@ -201,16 +201,13 @@ pub fn draw_topology(list: &mut DrawList, rect: Rect, frame: &GimbalFrame, s: &S
         style::PANEL_BACKGROUND,
     ));
     let (_, line_h) = strip_heights(s);
-    let info_h = 3.0 * line_h + 4.0 * s.scale;
-    let area = Rect::new(rect.x, rect.y + title_h, rect.w, rect.h - title_h - info_h);
+    let info_h = dial_info_height(s);
     let tick = TextStyle::regular(s.small, MUTED_INK);
-    let [label_w, label_h] = tick.measure("−90°");
     let gap = 2.0 * s.scale;
-    // The tick labels sit outside the ticks (1.07 r) on all four sides.
-    let r = ((area.w * 0.5 - label_w - gap) / 1.07)
-        .min((area.h * 0.5 - label_h - gap) / 1.07)
-        .max(4.0);
-    let (cx, cy) = (area.x + area.w * 0.5, area.y + area.h * 0.5);
+    let Dial {
+        center: [cx, cy],
+        radius: r,
+    } = dial(rect, s);
     // theta measured from the bottom of the dial, counterclockwise on screen: 0 at the bottom,
     // 90 on the right, 180 at the top.
     let at = |theta_deg: f64, radius: f32| {
