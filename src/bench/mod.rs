@@ -6,10 +6,12 @@
 //! |------|-----------|
 //! | [`render`] | the default interp comparison, render-only and end to end, beside the matplotlib peer |
 //! | [`ik`] | every IK solver on the ikpy peer's problem |
+//! | [`ik_urdf`] | pose IK on a URDF arm beside the ikpy URDF peer |
 //! | [`mean`] | Karcher mean and geodesic median of 1,000 rotations |
 //! | [`peer`] | running a peer script beside a benchmark and reading its figure |
 
 pub mod ik;
+pub mod ik_urdf;
 pub mod mean;
 pub mod peer;
 pub mod render;
@@ -31,6 +33,17 @@ pub fn run(job: &BenchJob) -> Result<()> {
             println!("{report}");
         }
         BenchTarget::Mean => println!("{}", mean::run(job.count, 42)?),
+        BenchTarget::Ik if let Some(path) = &job.urdf => {
+            let arm = crate::chain::urdf::read_urdf_file(path, None, None)?;
+            let peer = job.peer.as_ref().map(|(python, dir)| ik::IkPeer {
+                python: python.clone(),
+                script: dir.join("peer_ikpy_urdf.py"),
+            });
+            print!(
+                "{}",
+                ik_urdf::run_with_peer(&arm, path, job.count, 1, peer.as_ref())?
+            );
+        }
         BenchTarget::Ik => {
             let peer = job.peer.as_ref().map(|(python, dir)| ik::IkPeer {
                 python: python.clone(),

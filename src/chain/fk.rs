@@ -67,9 +67,26 @@ pub(crate) fn pose_from_rotations(
     rotations: &[Rotation3<f64>],
 ) -> Pose {
     let n = rotations.len();
-    let mut joint_positions = Vec::with_capacity(n + 1);
-    let mut joint_frames = Vec::with_capacity(n + 1);
-    let mut link_origins = Vec::with_capacity(n);
+    let mut pose = Pose {
+        joint_positions: Vec::with_capacity(n + 1),
+        joint_frames: Vec::with_capacity(n + 1),
+        link_origins: Vec::with_capacity(n),
+    };
+    pose_into(chain, config, rotations, &mut pose);
+    pose
+}
+
+/// [`pose_from_rotations`] written into `pose`, whose vectors are reused (the solvers' trials
+/// allocate nothing once their buffers have grown).
+pub(crate) fn pose_into(
+    chain: &Chain,
+    config: &Configuration,
+    rotations: &[Rotation3<f64>],
+    pose: &mut Pose,
+) {
+    pose.joint_positions.clear();
+    pose.joint_frames.clear();
+    pose.link_origins.clear();
     let mut position = config.base_translation;
     let mut frame = Rotation3::identity();
     let segments = chain
@@ -78,22 +95,20 @@ pub(crate) fn pose_from_rotations(
         .zip(chain.mounts())
         .zip(chain.bone_directions());
     for (i, (((kind, mount), direction), r)) in segments.zip(rotations).enumerate() {
-        frame = frame * mount * r;
-        joint_positions.push(position);
-        joint_frames.push(frame);
+        if chain.is_mounted(i) {
+            frame *= mount;
+        }
+        frame *= r;
+        pose.joint_positions.push(position);
+        pose.joint_frames.push(frame);
         if let JointKind::Prismatic { axis } = kind {
             position += frame * (axis.into_inner() * config.joint_displacements[i]);
         }
-        link_origins.push(position);
+        pose.link_origins.push(position);
         position += frame * (direction.into_inner() * config.bone_lengths[i]);
     }
-    joint_positions.push(position);
-    joint_frames.push(frame);
-    Pose {
-        joint_positions,
-        joint_frames,
-        link_origins,
-    }
+    pose.joint_positions.push(position);
+    pose.joint_frames.push(frame);
 }
 
 impl Chain {

@@ -28,5 +28,6 @@ pub use fk::Pose;
 pub use jacobian::JacobianKind;
 pub use model::{Chain, Configuration, JointKind, JointLimits, Parameterisation, Segment};
 pub use solvers::{
-    Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target, TransposeStep, solve,
+    ComponentMask, Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target,
+    TransposeStep, solve,
 };

@@ -23,9 +23,11 @@
 //! bones"), then T_0 if the base is movable. Steps live in [`parameters`](super::parameters).
 
 use nalgebra::{Rotation3, Unit, Vector3};
+use rand::Rng;
 
 use crate::error::{Error, Result};
-use crate::so3::maps::exp;
+use crate::so3::maps::{exp, log};
+use crate::so3::sampling::uniform_rotation;
 
 /// How a joint moves the frame it carries relative to its mounted frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -381,6 +383,12 @@ impl Chain {
         &self.mounts
     }
 
+    /// Whether joint i's mount is a rotation other than the identity (forward kinematics skips the
+    /// product with an identity mount).
+    pub(crate) fn is_mounted(&self, i: usize) -> bool {
+        self.mounts[i] != Rotation3::identity()
+    }
+
     /// u_i, the direction of each bone in its joint's frame (x in the lecture's chains).
     pub fn bone_directions(&self) -> &[Unit<Vector3<f64>>] {
         &self.bone_directions
@@ -525,6 +533,38 @@ impl Chain {
             }
         }
         Ok(out)
+    }
+
+    /// `config` with every joint value drawn at random within its limits: uniform in [lower, upper]
+    /// where both ends are finite, in [-pi, pi] (hinge) or [-1, 1] m (prismatic) clipped into the
+    /// limits otherwise, and a uniform random rotation for a ball joint. Bone lengths and the base
+    /// stay as in `config`.
+    pub fn random_configuration<R: Rng + ?Sized>(
+        &self,
+        config: &Configuration,
+        rng: &mut R,
+    ) -> Configuration {
+        let mut out = config.clone();
+        for (i, (kind, limits)) in self.joints.iter().zip(&self.limits).enumerate() {
+            let mut draw = |default_span: f64| {
+                let (lo, hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+                let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+                    (lo, hi)
+                } else {
+                    (lo.max(-default_span).min(hi), hi.min(default_span).max(lo))
+                };
+                if lo < hi { rng.random_range(lo..=hi) } else { lo }
+            };
+            match kind {
+                JointKind::Ball => out.joint_rotations[i] = log(&uniform_rotation(rng)),
+                JointKind::Hinge { axis } => {
+                    out.joint_rotations[i] = axis.into_inner() * draw(std::f64::consts::PI);
+                }
+                JointKind::Prismatic { .. } => out.joint_displacements[i] = draw(1.0),
+                JointKind::Fixed => {}
+            }
+        }
+        out
     }
 
     /// The joints of `config` outside their limits, as (joint, value, limits).

@@ -4,7 +4,7 @@
 
 use nalgebra::{DVector, Rotation3, Vector3};
 
-use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
+use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Parameterisation};
 use crate::error::{Error, Result};
 use crate::so3::maps::{exp, log};
 
@@ -46,6 +46,21 @@ impl Chain {
             x.fixed_rows_mut::<3>(k).copy_from(&config.base_translation);
         }
         x
+    }
+
+    /// The limits of each free parameter (in the order of [`Chain::parameters`]): a limited hinge's
+    /// or prismatic joint's, and none for ball-joint components, lengths and the base.
+    pub fn parameter_limits(&self) -> Vec<Option<JointLimits>> {
+        let mut limits = Vec::with_capacity(self.parameter_count());
+        for (kind, limit) in self.joints().iter().zip(self.joint_limits()) {
+            match kind {
+                JointKind::Ball => limits.extend([None; 3]),
+                JointKind::Hinge { .. } | JointKind::Prismatic { .. } => limits.push(*limit),
+                JointKind::Fixed => {}
+            }
+        }
+        limits.resize(self.parameter_count(), None);
+        limits
     }
 
     /// The configuration with free parameters `x` (the inverse of [`Chain::parameters`]); the fixed
@@ -136,6 +151,30 @@ impl Chain {
     ) -> (Configuration, Vec<Rotation3<f64>>) {
         let mut out = config.clone();
         let mut new_rotations = Vec::with_capacity(rotations.len());
+        self.retract_into(
+            config,
+            rotations,
+            dx,
+            parameterisation,
+            &mut out,
+            &mut new_rotations,
+        );
+        (out, new_rotations)
+    }
+
+    /// [`Chain::retract_with_rotations`] written into `out` and `new_rotations`, whose vectors are
+    /// reused.
+    pub(crate) fn retract_into(
+        &self,
+        config: &Configuration,
+        rotations: &[Rotation3<f64>],
+        dx: &DVector<f64>,
+        parameterisation: Parameterisation,
+        out: &mut Configuration,
+        new_rotations: &mut Vec<Rotation3<f64>>,
+    ) {
+        out.clone_from(config);
+        new_rotations.clear();
         let mut k = 0;
         let limits = self.joint_limits();
         for (i, (kind, r)) in self.joints().iter().zip(rotations).enumerate() {
@@ -157,11 +196,12 @@ impl Chain {
                     k += 3;
                 }
                 JointKind::Hinge { axis } => {
-                    match limits[i] {
-                        None => *w += axis.into_inner() * dx[k],
-                        Some(limits) => *w = axis.into_inner() * limits.clamp(axis.dot(w) + dx[k]),
-                    }
-                    new_rotations.push(exp(w));
+                    let theta = match limits[i] {
+                        None => axis.dot(w) + dx[k],
+                        Some(limits) => limits.clamp(axis.dot(w) + dx[k]),
+                    };
+                    *w = axis.into_inner() * theta;
+                    new_rotations.push(Rotation3::from_axis_angle(axis, theta));
                     k += 1;
                 }
                 JointKind::Prismatic { .. } => {
@@ -185,7 +225,6 @@ impl Chain {
         if self.movable_base() {
             out.base_translation += dx.fixed_rows::<3>(k);
         }
-        (out, new_rotations)
     }
 
     /// The tangent difference b - a in parameter space, the step that takes a to b on the manifold:

@@ -110,10 +110,14 @@ pub enum Command {
     /// 2 when an input cannot be read.
     Compare(compare::CompareArgs),
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
-    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer).
+    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer; with --urdf,
+    /// 200 target poses of a real arm against the ikpy URDF peer).
     Bench {
         #[arg(value_enum)]
         what: BenchTarget,
+        /// `bench ik` only: a URDF arm (root to deepest link) whose pose IK is measured.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
         /// The peer's Python (`../shared/peers/setup.sh` prints it): runs the peer in the same run.
         #[arg(long)]
         peer: Option<PathBuf>,
@@ -142,6 +146,8 @@ pub struct BenchJob {
     pub adapter: Option<String>,
     /// The peer's Python and the folder of its scripts.
     pub peer: Option<(PathBuf, PathBuf)>,
+    /// `bench ik --urdf`: the arm's URDF file.
+    pub urdf: Option<PathBuf>,
 }
 
 /// Where and how an animation is written.
@@ -203,7 +209,17 @@ impl Cli {
                 methods: parse_methods(&methods)?,
                 output: output("out/interp")?,
             })),
-            Some(Command::Bench { what, peer, peer_dir }) => {
+            Some(Command::Bench {
+                what,
+                urdf,
+                peer,
+                peer_dir,
+            }) => {
+                if urdf.is_some() && what != BenchTarget::Ik {
+                    return Err(Error::input(
+                        "--urdf belongs to `so3anim bench ik`: it measures pose IK on that arm",
+                    ));
+                }
                 let out = output("out/bench")?;
                 let count = common.frames.unwrap_or(match what {
                     BenchTarget::Render => 120,
@@ -216,6 +232,7 @@ impl Cli {
                     scratch: out.dir,
                     adapter: out.adapter,
                     peer: peer.map(|p| (p, peer_dir)),
+                    urdf,
                 }))
             }
             Some(Command::Ik(args)) => Ok(Job::Ik(args.into_job(output("out/ik")?, common.frames)?)),

@@ -60,7 +60,7 @@ fn status_color(status: &RunStatus) -> Color {
     match status {
         RunStatus::Converged { .. } => style::PALETTE[2],
         RunStatus::Stopped { .. } => style::PALETTE[1],
-        RunStatus::Unreachable { .. } => style::PALETTE[3],
+        RunStatus::Unreachable { .. } | RunStatus::Stalled { .. } => style::PALETTE[3],
         RunStatus::Tracked { .. } if status.succeeded() => style::PALETTE[2],
         RunStatus::Tracked { .. } => style::PALETTE[1],
     }

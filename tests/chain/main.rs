@@ -6,5 +6,6 @@ mod bench;
 mod file;
 mod fk;
 mod jacobian;
+mod pose_targets;
 mod solvers;
 mod urdf;

@@ -390,9 +390,11 @@ fn hinge_chains_move_in_their_plane() {
         }
     }
     // A target off the plane is out of reach: the closest is its projection when that is reachable.
+    // The solver cannot prove that for a chain with hinges, so it says it stalled (no step lowers
+    // the error), not that the target is unreachable.
     let q = Vector3::new(1.2, 1.0, 0.5);
     let solution = solve_default(&chain, q, SolverKind::Newton);
-    let Outcome::Unreachable { closest_distance } = solution.outcome else {
+    let Outcome::Stalled { closest_distance } = solution.outcome else {
         panic!("{solution}")
     };
     assert!((closest_distance - 0.5).abs() < 1e-6, "{closest_distance}");

@@ -1,11 +1,13 @@
 //! The geometric solvers: cyclic coordinate descent (CCD) and FABRIK. Both move joint rotations
-//! only; the base and the bone lengths stay as in the start configuration.
+//! only and reach positions only: [`SolverKind::check_supports`](super::SolverKind::check_supports)
+//! refuses them an orientation target, a mask, prismatic joints, extensible bones and a movable
+//! base before a solve starts.
 //!
 //! Both rest on one primitive, [`turn_joint`]: change joint j's rotation so that a world direction
 //! `from` (seen from joint j) turns toward `to`. A ball joint takes the minimal rotation Q between
 //! them, applied in the world: W_j <- Q W_j, i.e. R_j <- R_j exp(hat(W_j^T omega_Q)). A hinge with world
 //! axis a takes the signed angle between the projections of `from` and `to` onto the plane normal
-//! to a.
+//! to a, clamped into its limits.
 
 use nalgebra::Vector3;
 
@@ -68,7 +70,10 @@ fn turn_joint(
                 return;
             }
             let angle = a.dot(&f.cross(&t)).atan2(f.dot(&t));
-            *w += axis.into_inner() * angle;
+            match chain.joint_limits()[j] {
+                None => *w += axis.into_inner() * angle,
+                Some(limits) => *w = axis.into_inner() * limits.clamp(axis.dot(w) + angle),
+            }
         }
         JointKind::Prismatic { .. } | JointKind::Fixed => {}
     }
@@ -76,9 +81,10 @@ fn turn_joint(
 
 /// The proposal for a new configuration: none if it moved less than [`NO_STEP`].
 fn proposal_if_moved(state: &SolverState<'_>, next: Configuration) -> Proposal {
-    let next = Candidate::new(state, next, None);
+    let moved = state.chain.tangent_difference(&state.config, &next).norm();
+    let next = Candidate::new(state, next, Some(moved));
     Proposal {
-        next: (next.step_length >= NO_STEP).then_some(next),
+        next: (moved >= NO_STEP).then_some(next),
         smallest_singular_value: None,
         damping: None,
     }
@@ -113,14 +119,17 @@ fn unit_or(v: Vector3<f64>, fallback: Vector3<f64>) -> Vector3<f64> {
 /// or, if the target is farther from the base than the whole chain, every bone straight toward it.
 /// The positions are then mapped back to joint rotations (turning bone j's direction onto
 /// P_{j+1} - P_j, base first), which reproduces them exactly for ball joints and projects them onto
-/// what the hinges allow.
+/// what the hinges and their limits allow. That projection is why FABRIK can stall short of a
+/// target that a chain with hinges reaches: the passes move the joints as if they were ball
+/// joints, and the projection undoes part of each pass.
 pub(super) fn fabrik_step(state: &mut SolverState<'_>) -> Proposal {
     let q = state.target.position;
     let lengths = &state.config.bone_lengths;
     let n = lengths.len();
     let mut points = state.pose.joint_positions.clone();
     let base = points[0];
-    let bone_direction = |i: usize| state.pose.joint_frames[i] * Vector3::x();
+    let directions = state.chain.bone_directions();
+    let bone_direction = |i: usize| state.pose.joint_frames[i] * directions[i].into_inner();
     let total: f64 = lengths.iter().sum();
     if (q - base).norm() >= total {
         let toward = unit_or(q - base, bone_direction(0));
@@ -140,7 +149,7 @@ pub(super) fn fabrik_step(state: &mut SolverState<'_>) -> Proposal {
     let mut config = state.config.clone();
     for j in 0..n {
         let pose = pose_of(state.chain, &config);
-        let from = pose.joint_frames[j] * Vector3::x();
+        let from = pose.joint_frames[j] * directions[j].into_inner();
         turn_joint(
             state.chain,
             &mut config,

@@ -2,7 +2,8 @@
 //! non-linear least squares problem
 //!
 //! ```text
-//! argmin_x || e(x) ||,   e(x) = p_n(x) - q      (+ w log(R_t^T R_e(x)) with an orientation target)
+//! argmin_x || e(x) ||,   e(x) = p_n(x) - q      (+ w log(R_t^T R_e(x)) with an orientation target,
+//!                                               the rows a mask selects)
 //! ```
 //!
 //! Every solver steps an explicit [`SolverState`] one iteration at a time and records an
@@ -18,10 +19,12 @@
 //! | [`SolverKind::Fabrik`] | forward and backward reaching on joint positions, mapped back to joint rotations |
 //!
 //! Where no step makes progress (a stationary point of ||e||) while the target is still missed, the
-//! state decides: if the target is provably out of reach, or a few deterministic kicks (a bend of
-//! [`KICK_ANGLE`] per joint, which lifts the chain off a singular configuration such as the straight
-//! rest pose with the target on its axis) did not help, the outcome is [`Outcome::Unreachable`] with
-//! the closest distance found.
+//! state decides: if the target is provably out of reach the outcome is [`Outcome::Unreachable`];
+//! otherwise a few deterministic kicks (a bend of [`KICK_ANGLE`] per joint, which lifts the chain
+//! off a singular configuration such as the straight rest pose with the target on its axis) and
+//! the restarts asked for are tried, and then the outcome is [`Outcome::Stalled`] or, when joints
+//! are held at their limits, [`Outcome::StalledAtLimit`], with the closest distance found. Joint
+//! limits hold in every configuration of every trace.
 //!
 //! | file | content |
 //! |------|---------|
@@ -29,13 +32,15 @@
 //! | [`Target`] (target.rs) | what to reach, and the residual e(x) |
 //! | [`SolverOptions`] (options.rs) | tolerances, the iteration cap, the start, each solver's step parameters |
 //! | [`SolverState`], [`solve`] (state.rs) | step control: accept a step, kick off a stationary point, decide the end, record the trace |
-//! | least_squares.rs | the Newton, transpose and DLS steps |
+//! | least_squares.rs | the Newton, transpose and DLS steps, joints held at their limits |
+//! | linear.rs | their linear solves: Cholesky of the small Gram matrix, or the SVD near a singularity |
 //! | geometric.rs | the CCD and FABRIK steps |
 //! | [`Iteration`], [`Outcome`], [`Solution`] (trace.rs) | what a solve reports |
 
 mod geometric;
 mod kind;
 mod least_squares;
+mod linear;
 mod options;
 mod state;
 mod target;
@@ -43,8 +48,8 @@ mod trace;
 
 pub use kind::SolverKind;
 pub use options::{SolverOptions, TransposeStep};
-pub use state::{KICK_ANGLE, MAX_KICKS, SolverState, solve};
-pub use target::Target;
+pub use state::{KICK_ANGLE, LIMIT_REPORT_TOLERANCE, MAX_KICKS, SolverState, solve};
+pub use target::{COMPONENT_NAMES, ComponentMask, Target};
 pub use trace::{Iteration, Outcome, Solution};
 
 use state::{Candidate, Proposal};

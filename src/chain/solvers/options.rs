@@ -10,6 +10,8 @@
 //! refused with what was wrong before a solve starts.
 
 use crate::chain::jacobian::JacobianKind;
+#[cfg(doc)]
+use crate::chain::model::Chain;
 use crate::chain::model::Configuration;
 use crate::error::{Error, Result};
 
@@ -50,6 +52,16 @@ pub struct SolverOptions {
     pub orientation_weight: f64,
     /// Whether to keep an [`Iteration`] per step (the first and last are always kept).
     pub record_trace: bool,
+    /// How many times a solve that stalls (after its kicks) starts again from a random
+    /// configuration within the joint limits ([`Chain::random_configuration`]); the iteration cap
+    /// counts every attempt's steps.
+    pub restarts: usize,
+    /// The seed of the restarts' random configurations (the same seed, the same solve).
+    pub restart_seed: u64,
+    /// When not 0: a solve whose last `progress_window` steps lowered ||e|| by less than 1 % in all
+    /// counts as stalled there (and kicks, restarts or stops as at a stationary point) instead of
+    /// creeping on to the iteration cap.
+    pub progress_window: usize,
 }
 
 impl Default for SolverOptions {
@@ -65,6 +77,9 @@ impl Default for SolverOptions {
             initial_damping: 1e-2,
             orientation_weight: 1.0,
             record_trace: true,
+            restarts: 0,
+            restart_seed: 1,
+            progress_window: 0,
         }
     }
 }

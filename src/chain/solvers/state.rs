@@ -2,25 +2,56 @@
 //! [`Proposal`] (the next [`Candidate`] configuration with its pose and residual, or none at a
 //! stationary point of ||e||), accepts it, records it, and decides when the solve ends:
 //!
-//! - converged: ||p_n - q|| <= tolerance (and |log(R_t^T R_e)| <= rotation tolerance);
-//! - unreachable: for a chain with a known reach r_min <= |p_n - p_0| <= r_max, once
-//!   ||p_n - q|| is within the tolerance of the distance from q to that shell; or at a stationary
-//!   point when q is provably outside the shell or [`MAX_KICKS`] kicks were used;
+//! - converged: the masked ||p_n - q|| <= tolerance (and the masked |log(R_t^T R_e)| <= rotation
+//!   tolerance);
+//! - unreachable: for a chain with a known reach r_min <= |p_n - p_0| <= r_max and a position
+//!   target, once ||p_n - q|| is within the tolerance of the distance from q to that shell, or at a
+//!   stationary point when q is provably outside the shell;
+//! - stalled, or stalled at a limit: a stationary point after [`MAX_KICKS`] kicks and every
+//!   restart, "at a limit" when joints sit at limits that the error's descent direction -J^T e
+//!   pushes against;
 //! - the iteration cap.
 //!
 //! At a stationary point that is not a solution the state kicks: every joint bends by
 //! [`KICK_ANGLE`], alternating in sign (about the local z axis for a ball joint, about the axis for
-//! a hinge), which lifts the chain off a singular configuration such as the straight rest pose
-//! with the target on its axis.
+//! a hinge; clamped into the limits), which lifts the chain off a singular configuration such as
+//! the straight rest pose with the target on its axis. A solve allowed restarts
+//! ([`SolverOptions::restarts`]) restarts instead, from a random configuration within the limits,
+//! which is what a real arm stuck against its limits needs (kicks keep it on the same side of
+//! them). No configuration the state
+//! holds is ever outside the joint limits: a start outside them is refused, and every step is
+//! projected into them.
 
 use nalgebra::{DVector, Rotation3};
+use rand::SeedableRng;
+use rand::rngs::StdRng;
 
 use crate::chain::fk::{Pose, pose_from_rotations};
-use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
+use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Parameterisation};
 use crate::error::{Error, Result};
 
 use super::target::Residual;
 use super::{Iteration, Outcome, Solution, SolverKind, SolverOptions, Target, geometric, least_squares};
+
+/// The fraction by which ||e|| must fall over [`SolverOptions::progress_window`] steps for the
+/// solve to count as making progress.
+pub const PROGRESS_FRACTION: f64 = 0.01;
+
+/// How many random configurations a restart draws to start from the closest of them.
+pub const RESTART_CANDIDATES: usize = 16;
+
+/// A joint this close to an end of its limits (radians or metres) is reported at it.
+pub const LIMIT_REPORT_TOLERANCE: f64 = 1e-9;
+
+/// What a step did, kept for the trace.
+#[derive(Clone, Copy, Debug, Default)]
+struct StepRecord {
+    step_length: f64,
+    sigma: Option<f64>,
+    damping: Option<f64>,
+    kicked: bool,
+    restarted: bool,
+}
 
 /// The size (radians) of the bend each joint gets to escape a stationary point that is not a
 /// solution; alternating in sign from joint to joint.
@@ -36,13 +67,14 @@ pub(crate) struct Candidate {
     pub rotations: Vec<Rotation3<f64>>,
     pub pose: Pose,
     pub residual: Residual,
-    /// The tangent norm of the step from the current configuration.
-    pub step_length: f64,
+    /// The tangent norm of the step from the current configuration, when known without measuring
+    /// it (measured when the step is taken).
+    pub step_length: Option<f64>,
 }
 
 impl Candidate {
     /// The candidate `config`, reached from the state's configuration by a step whose tangent norm is
-    /// `step_length` if known (it is ||dx|| for a manifold step), else measured.
+    /// `step_length` if known (it is ||dx|| for a manifold step; otherwise measured if taken).
     pub(crate) fn new(state: &SolverState<'_>, config: Configuration, step_length: Option<f64>) -> Candidate {
         let rotations = config.local_rotations();
         Candidate::with_rotations(state, config, rotations, step_length)
@@ -57,8 +89,6 @@ impl Candidate {
     ) -> Candidate {
         let pose = pose_from_rotations(state.chain, &config, &rotations);
         let residual = Residual::of(&state.target, &pose, state.options.orientation_weight);
-        let step_length =
-            step_length.unwrap_or_else(|| state.chain.tangent_difference(&state.config, &config).norm());
         Candidate {
             config,
             rotations,
@@ -68,6 +98,39 @@ impl Candidate {
         }
     }
 }
+
+impl SolverState<'_> {
+    /// A spent candidate to fill (its vectors keep their capacity), or an empty one.
+    pub(super) fn spare_candidate(&self) -> Candidate {
+        self.spare.borrow_mut().pop().unwrap_or_else(|| Candidate {
+            config: Configuration {
+                base_translation: nalgebra::Vector3::zeros(),
+                joint_rotations: Vec::new(),
+                joint_displacements: Vec::new(),
+                bone_lengths: Vec::new(),
+            },
+            rotations: Vec::new(),
+            pose: Pose {
+                joint_positions: Vec::new(),
+                joint_frames: Vec::new(),
+                link_origins: Vec::new(),
+            },
+            residual: Residual::empty(),
+            step_length: None,
+        })
+    }
+
+    /// Keeps a candidate that was not taken (or the configuration a step left) for the next trial.
+    pub(super) fn recycle(&self, candidate: Candidate) {
+        let mut spare = self.spare.borrow_mut();
+        if spare.len() < SPARE_CANDIDATES {
+            spare.push(candidate);
+        }
+    }
+}
+
+/// How many spent candidates a solve keeps for its trials to refill.
+const SPARE_CANDIDATES: usize = 4;
 
 /// What one solver step proposes.
 pub(crate) struct Proposal {
@@ -90,20 +153,29 @@ pub struct SolverState<'a> {
     pub(super) pose: Pose,
     pub(super) residual: Residual,
     pub(super) damping: f64,
+    /// The limits of each free parameter ([`Chain::parameter_limits`]).
+    pub(super) parameter_limits: Vec<Option<JointLimits>>,
     kicks_used: usize,
+    restarts_used: usize,
+    /// The random configurations of the restarts, made on the first restart.
+    restart_rng: Option<StdRng>,
     iterations: usize,
     reach: Option<(f64, f64)>,
     trace: Vec<Iteration>,
-    /// The step length, sigma_min, damping and kick flag of the last step, for the final trace
-    /// entry when not every step is recorded.
-    last_step: (f64, Option<f64>, Option<f64>, bool),
+    /// The last step, for the final trace entry when not every step is recorded.
+    last_step: StepRecord,
+    /// ||e|| after each step since the start, the last kick or the last restart.
+    history: Vec<f64>,
+    /// Spent candidates whose vectors the next trials refill instead of allocating.
+    spare: std::cell::RefCell<Vec<Candidate>>,
     outcome: Option<Outcome>,
 }
 
 impl<'a> SolverState<'a> {
     /// Checks the inputs and sets up the start (iteration 0). Errors: non-finite target, bad
-    /// options, a start configuration that does not fit the chain, an orientation target for a
-    /// solver without a Jacobian (ccd, fabrik).
+    /// options or mask, a start configuration that does not fit the chain or lies outside its
+    /// limits, and what a solver without a Jacobian (ccd, fabrik) cannot do
+    /// ([`SolverKind::check_supports`]).
     pub fn new(chain: &'a Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Self> {
         options.check()?;
         if !target.position.iter().all(|c| c.is_finite()) {
@@ -117,29 +189,32 @@ impl<'a> SolverState<'a> {
         {
             return Err(Error::input("target orientation has a non-finite entry"));
         }
-        if target.orientation.is_some() && !kind.uses_jacobian() {
-            return Err(Error::input(format!(
-                "{kind} cannot follow an orientation target: use newton, transpose or dls"
-            )));
-        }
+        let target = target.clone().with_mask(target.mask)?;
+        kind.check_supports(chain, &target)?;
         let config = match &options.start {
             Some(start) => {
                 chain.check_configuration(start)?;
+                if let Some((joint, value, limits)) = chain.limit_violations(start).first() {
+                    return Err(Error::input(format!(
+                        "the start configuration puts joint {joint} at {value}, outside its limits [{}, {}]: start                          within the limits",
+                        limits.lower, limits.upper
+                    )));
+                }
                 start.clone()
             }
             None => chain.rest_configuration(),
         };
         let rotations = config.local_rotations();
         let pose = pose_from_rotations(chain, &config, &rotations);
-        let residual = Residual::of(target, &pose, options.orientation_weight);
-        let reach = if target.orientation.is_none() {
+        let residual = Residual::of(&target, &pose, options.orientation_weight);
+        let reach = if target.orientation.is_none() && target.is_position_only() {
             chain.reach(&config)
         } else {
             None
         };
         let mut state = SolverState {
             chain,
-            target: target.clone(),
+            target,
             kind,
             options: options.clone(),
             config,
@@ -147,14 +222,20 @@ impl<'a> SolverState<'a> {
             pose,
             residual,
             damping: options.initial_damping,
+            parameter_limits: chain.parameter_limits(),
             kicks_used: 0,
+            restarts_used: 0,
+            restart_rng: None,
             iterations: 0,
             reach,
             trace: Vec::new(),
-            last_step: (0.0, None, None, false),
+            last_step: StepRecord::default(),
+            history: Vec::new(),
+            spare: std::cell::RefCell::new(Vec::new()),
             outcome: None,
         };
-        state.record(0.0, None, None, false);
+        state.history.push(state.residual.norm());
+        state.record(StepRecord::default());
         state.outcome = state.finished_by_residual();
         Ok(state)
     }
@@ -197,30 +278,61 @@ impl<'a> SolverState<'a> {
             SolverKind::Ccd => geometric::ccd_step(self),
             SolverKind::Fabrik => geometric::fabrik_step(self),
         };
-        let (next, kicked) = match proposal.next {
-            Some(next) => (next, false),
+        let stagnating = self.stagnating();
+        let (next, kicked, restarted) = match proposal.next.filter(|_| !stagnating) {
+            Some(next) => (next, false, false),
             None => {
-                if self.kicks_used >= MAX_KICKS || self.outside_reach() {
-                    self.outcome = Some(Outcome::Unreachable {
-                        closest_distance: self.residual.position,
+                let closest_distance = self.residual.position;
+                if self.outside_reach() {
+                    self.outcome = Some(Outcome::Unreachable { closest_distance });
+                    return self.outcome;
+                }
+                if self.kicks_used < MAX_KICKS && self.options.restarts == 0 {
+                    self.kicks_used += 1;
+                    (
+                        Candidate::new(self, self.kicked_configuration(), None),
+                        true,
+                        false,
+                    )
+                } else if self.restarts_used < self.options.restarts {
+                    self.restarts_used += 1;
+                    self.kicks_used = 0;
+                    self.damping = self.options.initial_damping;
+                    let restart = self.restart_configuration();
+                    (Candidate::new(self, restart, None), false, true)
+                } else {
+                    self.outcome = Some(if self.held_at_limits() {
+                        Outcome::StalledAtLimit { closest_distance }
+                    } else {
+                        Outcome::Stalled { closest_distance }
                     });
                     return self.outcome;
                 }
-                self.kicks_used += 1;
-                (Candidate::new(self, self.kicked_configuration(), None), true)
             }
         };
         self.iterations += 1;
-        self.pose = next.pose;
-        self.config = next.config;
-        self.rotations = next.rotations;
-        self.residual = next.residual;
-        self.record(
-            next.step_length,
-            proposal.smallest_singular_value,
-            proposal.damping,
+        let step_length = next
+            .step_length
+            .unwrap_or_else(|| self.chain.tangent_difference(&self.config, &next.config).norm());
+        let spent = Candidate {
+            config: std::mem::replace(&mut self.config, next.config),
+            rotations: std::mem::replace(&mut self.rotations, next.rotations),
+            pose: std::mem::replace(&mut self.pose, next.pose),
+            residual: std::mem::replace(&mut self.residual, next.residual),
+            step_length: None,
+        };
+        self.recycle(spent);
+        if kicked || restarted {
+            self.history.clear();
+        }
+        self.history.push(self.residual.norm());
+        self.record(StepRecord {
+            step_length,
+            sigma: proposal.smallest_singular_value,
+            damping: proposal.damping,
             kicked,
-        );
+            restarted,
+        });
         self.outcome = self
             .finished_by_residual()
             .or_else(|| (self.iterations >= self.options.max_iterations).then_some(Outcome::IterationCap));
@@ -235,19 +347,21 @@ impl<'a> SolverState<'a> {
             }
         };
         if self.trace.last().is_some_and(|t| t.index != self.iterations) {
-            let (step_length, sigma, damping, kicked) = self.last_step;
-            let last = self.iteration_now(step_length, sigma, damping, kicked);
+            let last = self.iteration_now(self.last_step);
             self.trace.push(last);
         }
+        let joints_at_limits = self.chain.joints_at_limits(&self.config, LIMIT_REPORT_TOLERANCE);
         Solution {
             solver: self.kind,
             outcome,
             iterations: self.iterations,
             position_residual: self.residual.position,
-            rotation_residual: self.residual.rotation.map(|r| r.norm()),
+            rotation_residual: self.residual.rotation_norm,
             configuration: self.config,
             pose: self.pose,
             trace: self.trace,
+            joints_at_limits,
+            restarts: self.restarts_used,
         }
     }
 
@@ -255,8 +369,8 @@ impl<'a> SolverState<'a> {
     fn finished_by_residual(&self) -> Option<Outcome> {
         let rotation_ok = self
             .residual
-            .rotation
-            .is_none_or(|r| r.norm() <= self.options.rotation_tolerance);
+            .rotation_norm
+            .is_none_or(|r| r <= self.options.rotation_tolerance);
         if self.residual.position <= self.options.tolerance && rotation_ok {
             return Some(Outcome::Converged);
         }
@@ -279,6 +393,52 @@ impl<'a> SolverState<'a> {
     fn outside_reach(&self) -> bool {
         self.closest_possible_distance()
             .is_some_and(|d| d > self.options.tolerance)
+    }
+
+    /// Whether the last [`SolverOptions::progress_window`] steps (since the start, a kick or a
+    /// restart) lowered ||e|| by less than [`PROGRESS_FRACTION`] in all.
+    fn stagnating(&self) -> bool {
+        let window = self.options.progress_window;
+        if window == 0 || self.history.len() <= window {
+            return false;
+        }
+        let before = self.history[self.history.len() - 1 - window];
+        self.residual.norm() > (1.0 - PROGRESS_FRACTION) * before
+    }
+
+    /// Whether some joint sits at a limit that the descent direction -J^T e of the error pushes
+    /// against (so the limit, not the geometry, stops the solve).
+    fn held_at_limits(&self) -> bool {
+        if self.parameter_limits.iter().all(Option::is_none) {
+            return false;
+        }
+        let jac = least_squares::residual_jacobian(self);
+        let descent = -(jac.transpose() * &self.residual.vector);
+        !least_squares::blocked_parameters(self, &descent).is_empty()
+    }
+
+    /// Where a restart starts: of [`RESTART_CANDIDATES`] configurations drawn at random within the
+    /// limits ([`Chain::random_configuration`], from the seeded generator of the restarts), the one
+    /// with the smallest ||e||. Picking the closest of a few draws costs a forward kinematics each
+    /// and roughly halves the restarts a real arm with tight limits needs (the Puma 560's wrist and
+    /// elbow limits leave one or two of its eight solution branches inside the limits).
+    fn restart_configuration(&mut self) -> Configuration {
+        let seed = self.options.restart_seed;
+        let mut rng = self
+            .restart_rng
+            .take()
+            .unwrap_or_else(|| StdRng::seed_from_u64(seed));
+        let mut best: Option<(f64, Configuration)> = None;
+        for _ in 0..RESTART_CANDIDATES {
+            let candidate = self.chain.random_configuration(&self.config, &mut rng);
+            let pose = pose_from_rotations(self.chain, &candidate, &candidate.local_rotations());
+            let error = Residual::of(&self.target, &pose, self.options.orientation_weight).norm();
+            if best.as_ref().is_none_or(|(lowest, _)| error < *lowest) {
+                best = Some((error, candidate));
+            }
+        }
+        self.restart_rng = Some(rng);
+        best.map_or_else(|| self.config.clone(), |(_, c)| c)
     }
 
     /// The current configuration bent by [`KICK_ANGLE`] at every joint, alternating in sign: about
@@ -306,32 +466,27 @@ impl<'a> SolverState<'a> {
             .0
     }
 
-    fn record(&mut self, step_length: f64, sigma: Option<f64>, damping: Option<f64>, kicked: bool) {
+    fn record(&mut self, step: StepRecord) {
         if self.options.record_trace || self.iterations == 0 {
-            let iteration = self.iteration_now(step_length, sigma, damping, kicked);
+            let iteration = self.iteration_now(step);
             self.trace.push(iteration);
         } else {
-            self.last_step = (step_length, sigma, damping, kicked);
+            self.last_step = step;
         }
     }
 
-    fn iteration_now(
-        &self,
-        step_length: f64,
-        sigma: Option<f64>,
-        damping: Option<f64>,
-        kicked: bool,
-    ) -> Iteration {
+    fn iteration_now(&self, step: StepRecord) -> Iteration {
         Iteration {
             index: self.iterations,
             configuration: self.config.clone(),
             pose: self.pose.clone(),
             position_residual: self.residual.position,
-            rotation_residual: self.residual.rotation.map(|r| r.norm()),
-            step_length,
-            smallest_singular_value: sigma,
-            damping,
-            kicked,
+            rotation_residual: self.residual.rotation_norm,
+            step_length: step.step_length,
+            smallest_singular_value: step.sigma,
+            damping: step.damping,
+            kicked: step.kicked,
+            restarted: step.restarted,
         }
     }
 }

@@ -44,6 +44,16 @@ impl IkScene {
                     RunStatus::Converged { .. } => ("converged", None),
                     RunStatus::Stopped { .. } => ("iteration-cap", None),
                     RunStatus::Unreachable { closest, .. } => ("unreachable", Some(closest)),
+                    RunStatus::Stalled {
+                        closest,
+                        at_limit: false,
+                        ..
+                    } => ("stalled", Some(closest)),
+                    RunStatus::Stalled {
+                        closest,
+                        at_limit: true,
+                        ..
+                    } => ("stalled-at-limit", Some(closest)),
                     RunStatus::Tracked { .. } => ("tracked", None),
                 };
                 let samples = self.tracking().then(|| {

@@ -44,18 +44,31 @@ pub enum RunStatus {
     Stopped { at: usize },
     /// The target is out of reach; the chain ends `closest` metres from it after `at` iterations.
     Unreachable { at: usize, closest: f64 },
+    /// No step helped any more (`at_limit`: because joints sit at their limits); the chain ends
+    /// `closest` metres from the target after `at` iterations.
+    Stalled { at: usize, closest: f64, at_limit: bool },
     /// Target path: `converged` of `samples` samples converged.
     Tracked { converged: usize, samples: usize },
 }
 
 impl RunStatus {
-    /// The panel label: "converged at k", "stopped at k", "unreachable: closest d m" or
-    /// "tracked c/N samples".
+    /// The panel label: "converged at k", "stopped at k", "unreachable: closest d m", "stalled at
+    /// d m", "stalled at a limit, d m" or "tracked c/N samples".
     pub fn label(&self) -> String {
         match *self {
             RunStatus::Converged { at } => format!("converged at {at}"),
             RunStatus::Stopped { at } => format!("stopped at {at}"),
             RunStatus::Unreachable { closest, .. } => format!("unreachable: closest {closest:.3} m"),
+            RunStatus::Stalled {
+                closest,
+                at_limit: false,
+                ..
+            } => format!("stalled at {closest:.3} m"),
+            RunStatus::Stalled {
+                closest,
+                at_limit: true,
+                ..
+            } => format!("stalled at a limit, {closest:.3} m"),
             RunStatus::Tracked { converged, samples } => format!("tracked {converged}/{samples} samples"),
         }
     }
@@ -98,6 +111,16 @@ fn status_of(solution: &Solution) -> RunStatus {
         Outcome::Unreachable { closest_distance } => RunStatus::Unreachable {
             at,
             closest: closest_distance,
+        },
+        Outcome::Stalled { closest_distance } => RunStatus::Stalled {
+            at,
+            closest: closest_distance,
+            at_limit: false,
+        },
+        Outcome::StalledAtLimit { closest_distance } => RunStatus::Stalled {
+            at,
+            closest: closest_distance,
+            at_limit: true,
         },
     }
 }
