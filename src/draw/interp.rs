@@ -5,31 +5,20 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
+use super::TextStyle;
+use super::fit;
+use super::header;
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::text::fit_size;
+use super::text::{MIN_TEXT_PX, fit_text};
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
-
-/// The palette colour of a method (stable across runs and layouts).
-pub fn method_color(method: Method) -> super::Color {
-    let index = match method {
-        Method::Slerp => 0,
-        Method::Euler => 1,
-        Method::AxisAngle => 2,
-        Method::Matrix => 3,
-        Method::Nlerp => 4,
-        Method::QuatSlerp => 5,
-        Method::Winding { .. } => 6,
-        Method::LongWay => 7,
-    };
-    style::PALETTE[index]
-}
 
 fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
     r.matrix().map(|v| v as f32)
@@ -37,50 +26,88 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 
 /// Everything frame `index` of `scene` shows, at `width` x `height`.
 ///
-/// Errors ([`crate::Error::Input`]) when the image is too small for the plots' labels.
+/// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
+/// smallest `--size` of the same shape that fits ([`fit::too_small`]).
 pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
+    lay_out_frame(scene, index, width, height).map_err(|cause| {
+        let n = scene.curves.len();
+        let layout = if is_winding(scene) {
+            "the winding animation".to_owned()
+        } else if n == 1 {
+            "the interp comparison of one method".to_owned()
+        } else {
+            format!("the interp comparison of {n} methods")
+        };
+        fit::too_small(&layout, width, height, &cause, |w, h| {
+            lay_out_frame(scene, index, w, h).is_ok()
+        })
+    })
+}
+
+/// Whether `scene` is the winding animation (it has the winding method).
+fn is_winding(scene: &InterpScene) -> bool {
+    scene
+        .curves
+        .iter()
+        .any(|c| matches!(c.method, Method::Winding { .. }))
+}
+
+/// The smallest height of a method's 3D panel, in pixels: less shows no sphere worth reading.
+const MIN_PANEL_HEIGHT: f32 = 48.0;
+
+/// [`draw_frame`] without the size search: the layout's own error when it does not fit.
+fn lay_out_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
     let s = Sizes::for_height(height);
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
-    let header_h = 40.0 * s.scale;
-    let winding = scene
-        .curves
-        .iter()
-        .any(|c| matches!(c.method, Method::Winding { .. }));
+    let winding = is_winding(scene);
     let title = if winding {
         "Winding: the geodesic that passes through R₂ and R₁ again"
     } else {
         "Interpolating between two rotations"
     };
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        s.title,
-        Weight::Bold,
-        style::INK,
+    let status = format!(
+        "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
+        frame.lambda,
+        scene.geodesic_angle().to_degrees()
     );
-    list.overlay.text(
-        format!(
-            "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
-            frame.lambda,
-            scene.geodesic_angle().to_degrees()
-        ),
-        [w - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        s.heading,
-        Weight::Regular,
-        style::INK,
-    );
+    let status_style = TextStyle::regular(s.heading, style::INK);
+    let header_h = header::draw(&mut list, title, &status, status_style, &s).height;
 
     let n = scene.curves.len().max(1);
     let panel_w = ((w - s.margin) / n as f32 - s.margin).min(h * 0.62);
     let row_w = n as f32 * (panel_w + s.margin) - s.margin;
     let x0 = (w - row_w) * 0.5;
     let panel_top = header_h;
-    let panel_h = (h * 0.56).min(panel_w * 1.45);
+    let plot_w = (w - 3.0 * s.margin) / 2.0;
+    let kinds = if winding {
+        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    } else {
+        [PlotKind::Speed, PlotKind::Deviation]
+    };
+    let plots = kinds.map(|kind| {
+        let mut plot = plot_of(scene, &frame, Rect::new(0.0, 0.0, plot_w, 0.0), kind);
+        // Text and lines follow the image height. The deviation plot has the speed plot's series
+        // and colours (the panel titles carry them too), so one legend is enough.
+        plot.scale = s.scale;
+        if kind == PlotKind::Deviation {
+            plot.legend = LegendPlacement::Hidden;
+        }
+        plot
+    });
+    // The panels are as tall as their width and the image allow, leaving the plots below at
+    // least the height their labels need (a single method's wide panel used to starve them).
+    let plots_min_h = plots.iter().map(Plot::min_height).fold(0.0, f32::max);
+    let panel_h = (h * 0.56)
+        .min(panel_w * 1.45)
+        .min(h - panel_top - 2.0 * s.margin - plots_min_h - 1.0); // a pixel against rounding
+    if panel_h < MIN_PANEL_HEIGHT || panel_w < MIN_PANEL_HEIGHT {
+        return Err(crate::Error::input(format!(
+            "the method panels would be {panel_w:.0}x{panel_h:.0} px, below {MIN_PANEL_HEIGHT} px"
+        )));
+    }
     for (m, (curve, state)) in scene.curves.iter().zip(&frame.methods).enumerate() {
         let rect = Rect::new(x0 + m as f32 * (panel_w + s.margin), panel_top, panel_w, panel_h);
         method_panel(&mut list, scene, m, curve.method, state, &frame, rect, &s);
@@ -88,26 +115,13 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
 
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
-    let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let kinds = if winding {
-        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
-    } else {
-        [PlotKind::Speed, PlotKind::Deviation]
-    };
-    for (k, kind) in kinds.into_iter().enumerate() {
-        let rect = Rect::new(
+    for (k, mut plot) in plots.into_iter().enumerate() {
+        plot.rect = Rect::new(
             s.margin + k as f32 * (plot_w + s.margin),
             plot_top,
             plot_w,
             plot_h,
         );
-        let mut plot = plot_of(scene, &frame, rect, kind);
-        // Text and lines follow the image height. The deviation plot has the speed plot's series
-        // and colours (the panel titles carry them too), so one legend is enough.
-        plot.scale = s.scale;
-        if kind == PlotKind::Deviation {
-            plot.legend = LegendPlacement::Hidden;
-        }
         plot.draw(&mut list.overlay)?;
     }
     Ok(list)
@@ -140,8 +154,8 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             (scene.curves.iter())
                 .map(|c| {
                     Series::new(
-                        c.method.label(),
-                        method_color(c.method),
+                        c.method.identity().label,
+                        c.method.identity().color,
                         dense_points(values(c), scale),
                     )
                 })
@@ -167,7 +181,7 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             let series = (scene.curves.iter())
                 .filter(|c| matches!(c.method, Method::Winding { .. }))
                 .flat_map(|c| {
-                    let color = method_color(c.method);
+                    let color = c.method.identity().color;
                     [
                         Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
                         Series::new(
@@ -206,7 +220,8 @@ fn method_panel(
     rect: Rect,
     s: &Sizes,
 ) {
-    let color = method_color(method);
+    let identity = method.identity();
+    let color = identity.color;
     let title_h = 30.0 * s.scale;
     let lines = info_lines(state);
     let line_h = s.small * 1.2;
@@ -223,14 +238,17 @@ fn method_panel(
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
-    let title_size = fit_size(method.label(), s.heading, Weight::Bold, rect.w - 8.0 * s.scale);
-    list.overlay.text(
-        method.label(),
-        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
-        Anchor::Center,
-        title_size,
+    let (title, title_size) = fit_text(
+        identity.label,
+        s.heading,
         Weight::Bold,
-        color,
+        rect.w - 8.0 * s.scale,
+        MIN_TEXT_PX,
+    );
+    list.overlay.text(
+        title,
+        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
+        TextStyle::bold(title_size, identity.ink()).anchored(Anchor::Center),
     );
 
     let camera = sphere_camera(viewport.w / viewport.h);
@@ -244,8 +262,11 @@ fn method_panel(
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay
-                .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+            list.overlay.text(
+                label,
+                p,
+                TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center),
+            );
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
@@ -270,17 +291,20 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let size = fit_size(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale);
+        let (line, size) = fit_text(
+            line,
+            s.small,
+            Weight::Regular,
+            rect.w - 8.0 * s.scale,
+            MIN_TEXT_PX,
+        );
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }

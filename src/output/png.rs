@@ -7,6 +7,7 @@
 //! `cargo test --release --test render -- --ignored --nocapture encode_timings`). Opaque images (every alpha 255, as rendered frames are) are written as RGB8, which is
 //! both smaller and faster to encode than RGBA8; images with any translucent pixel keep RGBA8.
 
+use super::sink::{FrameSink, Sequence, not_begun};
 use super::{ensure_writable_dir, write_atomic};
 use crate::{Error, Result};
 use image::codecs::png::{CompressionType, FilterType, PngEncoder};
@@ -108,21 +109,41 @@ pub fn write_png_atomic(path: &Path, img: &RgbaImage) -> Result<()> {
     write_png_atomic_with(path, img, PngSettings::FAST)
 }
 
-/// [`write_png_atomic`] with explicit encoder settings.
+/// [`write_png_atomic`] with explicit encoder settings. The PNG is encoded in memory first and
+/// then written: the `png` crate turns a failed write into a string, so an error of the file
+/// itself (a full disk) keeps its kind and advice only when so3anim writes the bytes.
 pub fn write_png_atomic_with(path: &Path, img: &RgbaImage, settings: PngSettings) -> Result<()> {
-    write_atomic(path, |w| encode_png_with(img, settings, w))
+    let mut bytes = Vec::new();
+    encode_png_with(img, settings, &mut bytes)?;
+    write_atomic(path, |w| w.write_all(&bytes).map_err(|e| Error::io(path, e)))
 }
 
+/// The most pixels [`read_rgba`] decodes: 2^26 (8192x8192, or 16384x4096). A comparison holds
+/// about 83 bytes per pixel at its peak (two RGBA images, the diff, FLIP's float buffers:
+/// 1.39 GB for two 4096x4096 images), so this keeps `compare` under about 6 GB.
+pub const MAX_READ_PIXELS: u64 = 1 << 26;
+
 /// Reads a PNG (or any format the `image` crate was built with) as RGBA8. A missing or undecodable
-/// file is [`Error::Input`] naming the path.
+/// file, or one of more than [`MAX_READ_PIXELS`] pixels (checked from its header, before any
+/// pixel is decoded), is [`Error::Input`] naming the path.
 pub fn read_rgba(path: &Path) -> Result<RgbaImage> {
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| Error::input(format!("cannot open image {}: {e}", path.display())))?
-        .with_guessed_format()
-        .map_err(|e| Error::input(format!("cannot read image {}: {e}", path.display())))?;
-    let img = reader
-        .decode()
-        .map_err(|e| Error::input(format!("cannot decode image {}: {e}", path.display())))?;
+    let open = || -> Result<image::ImageReader<std::io::BufReader<std::fs::File>>> {
+        image::ImageReader::open(path)
+            .map_err(|e| Error::input(format!("cannot open image {}: {e}", path.display())))?
+            .with_guessed_format()
+            .map_err(|e| Error::input(format!("cannot read image {}: {e}", path.display())))
+    };
+    let undecodable =
+        |e: image::ImageError| Error::input(format!("cannot decode image {}: {e}", path.display()));
+    let (w, h) = open()?.into_dimensions().map_err(undecodable)?;
+    if u64::from(w) * u64::from(h) > MAX_READ_PIXELS {
+        return Err(Error::input(format!(
+            "image {} is {w}x{h} pixels; so3anim reads images of at most {MAX_READ_PIXELS} pixels \
+             (8192x8192): crop or scale it first",
+            path.display()
+        )));
+    }
+    let img = open()?.decode().map_err(undecodable)?;
     Ok(img.into_rgba8())
 }
 
@@ -155,7 +176,7 @@ struct Shared {
     written: Mutex<Vec<(usize, PathBuf)>>,
 }
 
-type Job = (usize, RgbaImage);
+type Job = (usize, Arc<RgbaImage>);
 
 /// Writes numbered frames `DIR/frame_%04d.png` on a pool of encoder threads.
 ///
@@ -224,9 +245,10 @@ impl FrameWriter {
     }
 
     /// Queues frame `index` for writing to `DIR/frame_%04d.png`; blocks while the queue is full.
+    /// The image may be shared (an [`Arc`]): the encoder only reads it.
     /// Submitting the same index twice is [`Error::Input`]; after an earlier write failed, returns
     /// that failure (as [`Error::Environment`]) without queueing.
-    pub fn submit(&self, index: usize, img: RgbaImage) -> Result<()> {
+    pub fn submit(&self, index: usize, img: impl Into<Arc<RgbaImage>>) -> Result<()> {
         self.check_not_failed()?;
         if !lock(&self.submitted).insert(index) {
             return Err(Error::input(format!(
@@ -237,7 +259,7 @@ impl FrameWriter {
             .sender
             .as_ref()
             .expect("the sender lives until finish or drop");
-        if sender.send((index, img)).is_err() {
+        if sender.send((index, img.into())).is_err() {
             self.check_not_failed()?;
             return Err(Error::env("all PNG encoder threads stopped unexpectedly"));
         }
@@ -286,6 +308,38 @@ impl Drop for FrameWriter {
     /// threads, so no thread outlives it.
     fn drop(&mut self) {
         let _ = self.join_workers();
+    }
+}
+
+/// The PNG sequence sink: every frame as `DIR/frame_%04d.png` ([`frame_path`]), encoded by a
+/// [`FrameWriter`] on [`FrameWriter::default_threads`] threads with [`PngSettings::FAST`] while
+/// the next frames render. Each file is written atomically as it is encoded.
+#[derive(Default)]
+pub struct PngSequence {
+    writer: Option<FrameWriter>,
+}
+
+impl PngSequence {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl FrameSink for PngSequence {
+    fn begin(&mut self, sequence: &Sequence) -> Result<()> {
+        self.writer = Some(FrameWriter::new(sequence.dir, FrameWriter::default_threads())?);
+        Ok(())
+    }
+
+    fn frame(&mut self, index: usize, image: &Arc<RgbaImage>) -> Result<()> {
+        let writer = self.writer.as_ref().ok_or_else(|| not_begun("PNG sequence"))?;
+        writer.submit(index, Arc::clone(image))
+    }
+
+    /// Waits for the encoders; the frames' paths in index order.
+    fn finish(&mut self, _dir: &Path) -> Result<Vec<PathBuf>> {
+        let writer = self.writer.take().ok_or_else(|| not_begun("PNG sequence"))?;
+        writer.finish()
     }
 }
 

@@ -9,7 +9,7 @@ use nalgebra::{Point3, Rotation3, Unit, Vector3};
 use so3anim::draw::plot::{Marker, Plot, Series};
 use so3anim::draw::primitives::{along_with_side, sphere, triad};
 use so3anim::draw::style::{self, Sizes};
-use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
+use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, TextStyle, Tube};
 use so3anim::output::compare::Tolerance;
 
 /// A pixel differs when a channel moves by more than 8 (3 % of the range: blending and sRGB
@@ -44,7 +44,7 @@ fn scene(viewport: Rect) -> (Scene3d, Vec<(Point3<f32>, &'static str)>) {
     s.meshes.push(MeshInstance {
         shape: Shape::Bone,
         transform: bone,
-        color: style::PALETTE[4],
+        color: so3anim::draw::identity::PALETTE[4],
     });
     s.meshes.push(sphere(tip, 0.12, style::BODY));
     s.meshes.push(sphere(origin, 0.07, style::INK));
@@ -57,7 +57,7 @@ fn scene(viewport: Rect) -> (Scene3d, Vec<(Point3<f32>, &'static str)>) {
     s.tubes.push(Tube {
         points: helix,
         radius: 0.025,
-        color: style::PALETTE[0],
+        color: so3anim::draw::identity::PALETTE[0],
     });
     let labels = vec![
         (tip + Vector3::new(0.0, 0.0, 0.22), "tip"),
@@ -76,12 +76,12 @@ fn plot(rect: Rect, scale: f32) -> Plot {
     plot.series = vec![
         Series::new(
             "sin t",
-            style::PALETTE[0],
+            so3anim::draw::identity::PALETTE[0],
             xs.clone().map(|t| [t, t.sin()]).collect(),
         ),
         Series::new(
             "damped",
-            style::PALETTE[1],
+            so3anim::draw::identity::PALETTE[1],
             xs.map(|t| [t, (-0.3 * t).exp() * t.cos()]).collect(),
         )
         .dashed(),
@@ -89,7 +89,7 @@ fn plot(rect: Rect, scale: f32) -> Plot {
     plot.cursor_x = Some(2.0);
     plot.markers.push(Marker {
         at: [std::f64::consts::PI, 0.0],
-        color: style::PALETTE[3],
+        color: so3anim::draw::identity::PALETTE[3],
         label: Some("π".into()),
     });
     plot
@@ -105,17 +105,17 @@ fn primitives_list() -> DrawList {
             .camera
             .project(&p, &viewport)
             .expect("in front of the camera");
-        list.overlay
-            .text(text, at, Anchor::Center, 9.0, Weight::Bold, style::MUTED_INK);
+        list.overlay.text(
+            text,
+            at,
+            TextStyle::bold(9.0, style::MUTED_INK).anchored(Anchor::Center),
+        );
     }
     list.scenes.push(scene);
     list.overlay.text(
         "Primitives: triad, bone, spheres, tube",
         [4.0, 9.0],
-        Anchor::CenterLeft,
-        10.0,
-        Weight::Bold,
-        style::INK,
+        TextStyle::bold(10.0, style::INK).anchored(Anchor::CenterLeft),
     );
     plot(Rect::new(158.0, 18.0, 158.0, 158.0), s.scale)
         .draw(&mut list.overlay)

@@ -143,10 +143,12 @@ fn quaternion_helpers_handle_the_double_cover() {
     assert_eq!(aligned_to(&minus, &q), q);
     let tiny = quaternion_from_rotvec(&Vector3::new(1e-10, 0.0, 0.0));
     assert!((tiny.i - 5e-11).abs() < 1e-25 && tiny.w == 1.0);
-    let err = unit_quaternion_wxyz([0.0, 1e-13, 0.0, 0.0])
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("norm"), "{err}");
+    // Any non-zero size is a direction (scaled before normalising): 1e-13 x is the half turn
+    // about x; only zero is no rotation.
+    let tiny_x = unit_quaternion_wxyz([0.0, 1e-13, 0.0, 0.0]).unwrap();
+    assert_eq!([tiny_x.w, tiny_x.i, tiny_x.j, tiny_x.k], [0.0, 1.0, 0.0, 0.0]);
+    let err = unit_quaternion_wxyz([0.0; 4]).unwrap_err().to_string();
+    assert!(err.contains("is zero"), "{err}");
     assert!(from_quaternion_wxyz([1.0, f64::INFINITY, 0.0, 0.0]).is_err());
     let r = from_quaternion_wxyz([0.0, 0.0, 0.0, -3.0]).unwrap();
     assert!(rotation_error(&r, &exp(&Vector3::new(0.0, 0.0, PI))) < 1e-15);
