@@ -4,7 +4,7 @@
 //! All angles are in radians here; the command line speaks degrees and converts with
 //! [`from_euler_xyz_degrees`].
 
-use nalgebra::{Matrix3, Rotation3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Below this |cos beta| a rotation is decomposed as an exact gimbal lock by [`to_euler_xyz`]
 /// (gamma = 0). Rounding makes alpha - gamma (beta = +90 deg) or alpha + gamma (beta = -90 deg)
@@ -36,6 +36,25 @@ pub fn from_euler_xyz(alpha: f64, beta: f64, gamma: f64) -> Rotation3<f64> {
         sa * cg + ca * sb * sg,
         ca * cb,
     ))
+}
+
+/// The angular velocity (world frame, rad per unit time) of R(t) = Rx(alpha) Ry(beta) Rz(gamma)
+/// when the angles change at `rates` = (alpha', beta', gamma'):
+///
+/// ```text
+/// omega = alpha' e_x + Rx(alpha) beta' e_y + Rx(alpha) Ry(beta) gamma' e_z
+/// ```
+///
+/// (R' R^T = hat(omega)). Its length is the angular speed, the same in the body frame. This is
+/// the lecture's "derivative is complex": the rates mix through the first two rotations, and at
+/// gimbal lock (beta = +-pi/2) e_x and Rx Ry e_z are parallel, so alpha' and gamma' add.
+pub fn euler_xyz_angular_velocity(angles: [f64; 3], rates: [f64; 3]) -> Vector3<f64> {
+    let (sa, ca) = angles[0].sin_cos();
+    let (sb, cb) = angles[1].sin_cos();
+    // Rx(alpha) e_y = (0, ca, sa); Rx(alpha) Ry(beta) e_z = (sb, -sa cb, ca cb), the third column.
+    Vector3::new(rates[0], 0.0, 0.0)
+        + Vector3::new(0.0, ca, sa) * rates[1]
+        + Vector3::new(sb, -sa * cb, ca * cb) * rates[2]
 }
 
 /// [`from_euler_xyz`] with the angles in degrees, as the command line gives them.

@@ -25,15 +25,21 @@ use std::str::FromStr;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::euler::{from_euler_xyz, to_euler_xyz};
-use super::maps::{angle, exp, log};
-use super::project::project_to_so3;
-use super::quat::{great_arc, normalised_blend, quaternion_from_rotvec, to_quaternion};
+use super::euler::{euler_xyz_angular_velocity, from_euler_xyz, to_euler_xyz};
+use super::geodesic::{Geodesic, axis_and_angle};
+use super::maps::{angle, exp, log, right_jacobian};
+use super::project::{ProjectionChoice, project_to_so3};
+use super::quat::{aligned_to, great_arc, negated, normalised_blend, quaternion_from_rotvec, to_quaternion};
 use crate::{Error, Result};
 
-/// The step h of the finite difference in [`Interpolation::angular_speed`]. The central
-/// difference has truncation error O(h^2) and rounding error ~1e-16 / h ~ 1e-12.
+/// The step h of [`Interpolation::angular_speed_finite_difference`], the cross-check of the
+/// closed-form speeds. The central difference has truncation error O(h^2) and rounding error
+/// ~1e-16 / h ~ 1e-12.
 pub const ANGULAR_SPEED_STEP: f64 = 1e-4;
+
+/// The half-width of the window across a jump over which [`Jump::angle`] is measured: the limits
+/// R(l0 - d) and R(l0 + d) with d this.
+pub const JUMP_WINDOW: f64 = 1e-6;
 
 /// A way of interpolating between two rotations; see the module table for the formulas.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -140,8 +146,21 @@ pub struct MatrixBlend {
     /// Whether M(l) has rank below 2 so the projection is a documented choice (theta = pi,
     /// l = 1/2: M = R1 u u^T, rank 1).
     pub degenerate: bool,
+    /// Whether the nearest rotation is unique. At theta = pi, l = 1/2 every rotation R with
+    /// R u = R1 u is nearest: the whole closed geodesic R1 exp(phi u), phi in [0, 2 pi).
+    pub unique: bool,
     /// The projection pi_SO(3)(M(l)), which is R(l).
     pub rotation: Rotation3<f64>,
+}
+
+/// A discontinuity of a curve R(l): the matrix blend at a half turn (theta = pi) jumps from
+/// R1 to R2 at l = 1/2, where its projection is not unique.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Jump {
+    /// Where the curve jumps.
+    pub lambda: f64,
+    /// d_R(R(l0 - d), R(l0 + d)), d = [`JUMP_WINDOW`]: the angle it jumps by, radians.
+    pub angle: f64,
 }
 
 /// What a method precomputes from the endpoints.
@@ -169,7 +188,7 @@ pub struct Interpolation {
     method: Method,
     r1: Rotation3<f64>,
     r2: Rotation3<f64>,
-    /// log(R1^T R2) = theta u, the SLERP tangent, for deviations.
+    /// log(R1^T R2) = theta u, the SLERP tangent.
     relative: Vector3<f64>,
     /// For the geodesic family: the unit axis in R1's frame and the angle along it at which R2
     /// is first reached (in [0, 2 pi)).
@@ -185,12 +204,7 @@ impl Interpolation {
     /// axis when R1 = R2.
     pub fn new(method: Method, r1: Rotation3<f64>, r2: Rotation3<f64>) -> Self {
         let relative = log(&(r1.inverse() * r2));
-        let theta = relative.norm();
-        let axis = if theta > 0.0 {
-            relative / theta
-        } else {
-            Vector3::z()
-        };
+        let (axis, theta) = axis_and_angle(&relative);
         let mut interpolation = Interpolation {
             method,
             r1,
@@ -339,26 +353,175 @@ impl Interpolation {
         self.r1 * exp(&(self.relative * l))
     }
 
-    /// The angular speed at l, the rotation angle per unit l, by the finite difference
+    /// The angular speed |omega(l)| at l, the rotation angle per unit l (R' = hat(omega) R), in
+    /// closed form per method, with theta the geodesic angle:
+    ///
+    /// | method | speed |
+    /// |---|---|
+    /// | SLERP, quaternion slerp, winding, long way | the constant total angle (theta, theta + 2 pi n, 2 pi - theta) |
+    /// | Euler | \|alpha' e_x + Rx(alpha) beta' e_y + Rx(alpha) Ry(beta) gamma' e_z\| ([`euler_xyz_angular_velocity`]) |
+    /// | angle-axis | \|J_r(w(l)) (w2 - w1)\| (right Jacobian of exp) |
+    /// | matrix | sin(theta) / (x^2 + y^2), x = 1 - l (1 - cos theta), y = l sin theta |
+    /// | nlerp | 2 sin(W) / ((1 - l + l cos W)^2 + (l sin W)^2), W = theta / 2 |
+    ///
+    /// The matrix row: in the frame of u the blend (1 - l) I + l exp(theta u) is 1 along u and
+    /// the scaled rotation (x, -y; y, x) across it, so its projection is R1 exp(phi u) with
+    /// phi = atan2(y, x), on the geodesic, and phi' = sin(theta) / (x^2 + y^2). The nlerp row is
+    /// the same computation on S^3 (half angles). None where R(l) is not differentiable: the
+    /// matrix blend's non-unique projection at a half turn, l = 1/2 (see [`Interpolation::jumps`]).
+    pub fn angular_speed(&self, l: f64) -> Option<f64> {
+        let theta = self.geodesic_angle();
+        match &self.curve {
+            Curve::Geodesic { tangent } => Some(tangent.norm()),
+            Curve::Quaternion { .. } if self.method == Method::Nlerp => {
+                let (s, c) = (0.5 * theta).sin_cos();
+                let (x, y) = (1.0 - l + l * c, l * s);
+                Some(2.0 * s / (x * x + y * y))
+            }
+            Curve::Quaternion { .. } => Some(theta),
+            Curve::Euler { start, end } => {
+                let angles = [0, 1, 2].map(|i| (1.0 - l) * start[i] + l * end[i]);
+                let rates = [0, 1, 2].map(|i| end[i] - start[i]);
+                Some(euler_xyz_angular_velocity(angles, rates).norm())
+            }
+            Curve::AxisAngle { start, end } => {
+                let w = start * (1.0 - l) + end * l;
+                Some((right_jacobian(&w) * (end - start)).norm())
+            }
+            Curve::Matrix => {
+                if !self.blend(l).unique {
+                    return None;
+                }
+                let (s, c) = theta.sin_cos();
+                let (x, y) = (1.0 - l * (1.0 - c), l * s);
+                Some(s / (x * x + y * y))
+            }
+        }
+    }
+
+    /// The angular speed by the finite difference
     ///
     /// ```text
     /// ||log(R(a)^T R(b))|| / (b - a),   b - a = h = ANGULAR_SPEED_STEP
     /// ```
     ///
     /// centred, [a, b] = [l - h/2, l + h/2], where that lies in [0, 1]; forward [0, h] near
-    /// l = 0 and backward [1 - h, 1] near l = 1. SLERP gives theta everywhere; the matrix blend
-    /// at theta = pi jumps at l = 1/2, where this reports the finite pi / h.
-    pub fn angular_speed(&self, l: f64) -> f64 {
+    /// l = 0 and backward [1 - h, 1] near l = 1. An independent check of
+    /// [`Interpolation::angular_speed`] where the curve is smooth on the scale h; across a jump
+    /// it reports the jump angle / h, which is no speed.
+    pub fn angular_speed_finite_difference(&self, l: f64) -> f64 {
         let h = ANGULAR_SPEED_STEP;
         let a = (l - 0.5 * h).clamp(0.0, 1.0 - h);
         let b = a + h;
         angle(&(self.at(a).inverse() * self.at(b))) / h
     }
 
-    /// The geodesic distance d_R(R(l), SLERP(l)) = angle(R(l)^T SLERP(l)) in [0, pi]: how far
-    /// this method is from the geodesic at the same l (0 for SLERP and quaternion slerp).
-    pub fn deviation_from_geodesic(&self, l: f64) -> f64 {
+    /// Where the curve jumps in l in [0, 1], with the angle of each jump. Every method is
+    /// continuous except the matrix blend, whose projection R1 exp(atan2(y, x) u) (see
+    /// [`Interpolation::angular_speed`]) is discontinuous only where x = y = 0: at a half turn
+    /// (sin theta = 0, cos theta = -1) and l = 1/2, where it jumps from R1 to R2. It is detected
+    /// by the projection itself (rank below 2 to [`crate::so3::project::RANK_TOLERANCE`]), so
+    /// the jumps are where [`MatrixBlend::unique`] is false.
+    pub fn jumps(&self) -> Vec<Jump> {
+        let l0 = 0.5;
+        if self.method != Method::Matrix || self.blend(l0).unique {
+            return Vec::new();
+        }
+        let before = self.at(l0 - JUMP_WINDOW);
+        let after = self.at(l0 + JUMP_WINDOW);
+        vec![Jump {
+            lambda: l0,
+            angle: angle(&(before.inverse() * after)),
+        }]
+    }
+
+    /// The geodesic segment from R1 to R2 that SLERP traverses, as a set of rotations
+    /// (SLERP(mu) = its point at mu).
+    pub fn slerp_geodesic(&self) -> Geodesic {
+        Geodesic::segment(&self.r1, &self.r2)
+    }
+
+    /// For the geodesic family (SLERP, winding, long way): the whole closed geodesic the curve
+    /// runs along, with mu = 1 where it first reaches R2. None for the other methods.
+    pub fn closed_geodesic(&self) -> Option<Geodesic> {
+        matches!(self.curve, Curve::Geodesic { .. })
+            .then(|| Geodesic::closed(&self.r1, &self.axis, self.first_arrival))
+    }
+
+    /// min over mu in [0, 1] of d_R(R(l), SLERP(mu)): the distance of R(l) from the geodesic
+    /// segment between R1 and R2 as a set, whatever the timing (0 for every method that stays on
+    /// SLERP's path: SLERP, quaternion slerp, nlerp, the matrix blend).
+    pub fn distance_to_geodesic(&self, l: f64) -> f64 {
+        self.slerp_geodesic().closest(&self.at(l)).distance
+    }
+
+    /// mu*(l) - l, with mu* the parameter of SLERP's point nearest to R(l): the signed lag of
+    /// this method behind SLERP along the path (ahead > 0). None at R1 = R2, where every mu is
+    /// the same rotation.
+    pub fn slerp_lag(&self, l: f64) -> Option<f64> {
+        let closest = self.slerp_geodesic().closest(&self.at(l));
+        closest.parameter.map(|mu| mu - l)
+    }
+
+    /// d_R(R(l), SLERP(l)) = angle(R(l)^T SLERP(l)) in [0, pi]: how far this method is from
+    /// SLERP at the same l. Large both for a detour off the path and for a different timing on
+    /// it; [`Interpolation::distance_to_geodesic`] and [`Interpolation::slerp_lag`] tell the
+    /// two apart.
+    pub fn distance_to_slerp_at_same_lambda(&self, l: f64) -> f64 {
         angle(&(self.at(l).inverse() * self.slerp_at(l)))
+    }
+
+    /// For [`Method::Euler`]: the Euler angles (alpha, beta, gamma) at l, radians, the linear
+    /// blend of the end triples. None for the other methods.
+    pub fn euler_angles_at(&self, l: f64) -> Option<[f64; 3]> {
+        match &self.curve {
+            Curve::Euler { start, end } => Some([0, 1, 2].map(|i| (1.0 - l) * start[i] + l * end[i])),
+            _ => None,
+        }
+    }
+
+    /// The Euler triples (radians) the Euler method blends between; None for the other methods.
+    pub fn euler_ends(&self) -> Option<([f64; 3], [f64; 3])> {
+        match self.curve {
+            Curve::Euler { start, end } => Some((start, end)),
+            _ => None,
+        }
+    }
+
+    /// A unit quaternion of R(l), with the sign chosen continuous in l and q(0) the canonical
+    /// quaternion of R1 (w >= 0): the quaternion of R(l) ([`to_quaternion`]), negated if needed
+    /// to agree with a continuous lift of the curve to S^3 (SLERP and winding
+    /// q1 exp(l tangent / 2), which passes -q1 after a full turn; slerp and nlerp their own arcs;
+    /// Euler qx(alpha) qy(beta) qz(gamma); angle-axis exp(w(l) / 2); the matrix blend
+    /// q1 exp(phi(l) u / 2)). Across the matrix blend's jump the lift jumps too.
+    pub fn quaternion_at(&self, l: f64) -> UnitQuaternion<f64> {
+        let q1 = to_quaternion(&self.r1);
+        let lift = match &self.curve {
+            Curve::Geodesic { tangent } => q1 * quaternion_from_rotvec(&(tangent * l)),
+            Curve::Quaternion { q1, q2 } if self.method == Method::Nlerp => normalised_blend(q1, q2, l),
+            Curve::Quaternion { q1, q2 } => great_arc(q1, q2, l),
+            Curve::Euler { start, end } => {
+                // exp(a e / 2) with the angles as blended, so the start may be -q1: flip it all.
+                let lift_of = |e: [f64; 3]| {
+                    let factor = |axis: Vector3<f64>, a: f64| quaternion_from_rotvec(&(axis * a));
+                    factor(Vector3::x(), e[0]) * factor(Vector3::y(), e[1]) * factor(Vector3::z(), e[2])
+                };
+                let lift = lift_of([0, 1, 2].map(|i| (1.0 - l) * start[i] + l * end[i]));
+                if lift_of(*start).coords.dot(&q1.coords) < 0.0 {
+                    negated(&lift)
+                } else {
+                    lift
+                }
+            }
+            Curve::AxisAngle { start, end } => quaternion_from_rotvec(&(start * (1.0 - l) + end * l)),
+            Curve::Matrix => {
+                let theta = self.geodesic_angle();
+                let (s, c) = theta.sin_cos();
+                let phi = (l * s).atan2(1.0 - l * (1.0 - c));
+                q1 * quaternion_from_rotvec(&(self.axis * phi))
+            }
+        };
+        aligned_to(&to_quaternion(&self.at(l)), &lift)
     }
 
     /// For [`Method::Matrix`]: the unprojected blend (1 - l) R1 + l R2 with its determinant and
@@ -375,6 +538,10 @@ impl Interpolation {
             determinant: projection.determinant,
             singular_values: projection.singular_values,
             degenerate: projection.degenerate,
+            unique: matches!(
+                projection.choice,
+                ProjectionChoice::Unique | ProjectionChoice::ReflectionFixed
+            ),
             rotation: projection.rotation,
         }
     }

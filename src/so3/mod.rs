@@ -7,6 +7,7 @@
 //! | [`euler`] | Euler angles R = Rx(alpha) Ry(beta) Rz(gamma) both ways, gimbal lock detection |
 //! | [`quat`] | unit quaternions (w, x, y, z), the double cover and its sign rules, slerp, nlerp |
 //! | [`project`] | projection of a 3x3 matrix onto SO(3) by SVD, with degeneracy reports |
+//! | [`geodesic`] | a geodesic as a set of rotations, the point of it nearest to a rotation (closed form on S^3) |
 //! | [`interp`] | interpolation R(l) by SLERP, quaternion slerp, Euler, angle-axis, matrix, nlerp, winding, long way |
 //! | [`metrics`] | the lecture's distances d_R, d_H, d_F, quaternion (literal and sign-invariant); ball slices and angle sweeps of them |
 //! | [`average`] | Euler, angle-axis, matrix, quaternion, Markley, Karcher means; geodesic median |
@@ -18,6 +19,7 @@
 
 pub mod average;
 pub mod euler;
+pub mod geodesic;
 pub mod interp;
 pub mod maps;
 pub mod metrics;
@@ -25,7 +27,8 @@ pub mod project;
 pub mod quat;
 pub mod sampling;
 pub use euler::{from_euler_xyz, gimbal_lock_proximity, to_euler_xyz};
-pub use interp::{Interpolation, MatrixBlend, Method};
+pub use geodesic::{ClosestPoint, Geodesic};
+pub use interp::{Interpolation, Jump, MatrixBlend, Method};
 pub use maps::{angle, exp, hat, left_jacobian, log, right_jacobian, vee};
 pub use project::{Projection, orthogonality_error, project_to_so3};
 pub use quat::{from_quaternion_wxyz, to_quaternion};
