@@ -6,13 +6,15 @@
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
 use super::plot::{LegendPlacement, Plot, Series};
+use super::plot_range::y_range;
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
 use super::text::fit_size;
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
-use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
+use crate::scene::interp::dense::Sample;
+use crate::scene::interp::{InterpFrame, InterpScene, MethodCurve, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
 
@@ -88,13 +90,14 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
 
     let plot_top = panel_top + panel_h + s.margin;
     let plot_h = h - plot_top - s.margin;
-    let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let kinds = if winding {
-        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    let kinds: &[PlotKind] = if winding {
+        &[PlotKind::AngleTurned, PlotKind::DistanceToEnds]
     } else {
-        [PlotKind::Speed, PlotKind::Deviation]
+        &[PlotKind::Speed, PlotKind::OffPath, PlotKind::Lag]
     };
-    for (k, kind) in kinds.into_iter().enumerate() {
+    let count = kinds.len() as f32;
+    let plot_w = (w - (count + 1.0) * s.margin) / count;
+    for (k, &kind) in kinds.iter().enumerate() {
         let rect = Rect::new(
             s.margin + k as f32 * (plot_w + s.margin),
             plot_top,
@@ -102,10 +105,10 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
             plot_h,
         );
         let mut plot = plot_of(scene, &frame, rect, kind);
-        // Text and lines follow the image height. The deviation plot has the speed plot's series
-        // and colours (the panel titles carry them too), so one legend is enough.
+        // Text and lines follow the image height. The comparison's plots share the speed plot's
+        // series and colours (the panel titles carry them too), so one legend is enough.
         plot.scale = s.scale;
-        if kind == PlotKind::Deviation {
+        if matches!(kind, PlotKind::OffPath | PlotKind::Lag) {
             plot.legend = LegendPlacement::Hidden;
         }
         plot.draw(&mut list.overlay)?;
@@ -113,55 +116,72 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     Ok(list)
 }
 
-/// The two plots under the panels: speed and deviation for a comparison; angle turned and
-/// distance to the end rotations for winding, whose dips to zero are the passes.
+/// The plots under the panels: speed, distance off SLERP's path and the lag along it for a
+/// comparison; angle turned and distance to the end rotations for winding, whose dips to zero
+/// are the passes.
 #[derive(Clone, Copy, PartialEq)]
 enum PlotKind {
     Speed,
-    Deviation,
+    OffPath,
+    Lag,
     AngleTurned,
     DistanceToEnds,
 }
 
-/// `values` (dense samples over l in [0, 1]) as plot points, scaled by `scale`.
-fn dense_points(values: &[f64], scale: f64) -> Vec<[f64; 2]> {
-    let n = (values.len().max(2) - 1) as f64;
-    values
-        .iter()
-        .enumerate()
-        .map(|(k, v)| [k as f64 / n, v * scale])
-        .collect()
+/// One value of every dense sample of `curve` as plot points [l, value * scale]; a missing value
+/// (None) and a jump between pieces break the line (a non-finite point, which plots skip).
+fn dense_points(curve: &MethodCurve, value: fn(&Sample) -> Option<f64>, scale: f64) -> Vec<[f64; 2]> {
+    let mut points = Vec::with_capacity(curve.samples.len() + curve.jumps.len());
+    let mut piece = 0;
+    for s in &curve.samples {
+        if s.piece != piece {
+            piece = s.piece;
+            points.push([s.lambda, f64::NAN]);
+        }
+        points.push([s.lambda, value(s).map_or(f64::NAN, |v| v * scale)]);
+    }
+    points
 }
 
 fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind) -> Plot {
     let deg = 180.0 / std::f64::consts::PI;
-    let per_method =
-        |values: fn(&crate::scene::interp::MethodCurve) -> &Vec<f64>, scale: f64| -> Vec<Series> {
-            (scene.curves.iter())
-                .map(|c| {
-                    Series::new(
-                        c.method.label(),
-                        method_color(c.method),
-                        dense_points(values(c), scale),
-                    )
-                })
-                .collect()
-        };
-    let (title, y_label, series) = match kind {
+    let per_method = |value: fn(&Sample) -> Option<f64>, scale: f64| -> Vec<Series> {
+        (scene.curves.iter())
+            .map(|c| {
+                Series::new(
+                    c.method.label(),
+                    method_color(c.method),
+                    dense_points(c, value, scale),
+                )
+            })
+            .collect()
+    };
+    // Minimum spans: 1 rad per unit l, 1 degree, 0.01 in l (smaller values are rounding noise
+    // or invisible at these sizes).
+    let (title, y_label, series, min_span) = match kind {
         PlotKind::Speed => (
-            "Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h",
+            "Angular speed ‖ω(λ)‖",
             "rad per unit λ",
-            per_method(|c| &c.dense_speed, 1.0),
+            per_method(|s| s.speed, 1.0),
+            1.0,
         ),
-        PlotKind::Deviation => (
-            "Distance from the geodesic d(R(λ), SLERP(λ))",
+        PlotKind::OffPath => (
+            "Off SLERP's path: min over μ of d(R(λ), SLERP(μ))",
             "degrees",
-            per_method(|c| &c.dense_deviation, deg),
+            per_method(|s| Some(s.distance_to_geodesic), deg),
+            1.0,
+        ),
+        PlotKind::Lag => (
+            "Ahead of (+) or behind (−) SLERP: μ*(λ) − λ",
+            "Δλ",
+            per_method(|s| s.slerp_lag, 1.0),
+            0.01,
         ),
         PlotKind::AngleTurned => (
             "Angle turned since R₁",
             "degrees",
-            per_method(|c| &c.dense_angle_turned, deg),
+            per_method(|s| Some(s.angle_turned), deg),
+            1.0,
         ),
         PlotKind::DistanceToEnds => {
             let series = (scene.curves.iter())
@@ -169,11 +189,15 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
                 .flat_map(|c| {
                     let color = method_color(c.method);
                     [
-                        Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
+                        Series::new(
+                            "to R₂",
+                            color,
+                            dense_points(c, |s| Some(s.distance_to_ends[1]), deg),
+                        ),
                         Series::new(
                             "to R₁",
                             lighten(color, 0.35),
-                            dense_points(&c.dense_distance_to_ends[0], deg),
+                            dense_points(c, |s| Some(s.distance_to_ends[0]), deg),
                         )
                         .dashed(),
                     ]
@@ -183,14 +207,33 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
                 "Winding: distance to R₁ and R₂ (zero at each pass)",
                 "degrees",
                 series,
+                1.0,
             )
         }
     };
+    let range = y_range(&series, min_span);
     let mut plot = Plot::new(rect, title);
     plot.x_label = "λ".into();
     plot.y_label = y_label.into();
+    plot.markers = match kind {
+        PlotKind::Speed => range.peak_markers(&series, "", 0),
+        _ => range.peak_markers(&series, "", 2),
+    };
+    let mut series = series;
+    if kind == PlotKind::Speed {
+        // A jump has no speed: the curve breaks there, and a dashed line across the plot (in the
+        // legend as the jump) marks the break.
+        for c in &scene.curves {
+            for jump in &c.jumps {
+                let name = format!("jump of {:.0}°: no speed", jump.angle.to_degrees());
+                let line = vec![[jump.lambda, range.lo], [jump.lambda, range.hi]];
+                series.push(Series::new(name, method_color(c.method), line).dashed());
+            }
+        }
+    }
     plot.series = series;
     plot.x_range = Some((0.0, 1.0));
+    plot.y_range = Some((range.lo, range.hi));
     plot.cursor_x = Some(frame.lambda);
     plot
 }
@@ -208,10 +251,10 @@ fn method_panel(
 ) {
     let color = method_color(method);
     let title_h = 30.0 * s.scale;
-    let lines = info_lines(state);
+    let lines = info_lines(state, scene);
     let line_h = s.small * 1.2;
     // Every panel of a frame has the same layout: room for the most lines any method shows.
-    let info_rows = 2 + usize::from(
+    let info_rows = 3 + usize::from(
         scene
             .curves
             .iter()
@@ -249,16 +292,13 @@ fn method_panel(
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
-        let points: Vec<Point3<f32>> = scene
-            .trail(m, axis, frame.lambda)
-            .iter()
-            .map(|p| Point3::from(p.map(|v| v as f32)))
-            .collect();
-        scene3d.tubes.push(Tube {
-            points,
-            radius: 0.014,
-            color: lighten(axis_color, 0.15),
-        });
+        for piece in scene.trail(m, axis, frame.lambda) {
+            scene3d.tubes.push(Tube {
+                points: piece.iter().map(|p| Point3::from(p.map(|v| v as f32))).collect(),
+                radius: 0.014,
+                color: lighten(axis_color, 0.15),
+            });
+        }
         let tip = Point3::from(r.column(axis).into_owned());
         scene3d.meshes.push(sphere(tip, 0.035, axis_color));
     }
@@ -285,14 +325,56 @@ fn method_panel(
     }
 }
 
-/// The numbers under a method's panel, one short line each.
-fn info_lines(state: &MethodState) -> Vec<String> {
-    let mut lines = vec![
-        format!("speed {:.2} rad per unit λ", state.angular_speed),
-        format!("{:.1}° off the geodesic", state.deviation.to_degrees()),
-    ];
-    if let Some(det) = state.unprojected_determinant {
-        lines.push(format!("det before projection {det:.3}"));
+/// The numbers under a method's panel, one short line each: the speed (or the jump), how far
+/// off SLERP's path and how far ahead of or behind SLERP along it, and the method's own extras.
+fn info_lines(state: &MethodState, scene: &InterpScene) -> Vec<String> {
+    let closed = scene.reference.geodesic().is_closed();
+    let speed = match (state.angular_speed, state.jumps_so_far.last()) {
+        (Some(v), None) => format!("speed {v:.2} rad per unit λ"),
+        (Some(v), Some(j)) => format!(
+            "speed {v:.2}; jumped {:.0}° at λ = {:.3}",
+            j.angle.to_degrees(),
+            j.lambda
+        ),
+        (None, Some(j)) => format!("jumps {:.0}° here: no speed", j.angle.to_degrees()),
+        (None, None) => "no speed here".to_string(),
+    };
+    let off = state.distance_to_geodesic.to_degrees();
+    // A winding animation measures against the whole closed geodesic, and its lag in degrees
+    // along it (a turn ahead is 360 degrees, not a point near SLERP's).
+    let path_name = if closed {
+        "the closed geodesic"
+    } else {
+        "SLERP's path"
+    };
+    let path = if off < 0.05 {
+        format!("on {path_name}")
+    } else {
+        format!("{off:.1}° off {path_name}")
+    };
+    let along = |lag: f64| {
+        if closed {
+            format!(
+                "{:.0}° (Δλ = {lag:.3})",
+                (lag * scene.reference.geodesic().length()).abs().to_degrees()
+            )
+        } else {
+            format!("Δλ = {:.3}", lag.abs())
+        }
+    };
+    let timing = match state.slerp_lag {
+        Some(lag) if lag.abs() < 0.0005 => "in step with SLERP".to_string(),
+        Some(lag) if lag > 0.0 => format!("ahead of SLERP by {}", along(lag)),
+        Some(lag) => format!("behind SLERP by {}", along(lag)),
+        None => "R₁ = R₂: no SLERP timing".to_string(),
+    };
+    let mut lines = vec![speed, path, timing];
+    if let Some(blend) = &state.matrix_blend {
+        lines.push(if blend.unique {
+            format!("det before projection {:.3}", blend.determinant)
+        } else {
+            "rank-1 blend: projection not unique".to_string()
+        });
     }
     if let Some((r1, r2)) = state.passes {
         lines.push(format!("passes: through R₂ {r2}, through R₁ {r1}"));

@@ -15,6 +15,7 @@
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
+//! | [`plot_range`] | y ranges with a zero baseline, a minimum span and isolated peaks clipped and named |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod ik;
@@ -22,6 +23,7 @@ pub mod interp;
 pub mod mean;
 pub mod metrics;
 pub mod plot;
+pub mod plot_range;
 pub mod primitives;
 pub mod sphere_view;
 pub mod style;

@@ -1,45 +1,103 @@
 //! The interpolation comparison: every chosen method's curve R(l) between two rotations,
 //! sampled per frame and densely (for trails and plot curves), with the numbers each frame
-//! shows: angular speed, deviation from the geodesic, the unprojected matrix's determinant,
-//! and for winding the passes through R1 and R2.
+//! shows. Three quantities tell a detour from a delay:
+//!
+//! | quantity | formula | says |
+//! |---|---|---|
+//! | distance to the geodesic | min over mu in [0, 1] of d_R(R(l), SLERP(mu)) | how far off SLERP's path (as a set) |
+//! | SLERP lag | mu*(l) - l, mu* the nearest point's parameter | ahead of (> 0) or behind SLERP along it |
+//! | distance to SLERP at the same l | d_R(R(l), SLERP(l)) | both mixed: off the path or early/late |
+//!
+//! In a winding animation the reference is the whole closed geodesic (the winding path runs
+//! round it past R2). Also per frame: the angular speed (None at a jump), the matrix blend
+//! before projection and whether its projection is unique, the Euler method's angles, the point
+//! log R(l) in the angle-axis ball and a quaternion of R(l) continuous along the curve.
+//!
+//! | file | content |
+//! |------|---------|
+//! | [`dense`] | the adaptive dense samples of a curve, split at jumps |
+//! | [`reference`] | the geodesic every method is measured against |
+//! | [`ball`] | paths in the angle-axis ball: surface crossings, strokes |
+//! | [`manifest`] | manifest.json of `interp` and `winding` |
 
-use super::{frame_lambda, matrix_row_major, row_major};
-use crate::so3::interp::{Interpolation, Method};
+pub mod ball;
+pub mod dense;
+pub mod manifest;
+pub mod reference;
+
+use super::frame_lambda;
+use crate::so3::euler::to_euler_xyz;
+use crate::so3::interp::{Interpolation, JUMP_WINDOW, Jump, MatrixBlend, Method};
+use crate::so3::maps::log;
 use crate::so3::metrics::geodesic;
-use nalgebra::{Rotation3, Vector3};
-use serde::Serialize;
-use std::collections::BTreeMap;
+use ball::{BallStroke, SurfaceCrossing};
+use dense::Sample;
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+use reference::Reference;
 
-/// Samples of l in [0, 1] used for trails and plot curves (plus the current l itself).
-pub const DENSE_SAMPLES: usize = 240;
+pub use manifest::InterpManifest;
+
+/// The Euler triples the Euler method blends between, and whether each was typed by the user
+/// (`euler:A,B,G`) or is the canonical triple of a rotation given in another form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EulerEnds {
+    /// (alpha, beta, gamma) of R1 and R2, radians.
+    pub angles: [[f64; 3]; 2],
+    /// Whether the triple of R1 (resp. R2) is the one typed.
+    pub typed: [bool; 2],
+}
 
 /// One method's curve, precomputed.
 #[derive(Clone, Debug)]
 pub struct MethodCurve {
     pub method: Method,
     pub interpolation: Interpolation,
-    /// R(l) at l = k / DENSE_SAMPLES, k = 0..=DENSE_SAMPLES.
-    pub dense_rotations: Vec<Rotation3<f64>>,
-    /// Angular speed (rad per unit l) at the same samples.
-    pub dense_speed: Vec<f64>,
-    /// Geodesic angle to SLERP(l) (rad) at the same samples.
-    pub dense_deviation: Vec<f64>,
-    /// Angle turned since l = 0 (rad): the trapezoid integral of the angular speed.
-    pub dense_angle_turned: Vec<f64>,
-    /// Geodesic angle (rad) from R(l) to R1 and to R2 at the same samples.
-    pub dense_distance_to_ends: [Vec<f64>; 2],
+    /// Dense samples for trails and plots (adaptive in l; independent of the frame count).
+    pub samples: Vec<Sample>,
+    /// Where the curve jumps (the matrix blend at a half turn).
+    pub jumps: Vec<Jump>,
+    /// Where its path passes through the surface of the angle-axis ball.
+    pub surface_crossings: Vec<SurfaceCrossing>,
+}
+
+impl MethodCurve {
+    /// The continuous piece l lies in: the number of jumps before it.
+    pub fn piece_at(&self, lambda: f64) -> usize {
+        self.jumps.iter().filter(|j| j.lambda < lambda).count()
+    }
+
+    /// The jump at `lambda` if there is one (within [`JUMP_WINDOW`]).
+    pub fn jump_at(&self, lambda: f64) -> Option<&Jump> {
+        self.jumps
+            .iter()
+            .find(|j| (j.lambda - lambda).abs() <= JUMP_WINDOW)
+    }
 }
 
 /// What one method shows at one frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MethodState {
     pub rotation: Rotation3<f64>,
-    pub angular_speed: f64,
-    pub deviation: f64,
-    /// Matrix interpolation only: determinant of (1 - l) R1 + l R2 before projection.
-    pub unprojected_determinant: Option<f64>,
+    /// Angular speed, rad per unit l; None at a jump (not differentiable).
+    pub angular_speed: Option<f64>,
+    /// min over the reference geodesic of d_R(R(l), .), radians.
+    pub distance_to_geodesic: f64,
+    /// mu*(l) - l (ahead > 0); None when R1 = R2.
+    pub slerp_lag: Option<f64>,
+    /// d_R(R(l), SLERP(l)), radians.
+    pub distance_to_slerp: f64,
+    /// Matrix interpolation only: (1 - l) R1 + l R2 before projection.
+    pub matrix_blend: Option<MatrixBlend>,
     /// Winding only: passes completed through R1 and through R2.
     pub passes: Option<(u32, u32)>,
+    /// Euler interpolation only: (alpha, beta, gamma) at l, radians.
+    pub euler_angles: Option<[f64; 3]>,
+    /// log R(l), |w| <= pi.
+    pub ball: Vector3<f64>,
+    /// A unit quaternion of R(l), continuous along the curve.
+    pub quaternion: UnitQuaternion<f64>,
+    /// The jumps at or before l.
+    pub jumps_so_far: Vec<Jump>,
 }
 
 /// The state of one frame: its l and every method's state, in method order.
@@ -56,36 +114,63 @@ pub struct InterpScene {
     pub to: Rotation3<f64>,
     pub frame_count: usize,
     pub curves: Vec<MethodCurve>,
+    /// The geodesic distances and lags are measured against.
+    pub reference: Reference,
+    /// The Euler method's end triples (None without the Euler method).
+    pub euler: Option<EulerEnds>,
 }
 
 impl InterpScene {
-    /// Precomputes every method's curve between `from` (l = 0) and `to` (l = 1).
+    /// Precomputes every method's curve between `from` (l = 0) and `to` (l = 1); the Euler
+    /// method blends the canonical triples ([`to_euler_xyz`]).
     pub fn new(from: Rotation3<f64>, to: Rotation3<f64>, methods: &[Method], frame_count: usize) -> Self {
-        let curves = methods
+        Self::with_euler(from, to, [None, None], methods, frame_count)
+    }
+
+    /// As [`InterpScene::new`], with the Euler angles the user typed for either end (radians;
+    /// R = Rx Ry Rz of them must be that end): the Euler method blends those exactly as typed,
+    /// and the canonical triple for an end given in another form.
+    pub fn with_euler(
+        from: Rotation3<f64>,
+        to: Rotation3<f64>,
+        typed_euler: [Option<[f64; 3]>; 2],
+        methods: &[Method],
+        frame_count: usize,
+    ) -> Self {
+        let euler = methods.contains(&Method::Euler).then(|| EulerEnds {
+            angles: [
+                typed_euler[0].unwrap_or_else(|| to_euler_xyz(&from)),
+                typed_euler[1].unwrap_or_else(|| to_euler_xyz(&to)),
+            ],
+            typed: typed_euler.map(|t| t.is_some()),
+        });
+        let interpolations: Vec<Interpolation> = methods
             .iter()
-            .map(|&method| {
-                let interpolation = Interpolation::new(method, from, to);
-                let ls = (0..=DENSE_SAMPLES).map(|k| k as f64 / DENSE_SAMPLES as f64);
-                let dense_rotations: Vec<Rotation3<f64>> = ls.clone().map(|l| interpolation.at(l)).collect();
-                let dense_speed: Vec<f64> = ls.clone().map(|l| interpolation.angular_speed(l)).collect();
-                let step = 1.0 / DENSE_SAMPLES as f64;
-                let dense_angle_turned = std::iter::once(0.0)
-                    .chain(dense_speed.windows(2).scan(0.0, |acc, w| {
-                        *acc += 0.5 * (w[0] + w[1]) * step;
-                        Some(*acc)
-                    }))
-                    .collect();
-                let distance_to = |end: &Rotation3<f64>| -> Vec<f64> {
-                    dense_rotations.iter().map(|r| geodesic(r, end)).collect()
-                };
+            .map(|&method| match (method, euler) {
+                (Method::Euler, Some(e)) => Interpolation::euler_between(e.angles[0], e.angles[1]),
+                _ => Interpolation::new(method, from, to),
+            })
+            .collect();
+        let reference = interpolations
+            .iter()
+            .filter(|i| matches!(i.method(), Method::Winding { .. }))
+            .find_map(Interpolation::closed_geodesic)
+            .map_or_else(
+                || Reference::Segment(crate::so3::Geodesic::segment(&from, &to)),
+                Reference::Closed,
+            );
+        let curves = interpolations
+            .into_iter()
+            .map(|interpolation| {
+                let jumps = interpolation.jumps();
+                let grid = dense::grid(&interpolation, &jumps);
+                let samples = dense::samples(&interpolation, &reference, &grid);
                 MethodCurve {
-                    method,
-                    dense_deviation: ls.map(|l| interpolation.deviation_from_geodesic(l)).collect(),
-                    dense_distance_to_ends: [distance_to(&from), distance_to(&to)],
-                    dense_rotations,
-                    dense_speed,
-                    dense_angle_turned,
+                    method: interpolation.method(),
+                    surface_crossings: ball::surface_crossings(&interpolation, &samples),
                     interpolation,
+                    samples,
+                    jumps,
                 }
             })
             .collect();
@@ -94,6 +179,8 @@ impl InterpScene {
             to,
             frame_count,
             curves,
+            reference,
+            euler,
         }
     }
 
@@ -102,141 +189,90 @@ impl InterpScene {
         geodesic(&self.from, &self.to)
     }
 
+    /// Whether this is a winding animation (a method is [`Method::Winding`]).
+    pub fn is_winding(&self) -> bool {
+        self.curves
+            .iter()
+            .any(|c| matches!(c.method, Method::Winding { .. }))
+    }
+
+    /// The state of one curve at `lambda`.
+    pub fn state(&self, curve: usize, lambda: f64) -> MethodState {
+        let c = &self.curves[curve];
+        let i = &c.interpolation;
+        let rotation = i.at(lambda);
+        let previous = c.samples.get(dense::last_at_or_below(&c.samples, lambda));
+        let fit = self
+            .reference
+            .closest(&rotation, lambda, previous.map(|s| (s.lambda, s.slerp_lag)));
+        MethodState {
+            angular_speed: i.angular_speed(lambda),
+            distance_to_geodesic: fit.distance,
+            slerp_lag: fit.lag,
+            distance_to_slerp: i.distance_to_slerp_at_same_lambda(lambda),
+            matrix_blend: i.matrix_blend(lambda),
+            passes: matches!(c.method, Method::Winding { .. }).then(|| i.winding_passes(lambda)),
+            euler_angles: i.euler_angles_at(lambda),
+            ball: log(&rotation),
+            quaternion: i.quaternion_at(lambda),
+            jumps_so_far: c
+                .jumps
+                .iter()
+                .filter(|j| j.lambda <= lambda + JUMP_WINDOW)
+                .copied()
+                .collect(),
+            rotation,
+        }
+    }
+
     /// The state at frame `index`.
     pub fn frame(&self, index: usize) -> InterpFrame {
         let lambda = frame_lambda(index, self.frame_count);
-        let methods = self
-            .curves
-            .iter()
-            .map(|c| {
-                let i = &c.interpolation;
-                MethodState {
-                    rotation: i.at(lambda),
-                    angular_speed: i.angular_speed(lambda),
-                    deviation: i.deviation_from_geodesic(lambda),
-                    unprojected_determinant: i.matrix_blend(lambda).map(|b| b.determinant),
-                    passes: matches!(c.method, Method::Winding { .. }).then(|| i.winding_passes(lambda)),
-                }
-            })
-            .collect();
-        InterpFrame { lambda, methods }
+        InterpFrame {
+            lambda,
+            methods: (0..self.curves.len()).map(|c| self.state(c, lambda)).collect(),
+        }
     }
 
     /// The trail of body axis `axis` (0 x, 1 y, 2 z) of curve `curve` up to `lambda`: the axis
-    /// tips R(l) e_axis on the unit sphere for the dense samples below `lambda`, then R(lambda) e_axis.
-    pub fn trail(&self, curve: usize, axis: usize, lambda: f64) -> Vec<Vector3<f64>> {
+    /// tips R(l) e_axis on the unit sphere at the dense samples below `lambda`, then at `lambda`
+    /// itself, as one polyline per continuous piece (a jump starts a new one; the non-unique
+    /// point at a jump is a polyline of its own).
+    pub fn trail(&self, curve: usize, axis: usize, lambda: f64) -> Vec<Vec<Vector3<f64>>> {
         let c = &self.curves[curve];
-        let below = ((lambda * DENSE_SAMPLES as f64).ceil() as usize).min(DENSE_SAMPLES);
-        let mut pts: Vec<Vector3<f64>> = c.dense_rotations[..below]
-            .iter()
-            .map(|r| r.matrix().column(axis).into_owned())
-            .collect();
-        pts.push(c.interpolation.at(lambda).matrix().column(axis).into_owned());
-        pts
+        let tip = |r: &Rotation3<f64>| r.matrix().column(axis).into_owned();
+        let mut pieces: Vec<Vec<Vector3<f64>>> = Vec::new();
+        let mut piece = usize::MAX;
+        for s in c.samples.iter().take_while(|s| s.lambda < lambda) {
+            if s.piece != piece {
+                pieces.push(Vec::new());
+                piece = s.piece;
+            }
+            pieces.last_mut().expect("pushed above").push(tip(&s.rotation));
+        }
+        let current = tip(&c.interpolation.at(lambda));
+        match pieces.last_mut() {
+            Some(last) if c.jump_at(lambda).is_none() && c.piece_at(lambda) == piece => last.push(current),
+            _ => pieces.push(vec![current]),
+        }
+        pieces
+    }
+
+    /// The strokes of curve `curve`'s path in the angle-axis ball up to `lambda`
+    /// ([`ball::strokes`]).
+    pub fn ball_path(&self, curve: usize, lambda: f64) -> Vec<BallStroke> {
+        let c = &self.curves[curve];
+        let current = log(&c.interpolation.at(lambda));
+        let piece = if c.jump_at(lambda).is_some() {
+            usize::MAX
+        } else {
+            c.piece_at(lambda)
+        };
+        ball::strokes(&c.samples, &c.surface_crossings, lambda, current, piece)
     }
 
     /// Everything drawn, as the manifest stores it.
     pub fn manifest(&self, mode: &'static str, size: (u32, u32)) -> InterpManifest {
-        let frames: Vec<(InterpFrame, usize)> = (0..self.frame_count).map(|i| (self.frame(i), i)).collect();
-        let name = |c: &MethodCurve| c.method.name().to_string();
-        let per_method = |get: &dyn Fn(&MethodState) -> f64| -> BTreeMap<String, Vec<f64>> {
-            self.curves
-                .iter()
-                .enumerate()
-                .map(|(m, c)| (name(c), frames.iter().map(|(f, _)| get(&f.methods[m])).collect()))
-                .collect()
-        };
-        InterpManifest {
-            mode,
-            width: size.0,
-            height: size.1,
-            from: row_major(&self.from),
-            to: row_major(&self.to),
-            geodesic_angle: self.geodesic_angle(),
-            methods: self.curves.iter().map(name).collect(),
-            angular_speed: per_method(&|s| s.angular_speed),
-            deviation_from_geodesic: per_method(&|s| s.deviation),
-            frames: frames
-                .iter()
-                .map(|(f, index)| FrameEntry {
-                    index: *index,
-                    lambda: f.lambda,
-                    rotations: self
-                        .curves
-                        .iter()
-                        .zip(&f.methods)
-                        .map(|(c, s)| (name(c), row_major(&s.rotation)))
-                        .collect(),
-                    angular_speed: self
-                        .curves
-                        .iter()
-                        .zip(&f.methods)
-                        .map(|(c, s)| (name(c), s.angular_speed))
-                        .collect(),
-                    matrix_before_projection: self.curves.iter().find_map(|c| {
-                        c.interpolation.matrix_blend(f.lambda).map(|b| MatrixEntry {
-                            matrix: matrix_row_major(&b.matrix),
-                            determinant: b.determinant,
-                            singular_values: [
-                                b.singular_values[0],
-                                b.singular_values[1],
-                                b.singular_values[2],
-                            ],
-                        })
-                    }),
-                    passes: f.methods.iter().find_map(|s| s.passes).map(|(r1, r2)| Passes {
-                        through_from: r1,
-                        through_to: r2,
-                    }),
-                })
-                .collect(),
-        }
+        manifest::build(self, mode, size)
     }
-}
-
-/// manifest.json of `interp` and `winding`.
-#[derive(Serialize, Debug)]
-pub struct InterpManifest {
-    pub mode: &'static str,
-    pub width: u32,
-    pub height: u32,
-    pub from: [[f64; 3]; 3],
-    pub to: [[f64; 3]; 3],
-    /// Geodesic angle between `from` and `to`, radians.
-    pub geodesic_angle: f64,
-    pub methods: Vec<String>,
-    /// Per method, the angular speed (rad per unit l) at every frame.
-    pub angular_speed: BTreeMap<String, Vec<f64>>,
-    /// Per method, the geodesic angle (rad) to SLERP at every frame.
-    pub deviation_from_geodesic: BTreeMap<String, Vec<f64>>,
-    pub frames: Vec<FrameEntry>,
-}
-
-/// One frame of the manifest.
-#[derive(Serialize, Debug)]
-pub struct FrameEntry {
-    pub index: usize,
-    pub lambda: f64,
-    /// Per method, R(l) as a row-major 3x3 array.
-    pub rotations: BTreeMap<String, [[f64; 3]; 3]>,
-    pub angular_speed: BTreeMap<String, f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub matrix_before_projection: Option<MatrixEntry>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub passes: Option<Passes>,
-}
-
-/// The matrix interpolation's blend (1 - l) R1 + l R2 before projection.
-#[derive(Serialize, Debug)]
-pub struct MatrixEntry {
-    pub matrix: [[f64; 3]; 3],
-    pub determinant: f64,
-    pub singular_values: [f64; 3],
-}
-
-/// Winding: passes completed through R1 (`from`) and R2 (`to`).
-#[derive(Serialize, Debug)]
-pub struct Passes {
-    pub through_from: u32,
-    pub through_to: u32,
 }
