@@ -61,3 +61,44 @@ fn an_interp_run_writes_frames_contact_sheet_and_manifest_and_a_shorter_rerun_pr
     assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The two typed-Euler examples: `euler:0,60,0 -> euler:0,120,0` must pass through the
+/// typed (0, 90, 0), not towards the canonical (-180, 60, 180); `euler:45,90,45` stays as typed
+/// (not (90, 90, 0)); and an end given as an axis-angle uses its canonical triple, said so.
+#[test]
+fn typed_euler_angles_reach_the_manifest_as_typed() {
+    let dir = scratch("typed-euler");
+    let d = dir.to_string_lossy().to_string();
+    let run = |from: &str, to: &str| {
+        so3anim(&[
+            "interp",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--frames",
+            "3",
+            "--data-only",
+            "--quiet",
+            "--out",
+            &d,
+        ]);
+        manifest(&dir)
+    };
+    let triple = |v: &serde_json::Value| -> Vec<f64> { (0..3).map(|k| v[k].as_f64().unwrap()).collect() };
+    let m = run("euler:0,60,0", "euler:0,120,0");
+    assert_eq!(triple(&m["euler_to_deg"]), [0.0, 120.0, 0.0]);
+    assert_eq!(triple(&m["frames"][1]["euler_deg"]), [0.0, 90.0, 0.0]);
+    assert_eq!(m["euler_angles"]["to"], "typed");
+    let m = run("euler:0,0,0", "euler:45,90,45");
+    assert_eq!(triple(&m["euler_to_deg"]), [45.0, 90.0, 45.0]);
+    assert_eq!(triple(&m["frames"][1]["euler_deg"]), [22.5, 45.0, 22.5]);
+    let m = run("euler:10,0,0", "axis-angle:0,1,0,120");
+    assert_eq!(m["euler_angles"]["from"], "typed");
+    assert_eq!(m["euler_angles"]["to"], "canonical");
+    let to = triple(&m["euler_to_deg"]);
+    // Ry(120 deg) in the ranges alpha, gamma in [-180, 180], beta in [-90, 90]: (+-180, 60, +-180).
+    let expected = [180.0, 60.0, 180.0];
+    assert!((0..3).all(|k| (to[k].abs() - expected[k]).abs() < 1e-9), "{to:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -150,7 +150,8 @@ pub fn run(job: Job) -> Result<()> {
 /// An interpolation comparison or a winding animation.
 pub fn interp(session: &mut Session, job: &InterpJob, mode: &'static str) -> Result<()> {
     let out = &job.output;
-    let scene = InterpScene::new(job.from, job.to, &job.methods, out.frames);
+    let typed = job.typed_euler_deg.map(|t| t.map(|a| a.map(f64::to_radians)));
+    let scene = InterpScene::with_euler(job.from, job.to, typed, &job.methods, out.frames);
     let manifest = scene.manifest(mode, (out.width, out.height));
     session.animate(out, &manifest, |i| {
         crate::draw::interp::draw_frame(&scene, i, out.width, out.height)
@@ -170,6 +171,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
         // speed (max / min = 147) and nlerp's milder one (1.8). `bench render` uses the peer's pair.
         from: e(120.0, 20.0, 60.0),
         to: e(-100.0, -30.0, -120.0),
+        typed_euler_deg: [Some([120.0, 20.0, 60.0]), Some([-100.0, -30.0, -120.0])],
         methods: vec![
             Method::Slerp,
             Method::Euler,
@@ -183,6 +185,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
     let winding = InterpJob {
         from: e(0.0, 0.0, 0.0),
         to: e(0.0, 0.0, 120.0),
+        typed_euler_deg: [Some([0.0, 0.0, 0.0]), Some([0.0, 0.0, 120.0])],
         methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
         output: sub("winding"),
     };

@@ -19,7 +19,7 @@ use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::Rotation3;
 use std::path::PathBuf;
-use values::{parse_methods, parse_rotation, parse_size};
+use values::{Rot, parse_methods, parse_rot, parse_size};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -164,6 +164,9 @@ pub struct OutputOptions {
 pub struct InterpJob {
     pub from: Rotation3<f64>,
     pub to: Rotation3<f64>,
+    /// The Euler angles (degrees) of `from` and `to` as typed, for ends given as `euler:`; the
+    /// Euler method interpolates those exactly (the canonical triple for the other ends).
+    pub typed_euler_deg: [Option<[f64; 3]>; 2],
     pub methods: Vec<Method>,
     pub output: OutputOptions,
 }
@@ -197,12 +200,16 @@ impl Cli {
                 to,
                 methods,
                 project,
-            }) => Ok(Job::Interp(InterpJob {
-                from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
-                methods: parse_methods(&methods)?,
-                output: output("out/interp")?,
-            })),
+            }) => {
+                let (from, to) = parse_ends(&from, &to, project)?;
+                Ok(Job::Interp(InterpJob {
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
+                    methods: parse_methods(&methods)?,
+                    output: output("out/interp")?,
+                }))
+            }
             Some(Command::Bench { what, peer, peer_dir }) => {
                 let out = output("out/bench")?;
                 let count = common.frames.unwrap_or(match what {
@@ -230,9 +237,11 @@ impl Cli {
                         "--turns {turns} is more than 20 passes; a viewer cannot follow that many (use 0 to 20)"
                     )));
                 }
+                let (from, to) = parse_ends(&from, &to, project)?;
                 let job = InterpJob {
-                    from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                    to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods: vec![Method::Slerp, Method::Winding { turns }],
                     output: output("out/winding")?,
                 };
@@ -244,6 +253,14 @@ impl Cli {
             )),
         }
     }
+}
+
+/// The `--from` and `--to` ROTs of interp and winding.
+fn parse_ends(from: &str, to: &str, project: bool) -> Result<(Rot, Rot)> {
+    Ok((
+        parse_rot(from, project).map_err(|e| flag_error("--from", e))?,
+        parse_rot(to, project).map_err(|e| flag_error("--to", e))?,
+    ))
 }
 
 fn flag_error(flag: &str, e: Error) -> Error {

@@ -113,10 +113,36 @@ fn finite_rotation(kind: &str, r: Rotation3<f64>) -> Result<Rotation3<f64>> {
     }
 }
 
-/// Parses a ROT argument (see the crate docs for the forms). A `matrix:` must be a rotation
-/// within [`MATRIX_ORTHOGONALITY_TOLERANCE`]; with `project` any non-degenerate matrix is
-/// replaced by its nearest rotation.
+/// A parsed ROT: the rotation, and the Euler angles exactly as typed when it was given as
+/// `euler:A,B,G` (the Euler interpolation blends those, not the canonical triple).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rot {
+    pub rotation: Rotation3<f64>,
+    /// (A, B, G) in degrees as typed; None for the other forms.
+    pub euler_deg: Option<[f64; 3]>,
+}
+
+/// Parses a ROT argument (see [`parse_rot`]) to its rotation.
 pub fn parse_rotation(s: &str, project: bool) -> Result<Rotation3<f64>> {
+    parse_rot(s, project).map(|r| r.rotation)
+}
+
+/// Parses a ROT argument (see the crate docs for the forms), keeping typed Euler angles. A
+/// `matrix:` must be a rotation within [`MATRIX_ORTHOGONALITY_TOLERANCE`]; with `project` any
+/// non-degenerate matrix is replaced by its nearest rotation.
+pub fn parse_rot(s: &str, project: bool) -> Result<Rot> {
+    let rotation = parse_rotation_form(s, project)?;
+    let euler_deg = match s.split_once(':') {
+        Some((kind, body)) if kind.trim() == "euler" => {
+            let v = numbers("euler", body, 3, "euler:30,45,60")?;
+            Some([v[0], v[1], v[2]])
+        }
+        _ => None,
+    };
+    Ok(Rot { rotation, euler_deg })
+}
+
+fn parse_rotation_form(s: &str, project: bool) -> Result<Rotation3<f64>> {
     let (kind, body) = s.split_once(':').ok_or_else(|| {
         Error::input(format!(
             "{s:?} is not a rotation; use euler:A,B,G (degrees), rotvec:WX,WY,WZ (radians), \
