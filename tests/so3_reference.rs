@@ -167,3 +167,85 @@ fn true_se3_exp_and_log_match_scipy_rigid_transform() {
         );
     }
 }
+
+/// The interpolation comparison against tests/data/scipy_interp_reference.json
+/// (scripts/scipy_interp_reference.py): every method's curve built from its definition with SciPy
+/// and numpy, its speed by a central difference (h = 1e-6), the distance to SLERP's segment by a
+/// grid search refined with scipy.optimize, the rotation vector and a sign-continuous quaternion.
+/// Tolerances: curves, rotation vectors, quaternions and d_R(R(l), SLERP(l)) 1e-12; speeds 1e-6
+/// relative (the difference's O(h^2) and 1e-16 / h); the distance to the segment 1e-7 (SciPy's
+/// magnitude near 0 carries ~sqrt(eps) of error, its minimiser xatol 1e-13) and mu* 1e-6 where
+/// the nearest point is well conditioned (distance below 1e-6, or a unique interior minimum).
+#[test]
+fn interpolation_quantities_match_scipy() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/scipy_interp_reference.json"
+    );
+    let text = std::fs::read_to_string(path).expect("tests/data/scipy_interp_reference.json is in the repo");
+    let data: Value = serde_json::from_str(&text).expect("valid JSON");
+    let all = data["cases"].as_array().expect("cases");
+    assert!(all.len() >= 7);
+    for case in all {
+        let name = case["name"].as_str().unwrap();
+        let (r1, r2) = (rotation(&case["from"]), rotation(&case["to"]));
+        let euler_ends: Vec<Vec<f64>> = (0..2).map(|k| numbers(&case["euler_deg"][k])).collect();
+        let lambdas = numbers(&case["lambdas"]);
+        for (method_name, rows) in case["methods"].as_object().unwrap() {
+            let method: Method = method_name.parse().unwrap();
+            let interpolation = if method == Method::Euler {
+                let rad = |v: &Vec<f64>| [v[0].to_radians(), v[1].to_radians(), v[2].to_radians()];
+                // Canonical triples are ours and SciPy's alike (checked in euler_xyz_matches_scipy).
+                Interpolation::euler_between(rad(&euler_ends[0]), rad(&euler_ends[1]))
+            } else {
+                Interpolation::new(method, r1, r2)
+            };
+            let geodesic = interpolation.slerp_geodesic();
+            for (k, &l) in lambdas.iter().enumerate() {
+                let at = format!("{name}: {method_name} at {l}");
+                let value = |key: &str| rows[key][k].as_f64().unwrap();
+                let r = interpolation.at(l);
+                let expected = matrix3(&rows["rotations"][k]);
+                assert!((r.matrix() - expected).abs().max() < TOL, "{at}: rotation");
+                let speed = interpolation.angular_speed(l).unwrap();
+                let reference_speed = value("angular_speed");
+                assert!(
+                    (speed - reference_speed).abs() < 1e-6 * reference_speed.max(1.0),
+                    "{at}: speed {speed} vs {reference_speed}"
+                );
+                let closest = geodesic.closest(&r);
+                let distance = interpolation.distance_to_geodesic(l);
+                assert_eq!(distance, closest.distance);
+                assert!(
+                    (distance - value("distance_to_geodesic")).abs() < 1e-7,
+                    "{at}: distance to the geodesic {distance} vs {}",
+                    value("distance_to_geodesic")
+                );
+                if closest.unique
+                    && (distance < 1e-6 || closest.parameter.is_some_and(|mu| mu > 1e-3 && mu < 1.0 - 1e-3))
+                {
+                    let lag = interpolation.slerp_lag(l).unwrap();
+                    let mu = value("mu_star");
+                    assert!((lag - (mu - l)).abs() < 1e-6, "{at}: lag {lag} vs {}", mu - l);
+                }
+                assert!(
+                    (interpolation.distance_to_slerp_at_same_lambda(l)
+                        - value("distance_to_slerp_at_same_lambda"))
+                    .abs()
+                        < TOL,
+                    "{at}: distance to SLERP(l)"
+                );
+                assert!(
+                    (log(&r) - vector3(&rows["rotvec"][k])).abs().max() < TOL,
+                    "{at}: rotvec"
+                );
+                let q = wxyz(&interpolation.quaternion_at(l));
+                let expected_q = numbers(&rows["quaternion"][k]);
+                assert!(
+                    max_abs_diff(&q, &expected_q) < TOL,
+                    "{at}: quaternion {q:?} vs {expected_q:?}"
+                );
+            }
+        }
+    }
+}
