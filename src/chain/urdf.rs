@@ -23,14 +23,13 @@
 //! line of the element. Meshes are ignored: no `package://` path is ever opened.
 
 use std::collections::{HashMap, HashSet};
-use std::io::Read;
 use std::path::Path;
 
 use nalgebra::{Rotation3, Vector3};
 use quick_xml::events::Event;
 
 use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Segment};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, quote_vector};
 
 /// The largest URDF file read (bytes): far above any real robot description (the KUKA iiwa's is
 /// 6 kB; meshes live in separate files), and small enough that a wrong path to a huge file fails
@@ -115,28 +114,13 @@ impl UrdfArm {
 /// Reads `path` (at most [`MAX_URDF_BYTES`]) and takes the chain from `base` to `tip` (defaults:
 /// the root and the deepest link).
 pub fn read_urdf_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<UrdfArm> {
+    let text = super::file::read_capped_text(
+        path,
+        "URDF file",
+        MAX_URDF_BYTES,
+        "a URDF describes links and joints (meshes are separate files), so this is not one; check the path",
+    )?;
     let origin = path.display().to_string();
-    let file = std::fs::File::open(path)
-        .map_err(|e| Error::input(format!("cannot read URDF file {origin}: {e}")))?;
-    let too_big = || {
-        Error::input(format!(
-            "URDF file {origin} is larger than {} MiB: a URDF describes links and joints (meshes are separate \
-             files), so this is not one; check the path",
-            MAX_URDF_BYTES / (1024 * 1024)
-        ))
-    };
-    if file.metadata().is_ok_and(|m| m.len() > MAX_URDF_BYTES) {
-        return Err(too_big());
-    }
-    let mut bytes = Vec::new();
-    file.take(MAX_URDF_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::input(format!("cannot read URDF file {origin}: {e}")))?;
-    if bytes.len() as u64 > MAX_URDF_BYTES {
-        return Err(too_big());
-    }
-    let text = String::from_utf8(bytes)
-        .map_err(|e| Error::input(format!("URDF file {origin} is not UTF-8 text: {e}")))?;
     parse_urdf(&text, &origin, base, tip)
 }
 
@@ -447,7 +431,10 @@ impl<'a> Tree<'a> {
             if v.iter().all(|c| c.is_finite()) {
                 Ok(())
             } else {
-                Err(self.joint_error(j, format!("its {what} {v:?} has a non-finite number")))
+                Err(self.joint_error(
+                    j,
+                    format!("its {what} {} has a non-finite number", quote_vector(v)),
+                ))
             }
         };
         finite(&joint.origin.xyz, "origin xyz")?;
@@ -462,8 +449,8 @@ impl<'a> Tree<'a> {
             self.joint_error(
                 j,
                 format!(
-                    "its axis {:?} is zero or not finite: a {} joint needs a direction, e.g. <axis xyz=\"0 0 1\"/>",
-                    *joint.axis.xyz,
+                    "its axis {} is zero or not finite: a {} joint needs a direction, e.g. <axis xyz=\"0 0 1\"/>",
+                    quote_vector(&*joint.axis.xyz),
                     joint_type.name()
                 ),
             )
