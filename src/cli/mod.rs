@@ -259,11 +259,16 @@ impl Cli {
                 common,
             }) => {
                 let (from, to) = parse_ends(&from, &to, project)?;
+                let methods = parse_methods(&methods)?;
+                if methods.contains(&Method::Euler) {
+                    check_typed_euler("--from", &from)?;
+                    check_typed_euler("--to", &to)?;
+                }
                 Ok(Job::Interp(InterpJob {
                     from: from.rotation,
                     to: to.rotation,
                     typed_euler_deg: [from.euler_deg, to.euler_deg],
-                    methods: parse_methods(&methods)?,
+                    methods,
                     output: output_options(&common, "out/interp")?,
                 }))
             }
@@ -352,6 +357,23 @@ pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &st
         _ => Err(Error::input(format!(
             "{flag} {value}: give {what} from {low} to {high}"
         ))),
+    }
+}
+
+/// The largest typed Euler angle the Euler interpolation accepts, degrees (ten turns): it turns
+/// through the angles as typed, so euler:0,0,1e300 would spin 1e300 degrees.
+pub const MAX_TYPED_EULER_DEG: f64 = 3600.0;
+
+/// Refuses a typed Euler angle beyond [`MAX_TYPED_EULER_DEG`] with how to fix it.
+fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
+    match rot.euler_deg {
+        Some(angles) if angles.iter().any(|a| a.abs() > MAX_TYPED_EULER_DEG) => Err(Error::input(format!(
+            "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
+             within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
+             matrix: to interpolate its canonical angles",
+            angles[0], angles[1], angles[2]
+        ))),
+        _ => Ok(()),
     }
 }
 

@@ -10,10 +10,13 @@
 //! joint frames, joints as spheres with small RGB frame triads, and the path of the end effector
 //! p so far.
 
+use super::TextStyle;
+use super::header::{self, HeaderLayout};
+use super::identity::Identified;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
 use super::style::{self, Sizes, lighten, with_alpha};
-use super::text::{fit_size, measure};
+use super::text::{MIN_TEXT_PX, fit_text, measure};
 use super::{Anchor, Camera, Color, DrawList, MeshInstance, Rect, Scene3d, Shape, Tube, Weight};
 use crate::Result;
 use crate::chain::{Pose, SolverKind};
@@ -26,9 +29,6 @@ pub const GHOSTS: usize = 6;
 /// The least height in pixels the residual plot is given next to the single-solver info block.
 pub const MIN_PLOT_HEIGHT: f32 = 110.0;
 
-/// Smallest text size in pixels, so that small images stay readable.
-pub const MIN_TEXT_PX: f32 = 10.5;
-
 /// The residual drawn for an exact zero on the log plot (metres).
 pub const RESIDUAL_FLOOR: f64 = 1e-16;
 
@@ -38,38 +38,39 @@ pub const TARGET_COLOR: Color = [0.80, 0.12, 0.55, 1.0];
 /// Bones of the current pose.
 pub const BONE_COLOR: Color = style::BODY;
 
-/// The palette colour of a solver (stable across runs and layouts).
+/// The colour of a solver: its registry colour ([`Identified::identity`]).
 pub fn solver_color(solver: SolverKind) -> Color {
-    let index = SolverKind::ALL.iter().position(|&k| k == solver).unwrap_or(0);
-    style::PALETTE[index]
+    solver.identity().color
 }
 
-/// The name a panel shows for a solver.
+/// The name a panel shows for a solver: its registry label.
 pub fn solver_label(solver: SolverKind) -> &'static str {
-    match solver {
-        SolverKind::Newton => "Newton (pseudo-inverse)",
-        SolverKind::Transpose => "Jacobian transpose",
-        SolverKind::Dls => "Damped least squares",
-        SolverKind::Ccd => "CCD",
-        SolverKind::Fabrik => "FABRIK",
-    }
+    solver.identity().label
 }
 
-/// The colour of a finished run's status label: green converged, orange stopped, red unreachable.
+/// Status text of a run that converged (or tracked every sample): green.
+pub const CONVERGED_COLOR: Color = [0.173, 0.627, 0.173, 1.0];
+/// Status text of a run that stopped before converging: orange.
+pub const STOPPED_COLOR: Color = [1.000, 0.498, 0.055, 1.0];
+/// Status text of an unreachable target: red.
+pub const UNREACHABLE_COLOR: Color = [0.839, 0.153, 0.157, 1.0];
+
+/// The colour of a finished run's status label: green converged, orange stopped, red unreachable
+/// (the words say it too; these are status colours, not a solver's).
 fn status_color(status: &RunStatus) -> Color {
     match status {
-        RunStatus::Converged { .. } => style::PALETTE[2],
-        RunStatus::Stopped { .. } => style::PALETTE[1],
-        RunStatus::Unreachable { .. } => style::PALETTE[3],
-        RunStatus::Tracked { .. } if status.succeeded() => style::PALETTE[2],
-        RunStatus::Tracked { .. } => style::PALETTE[1],
+        RunStatus::Converged { .. } => CONVERGED_COLOR,
+        RunStatus::Stopped { .. } => STOPPED_COLOR,
+        RunStatus::Unreachable { .. } => UNREACHABLE_COLOR,
+        RunStatus::Tracked { .. } if status.succeeded() => CONVERGED_COLOR,
+        RunStatus::Tracked { .. } => STOPPED_COLOR,
     }
 }
 
-/// A text size no larger than `size` (and no smaller than [`MIN_TEXT_PX`] unless needed, never
-/// below 6 px) at which `text` fits in `max_w` pixels: [`fit_size`] from `size` raised to the floor.
-fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> f32 {
-    fit_size(text, size.max(MIN_TEXT_PX), weight, max_w).max(6.0)
+/// `text` at a size no larger than `size` that fits in `max_w` pixels, cut with an ellipsis where
+/// it does not fit at [`MIN_TEXT_PX`]: [`fit_text`].
+fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> (String, f32) {
+    fit_text(text, size, weight, max_w, MIN_TEXT_PX)
 }
 
 /// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
@@ -204,9 +205,11 @@ pub fn draw_frame(scene: &IkScene, index: usize, width: u32, height: u32) -> Res
 }
 
 /// Where a frame's parts go at one image size; the same for every frame of an animation.
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 struct Grid {
     sizes: Sizes,
+    /// The header, laid out with the widest status (the last frame's).
+    header: HeaderLayout,
     width: f32,
     height: f32,
     header_h: f32,
@@ -222,15 +225,19 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(panels: usize, width: u32, height: u32) -> Grid {
+    fn new(scene: &IkScene, width: u32, height: u32) -> Grid {
+        let panels = scene.runs.len();
         let sizes = Sizes::for_height(height);
         let (w, h) = (width as f32, height as f32);
-        let header_h = (40.0 * sizes.scale).max(24.0);
+        let widest = progress(scene, scene.steps());
+        let header = header::layout(w, &title(scene), &widest, &progress_style(&sizes), &sizes);
+        let header_h = header.height;
         let margin = sizes.margin.max(6.0);
         // Two rows of cells, panels first; the plot takes the cells left in the second row.
         let cols = (panels + 1).div_ceil(2).max(2);
         Grid {
             sizes,
+            header,
             width: w,
             height: h,
             header_h,
@@ -307,7 +314,7 @@ pub struct IkDrawing {
 impl IkDrawing {
     /// The layout of `scene` at `width` x `height` and its camera ([`ik_camera`]).
     pub fn new(scene: IkScene, width: u32, height: u32) -> Self {
-        let grid = Grid::new(scene.runs.len(), width, height);
+        let grid = Grid::new(&scene, width, height);
         // Every panel has the viewport size of the first.
         let viewport = grid.viewport(0);
         let ws = world_sizes(&scene);
@@ -336,7 +343,8 @@ impl IkDrawing {
         let s = &g.sizes;
         let mut list = DrawList::new(g.width as u32, g.height as u32, style::BACKGROUND);
         let (header_h, margin) = (g.header_h, g.margin);
-        header(&mut list, scene, frame, header_h, margin, s);
+        let status = progress(scene, frame.step);
+        header::paint(&mut list, &g.header, &status, progress_style(s), s);
         for m in 0..g.panels {
             self.chain_panel(&mut list, m, index);
         }
@@ -365,9 +373,9 @@ impl IkDrawing {
     }
 }
 
-fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, margin: f32, s: &Sizes) {
-    let w = list.width as f32;
-    let title = match (scene.tracking(), scene.runs.len()) {
+/// The header's title: the solver, or how many run, and whether the target moves.
+fn title(scene: &IkScene) -> String {
+    match (scene.tracking(), scene.runs.len()) {
         (true, 1) => format!(
             "Reaching for a moving target: {}",
             solver_label(scene.runs[0].solver)
@@ -375,31 +383,21 @@ fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, 
         (true, _) => "Reaching for a moving target, warm-started".to_string(),
         (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
         (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
-    };
-    let progress = if scene.tracking() {
-        format!("target sample {} of {}", frame.step, scene.steps())
+    }
+}
+
+/// The header's status at step `step`: the iteration or target sample of all.
+fn progress(scene: &IkScene, step: usize) -> String {
+    if scene.tracking() {
+        format!("target sample {step} of {}", scene.steps())
     } else {
-        format!("iteration {} of {}", frame.step, scene.steps())
-    };
-    let progress_size = (s.heading).max(MIN_TEXT_PX);
-    let progress_w = measure(&progress, progress_size, Weight::Regular)[0];
-    let title_size = fitted(&title, s.title, w - 3.0 * margin - progress_w, Weight::Bold);
-    list.overlay.text(
-        title,
-        [margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        title_size,
-        Weight::Bold,
-        style::INK,
-    );
-    list.overlay.text(
-        progress,
-        [w - margin, header_h * 0.5],
-        Anchor::CenterRight,
-        progress_size,
-        Weight::Regular,
-        style::INK,
-    );
+        format!("iteration {step} of {}", scene.steps())
+    }
+}
+
+/// The style of the header's status.
+fn progress_style(s: &Sizes) -> TextStyle {
+    TextStyle::regular(s.heading, style::INK)
 }
 
 /// The single-solver info column: name, status, the numbers of the step under way, the target and
@@ -408,15 +406,16 @@ fn header(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, header_h: f32, 
 fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, s: &Sizes) -> f32 {
     let run = &scene.runs[0];
     let state = &frame.solvers[0];
-    let color = solver_color(run.solver);
+    let identity = run.solver.identity();
+    let color = identity.color;
     let pad = 10.0 * s.scale;
     let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
     let body = s.body.max(MIN_TEXT_PX);
     let mut lines: Vec<(String, Weight, Color, f32)> = Vec::new();
     lines.push((
-        solver_label(run.solver).to_string(),
+        identity.label.to_string(),
         Weight::Bold,
-        color,
+        identity.ink(),
         s.heading,
     ));
     if state.finished {
@@ -524,14 +523,13 @@ fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, 
         .rects
         .push((Rect::new(col.x, col.y, 3.0 * s.scale.max(0.67), height), color));
     for (k, (text, weight, c, size)) in lines.into_iter().enumerate() {
-        let size = fitted(&text, size, col.w - 2.0 * pad, weight);
+        let (text, size) = fitted(&text, size, col.w - 2.0 * pad, weight);
         list.overlay.text(
             text,
             [col.x + pad, col.y + pad + line_h * (k as f32 + 0.5)],
-            Anchor::CenterLeft,
-            size,
-            weight,
-            c,
+            TextStyle::regular(size, c)
+                .weighted(weight)
+                .anchored(Anchor::CenterLeft),
         );
     }
     height
@@ -559,14 +557,11 @@ impl IkDrawing {
             list.overlay
                 .rects
                 .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
-            let name = solver_label(run.solver);
+            let (name, name_px) = fitted(solver_label(run.solver), s.heading, rect.w - 8.0, Weight::Bold);
             list.overlay.text(
                 name,
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-                Anchor::Center,
-                fitted(name, s.heading, rect.w - 8.0, Weight::Bold),
-                Weight::Bold,
-                color,
+                TextStyle::bold(name_px, run.solver.identity().ink()).anchored(Anchor::Center),
             );
             let (status, status_c, weight) = if state.finished {
                 (run.status.label(), status_color(&run.status), Weight::Bold)
@@ -592,14 +587,13 @@ impl IkDrawing {
             .into_iter()
             .enumerate()
             {
-                let size = fitted(&text, s.small, rect.w - 8.0, weight);
+                let (text, size) = fitted(&text, s.small, rect.w - 8.0, weight);
                 list.overlay.text(
                     text,
                     [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
-                    Anchor::Center,
-                    size,
-                    weight,
-                    c,
+                    TextStyle::regular(size, c)
+                        .weighted(weight)
+                        .anchored(Anchor::Center),
                 );
             }
             viewport
@@ -642,20 +636,14 @@ impl IkDrawing {
             list.overlay.text(
                 "q",
                 [x + offset, y - offset],
-                Anchor::BottomLeft,
-                label_px * 1.1,
-                Weight::Bold,
-                TARGET_COLOR,
+                TextStyle::bold(label_px * 1.1, TARGET_COLOR).anchored(Anchor::BottomLeft),
             );
         }
         if let Some([x, y]) = camera.project(&tip, &viewport) {
             list.overlay.text(
                 "p",
                 [x - offset, y + offset],
-                Anchor::TopRight,
-                label_px * 1.1,
-                Weight::Bold,
-                color,
+                TextStyle::bold(label_px * 1.1, run.solver.identity().ink()).anchored(Anchor::TopRight),
             );
         }
     }

@@ -5,33 +5,21 @@
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
 
+use super::TextStyle;
+use super::header;
+use super::identity::Identified;
+use super::plot::range::y_range;
 use super::plot::{LegendPlacement, Plot, Series};
-use super::plot_range::y_range;
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::text::fit_size;
+use super::text::{MIN_TEXT_PX, fit_text, fit_variant};
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
 use crate::scene::interp::dense::Sample;
 use crate::scene::interp::{InterpFrame, InterpScene, MethodCurve, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
-
-/// The palette colour of a method (stable across runs and layouts).
-pub fn method_color(method: Method) -> super::Color {
-    let index = match method {
-        Method::Slerp => 0,
-        Method::Euler => 1,
-        Method::AxisAngle => 2,
-        Method::Matrix => 3,
-        Method::Nlerp => 4,
-        Method::QuatSlerp => 5,
-        Method::Winding { .. } => 6,
-        Method::LongWay => 7,
-    };
-    style::PALETTE[index]
-}
 
 fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
     r.matrix().map(|v| v as f32)
@@ -46,7 +34,6 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 
-    let header_h = 40.0 * s.scale;
     let winding = scene
         .curves
         .iter()
@@ -56,26 +43,13 @@ pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) ->
     } else {
         "Interpolating between two rotations"
     };
-    list.overlay.text(
-        title,
-        [s.margin, header_h * 0.5],
-        Anchor::CenterLeft,
-        s.title,
-        Weight::Bold,
-        style::INK,
+    let status = format!(
+        "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
+        frame.lambda,
+        scene.geodesic_angle().to_degrees()
     );
-    list.overlay.text(
-        format!(
-            "λ = {:.3}    θ(R₁, R₂) = {:.1}°",
-            frame.lambda,
-            scene.geodesic_angle().to_degrees()
-        ),
-        [w - s.margin, header_h * 0.5],
-        Anchor::CenterRight,
-        s.heading,
-        Weight::Regular,
-        style::INK,
-    );
+    let status_style = TextStyle::regular(s.heading, style::INK);
+    let header_h = header::draw(&mut list, title, &status, status_style, &s).height;
 
     let n = scene.curves.len().max(1);
     let panel_w = ((w - s.margin) / n as f32 - s.margin).min(h * 0.62);
@@ -149,8 +123,8 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
         (scene.curves.iter())
             .map(|c| {
                 Series::new(
-                    c.method.label(),
-                    method_color(c.method),
+                    c.method.identity().label,
+                    c.method.identity().color,
                     dense_points(c, value, scale),
                 )
             })
@@ -158,27 +132,35 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
     };
     // Minimum spans: 1 rad per unit l, 1 degree, 0.01 in l (smaller values are rounding noise
     // or invisible at these sizes).
-    let (title, y_label, series, min_span) = match kind {
+    let (title, y_label, series, min_span): (&[&str], _, _, _) = match kind {
         PlotKind::Speed => (
-            "Angular speed ‖ω(λ)‖",
+            &["Angular speed ‖ω(λ)‖", "Angular speed"],
             "rad per unit λ",
             per_method(|s| s.speed, 1.0),
             1.0,
         ),
         PlotKind::OffPath => (
-            "Off SLERP's path: min over μ of d(R(λ), SLERP(μ))",
+            &[
+                "Off SLERP's path: min over μ of d(R(λ), SLERP(μ))",
+                "Off SLERP's path: min over μ",
+                "Off SLERP's path",
+            ],
             "degrees",
             per_method(|s| Some(s.distance_to_geodesic), deg),
             1.0,
         ),
         PlotKind::Lag => (
-            "Ahead of (+) or behind (−) SLERP: μ*(λ) − λ",
+            &[
+                "Ahead of (+) or behind (−) SLERP: μ*(λ) − λ",
+                "Ahead (+) / behind (−) SLERP: μ* − λ",
+                "Ahead (+) / behind (−) SLERP",
+            ],
             "Δλ",
             per_method(|s| s.slerp_lag, 1.0),
             0.01,
         ),
         PlotKind::AngleTurned => (
-            "Angle turned since R₁",
+            &["Angle turned since R₁"],
             "degrees",
             per_method(|s| Some(s.angle_turned), deg),
             1.0,
@@ -187,7 +169,7 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             let series = (scene.curves.iter())
                 .filter(|c| matches!(c.method, Method::Winding { .. }))
                 .flat_map(|c| {
-                    let color = method_color(c.method);
+                    let color = c.method.identity().color;
                     [
                         Series::new(
                             "to R₂",
@@ -204,7 +186,11 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
                 })
                 .collect();
             (
-                "Winding: distance to R₁ and R₂ (zero at each pass)",
+                &[
+                    "Winding: distance to R₁ and R₂ (zero at each pass)",
+                    "Distance to R₁ and R₂ (zero at each pass)",
+                    "Distance to R₁ and R₂",
+                ],
                 "degrees",
                 series,
                 1.0,
@@ -212,7 +198,8 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
         }
     };
     let range = y_range(&series, min_span);
-    let mut plot = Plot::new(rect, title);
+    let mut plot = Plot::new(rect, title[0]);
+    plot.short_titles = title[1..].iter().map(|t| t.to_string()).collect();
     plot.x_label = "λ".into();
     plot.y_label = y_label.into();
     plot.markers = match kind {
@@ -227,7 +214,7 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
             for jump in &c.jumps {
                 let name = format!("jump of {:.0}°: no speed", jump.angle.to_degrees());
                 let line = vec![[jump.lambda, range.lo], [jump.lambda, range.hi]];
-                series.push(Series::new(name, method_color(c.method), line).dashed());
+                series.push(Series::new(name, c.method.identity().color, line).dashed());
             }
         }
     }
@@ -249,7 +236,8 @@ fn method_panel(
     rect: Rect,
     s: &Sizes,
 ) {
-    let color = method_color(method);
+    let identity = method.identity();
+    let color = identity.color;
     let title_h = 30.0 * s.scale;
     let lines = info_lines(state, scene);
     let line_h = s.small * 1.2;
@@ -266,14 +254,17 @@ fn method_panel(
     list.overlay
         .rects
         .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale), color));
-    let title_size = fit_size(method.label(), s.heading, Weight::Bold, rect.w - 8.0 * s.scale);
-    list.overlay.text(
-        method.label(),
-        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
-        Anchor::Center,
-        title_size,
+    let (title, title_size) = fit_text(
+        identity.label,
+        s.heading,
         Weight::Bold,
-        color,
+        rect.w - 8.0 * s.scale,
+        MIN_TEXT_PX,
+    );
+    list.overlay.text(
+        title,
+        [rect.x + rect.w * 0.5, rect.y + 3.0 * s.scale + title_h * 0.5],
+        TextStyle::bold(title_size, identity.ink()).anchored(Anchor::Center),
     );
 
     let camera = sphere_camera(viewport.w / viewport.h);
@@ -287,8 +278,11 @@ fn method_panel(
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay
-                .text(label, p, Anchor::Center, s.small, Weight::Bold, style::MUTED_INK);
+            list.overlay.text(
+                label,
+                p,
+                TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center),
+            );
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
@@ -310,74 +304,111 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let size = fit_size(line, s.small, Weight::Regular, rect.w - 8.0 * s.scale);
+        let (line, size) = fit_variant(
+            line,
+            s.small,
+            Weight::Regular,
+            rect.w - 8.0 * s.scale,
+            MIN_TEXT_PX,
+        );
         list.overlay.text(
-            line.clone(),
+            line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 4.0 * s.scale + line_h * k as f32,
             ],
-            Anchor::TopCenter,
-            size,
-            Weight::Regular,
-            style::MUTED_INK,
+            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
 }
 
-/// The numbers under a method's panel, one short line each: the speed (or the jump), how far
-/// off SLERP's path and how far ahead of or behind SLERP along it, and the method's own extras.
-fn info_lines(state: &MethodState, scene: &InterpScene) -> Vec<String> {
+/// The numbers under a method's panel, one short line each (each line as wordings from the most
+/// explicit to the shortest, for narrow panels): the speed (or the jump), how far off SLERP's
+/// path and how far ahead of or behind SLERP along it, and the method's own extras.
+fn info_lines(state: &MethodState, scene: &InterpScene) -> Vec<Vec<String>> {
     let closed = scene.reference.geodesic().is_closed();
     let speed = match (state.angular_speed, state.jumps_so_far.last()) {
-        (Some(v), None) => format!("speed {v:.2} rad per unit λ"),
-        (Some(v), Some(j)) => format!(
-            "speed {v:.2}; jumped {:.0}° at λ = {:.3}",
-            j.angle.to_degrees(),
-            j.lambda
-        ),
-        (None, Some(j)) => format!("jumps {:.0}° here: no speed", j.angle.to_degrees()),
-        (None, None) => "no speed here".to_string(),
+        (Some(v), None) => vec![
+            format!("speed {v:.2} rad per unit λ"),
+            format!("speed {v:.2} rad/λ"),
+            format!("{v:.2} rad/λ"),
+        ],
+        (Some(v), Some(j)) => vec![
+            format!(
+                "speed {v:.2}, jumped {:.0}° at λ = {:.3}",
+                j.angle.to_degrees(),
+                j.lambda
+            ),
+            format!("jumped {:.0}° at λ = {:.3}", j.angle.to_degrees(), j.lambda),
+            format!("jumped {:.0}°", j.angle.to_degrees()),
+        ],
+        (None, Some(j)) => vec![
+            format!("jumps {:.0}° here: no speed", j.angle.to_degrees()),
+            format!("jumps {:.0}° here", j.angle.to_degrees()),
+        ],
+        (None, None) => vec!["no speed here".to_string()],
     };
-    let off = state.distance_to_geodesic.to_degrees();
     // A winding animation measures against the whole closed geodesic, and its lag in degrees
     // along it (a turn ahead is 360 degrees, not a point near SLERP's).
-    let path_name = if closed {
-        "the closed geodesic"
-    } else {
-        "SLERP's path"
-    };
-    let path = if off < 0.05 {
-        format!("on {path_name}")
-    } else {
-        format!("{off:.1}° off {path_name}")
-    };
-    let along = |lag: f64| {
-        if closed {
-            format!(
-                "{:.0}° (Δλ = {lag:.3})",
-                (lag * scene.reference.geodesic().length()).abs().to_degrees()
-            )
-        } else {
-            format!("Δλ = {:.3}", lag.abs())
-        }
+    let off = state.distance_to_geodesic.to_degrees();
+    let path = match (off < 0.05, closed) {
+        (true, false) => vec!["on SLERP's path".to_string(), "on the path".to_string()],
+        (true, true) => vec![
+            "on the closed geodesic".to_string(),
+            "on the geodesic".to_string(),
+        ],
+        (false, false) => vec![
+            format!("{off:.1}° off SLERP's path"),
+            format!("{off:.1}° off the path"),
+        ],
+        (false, true) => vec![
+            format!("{off:.1}° off the closed geodesic"),
+            format!("{off:.1}° off the geodesic"),
+        ],
     };
     let timing = match state.slerp_lag {
-        Some(lag) if lag.abs() < 0.0005 => "in step with SLERP".to_string(),
-        Some(lag) if lag > 0.0 => format!("ahead of SLERP by {}", along(lag)),
-        Some(lag) => format!("behind SLERP by {}", along(lag)),
-        None => "R₁ = R₂: no SLERP timing".to_string(),
+        Some(lag) if lag.abs() < 0.0005 => vec!["in step with SLERP".to_string(), "in step".to_string()],
+        Some(lag) => {
+            let word = if lag > 0.0 { "ahead" } else { "behind" };
+            if closed {
+                let degrees = (lag * scene.reference.geodesic().length()).abs().to_degrees();
+                vec![
+                    format!("{word} of SLERP by {degrees:.0}° (Δλ = {lag:.3})"),
+                    format!("{word} of SLERP by {degrees:.0}°"),
+                    format!("{word} by {degrees:.0}°"),
+                ]
+            } else {
+                vec![
+                    format!("{word} of SLERP by Δλ = {:.3}", lag.abs()),
+                    format!("{word} by Δλ = {:.3}", lag.abs()),
+                    format!("Δλ = {lag:+.3}"),
+                ]
+            }
+        }
+        None => vec!["R₁ = R₂: no SLERP timing".to_string(), "no timing".to_string()],
     };
     let mut lines = vec![speed, path, timing];
     if let Some(blend) = &state.matrix_blend {
         lines.push(if blend.unique {
-            format!("det before projection {:.3}", blend.determinant)
+            let det = blend.determinant;
+            vec![
+                format!("det before projection {det:.3}"),
+                format!("det before proj. {det:.3}"),
+                format!("det {det:.3}"),
+            ]
         } else {
-            "rank-1 blend: projection not unique".to_string()
+            vec![
+                "rank-1 blend: projection not unique".to_string(),
+                "projection not unique".to_string(),
+                "not unique".to_string(),
+            ]
         });
     }
     if let Some((r1, r2)) = state.passes {
-        lines.push(format!("passes: through R₂ {r2}, through R₁ {r1}"));
+        lines.push(vec![
+            format!("passes: through R₂ {r2}, through R₁ {r1}"),
+            format!("passes R₂ {r2}, R₁ {r1}"),
+        ]);
     }
     lines
 }

@@ -3,7 +3,7 @@
 //! an isolated spike does not flatten: a peak far above the bulk of the data is clipped at the
 //! top of the plot and named by a marker with its true value.
 
-use super::plot::{Marker, Series};
+use super::{Marker, Series};
 
 /// A peak is clipped when it exceeds this many times the 90th percentile of |y| over all series.
 pub const SPIKE_RATIO: f64 = 8.0;
