@@ -39,7 +39,9 @@ pub fn place_labels(
         .collect();
     placed.sort_by(|a, b| (a.1[1] - centre[1]).abs().total_cmp(&(b.1[1] - centre[1]).abs()));
     let (gap, h) = (2.0, line_h);
-    let (top, bottom) = (viewport.y + 2.0, viewport.y + viewport.h - h - 2.0);
+    // A label taller than the viewport's room sits at its top (bottom < top would make clamp panic).
+    let top = viewport.y + 2.0;
+    let bottom = (viewport.y + viewport.h - h - 2.0).max(top);
     let mut boxes: Vec<Rect> = Vec::new();
     for (label, anchor, w) in placed {
         let right = anchor[0] >= centre[0];

@@ -103,6 +103,72 @@ pub(super) fn legend_row(sz: &PlotSizes) -> f32 {
     measure("Ag", sz.tick, Weight::Regular)[1] + 3.0 * sz.unit
 }
 
+/// The smallest width and height of a plot's area, in pixels: less cannot show a curve.
+pub(super) const MIN_AREA_SIDE: f32 = 20.0;
+
+/// What a plot puts above and below its area at its width: the title (cut to fit) and the y
+/// label above, the tick labels and the x label below.
+pub(super) struct VerticalBands {
+    pub title: String,
+    pub title_px: f32,
+    pub title_h: f32,
+    pub y_label_h: f32,
+    /// Whether the y label shares the title's row.
+    pub shares_row: bool,
+    /// The height of the title row(s).
+    pub top_band: f32,
+    /// From the panel's top to the area's top.
+    pub above: f32,
+    /// From the area's bottom to the panel's bottom.
+    pub below: f32,
+}
+
+/// The [`VerticalBands`] of `plot` at its rect's width.
+pub(super) fn vertical_bands(plot: &Plot, sz: &PlotSizes) -> VerticalBands {
+    let r = plot.rect;
+    let u = sz.unit;
+    let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
+    let titles: Vec<&str> = std::iter::once(plot.title.as_str())
+        .chain(plot.short_titles.iter().map(String::as_str))
+        .collect();
+    let (title, title_px) = fit_variant(&titles, sz.title, Weight::Bold, r.w - 2.0 * sz.pad, MIN_TEXT_PX);
+    let title_h = if title.is_empty() {
+        0.0
+    } else {
+        measure(&title, title_px, Weight::Bold)[1]
+    };
+    let title_w = measure(&title, title_px, Weight::Bold)[0];
+    let y_label_w = measure(&plot.y_label, sz.axis_label, Weight::Regular)[0];
+    let y_label_h = if plot.y_label.is_empty() {
+        0.0
+    } else {
+        text_h(sz.axis_label)
+    };
+    let x_label_h = if plot.x_label.is_empty() {
+        0.0
+    } else {
+        text_h(sz.axis_label) + 2.0 * u
+    };
+    let tick_h = text_h(sz.tick);
+    // The y label sits above the y axis; it shares the title's row when both fit.
+    let shares_row = sz.pad + y_label_w + 12.0 * u < r.w / 2.0 - title_w / 2.0;
+    let top_band = if shares_row {
+        title_h.max(y_label_h)
+    } else {
+        title_h + if y_label_h > 0.0 { y_label_h + 4.0 * u } else { 0.0 }
+    };
+    VerticalBands {
+        title,
+        title_px,
+        title_h,
+        y_label_h,
+        shares_row,
+        top_band,
+        above: sz.pad + top_band + 6.0 * u,
+        below: sz.pad + x_label_h + tick_h + sz.tick_len + 2.0 * u,
+    }
+}
+
 /// The legend box of `size` in `corner` of `area`, inset by 6 design pixels.
 fn corner_box(area: &Rect, corner: Corner, size: [f32; 2], sz: &PlotSizes) -> Rect {
     let inset = 6.0 * sz.unit;
@@ -174,47 +240,20 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
     }
     let sz = plot.sizes();
     let u = sz.unit;
-    let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
-    let titles: Vec<&str> = std::iter::once(plot.title.as_str())
-        .chain(plot.short_titles.iter().map(String::as_str))
-        .collect();
-    let (title, title_px) = fit_variant(&titles, sz.title, Weight::Bold, r.w - 2.0 * sz.pad, MIN_TEXT_PX);
-    let title_h = if title.is_empty() {
-        0.0
-    } else {
-        measure(&title, title_px, Weight::Bold)[1]
-    };
-    let title_w = measure(&title, title_px, Weight::Bold)[0];
-    let y_label_w = measure(&plot.y_label, sz.axis_label, Weight::Regular)[0];
-    let y_label_h = if plot.y_label.is_empty() {
-        0.0
-    } else {
-        text_h(sz.axis_label)
-    };
-    let x_label_h = if plot.x_label.is_empty() {
-        0.0
-    } else {
-        text_h(sz.axis_label) + 2.0 * u
-    };
-    let tick_h = text_h(sz.tick);
-
-    // The y label sits above the y axis; it shares the title's row when both fit.
-    let shares_row = sz.pad + y_label_w + 12.0 * u < r.w / 2.0 - title_w / 2.0;
-    let top_band = if shares_row {
-        title_h.max(y_label_h)
-    } else {
-        title_h + if y_label_h > 0.0 { y_label_h + 4.0 * u } else { 0.0 }
-    };
-    let top = r.y + sz.pad + top_band + 6.0 * u;
-    let bottom = r.y + r.h - sz.pad - x_label_h - tick_h - sz.tick_len - 2.0 * u;
+    let bands = vertical_bands(plot, &sz);
+    let (title, title_px) = (bands.title.clone(), bands.title_px);
+    let (title_h, y_label_h, shares_row, top_band) =
+        (bands.title_h, bands.y_label_h, bands.shares_row, bands.top_band);
+    let top = r.y + bands.above;
+    let bottom = r.y + r.h - bands.below;
     let area_h = bottom - top;
-    if area_h < 20.0 {
+    if area_h < MIN_AREA_SIDE {
         return Err(Error::input(format!(
             "plot panel {}x{} is too small: its plot area would be {area_h:.0} px high; give it at \
              least {:.0} px of height",
             r.w,
             r.h,
-            r.h - area_h + 20.0
+            bands.above + bands.below + MIN_AREA_SIDE
         )));
     }
 
@@ -281,7 +320,7 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
             // Auto with no room outside either: the plot goes without a legend.
         }
     }
-    if area.w < 20.0 {
+    if area.w < MIN_AREA_SIDE {
         return Err(Error::input(format!(
             "plot panel {}x{} is too narrow: its plot area would be {:.0} px wide",
             r.w, r.h, area.w
