@@ -87,7 +87,8 @@ pub fn run(job: Job) -> Result<()> {
 /// An interpolation comparison (`mode` "interp") or a winding animation ("winding").
 pub fn interp(job: &InterpJob, mode: &'static str) -> InterpAnimation {
     let out = &job.output;
-    let scene = InterpScene::new(job.from, job.to, &job.methods, out.frames);
+    let typed = job.typed_euler_deg.map(|t| t.map(|a| a.map(f64::to_radians)));
+    let scene = InterpScene::with_euler(job.from, job.to, typed, &job.methods, out.frames);
     InterpAnimation::new(scene, mode, out.width, out.height)
 }
 
@@ -119,10 +120,11 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
         // Far apart (170.6 deg) so that every claim of the lecture shows: Euler's detour (106 deg
-        // off the geodesic), angle-axis off the geodesic (24 deg), matrix blending's very uneven
+        // off SLERP's path), angle-axis off the path (24 deg), matrix blending's very uneven
         // speed (max / min = 147) and nlerp's milder one (1.8). `bench render` uses the peer's pair.
         from: e(120.0, 20.0, 60.0),
         to: e(-100.0, -30.0, -120.0),
+        typed_euler_deg: [Some([120.0, 20.0, 60.0]), Some([-100.0, -30.0, -120.0])],
         methods: vec![
             Method::Slerp,
             Method::Euler,
@@ -135,6 +137,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     let winding = InterpJob {
         from: e(0.0, 0.0, 0.0),
         to: e(0.0, 0.0, 120.0),
+        typed_euler_deg: [Some([0.0, 0.0, 0.0]), Some([0.0, 0.0, 120.0])],
         methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
         output: out.clone(),
     };

@@ -22,7 +22,7 @@ use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::Rotation3;
 use std::path::PathBuf;
-use values::{parse_methods, parse_rotation, parse_size};
+use values::{Rot, parse_methods, parse_rot, parse_size};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -215,6 +215,9 @@ pub struct OutputOptions {
 pub struct InterpJob {
     pub from: Rotation3<f64>,
     pub to: Rotation3<f64>,
+    /// The Euler angles (degrees) of `from` and `to` as typed, for ends given as `euler:`; the
+    /// Euler method interpolates those exactly (the canonical triple for the other ends).
+    pub typed_euler_deg: [Option<[f64; 3]>; 2],
     pub methods: Vec<Method>,
     pub output: OutputOptions,
 }
@@ -260,12 +263,21 @@ impl Cli {
                 methods,
                 project,
                 common,
-            }) => Ok(Job::Interp(InterpJob {
-                from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
-                methods: parse_methods(&methods)?,
-                output: output_options(&common, "out/interp")?,
-            })),
+            }) => {
+                let (from, to) = parse_ends(&from, &to, project)?;
+                let methods = parse_methods(&methods)?;
+                if methods.contains(&Method::Euler) {
+                    check_typed_euler("--from", &from)?;
+                    check_typed_euler("--to", &to)?;
+                }
+                Ok(Job::Interp(InterpJob {
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
+                    methods,
+                    output: output_options(&common, "out/interp")?,
+                }))
+            }
             Some(Command::Bench {
                 what,
                 urdf,
@@ -321,9 +333,11 @@ impl Cli {
             }) => {
                 let turns = u32::try_from(count_in_range("--turns", turns, 0, 20, "extra passes")?)
                     .expect("at most 20");
+                let (from, to) = parse_ends(&from, &to, project)?;
                 let job = InterpJob {
-                    from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                    to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods: vec![Method::Slerp, Method::Winding { turns }],
                     output: output_options(&common, "out/winding")?,
                 };
@@ -340,6 +354,14 @@ impl Cli {
     }
 }
 
+/// The `--from` and `--to` ROTs of interp and winding.
+fn parse_ends(from: &str, to: &str, project: bool) -> Result<(Rot, Rot)> {
+    Ok((
+        parse_rot(from, project).map_err(|e| flag_error("--from", e))?,
+        parse_rot(to, project).map_err(|e| flag_error("--to", e))?,
+    ))
+}
+
 /// `value` as a count, or [`Error::Input`] "`flag` VALUE: give WHAT from LOW to HIGH" when it is
 /// outside [low, high]. Counts arrive as i64 so that a negative one gets this message.
 pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &str) -> Result<usize> {
@@ -348,6 +370,23 @@ pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &st
         _ => Err(Error::input(format!(
             "{flag} {value}: give {what} from {low} to {high}"
         ))),
+    }
+}
+
+/// The largest typed Euler angle the Euler interpolation accepts, degrees (ten turns): it turns
+/// through the angles as typed, so euler:0,0,1e300 would spin 1e300 degrees.
+pub const MAX_TYPED_EULER_DEG: f64 = 3600.0;
+
+/// Refuses a typed Euler angle beyond [`MAX_TYPED_EULER_DEG`] with how to fix it.
+fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
+    match rot.euler_deg {
+        Some(angles) if angles.iter().any(|a| a.abs() > MAX_TYPED_EULER_DEG) => Err(Error::input(format!(
+            "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
+             within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
+             matrix: to interpolate its canonical angles",
+            angles[0], angles[1], angles[2]
+        ))),
+        _ => Ok(()),
     }
 }
 

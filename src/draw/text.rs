@@ -155,6 +155,27 @@ pub fn fit_text(text: &str, size: f32, weight: Weight, max_width: f32, floor: f3
     ("…".to_owned(), shrunk)
 }
 
+/// The first of `variants` (longest, most explicit first) that fits `max_width` at `size` or
+/// shrunk down to `floor` ([`fit_text`] without an ellipsis); the last one cut by [`fit_text`]
+/// when none does. A caption with a number keeps the whole number in a shorter wording instead
+/// of losing its digits to an ellipsis.
+pub fn fit_variant<S: AsRef<str>>(
+    variants: &[S],
+    size: f32,
+    weight: Weight,
+    max_width: f32,
+    floor: f32,
+) -> (String, f32) {
+    for variant in variants {
+        let (text, fitted) = fit_text(variant.as_ref(), size, weight, max_width, floor);
+        if text == variant.as_ref() {
+            return (text, fitted);
+        }
+    }
+    let last = variants.last().map_or("", |v| v.as_ref());
+    fit_text(last, size, weight, max_width, floor)
+}
+
 /// Where an anchor sits on a text box, as fractions `[fx, fy]` of its width and height from the
 /// top-left corner: 0 left/top, 0.5 centre, 1 right/bottom.
 pub fn anchor_fraction(anchor: Anchor) -> [f32; 2] {

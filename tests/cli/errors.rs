@@ -39,6 +39,53 @@ fn malformed_rotations_are_refused_with_the_reason() {
     }
 }
 
+/// Typed Euler angles are interpolated as typed, so a huge one would spin the Euler panel through
+/// 1e300 degrees (the fuzzer's find: an infinite speed). Beyond ten turns it is refused, with the
+/// way out; without the Euler method the angle only names a rotation and is accepted.
+#[test]
+fn typed_euler_angles_beyond_ten_turns_are_refused_for_the_euler_method() {
+    let msg = refused(
+        &["interp", "--from", "euler:0,0,1e300", "--to", "euler:0,0,0"],
+        "as typed",
+    );
+    assert!(msg.contains("±3600") && msg.contains("axis-angle:"), "{msg}");
+    refused(
+        &["interp", "--from", "euler:0,0,0", "--to", "euler:3600.5,0,0"],
+        "--to euler:3600.5,0,0",
+    );
+    let dir = scratch("typed-euler-without-euler-method");
+    let d = dir.to_string_lossy().to_string();
+    run_ok(&[
+        "interp",
+        "--from",
+        "euler:0,0,1e300",
+        "--to",
+        "euler:0,0,0",
+        "--methods",
+        "slerp,nlerp",
+        "--data-only",
+        "--quiet",
+        "--frames",
+        "2",
+        "--out",
+        &d,
+    ]);
+    run_ok(&[
+        "interp",
+        "--from",
+        "euler:0,0,3600",
+        "--to",
+        "euler:0,0,0",
+        "--data-only",
+        "--quiet",
+        "--frames",
+        "2",
+        "--out",
+        &d,
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_non_rotation_matrix_says_how_far_from_orthogonal_and_project_accepts_it() {
     let msg = refused(

@@ -7,7 +7,7 @@ use super::clip::{curve_runs, dash_runs, segment_hits};
 use super::sizes::PlotSizes;
 use super::ticks::{Axis, check_range, linear_axis, log_axis, mapped_extent};
 use super::{Corner, LegendPlacement, Plot, Series};
-use crate::draw::text::{MIN_TEXT_PX, fit_text, measure};
+use crate::draw::text::{MIN_TEXT_PX, fit_variant, measure};
 use crate::draw::{Rect, Weight};
 use crate::{Error, Result};
 
@@ -128,13 +128,10 @@ pub(super) fn vertical_bands(plot: &Plot, sz: &PlotSizes) -> VerticalBands {
     let r = plot.rect;
     let u = sz.unit;
     let text_h = |size: f32| measure("Ag", size, Weight::Regular)[1];
-    let (title, title_px) = fit_text(
-        &plot.title,
-        sz.title,
-        Weight::Bold,
-        r.w - 2.0 * sz.pad,
-        MIN_TEXT_PX,
-    );
+    let titles: Vec<&str> = std::iter::once(plot.title.as_str())
+        .chain(plot.short_titles.iter().map(String::as_str))
+        .collect();
+    let (title, title_px) = fit_variant(&titles, sz.title, Weight::Bold, r.w - 2.0 * sz.pad, MIN_TEXT_PX);
     let title_h = if title.is_empty() {
         0.0
     } else {
