@@ -24,7 +24,7 @@ use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::Rotation3;
 use std::path::PathBuf;
-use values::{parse_methods, parse_rotation, parse_size};
+use values::{Rot, parse_methods, parse_rot, parse_size};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -157,11 +157,15 @@ pub enum Command {
     /// 2 when an input cannot be read.
     Compare(compare::CompareArgs),
     /// Measure speed: `render` (fps, against the matplotlib peer), `mean` (Karcher and median of
-    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer).
+    /// 1,000 rotations), `ik` (every solver on 200 targets, against the ikpy peer; with --urdf,
+    /// 200 target poses of a real arm against the ikpy URDF peer).
     #[command(after_help = help::BENCH)]
     Bench {
         #[arg(value_enum)]
         what: BenchTarget,
+        /// `bench ik` only: a URDF arm (root to deepest link) whose pose IK is measured.
+        #[arg(long)]
+        urdf: Option<PathBuf>,
         /// The peer's Python (`../shared/peers/setup.sh` prints it): runs the peer in the same run.
         #[arg(long)]
         peer: Option<PathBuf>,
@@ -199,6 +203,8 @@ pub struct BenchJob {
     pub adapter: Option<String>,
     /// The peer's Python and the folder of its scripts.
     pub peer: Option<(PathBuf, PathBuf)>,
+    /// `bench ik --urdf`: the arm's URDF file.
+    pub urdf: Option<PathBuf>,
 }
 
 /// Where and how an animation is written.
@@ -221,6 +227,9 @@ pub struct OutputOptions {
 pub struct InterpJob {
     pub from: Rotation3<f64>,
     pub to: Rotation3<f64>,
+    /// The Euler angles (degrees) of `from` and `to` as typed, for ends given as `euler:`; the
+    /// Euler method interpolates those exactly (the canonical triple for the other ends).
+    pub typed_euler_deg: [Option<[f64; 3]>; 2],
     pub methods: Vec<Method>,
     pub output: OutputOptions,
 }
@@ -267,20 +276,35 @@ impl Cli {
                 methods,
                 project,
                 common,
-            }) => Ok(Job::Interp(InterpJob {
-                from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
-                methods: parse_methods(&methods)?,
-                output: output_options(&common, "out/interp")?,
-            })),
+            }) => {
+                let (from, to) = parse_ends(&from, &to, project)?;
+                let methods = parse_methods(&methods)?;
+                if methods.contains(&Method::Euler) {
+                    check_typed_euler("--from", &from)?;
+                    check_typed_euler("--to", &to)?;
+                }
+                Ok(Job::Interp(InterpJob {
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
+                    methods,
+                    output: output_options(&common, "out/interp")?,
+                }))
+            }
             Some(Command::Bench {
                 what,
+                urdf,
                 peer,
                 peer_dir,
                 frames,
                 out,
                 adapter,
             }) => {
+                if urdf.is_some() && what != BenchTarget::Ik {
+                    return Err(Error::input(
+                        "--urdf belongs to `so3anim bench ik`: it measures pose IK on that arm",
+                    ));
+                }
                 let count = match frames {
                     None => match what {
                         BenchTarget::Render => 120,
@@ -301,6 +325,7 @@ impl Cli {
                     scratch: out.unwrap_or_else(|| PathBuf::from("out/bench")),
                     adapter: adapter.or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
                     peer: peer.map(|p| (p, peer_dir)),
+                    urdf,
                 }));
             }
             Some(Command::Ik { args, common }) => {
@@ -321,9 +346,11 @@ impl Cli {
             }) => {
                 let turns = u32::try_from(count_in_range("--turns", turns, 0, 20, "extra passes")?)
                     .expect("at most 20");
+                let (from, to) = parse_ends(&from, &to, project)?;
                 let job = InterpJob {
-                    from: parse_rotation(&from, project).map_err(|e| flag_error("--from", e))?,
-                    to: parse_rotation(&to, project).map_err(|e| flag_error("--to", e))?,
+                    from: from.rotation,
+                    to: to.rotation,
+                    typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods: vec![Method::Slerp, Method::Winding { turns }],
                     output: output_options(&common, "out/winding")?,
                 };
@@ -343,6 +370,14 @@ impl Cli {
     }
 }
 
+/// The `--from` and `--to` ROTs of interp and winding.
+fn parse_ends(from: &str, to: &str, project: bool) -> Result<(Rot, Rot)> {
+    Ok((
+        parse_rot(from, project).map_err(|e| flag_error("--from", e))?,
+        parse_rot(to, project).map_err(|e| flag_error("--to", e))?,
+    ))
+}
+
 /// `value` as a count, or [`Error::Input`] "`flag` VALUE: give WHAT from LOW to HIGH" when it is
 /// outside [low, high]. Counts arrive as i64 so that a negative one gets this message.
 pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &str) -> Result<usize> {
@@ -351,6 +386,23 @@ pub fn count_in_range(flag: &str, value: i64, low: usize, high: usize, what: &st
         _ => Err(Error::input(format!(
             "{flag} {value}: give {what} from {low} to {high}"
         ))),
+    }
+}
+
+/// The largest typed Euler angle the Euler interpolation accepts, degrees (ten turns): it turns
+/// through the angles as typed, so euler:0,0,1e300 would spin 1e300 degrees.
+pub const MAX_TYPED_EULER_DEG: f64 = 3600.0;
+
+/// Refuses a typed Euler angle beyond [`MAX_TYPED_EULER_DEG`] with how to fix it.
+fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
+    match rot.euler_deg {
+        Some(angles) if angles.iter().any(|a| a.abs() > MAX_TYPED_EULER_DEG) => Err(Error::input(format!(
+            "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
+             within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
+             matrix: to interpolate its canonical angles",
+            angles[0], angles[1], angles[2]
+        ))),
+        _ => Ok(()),
     }
 }
 

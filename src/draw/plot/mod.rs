@@ -22,10 +22,12 @@
 //! | [`clip`](mod@clip) | clipping segments and series to a rectangle, dashing |
 //! | [`layout`](mod@layout) | where the title, labels, area, ticks, legend and curves go |
 //! | [`paint`] | emitting a layout as rectangles, lines and labels |
+//! | [`range`] | y ranges with a zero baseline, a minimum span, isolated peaks clipped and named |
 
 pub mod clip;
 pub mod layout;
 pub mod paint;
+pub mod range;
 pub mod sizes;
 pub mod ticks;
 
@@ -125,6 +127,9 @@ pub struct Plot {
     /// The whole panel in image pixels; the plot area is inside it, after margins for labels.
     pub rect: Rect,
     pub title: String,
+    /// Shorter wordings of the title, tried in order when it does not fit the panel (before it
+    /// is cut with an ellipsis).
+    pub short_titles: Vec<String>,
     pub x_label: String,
     pub y_label: String,
     pub x_range: Option<(f64, f64)>,
@@ -149,6 +154,7 @@ impl Plot {
         Plot {
             rect,
             title: title.into(),
+            short_titles: Vec::new(),
             x_label: String::new(),
             y_label: String::new(),
             x_range: None,
