@@ -1,6 +1,6 @@
 //! The `gimbal` subcommand: its raw arguments and their validation into a [`GimbalJob`].
 
-use super::values::{parse_numbers, parse_rotation};
+use super::values::parse_rot;
 use super::{OutputOptions, flag_error};
 use crate::scene::gimbal::EulerEnd;
 use crate::{Error, Result};
@@ -44,21 +44,20 @@ impl GimbalArgs {
 /// that cannot be followed frame by frame, and far beyond it the angle rates overflow.
 pub const MAX_TYPED_ANGLE_DEG: f64 = 36_000.0;
 
-/// A ROT as an end of the Euler path: `euler:A,B,G` keeps its angles as typed; another form is
-/// parsed and replaced by its canonical triple, remembering the text given.
+/// A ROT as an end of the Euler path: `euler:A,B,G` keeps its angles as typed
+/// ([`parse_rot`]); another form is replaced by its canonical triple, remembering the text given.
 pub fn euler_end(s: &str, project: bool) -> Result<EulerEnd> {
-    let rotation = parse_rotation(s, project)?;
-    match s.split_once(':') {
-        Some((kind, body)) if kind.trim() == "euler" => {
-            let v = parse_numbers("euler", body, Some(3), "euler:30,45,60")?;
-            if let Some(big) = v.iter().find(|a| a.abs() > MAX_TYPED_ANGLE_DEG) {
+    let rot = parse_rot(s, project)?;
+    match rot.euler_deg {
+        Some(typed) => {
+            if let Some(big) = typed.iter().find(|a| a.abs() > MAX_TYPED_ANGLE_DEG) {
                 return Err(Error::input(format!(
                     "{s}: the angle {big} is beyond ±{MAX_TYPED_ANGLE_DEG}° (100 turns); give the \
                      angles modulo 360, e.g. euler:30,45,60"
                 )));
             }
-            Ok(EulerEnd::typed([v[0], v[1], v[2]]))
+            Ok(EulerEnd::typed(typed))
         }
-        _ => Ok(EulerEnd::converted(&rotation, s.trim())),
+        None => Ok(EulerEnd::converted(&rot.rotation, s.trim())),
     }
 }
