@@ -117,6 +117,17 @@ pub fn too_small(
     ))
 }
 
+/// `draw(width, height)`, or when the layout does not fit, the [`too_small`] error for `layout`
+/// found by calling `draw` at other sizes. How every mode's drawing reports its size.
+pub fn or_smallest_size<T>(
+    layout: &str,
+    width: u32,
+    height: u32,
+    draw: impl Fn(u32, u32) -> Result<T, Error>,
+) -> Result<T, Error> {
+    draw(width, height).map_err(|cause| too_small(layout, width, height, &cause, |w, h| draw(w, h).is_ok()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -29,19 +29,12 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 /// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
 /// smallest `--size` of the same shape that fits ([`fit::too_small`]).
 pub fn draw_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
-    lay_out_frame(scene, index, width, height).map_err(|cause| {
-        let n = scene.curves.len();
-        let layout = if is_winding(scene) {
-            "the winding animation".to_owned()
-        } else if n == 1 {
-            "the interp comparison of one method".to_owned()
-        } else {
-            format!("the interp comparison of {n} methods")
-        };
-        fit::too_small(&layout, width, height, &cause, |w, h| {
-            lay_out_frame(scene, index, w, h).is_ok()
-        })
-    })
+    let layout = match scene.curves.len() {
+        _ if is_winding(scene) => "the winding animation".to_owned(),
+        1 => "the interp comparison of one method".to_owned(),
+        n => format!("the interp comparison of {n} methods"),
+    };
+    fit::or_smallest_size(&layout, width, height, |w, h| lay_out_frame(scene, index, w, h))
 }
 
 /// Whether `scene` is the winding animation (it has the winding method).

@@ -187,10 +187,9 @@ pub const MIN_SIZE: (u32, u32) = (600, 340);
 /// smaller than [`MIN_SIZE`] or the scene was computed without its images.
 pub fn draw_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     check_frame(scene, width, height)?;
-    lay_out_frame(scene, index, width, height).map_err(|cause| {
-        fit::too_small("the metrics layout", width, height, &cause, |w, h| {
-            check_frame(scene, w, h).is_ok() && lay_out_frame(scene, index, w, h).is_ok()
-        })
+    fit::or_smallest_size("the metrics layout", width, height, |w, h| {
+        check_frame(scene, w, h)?;
+        lay_out_frame(scene, index, w, h)
     })
 }
 

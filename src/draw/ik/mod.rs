@@ -163,17 +163,17 @@ impl<'a> IkDrawing<'a> {
     /// Errors ([`crate::Error::Input`]) when the image is too small for the layout, naming the
     /// smallest `--size` of the same shape that fits ([`fit::too_small`]).
     pub fn frame(&self, index: usize) -> Result<DrawList> {
-        self.lay_out_frame(index).map_err(|cause| {
-            let (width, height) = (self.grid.width as u32, self.grid.height as u32);
-            let layout = match self.scene.runs.len() {
-                1 => "the ik layout of one solver".to_owned(),
-                n => format!("the ik layout of {n} solvers"),
-            };
-            fit::too_small(&layout, width, height, &cause, |w, h| {
-                IkDrawing::of(Cow::Borrowed(self.scene()), w, h)
-                    .lay_out_frame(index)
-                    .is_ok()
-            })
+        let layout = match self.scene.runs.len() {
+            1 => "the ik layout of one solver".to_owned(),
+            n => format!("the ik layout of {n} solvers"),
+        };
+        let (width, height) = (self.grid.width as u32, self.grid.height as u32);
+        fit::or_smallest_size(&layout, width, height, |w, h| {
+            if (w, h) == (width, height) {
+                self.lay_out_frame(index)
+            } else {
+                IkDrawing::of(Cow::Borrowed(self.scene()), w, h).lay_out_frame(index)
+            }
         })
     }
 

@@ -104,10 +104,9 @@ fn to_f32(r: &Rotation3<f64>) -> Matrix3<f32> {
 /// the layout in another way, naming a `--size` that fits ([`fit::too_small`]).
 pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     check_size(width, height)?;
-    lay_out_frame(scene, index, width, height).map_err(|cause| {
-        fit::too_small("the averaging layout", width, height, &cause, |w, h| {
-            check_size(w, h).is_ok() && lay_out_frame(scene, index, w, h).is_ok()
-        })
+    fit::or_smallest_size("the averaging layout", width, height, |w, h| {
+        check_size(w, h)?;
+        lay_out_frame(scene, index, w, h)
     })
 }
 
@@ -270,10 +269,9 @@ pub fn draw_sweep_frame(
     height: u32,
 ) -> Result<DrawList> {
     check_size(width, height)?;
-    lay_out_sweep_frame(sweep, index, count, width, height).map_err(|cause| {
-        fit::too_small("the noise sweep layout", width, height, &cause, |w, h| {
-            check_size(w, h).is_ok() && lay_out_sweep_frame(sweep, index, count, w, h).is_ok()
-        })
+    fit::or_smallest_size("the noise sweep layout", width, height, |w, h| {
+        check_size(w, h)?;
+        lay_out_sweep_frame(sweep, index, count, w, h)
     })
 }
 
