@@ -1,6 +1,7 @@
 //! The interpolation comparison layout (also used by the winding animation): a row of 3D panels,
-//! one per method, and below them two plots of every method's angular speed and deviation from
-//! the geodesic against l, with a cursor at the current l.
+//! one per method, and below them plots against l with a cursor at the current l: every
+//! method's angular speed, its distance off SLERP's path (as a set) and its lag behind or ahead
+//! of SLERP along it (winding: the angle turned and the distances to R1 and R2).
 //!
 //! Each panel shows the unit sphere, the start and end frames ghosted, the trails of the three
 //! axis tips so far, an asymmetric body and the moving frame triad.
@@ -9,14 +10,16 @@ use super::TextStyle;
 use super::fit;
 use super::header;
 use super::identity::Identified;
+use super::plot::range::y_range;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
 use super::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use super::style::{self, Sizes, lighten};
-use super::text::{MIN_TEXT_PX, fit_text};
+use super::text::{MIN_TEXT_PX, fit_text, fit_variant};
 use super::{AXIS_COLORS, Anchor, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::Result;
-use crate::scene::interp::{InterpFrame, InterpScene, MethodState};
+use crate::scene::interp::dense::Sample;
+use crate::scene::interp::{InterpFrame, InterpScene, MethodCurve, MethodState};
 use crate::so3::interp::Method;
 use nalgebra::{Matrix3, Point3, Rotation3};
 
@@ -74,22 +77,25 @@ fn lay_out_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> 
     let row_w = n as f32 * (panel_w + s.margin) - s.margin;
     let x0 = (w - row_w) * 0.5;
     let panel_top = header_h;
-    let plot_w = (w - 3.0 * s.margin) / 2.0;
-    let kinds = if winding {
-        [PlotKind::AngleTurned, PlotKind::DistanceToEnds]
+    let kinds: &[PlotKind] = if winding {
+        &[PlotKind::AngleTurned, PlotKind::DistanceToEnds]
     } else {
-        [PlotKind::Speed, PlotKind::Deviation]
+        &[PlotKind::Speed, PlotKind::OffPath, PlotKind::Lag]
     };
-    let plots = kinds.map(|kind| {
-        let mut plot = plot_of(scene, &frame, Rect::new(0.0, 0.0, plot_w, 0.0), kind);
-        // Text and lines follow the image height. The deviation plot has the speed plot's series
-        // and colours (the panel titles carry them too), so one legend is enough.
-        plot.scale = s.scale;
-        if kind == PlotKind::Deviation {
-            plot.legend = LegendPlacement::Hidden;
-        }
-        plot
-    });
+    let count = kinds.len() as f32;
+    let plot_w = (w - (count + 1.0) * s.margin) / count;
+    let plots: Vec<Plot> = (kinds.iter())
+        .map(|&kind| {
+            let mut plot = plot_of(scene, &frame, Rect::new(0.0, 0.0, plot_w, 0.0), kind);
+            // Text and lines follow the image height. The comparison's plots share the speed
+            // plot's series and colours (the panel titles carry them too), so one legend is enough.
+            plot.scale = s.scale;
+            if matches!(kind, PlotKind::OffPath | PlotKind::Lag) {
+                plot.legend = LegendPlacement::Hidden;
+            }
+            plot
+        })
+        .collect();
     // The panels are as tall as their width and the image allow, leaving the plots below at
     // least the height their labels need (a single method's wide panel used to starve them).
     let plots_min_h = plots.iter().map(Plot::min_height).fold(0.0, f32::max);
@@ -120,55 +126,80 @@ fn lay_out_frame(scene: &InterpScene, index: usize, width: u32, height: u32) -> 
     Ok(list)
 }
 
-/// The two plots under the panels: speed and deviation for a comparison; angle turned and
-/// distance to the end rotations for winding, whose dips to zero are the passes.
+/// The plots under the panels: speed, distance off SLERP's path and the lag along it for a
+/// comparison; angle turned and distance to the end rotations for winding, whose dips to zero
+/// are the passes.
 #[derive(Clone, Copy, PartialEq)]
 enum PlotKind {
     Speed,
-    Deviation,
+    OffPath,
+    Lag,
     AngleTurned,
     DistanceToEnds,
 }
 
-/// `values` (dense samples over l in [0, 1]) as plot points, scaled by `scale`.
-fn dense_points(values: &[f64], scale: f64) -> Vec<[f64; 2]> {
-    let n = (values.len().max(2) - 1) as f64;
-    values
-        .iter()
-        .enumerate()
-        .map(|(k, v)| [k as f64 / n, v * scale])
-        .collect()
+/// One value of every dense sample of `curve` as plot points [l, value * scale]; a missing value
+/// (None) and a jump between pieces break the line (a non-finite point, which plots skip).
+fn dense_points(curve: &MethodCurve, value: fn(&Sample) -> Option<f64>, scale: f64) -> Vec<[f64; 2]> {
+    let mut points = Vec::with_capacity(curve.samples.len() + curve.jumps.len());
+    let mut piece = 0;
+    for s in &curve.samples {
+        if s.piece != piece {
+            piece = s.piece;
+            points.push([s.lambda, f64::NAN]);
+        }
+        points.push([s.lambda, value(s).map_or(f64::NAN, |v| v * scale)]);
+    }
+    points
 }
 
 fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind) -> Plot {
     let deg = 180.0 / std::f64::consts::PI;
-    let per_method =
-        |values: fn(&crate::scene::interp::MethodCurve) -> &Vec<f64>, scale: f64| -> Vec<Series> {
-            (scene.curves.iter())
-                .map(|c| {
-                    Series::new(
-                        c.method.identity().label,
-                        c.method.identity().color,
-                        dense_points(values(c), scale),
-                    )
-                })
-                .collect()
-        };
-    let (title, y_label, series) = match kind {
+    let per_method = |value: fn(&Sample) -> Option<f64>, scale: f64| -> Vec<Series> {
+        (scene.curves.iter())
+            .map(|c| {
+                Series::new(
+                    c.method.identity().label,
+                    c.method.identity().color,
+                    dense_points(c, value, scale),
+                )
+            })
+            .collect()
+    };
+    // Minimum spans: 1 rad per unit l, 1 degree, 0.01 in l (smaller values are rounding noise
+    // or invisible at these sizes).
+    let (title, y_label, series, min_span): (&[&str], _, _, _) = match kind {
         PlotKind::Speed => (
-            "Angular speed ‖log(R(λ)ᵀ R(λ+h))‖ / h",
+            &["Angular speed ‖ω(λ)‖", "Angular speed"],
             "rad per unit λ",
-            per_method(|c| &c.dense_speed, 1.0),
+            per_method(|s| s.speed, 1.0),
+            1.0,
         ),
-        PlotKind::Deviation => (
-            "Distance from the geodesic d(R(λ), SLERP(λ))",
+        PlotKind::OffPath => (
+            &[
+                "Off SLERP's path: min over μ of d(R(λ), SLERP(μ))",
+                "Off SLERP's path: min over μ",
+                "Off SLERP's path",
+            ],
             "degrees",
-            per_method(|c| &c.dense_deviation, deg),
+            per_method(|s| Some(s.distance_to_geodesic), deg),
+            1.0,
+        ),
+        PlotKind::Lag => (
+            &[
+                "Ahead of (+) or behind (−) SLERP: μ*(λ) − λ",
+                "Ahead (+) / behind (−) SLERP: μ* − λ",
+                "Ahead (+) / behind (−) SLERP",
+            ],
+            "Δλ",
+            per_method(|s| s.slerp_lag, 1.0),
+            0.01,
         ),
         PlotKind::AngleTurned => (
-            "Angle turned since R₁",
+            &["Angle turned since R₁"],
             "degrees",
-            per_method(|c| &c.dense_angle_turned, deg),
+            per_method(|s| Some(s.angle_turned), deg),
+            1.0,
         ),
         PlotKind::DistanceToEnds => {
             let series = (scene.curves.iter())
@@ -176,28 +207,56 @@ fn plot_of(scene: &InterpScene, frame: &InterpFrame, rect: Rect, kind: PlotKind)
                 .flat_map(|c| {
                     let color = c.method.identity().color;
                     [
-                        Series::new("to R₂", color, dense_points(&c.dense_distance_to_ends[1], deg)),
+                        Series::new(
+                            "to R₂",
+                            color,
+                            dense_points(c, |s| Some(s.distance_to_ends[1]), deg),
+                        ),
                         Series::new(
                             "to R₁",
                             lighten(color, 0.35),
-                            dense_points(&c.dense_distance_to_ends[0], deg),
+                            dense_points(c, |s| Some(s.distance_to_ends[0]), deg),
                         )
                         .dashed(),
                     ]
                 })
                 .collect();
             (
-                "Winding: distance to R₁ and R₂ (zero at each pass)",
+                &[
+                    "Winding: distance to R₁ and R₂ (zero at each pass)",
+                    "Distance to R₁ and R₂ (zero at each pass)",
+                    "Distance to R₁ and R₂",
+                ],
                 "degrees",
                 series,
+                1.0,
             )
         }
     };
-    let mut plot = Plot::new(rect, title);
+    let range = y_range(&series, min_span);
+    let mut plot = Plot::new(rect, title[0]);
+    plot.short_titles = title[1..].iter().map(|t| t.to_string()).collect();
     plot.x_label = "λ".into();
     plot.y_label = y_label.into();
+    plot.markers = match kind {
+        PlotKind::Speed => range.peak_markers(&series, "", 0),
+        _ => range.peak_markers(&series, "", 2),
+    };
+    let mut series = series;
+    if kind == PlotKind::Speed {
+        // A jump has no speed: the curve breaks there, and a dashed line across the plot (in the
+        // legend as the jump) marks the break.
+        for c in &scene.curves {
+            for jump in &c.jumps {
+                let name = format!("jump of {:.0}°: no speed", jump.angle.to_degrees());
+                let line = vec![[jump.lambda, range.lo], [jump.lambda, range.hi]];
+                series.push(Series::new(name, c.method.identity().color, line).dashed());
+            }
+        }
+    }
     plot.series = series;
     plot.x_range = Some((0.0, 1.0));
+    plot.y_range = Some((range.lo, range.hi));
     plot.cursor_x = Some(frame.lambda);
     plot
 }
@@ -216,10 +275,10 @@ fn method_panel(
     let identity = method.identity();
     let color = identity.color;
     let title_h = 30.0 * s.scale;
-    let lines = info_lines(state);
+    let lines = info_lines(state, scene);
     let line_h = s.small * 1.2;
     // Every panel of a frame has the same layout: room for the most lines any method shows.
-    let info_rows = 2 + usize::from(
+    let info_rows = 3 + usize::from(
         scene
             .curves
             .iter()
@@ -263,16 +322,13 @@ fn method_panel(
         }
     }
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
-        let points: Vec<Point3<f32>> = scene
-            .trail(m, axis, frame.lambda)
-            .iter()
-            .map(|p| Point3::from(p.map(|v| v as f32)))
-            .collect();
-        scene3d.tubes.push(Tube {
-            points,
-            radius: 0.014,
-            color: lighten(axis_color, 0.15),
-        });
+        for piece in scene.trail(m, axis, frame.lambda) {
+            scene3d.tubes.push(Tube {
+                points: piece.iter().map(|p| Point3::from(p.map(|v| v as f32))).collect(),
+                radius: 0.014,
+                color: lighten(axis_color, 0.15),
+            });
+        }
         let tip = Point3::from(r.column(axis).into_owned());
         scene3d.meshes.push(sphere(tip, 0.035, axis_color));
     }
@@ -284,7 +340,7 @@ fn method_panel(
     list.scenes.push(scene3d);
 
     for (k, line) in lines.iter().enumerate() {
-        let (line, size) = fit_text(
+        let (line, size) = fit_variant(
             line,
             s.small,
             Weight::Regular,
@@ -302,17 +358,93 @@ fn method_panel(
     }
 }
 
-/// The numbers under a method's panel, one short line each.
-fn info_lines(state: &MethodState) -> Vec<String> {
-    let mut lines = vec![
-        format!("speed {:.2} rad per unit λ", state.angular_speed),
-        format!("{:.1}° off the geodesic", state.deviation.to_degrees()),
-    ];
-    if let Some(det) = state.unprojected_determinant {
-        lines.push(format!("det before projection {det:.3}"));
+/// The numbers under a method's panel, one short line each (each line as wordings from the most
+/// explicit to the shortest, for narrow panels): the speed (or the jump), how far off SLERP's
+/// path and how far ahead of or behind SLERP along it, and the method's own extras.
+fn info_lines(state: &MethodState, scene: &InterpScene) -> Vec<Vec<String>> {
+    let closed = scene.reference.geodesic().is_closed();
+    let speed = match (state.angular_speed, state.jumps_so_far.last()) {
+        (Some(v), None) => vec![
+            format!("speed {v:.2} rad per unit λ"),
+            format!("speed {v:.2} rad/λ"),
+            format!("{v:.2} rad/λ"),
+        ],
+        (Some(v), Some(j)) => vec![
+            format!(
+                "speed {v:.2}, jumped {:.0}° at λ = {:.3}",
+                j.angle.to_degrees(),
+                j.lambda
+            ),
+            format!("jumped {:.0}° at λ = {:.3}", j.angle.to_degrees(), j.lambda),
+            format!("jumped {:.0}°", j.angle.to_degrees()),
+        ],
+        (None, Some(j)) => vec![
+            format!("jumps {:.0}° here: no speed", j.angle.to_degrees()),
+            format!("jumps {:.0}° here", j.angle.to_degrees()),
+        ],
+        (None, None) => vec!["no speed here".to_string()],
+    };
+    // A winding animation measures against the whole closed geodesic, and its lag in degrees
+    // along it (a turn ahead is 360 degrees, not a point near SLERP's).
+    let off = state.distance_to_geodesic.to_degrees();
+    let path = match (off < 0.05, closed) {
+        (true, false) => vec!["on SLERP's path".to_string(), "on the path".to_string()],
+        (true, true) => vec![
+            "on the closed geodesic".to_string(),
+            "on the geodesic".to_string(),
+        ],
+        (false, false) => vec![
+            format!("{off:.1}° off SLERP's path"),
+            format!("{off:.1}° off the path"),
+        ],
+        (false, true) => vec![
+            format!("{off:.1}° off the closed geodesic"),
+            format!("{off:.1}° off the geodesic"),
+        ],
+    };
+    let timing = match state.slerp_lag {
+        Some(lag) if lag.abs() < 0.0005 => vec!["in step with SLERP".to_string(), "in step".to_string()],
+        Some(lag) => {
+            let word = if lag > 0.0 { "ahead" } else { "behind" };
+            if closed {
+                let degrees = (lag * scene.reference.geodesic().length()).abs().to_degrees();
+                vec![
+                    format!("{word} of SLERP by {degrees:.0}° (Δλ = {lag:.3})"),
+                    format!("{word} of SLERP by {degrees:.0}°"),
+                    format!("{word} by {degrees:.0}°"),
+                ]
+            } else {
+                vec![
+                    format!("{word} of SLERP by Δλ = {:.3}", lag.abs()),
+                    format!("{word} by Δλ = {:.3}", lag.abs()),
+                    format!("Δλ = {lag:+.3}"),
+                ]
+            }
+        }
+        None => vec!["R₁ = R₂: no SLERP timing".to_string(), "no timing".to_string()],
+    };
+    let mut lines = vec![speed, path, timing];
+    if let Some(blend) = &state.matrix_blend {
+        lines.push(if blend.unique {
+            let det = blend.determinant;
+            vec![
+                format!("det before projection {det:.3}"),
+                format!("det before proj. {det:.3}"),
+                format!("det {det:.3}"),
+            ]
+        } else {
+            vec![
+                "rank-1 blend: projection not unique".to_string(),
+                "projection not unique".to_string(),
+                "not unique".to_string(),
+            ]
+        });
     }
     if let Some((r1, r2)) = state.passes {
-        lines.push(format!("passes: through R₂ {r2}, through R₁ {r1}"));
+        lines.push(vec![
+            format!("passes: through R₂ {r2}, through R₁ {r1}"),
+            format!("passes R₂ {r2}, R₁ {r1}"),
+        ]);
     }
     lines
 }
