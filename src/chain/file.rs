@@ -29,7 +29,7 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::chain::model::{Chain, Configuration, JointKind};
+use crate::chain::model::{Chain, Configuration, JointKind, check_length_bound};
 use crate::error::{Error, Result, quote_number, quote_vector};
 
 /// A chain read from a file, with its start configuration.
@@ -122,6 +122,8 @@ fn lengths_of(values: &[Spanned<f64>], field: &str, at: &Locator<'_>) -> Result<
         .map(|(i, l)| {
             let v = *l.get_ref();
             if v.is_finite() && v > 0.0 {
+                check_length_bound(v, "length")
+                    .map_err(|e| at.error(l.span(), &format!("{field}[{i}]"), e))?;
                 Ok(v)
             } else {
                 Err(at.error(
@@ -140,6 +142,9 @@ fn lengths_of(values: &[Spanned<f64>], field: &str, at: &Locator<'_>) -> Result<
 fn finite_vector(value: &Spanned<[f64; 3]>, field: &str, at: &Locator<'_>) -> Result<Vector3<f64>> {
     let v = Vector3::from(*value.get_ref());
     if v.iter().all(|c| c.is_finite()) {
+        for &c in v.iter() {
+            check_length_bound(c, "a coordinate").map_err(|e| at.error(value.span(), field, e))?;
+        }
         Ok(v)
     } else {
         Err(at.error(

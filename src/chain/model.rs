@@ -206,6 +206,23 @@ pub struct Configuration {
 }
 
 /// Checks that every bone length is a positive finite number; `what` names the list in the error.
+/// The largest length (metres) a chain may hold in a bone, a joint displacement or a coordinate
+/// of its base: forward kinematics and the solvers add and square lengths, and far larger ones
+/// overflow to infinity (a base at 1.8e308 m put the end effector at inf).
+pub const MAX_LENGTH: f64 = 1e12;
+
+/// An input error when `value` (a length or coordinate of `what`) is beyond [`MAX_LENGTH`].
+pub(crate) fn check_length_bound(value: f64, what: &str) -> Result<()> {
+    if value.abs() > MAX_LENGTH {
+        return Err(Error::input(format!(
+            "{what}: {} m is beyond {MAX_LENGTH:e} m; give the lengths in a unit that keeps them \
+             below it (kilometres, say)",
+            quote_number(value)
+        )));
+    }
+    Ok(())
+}
+
 pub(crate) fn check_bone_lengths(lengths: &[f64], what: &str) -> Result<()> {
     if lengths.is_empty() {
         return Err(Error::input(format!(
@@ -219,6 +236,7 @@ pub(crate) fn check_bone_lengths(lengths: &[f64], what: &str) -> Result<()> {
                 quote_number(l)
             )));
         }
+        check_length_bound(l, &format!("{what}: bone {i}"))?;
     }
     Ok(())
 }
@@ -232,6 +250,13 @@ fn check_finite_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
             quote_vector(v.iter())
         )))
     }
+}
+
+/// [`check_finite_vector`] for a position or bone vector, whose components are also at most
+/// [`MAX_LENGTH`].
+fn check_length_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
+    check_finite_vector(v, what)?;
+    v.iter().try_for_each(|&c| check_length_bound(c, what))
 }
 
 impl Chain {
@@ -262,7 +287,7 @@ impl Chain {
                 "a serial chain needs at least one joint between its base and its tip",
             ));
         }
-        check_finite_vector(&base_translation, "base translation")?;
+        check_length_vector(&base_translation, "base translation")?;
         let n = segments.len();
         let mut chain = Chain {
             bone_lengths: Vec::with_capacity(n),
@@ -276,22 +301,14 @@ impl Chain {
         };
         let mut limits = Vec::with_capacity(n);
         for (i, segment) in segments.into_iter().enumerate() {
-            check_finite_vector(&segment.bone, &format!("bone of joint {i}"))?;
+            check_length_vector(&segment.bone, &format!("bone of joint {i}"))?;
             if !segment.mount.matrix().iter().all(|c| c.is_finite()) {
                 return Err(Error::input(format!(
                     "mount rotation of joint {i} has a non-finite entry"
                 )));
             }
-            // Scaled before normalising: a bone of (1e300, 1e300, 0) has a direction and a length
-            // (|bone|^2 would overflow); only beyond f64::MAX is the length itself infinite.
+            // Its components are at most MAX_LENGTH (checked above), so |bone|^2 cannot overflow.
             let (direction, length) = direction(&segment.bone).unwrap_or((Vector3::x_axis(), 0.0));
-            if !length.is_finite() {
-                return Err(Error::input(format!(
-                    "bone of joint {i} {} is too long to compute with (its length overflows); give \
-                     the lengths in a larger unit (kilometres, say)",
-                    quote_vector(segment.bone.iter())
-                )));
-            }
             chain.bone_lengths.push(length);
             chain.bone_directions.push(direction);
             chain.mounts.push(segment.mount);
@@ -343,7 +360,7 @@ impl Chain {
 
     /// Sets the rest position T_0 of the base (joint 0).
     pub fn with_base_translation(mut self, base: Vector3<f64>) -> Result<Self> {
-        check_finite_vector(&base, "base translation")?;
+        check_length_vector(&base, "base translation")?;
         self.base_translation = base;
         Ok(self)
     }
@@ -578,7 +595,7 @@ impl Chain {
                 config.bone_lengths.len()
             )));
         }
-        check_finite_vector(&config.base_translation, "configuration base translation")?;
+        check_length_vector(&config.base_translation, "configuration base translation")?;
         for (i, &l) in config.bone_lengths.iter().enumerate() {
             if !(l.is_finite() && l >= 0.0) {
                 return Err(Error::input(format!(
@@ -587,6 +604,7 @@ impl Chain {
                     quote_number(l)
                 )));
             }
+            check_length_bound(l, &format!("configuration bone lengths: bone {i}"))?;
         }
         for (i, ((w, &d), kind)) in config
             .joint_rotations
@@ -603,6 +621,7 @@ impl Chain {
                     quote_number(d)
                 )));
             }
+            check_length_bound(d, &format!("displacement of joint {i}"))?;
             match kind {
                 JointKind::Hinge { axis } => {
                     let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();

@@ -28,7 +28,7 @@ use std::path::Path;
 use nalgebra::{Rotation3, Vector3};
 use quick_xml::events::Event;
 
-use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Segment};
+use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Segment, check_length_bound};
 use crate::error::{Error, Result, quote_vector};
 
 /// The largest URDF file read (bytes): far above any real robot description (the KUKA iiwa's is
@@ -438,6 +438,9 @@ impl<'a> Tree<'a> {
             }
         };
         finite(&joint.origin.xyz, "origin xyz")?;
+        for &c in joint.origin.xyz.iter() {
+            check_length_bound(c, "its origin xyz").map_err(|e| self.joint_error(j, e))?;
+        }
         finite(&joint.origin.rpy, "origin rpy")?;
         let axis = Vector3::from(*joint.axis.xyz);
         let kind = match joint_type {
@@ -472,6 +475,13 @@ impl<'a> Tree<'a> {
                             }
                         ),
                     ));
+                }
+                if joint_type == UrdfJointType::Prismatic {
+                    // The start displacement is 0 moved into the limits: a finite end beyond
+                    // MAX_LENGTH would put it there (infinite ends leave it at 0).
+                    for end in [lower, upper].into_iter().filter(|e| e.is_finite()) {
+                        check_length_bound(end, "its limit").map_err(|e| self.joint_error(j, e))?;
+                    }
                 }
                 Some(JointLimits::new(lower, upper).map_err(|_| {
                     self.joint_error(

@@ -199,3 +199,31 @@ fn a_chain_file_larger_than_the_cap_is_refused_without_reading_it_all() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn lengths_and_coordinates_beyond_max_length_are_refused_at_their_line() {
+    // Found by tests/chain/fuzz.rs: a base at (-1e300, 1.8e308, 1.9) was accepted and forward
+    // kinematics put the end effector at infinity.
+    for (text, line_and_field) in [
+        (
+            "bones = [1.0]\n[base]\ntranslation = [-1e300, 1.7976931348623157e308, 1.9]\n",
+            "line 3, base.translation",
+        ),
+        ("bones = [1.0, 2e12]\n", "line 1, bones[1]"),
+        (
+            "bones = [1.0]\n[start]\nlengths = [1e13]\n",
+            "line 3, start.lengths[0]",
+        ),
+        (
+            "bones = [1.0]\n[start]\ntranslation = [0, 0, 5e12]\n",
+            "line 3, start.translation",
+        ),
+    ] {
+        let msg = input_error(text);
+        assert!(
+            msg.contains(line_and_field) && msg.contains("beyond 1e12 m"),
+            "{msg}"
+        );
+    }
+    parse_chain_toml("bones = [1e12]\n[base]\ntranslation = [-1e12, 0, 0]\n", "ok.toml").unwrap();
+}

@@ -552,8 +552,8 @@ fn fuzz_findings_a_path_of_fixed_joints_and_a_huge_origin_are_refused_not_a_pani
             .unwrap_or_default();
         assert!(msg.contains("no free parameter"), "{solver}: {msg:?}");
     }
-    // An origin of (1.7e308, 1.7e308, 0) made a bone of infinite length (|xyz|^2 overflowed
-    // even where |xyz| would not have; here |xyz| itself is beyond f64::MAX).
+    // An origin of (1e300, 1e300, 0) made a bone of infinite length (|xyz|^2 overflowed): every
+    // length of a chain is now at most MAX_LENGTH, refused at the joint's line.
     let huge = robot(
         &["a", "b", "c"],
         &[
@@ -563,14 +563,30 @@ fn fuzz_findings_a_path_of_fixed_joints_and_a_huge_origin_are_refused_not_a_pani
                 "continuous",
                 "b",
                 "c",
-                r#"<origin xyz="1.7e308 1.7e308 0"/><axis xyz="0 0 1"/>"#,
+                r#"<origin xyz="1e300 1e300 0"/><axis xyz="0 0 1"/>"#,
             ),
         ],
     );
-    assert!(refused(&huge, None, None).contains("too long to compute with"));
-    // (1e300, 1e300, 0) is long but measurable: its length is 1.414e300, along the diagonal.
-    let long = huge.replace("1.7e308 1.7e308 0", "1e300 1e300 0");
+    let msg = refused(&huge, None, None);
+    assert!(msg.contains("beyond 1e12 m") && msg.contains("line"), "{msg}");
+    // A prismatic joint whose limits start at 1e300 m made a start pose forward kinematics
+    // refuses.
+    let far_limit = robot(
+        &["a", "b"],
+        &[(
+            "j",
+            "prismatic",
+            "a",
+            "b",
+            r#"<axis xyz="1 0 0"/><limit lower="1e300" upper="2e300" effort="1" velocity="1"/>"#,
+        )],
+    );
+    let msg = refused(&far_limit, None, None);
+    assert!(
+        msg.contains("joint 'j'") && msg.contains("its limit: 1e300 m is beyond"),
+        "{msg}"
+    );
+    let long = huge.replace("1e300 1e300 0", "3e11 4e11 0");
     let arm = parse_urdf(&long, "arm.urdf", None, None).unwrap();
-    let length = arm.chain.bone_lengths()[0];
-    assert!((length / (1e300 * 2f64.sqrt()) - 1.0).abs() < 1e-15, "{length:e}");
+    assert_eq!(arm.chain.bone_lengths()[0], 5e11);
 }

@@ -15,8 +15,10 @@ use crate::error::Error;
 use nalgebra::Vector3;
 
 /// The largest length (metres) a setup may hold in any bone, base coordinate, target coordinate
-/// or path radius: the solvers square lengths, and far larger ones overflow to an infinite residual.
-pub const MAX_LENGTH: f64 = 1e12;
+/// or path radius: the solvers square lengths, and far larger ones overflow to an infinite
+/// residual. The chain's own bound ([`crate::chain::model::MAX_LENGTH`]); the setup checks the
+/// target and a start configuration given directly too.
+pub use crate::chain::model::MAX_LENGTH;
 
 /// A circle the target moves along: centre, radius, in the horizontal plane z = centre.z, sampled
 /// at `samples` points counter-clockwise (seen from above) from angle 0, i.e. from centre + (r, 0, 0).
