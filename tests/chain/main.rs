@@ -7,5 +7,6 @@ mod file;
 mod fk;
 mod fuzz;
 mod jacobian;
+mod pose_targets;
 mod solvers;
 mod urdf;

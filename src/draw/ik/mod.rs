@@ -83,7 +83,7 @@ fn status_color(status: &RunStatus) -> Color {
     match status {
         RunStatus::Converged { .. } => CONVERGED_COLOR,
         RunStatus::Stopped { .. } => STOPPED_COLOR,
-        RunStatus::Unreachable { .. } => UNREACHABLE_COLOR,
+        RunStatus::Unreachable { .. } | RunStatus::Stalled { .. } => UNREACHABLE_COLOR,
         RunStatus::Tracked { .. } if status.succeeded() => CONVERGED_COLOR,
         RunStatus::Tracked { .. } => STOPPED_COLOR,
     }
