@@ -143,6 +143,18 @@ impl Identified for MeanMethod {
     }
 }
 
+/// The short name of a solver for legends and tight labels: "Newton", "transpose", "DLS", "CCD",
+/// "FABRIK" (its [`Identified::identity`] label, shortened).
+pub fn short_solver_label(solver: SolverKind) -> &'static str {
+    match solver {
+        SolverKind::Newton => "Newton",
+        SolverKind::Transpose => "transpose",
+        SolverKind::Dls => "DLS",
+        SolverKind::Ccd => "CCD",
+        SolverKind::Fabrik => "FABRIK",
+    }
+}
+
 impl Identified for SolverKind {
     /// Solvers take the entries that lie farthest from the IK target's magenta and the bones'
     /// gold (the purple and the plum are near the target).

@@ -2,6 +2,7 @@
 //! world sizes the drawing scales with the chain.
 
 use super::point;
+use super::world::{world_triad_length, world_triad_origin};
 use crate::draw::Camera;
 use crate::scene::ik::IkScene;
 use nalgebra::{Point3, Vector3};
@@ -73,7 +74,8 @@ pub(super) fn fitted_camera(scene: &IkScene, ws: WorldSizes, aspect: f32) -> Cam
 }
 
 /// The points the camera must frame: every joint and target of every frame (each widened by a
-/// small margin), the feet of the target drop lines and the foot of the base stand.
+/// small margin), the feet of the target drop lines, the foot of the base stand and the world
+/// triad beside it with its labels.
 fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
     let margin = 0.1 * ws.unit;
     let mut points = Vec::new();
@@ -97,6 +99,14 @@ fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
         for s in &f.solvers {
             let base = point(&s.pose.joint_positions[0]);
             points.push(Point3::new(base.x, base.y, ws.floor_z));
+            // The world triad beside it, its axis names just past the tips.
+            let origin = world_triad_origin(&s.pose, ws);
+            points.push(origin);
+            for axis in 0..3 {
+                let mut tip = origin;
+                tip[axis] += 1.5 * world_triad_length(ws);
+                points.push(tip);
+            }
         }
     }
     points

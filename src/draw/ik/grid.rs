@@ -1,7 +1,7 @@
 //! Where an IK frame's parts go at one image size (the same for every frame): the header, the 3D
 //! panels (one large view, or two rows of cells), the info column and the residual plot.
 
-use super::{progress, progress_style, title};
+use super::{progress_style, title, widest_progress};
 use crate::draw::Rect;
 use crate::draw::header::{self, HeaderLayout};
 use crate::draw::style::Sizes;
@@ -33,7 +33,7 @@ impl Grid {
         let panels = scene.runs.len();
         let sizes = Sizes::for_height(height);
         let (w, h) = (width as f32, height as f32);
-        let widest = progress(scene, scene.steps());
+        let widest = widest_progress(scene);
         let header = header::layout(w, &title(scene), &widest, &progress_style(&sizes), &sizes);
         let header_h = header.height;
         let margin = sizes.margin.max(6.0);

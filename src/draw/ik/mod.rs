@@ -95,14 +95,29 @@ fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> (String, f32) {
     fit_text(text, size, weight, max_w, MIN_TEXT_PX)
 }
 
-/// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
+/// A distance for a label: [`significant`] to three digits, with its unit, "0 m" for zero.
 pub fn metres(d: f64) -> String {
     if d == 0.0 {
         "0 m".to_string()
-    } else if d >= 0.01 {
-        format!("{d:.3} m")
     } else {
-        format!("{d:.1e} m")
+        format!("{} m", significant(d, 3))
+    }
+}
+
+/// `v` to `digits` significant digits (at least 1): fixed-point for 0.01 <= |v| < 10^5 (with
+/// digits - 1 - floor(log10 |v|) decimals, none for large values), scientific notation
+/// otherwise ("4.00e-6"), so that a small value never prints as zero; "0" for zero.
+pub fn significant(v: f64, digits: usize) -> String {
+    let digits = digits.max(1);
+    if v == 0.0 || !v.is_finite() {
+        return if v == 0.0 { "0".into() } else { format!("{v}") };
+    }
+    let magnitude = v.abs().log10().floor() as i64;
+    if (-2..5).contains(&magnitude) {
+        let decimals = (digits as i64 - 1 - magnitude).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.*e}", digits - 1)
     }
 }
 
@@ -186,7 +201,7 @@ impl<'a> IkDrawing<'a> {
         let s = &g.sizes;
         let mut list = DrawList::new(g.width as u32, g.height as u32, style::BACKGROUND);
         let (header_h, margin) = (g.header_h, g.margin);
-        let status = progress(scene, frame.step);
+        let status = progress(scene, frame.step, frame.between());
         header::paint(&mut list, &g.header, &status, progress_style(s), s);
         for m in 0..g.panels {
             self.chain_panel(&mut list, m, index);
@@ -229,12 +244,27 @@ fn title(scene: &IkScene) -> String {
     }
 }
 
-/// The header's status at step `step`: the iteration or target sample of all.
-fn progress(scene: &IkScene, step: usize) -> String {
-    if scene.tracking() {
-        format!("target sample {step} of {}", scene.steps())
+/// The header's status at timeline position (`step`, `between`): the iteration shown (or the two
+/// an in-between frame lies between), or the target sample, counted from 1 of the samples solved
+/// (a closed path's first sample is solved again at the end, so 24 samples make 25 solves).
+fn progress(scene: &IkScene, step: usize, between: bool) -> String {
+    let steps = scene.steps();
+    match (scene.tracking(), between) {
+        (true, false) => format!("target sample {} of {}", step + 1, steps + 1),
+        (true, true) => format!("moving to target sample {} of {}", step + 2, steps + 1),
+        (false, false) => format!("iteration {step} of {steps}"),
+        (false, true) => format!("between iterations {step} and {} of {steps}", step + 1),
+    }
+}
+
+/// The widest header status of the animation: an in-between frame's near the end when there
+/// are substeps, else the last frame's.
+fn widest_progress(scene: &IkScene) -> String {
+    let steps = scene.steps();
+    if scene.setup.substeps > 0 && steps > 0 {
+        progress(scene, steps - 1, true)
     } else {
-        format!("iteration {step} of {}", scene.steps())
+        progress(scene, steps, false)
     }
 }
 

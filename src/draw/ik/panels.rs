@@ -1,14 +1,19 @@
 //! The IK panels' text: the single-solver info column and each 3D panel's title and status
 //! strips, around the 3D view of a run.
 
-use super::world::{backdrop, bones, chain_meshes, ghost_keyframes, target_marker};
-use super::{IkDrawing, TARGET_COLOR, fitted, metres, point, solver_color, solver_label, status_color};
+use super::world::{
+    backdrop, bones, chain_meshes, ghost_keyframes, target_marker, world_triad, world_triad_length,
+    world_triad_origin,
+};
+use super::{
+    IkDrawing, TARGET_COLOR, fitted, metres, point, significant, solver_color, solver_label, status_color,
+};
 use crate::draw::TextStyle;
 use crate::draw::identity::Identified;
 use crate::draw::primitives::sphere;
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
-use crate::draw::text::MIN_TEXT_PX;
-use crate::draw::{Anchor, Color, DrawList, Rect, Scene3d, Tube, Weight};
+use crate::draw::text::{MIN_TEXT_PX, fit_variant};
+use crate::draw::{AXIS_COLORS, Anchor, Color, DrawList, Rect, Scene3d, Tube, Weight};
 use crate::scene::ik::{IkFrame, IkScene, Keyframe, SolverFrame};
 use nalgebra::Point3;
 
@@ -34,18 +39,18 @@ pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, 
         lines.push((run.status.label(), Weight::Bold, status_color(&run.status), body));
     } else if scene.tracking() {
         lines.push((
-            if state.fraction > 0.0 {
-                format!("moving to target sample {}", state.keyframe + 1)
+            if state.between() {
+                format!("moving to target sample {}", state.keyframe + 2)
             } else {
-                format!("solved target sample {}", state.keyframe)
+                format!("solved target sample {}", state.keyframe + 1)
             },
             Weight::Regular,
             style::MUTED_INK,
             body,
         ));
-    } else if state.fraction > 0.0 {
+    } else if state.between() {
         lines.push((
-            format!("step {} → {}", state.keyframe, state.keyframe + 1),
+            format!("between iterations {} and {}", state.keyframe, state.keyframe + 1),
             Weight::Regular,
             style::MUTED_INK,
             body,
@@ -83,14 +88,14 @@ pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, 
         ));
     } else {
         lines.push((
-            format!("step ‖Δx‖ = {:.3}", shown.step_length),
+            format!("step ‖Δx‖ = {}", significant(shown.step_length, 3)),
             Weight::Regular,
             style::INK,
             body,
         ));
         if let Some(sigma) = shown.smallest_singular_value {
             lines.push((
-                format!("σ_min(J) = {sigma:.3}"),
+                format!("σ_min(J) = {}", significant(sigma, 3)),
                 Weight::Regular,
                 style::INK,
                 body,
@@ -175,31 +180,36 @@ impl IkDrawing<'_> {
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
                 TextStyle::bold(name_px, run.solver.identity().ink()).anchored(Anchor::Center),
             );
+            // Each line as wordings from the most explicit to the shortest, for narrow panels.
             let (status, status_c, weight) = if state.finished {
-                (run.status.label(), status_color(&run.status), Weight::Bold)
-            } else if scene.tracking() {
-                (
-                    format!("sample {}", state.keyframe),
-                    style::MUTED_INK,
-                    Weight::Regular,
-                )
+                (vec![run.status.label()], status_color(&run.status), Weight::Bold)
             } else {
-                (
-                    format!("iteration {}", state.keyframe),
-                    style::MUTED_INK,
-                    Weight::Regular,
-                )
+                let (a, b) = (state.keyframe, state.keyframe + 1);
+                let text = match (scene.tracking(), state.between()) {
+                    (true, false) => vec![format!("sample {}", a + 1)],
+                    (true, true) => vec![format!("to sample {}", b + 1)],
+                    (false, false) => vec![format!("iteration {a}")],
+                    (false, true) => vec![
+                        format!("between iterations {a} and {b}"),
+                        format!("iterations {a} → {b}"),
+                        format!("{a} → {b}"),
+                    ],
+                };
+                (text, style::MUTED_INK, Weight::Regular)
             };
-            let residual = format!("‖p − q‖ = {}", metres(state.residual));
+            let residual = vec![
+                format!("‖p − q‖ = {}", metres(state.residual)),
+                metres(state.residual),
+            ];
             let top = rect.y + rect.h - info_h + 3.0 * s.scale;
-            for (k, (text, c, weight)) in [
+            for (k, (variants, c, weight)) in [
                 (status, status_c, weight),
                 (residual, style::MUTED_INK, Weight::Regular),
             ]
             .into_iter()
             .enumerate()
             {
-                let (text, size) = fitted(&text, s.small, rect.w - 8.0, weight);
+                let (text, size) = fit_variant(&variants, s.small, weight, rect.w - 8.0, MIN_TEXT_PX);
                 list.overlay.text(
                     text,
                     [rect.x + rect.w * 0.5, top + line_h * (k as f32 + 0.5)],
@@ -215,6 +225,7 @@ impl IkDrawing<'_> {
         let mut view = Scene3d::new(viewport, camera);
         view.background = Some(style::PANEL_BACKGROUND);
         backdrop(&mut view, scene, &state.pose, ws);
+        world_triad(&mut view, &state.pose, ws);
         target_marker(&mut view, &state.target, ws);
         for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
             let alpha = 0.32 - 0.04 * age as f32;
@@ -244,6 +255,19 @@ impl IkDrawing<'_> {
 
         let label_px = s.small.max(MIN_TEXT_PX);
         let offset = 10.0 * s.scale.max(0.6);
+        // The world triad's axis names, just past its tips.
+        let origin = world_triad_origin(&state.pose, ws);
+        for (axis, name) in ["x", "y", "z"].into_iter().enumerate() {
+            let mut tip = origin;
+            tip[axis] += 1.3 * world_triad_length(ws);
+            if let Some(p) = camera.project(&tip, &viewport) {
+                list.overlay.text(
+                    name,
+                    p,
+                    TextStyle::bold(label_px, AXIS_COLORS[axis]).anchored(Anchor::Center),
+                );
+            }
+        }
         if let Some([x, y]) = camera.project(&point(&state.target), &viewport) {
             list.overlay.text(
                 "q",

@@ -2,6 +2,7 @@
 //! solver, the tolerance, and a cursor at the frame shown.
 
 use super::{RESIDUAL_FLOOR, solver_color};
+use crate::draw::identity::short_solver_label;
 use crate::draw::plot::{LegendPlacement, Plot, Series};
 use crate::draw::style::{self, lighten};
 use crate::draw::text::measure;
@@ -35,10 +36,10 @@ pub(super) fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale:
             .enumerate()
             .map(|(k, kf)| [k as f64, floor(kf.residual)])
             .collect();
-        let name = if scene.tracking() {
+        let name = if single && scene.tracking() {
             "solved"
         } else {
-            run.solver.name()
+            short_solver_label(run.solver)
         };
         plot.series
             .push(Series::new(name, solver_color(run.solver), points));
@@ -75,11 +76,15 @@ pub(super) fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale:
         .flat_map(|series| series.points.iter().map(|p| p[1]))
         .fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| (lo.min(r), hi.max(r)));
     plot.y_range = Some((lo * 0.3, hi * 3.0));
-    plot.legend = if single && rect.w >= 360.0 {
-        LegendPlacement::Auto
-    } else {
+    // One legend entry per solver (the colours are the panels' too) and the tolerance: inside a
+    // corner no curve crosses, else right of the plot, left out only where neither has room.
+    plot.legend = if single && rect.w < 360.0 {
         LegendPlacement::Hidden
+    } else {
+        LegendPlacement::Auto
     };
-    plot.cursor_x = Some(frame.step as f64 + frame.fraction);
+    // The curves join iterates only; an in-between frame's cursor stays on the iterate last
+    // passed, so that its dots are iterates' residuals, never a blend's.
+    plot.cursor_x = Some(frame.step as f64);
     plot
 }

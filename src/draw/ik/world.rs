@@ -65,6 +65,30 @@ pub(super) fn backdrop(view: &mut Scene3d, scene: &IkScene, pose: &Pose, ws: Wor
     }
 }
 
+/// Where the world triad stands: on the floor beside the stand's foot (towards the camera and
+/// behind the chain's rest direction, so that neither the stand nor joint 0's own frame hides it).
+pub(super) fn world_triad_origin(pose: &Pose, ws: WorldSizes) -> Point3<f32> {
+    let base = point(&pose.joint_positions[0]);
+    Point3::new(base.x - 0.42 * ws.unit, base.y - 0.42 * ws.unit, ws.floor_z)
+}
+
+/// The length of the world triad's arrows.
+pub(super) fn world_triad_length(ws: WorldSizes) -> f32 {
+    0.36 * ws.unit
+}
+
+/// The world frame: x, y, z arrows (red, green, blue) of [`world_triad_length`] at
+/// [`world_triad_origin`], not rotated; the panel labels their tips.
+pub(super) fn world_triad(view: &mut Scene3d, pose: &Pose, ws: WorldSizes) {
+    view.meshes.extend(triad(
+        world_triad_origin(pose, ws),
+        &Matrix3::identity(),
+        world_triad_length(ws),
+        0.014 * ws.unit,
+        1.0,
+    ));
+}
+
 /// The target: a translucent sphere, a dark cross through it and a drop line to the floor.
 pub(super) fn target_marker(view: &mut Scene3d, q: &Vector3<f64>, ws: WorldSizes) {
     let c = point(q);

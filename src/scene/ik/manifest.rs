@@ -128,6 +128,15 @@ impl IkScene {
                     index,
                     step: f.step,
                     fraction: f.fraction,
+                    iteration: (!self.tracking()).then_some(f.step),
+                    sample: self.tracking().then_some(f.step),
+                    between: f.between(),
+                    shown: self
+                        .runs
+                        .iter()
+                        .zip(&f.solvers)
+                        .map(|(r, s)| (r.solver.name().to_string(), s.keyframe))
+                        .collect(),
                     residuals: self
                         .runs
                         .iter()
@@ -190,6 +199,18 @@ pub struct FrameEntry {
     pub step: usize,
     /// The fraction of the way to the next keyframe.
     pub fraction: f64,
+    /// Fixed target: the iterate the frame shows, or the last one it passed on an in-between
+    /// frame (the same as `step`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iteration: Option<usize>,
+    /// Moving target: the path sample (0-based) the frame shows or last passed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sample: Option<usize>,
+    /// Whether the frame lies between two keyframes (its poses are geodesic blends, not iterates,
+    /// and its residuals are no iterate's).
+    pub between: bool,
+    /// Per solver, the keyframe it shows or last passed (a finished run holds its last).
+    pub shown: BTreeMap<String, usize>,
     /// ||p_n - q|| of each solver's pose at this frame.
     pub residuals: BTreeMap<String, f64>,
 }

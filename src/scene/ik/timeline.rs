@@ -54,6 +54,21 @@ pub struct IkFrame {
     pub solvers: Vec<SolverFrame>,
 }
 
+impl IkFrame {
+    /// Whether the frame lies between two keyframes of the timeline (an in-between frame:
+    /// `fraction` > 0), so that at least one pose is a geodesic blend rather than an iterate.
+    pub fn between(&self) -> bool {
+        self.fraction > 0.0
+    }
+}
+
+impl SolverFrame {
+    /// Whether this solver's pose is a blend between keyframes `keyframe` and `keyframe + 1`.
+    pub fn between(&self) -> bool {
+        self.fraction > 0.0
+    }
+}
+
 /// An IK animation: the runs and every frame's state, precomputed.
 #[derive(Clone, Debug)]
 pub struct IkScene {
