@@ -47,10 +47,15 @@ pub fn gallery_examples(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> 
         output: out.clone(),
     };
     // The gallery writes files only; the distances are in its manifest.
+    let (from, to) = (
+        axis_angle(1.0, 0.0, 0.0, 150.0),
+        axis_angle(1.0, 0.0, 0.0, -150.0),
+    );
     let metrics_job = MetricsJob {
-        from: axis_angle(1.0, 0.0, 0.0, 150.0),
-        to: axis_angle(1.0, 0.0, 0.0, -150.0),
-        plane: BallPlane::Xy,
+        from,
+        to,
+        // The CLI's default: a plane holding log R1 and log R2 (here xy).
+        plane: BallPlane::containing(&crate::so3::log(&from), &crate::so3::log(&to)),
         output: OutputOptions {
             frames: 1,
             ..out.clone()

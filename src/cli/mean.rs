@@ -6,6 +6,7 @@ use super::{OutputOptions, count_in_range, flag_error};
 use crate::error::quote_number;
 use crate::scene::mean::MeanParams;
 use crate::so3::average::MeanMethod;
+use crate::so3::log;
 use crate::so3::metrics::BallPlane;
 use crate::{Error, Result};
 use clap::Args;
@@ -152,9 +153,10 @@ pub struct MetricsArgs {
     /// R2 (ROT).
     #[arg(long)]
     pub to: String,
-    /// The slice of the angle-axis ball drawn as heat maps: xy, yz or zx.
-    #[arg(long, default_value = "xy")]
-    pub plane: String,
+    /// The slice of the angle-axis ball drawn as heat maps: xy, yz or zx (default: a plane
+    /// through 0 that contains log R1 and log R2, a coordinate plane where one does).
+    #[arg(long)]
+    pub plane: Option<String>,
     /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
     #[arg(long)]
     pub project: bool,
@@ -177,16 +179,26 @@ impl MetricsArgs {
     /// Checks the rotations and the plane. `frames_given` false makes it one image (the
     /// common default of many frames is for animations).
     pub fn into_job(self, mut output: OutputOptions, frames_given: bool) -> Result<MetricsJob> {
-        let plane = [BallPlane::Xy, BallPlane::Yz, BallPlane::Zx]
-            .into_iter()
-            .find(|p| p.name().eq_ignore_ascii_case(self.plane.trim()))
-            .ok_or_else(|| Error::input(format!("--plane {:?}: choose xy, yz or zx", self.plane)))?;
+        let from = parse_rotation(&self.from, self.project).map_err(|e| flag_error("--from", e))?;
+        let to = parse_rotation(&self.to, self.project).map_err(|e| flag_error("--to", e))?;
+        let plane = match &self.plane {
+            None => BallPlane::containing(&log(&from), &log(&to)),
+            Some(name) => BallPlane::COORDINATE
+                .into_iter()
+                .find(|p| p.name().eq_ignore_ascii_case(name.trim()))
+                .ok_or_else(|| {
+                    Error::input(format!(
+                        "--plane {name:?}: choose xy, yz or zx (or leave --plane out for the plane \
+                         through log R1 and log R2)"
+                    ))
+                })?,
+        };
         if !frames_given {
             output.frames = 1;
         }
         Ok(MetricsJob {
-            from: parse_rotation(&self.from, self.project).map_err(|e| flag_error("--from", e))?,
-            to: parse_rotation(&self.to, self.project).map_err(|e| flag_error("--to", e))?,
+            from,
+            to,
             plane,
             output,
         })

@@ -10,9 +10,10 @@ use super::TextStyle;
 use super::fit;
 use super::header;
 use super::identity::Identified;
+use super::labels::{PointLabel, place_labels};
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
-use super::text::{MIN_TEXT_PX, fit_text, measure};
+use super::text::{MIN_TEXT_PX, fit_text, fit_variant, measure};
 use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
 use crate::scene::metrics::MetricsScene;
 use crate::so3::metrics::{BallSlice, Metric};
@@ -219,7 +220,6 @@ fn lay_out_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) ->
     let summary = scene
         .distances
         .iter()
-        .filter(|(m, _)| *m != Metric::QuaternionLecture)
         .map(|(m, d)| format!("{} {d:.3}", metric_title(*m).0))
         .collect::<Vec<_>>()
         .join("   ");
@@ -257,6 +257,10 @@ fn lay_out_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) ->
     sweep_plot(scene, t, plot_rect, s.scale).draw(&mut list.overlay)?;
     Ok(list)
 }
+
+/// Sweep angles (degrees) closer than this put the R1 and R2 markers' labels into one (24 degrees
+/// is 1/15 of the axis, more than "R₁" is wide on the narrowest plot the layout allows).
+pub const MERGE_MARKERS_DEG: f64 = 24.0;
 
 /// The sweep plot: every metric against t in degrees, a cursor at `t` if given.
 fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect, scale: f32) -> Plot {
@@ -297,6 +301,7 @@ fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect, scale: f32) -> P
         )
         .dashed(),
     );
+    let r1_marker = plot.markers.len();
     plot.markers.push(Marker {
         at: [theta1, 0.0],
         color: style::INK,
@@ -311,10 +316,16 @@ fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect, scale: f32) -> P
             std::f64::consts::TAU - w2.norm()
         };
         let d = Metric::Geodesic.distance(&scene.from, &scene.to);
+        // Labels of markers closer than MERGE_MARKERS_DEG would overprint ("RR₂"): one label
+        // names both dots.
+        let close = (t2.to_degrees() - theta1).abs() < MERGE_MARKERS_DEG;
+        if close {
+            plot.markers[r1_marker].label = Some("R₁, R₂".into());
+        }
         plot.markers.push(Marker {
             at: [t2.to_degrees(), d],
             color: metric_color(Metric::Geodesic),
-            label: Some("R₂".into()),
+            label: (!close).then(|| "R₂".into()),
         });
     }
     plot.cursor_x = t.map(f64::to_degrees);
@@ -446,56 +457,62 @@ fn heat_map_panel(
             TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
+    let u_label: Vec<String> = u_name.iter().map(|n| format!("{n} (rad) →")).collect();
+    let (u_label, u_px) = fit_variant(&u_label, small, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
     o.text(
-        format!("{u_name} (rad) →"),
+        u_label,
         [x0 + side * 0.5, y0 + side + tick + 6.0],
-        TextStyle::regular(small, style::INK).anchored(Anchor::TopCenter),
+        TextStyle::regular(u_px, style::INK).anchored(Anchor::TopCenter),
+    );
+    let v_label: Vec<String> = v_name.iter().map(|n| format!("↑ {n}")).collect();
+    let (v_label, v_px) = fit_variant(
+        &v_label,
+        tick,
+        Weight::Regular,
+        rect.x + rect.w - 4.0 - (x0 - y_tick_w),
+        MIN_TEXT_PX,
     );
     o.text(
-        format!("↑ {v_name}"),
+        v_label,
         [x0 - y_tick_w, v_label_y],
-        TextStyle::regular(tick, style::INK),
+        TextStyle::regular(v_px, style::INK),
     );
     // Marks: R1, R2 (projected when off the plane) and the swept rotation.
-    let mark = |o: &mut Overlay, w: &nalgebra::Vector3<f64>, label: &str, color: Color| {
-        let (u, v) = scene.plane_coordinates(w);
-        let p = plane_px(u, v);
-        let in_plane = scene.off_plane(w) < 1e-6;
-        o.line(
-            vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
-            9.0,
-            [1.0, 1.0, 1.0, 1.0],
-        );
-        o.line(
-            vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
-            6.0,
-            if in_plane { color } else { with_alpha(color, 0.5) },
-        );
-        if !label.is_empty() {
-            // Beside the dot, on the side towards the ball's centre.
-            let (pos, anchor) = if u > 0.0 {
-                ([p[0] - 5.0, p[1] - 3.0], Anchor::BottomRight)
-            } else {
-                ([p[0] + 5.0, p[1] - 3.0], Anchor::BottomLeft)
-            };
-            o.text(
-                if in_plane {
+    // A dot for each mark; the labels (on light boxes, so that they read on any colour of the map)
+    // are placed together so that they never overprint, even where R1 and R2 are close.
+    let mark =
+        |o: &mut Overlay, w: &nalgebra::Vector3<f64>, label: &str, color: Color| -> Option<PointLabel> {
+            let (u, v) = scene.plane_coordinates(w);
+            let p = plane_px(u, v);
+            let in_plane = scene.off_plane(w) < 1e-6;
+            o.line(
+                vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
+                9.0,
+                [1.0, 1.0, 1.0, 1.0],
+            );
+            o.line(
+                vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]],
+                6.0,
+                if in_plane { color } else { with_alpha(color, 0.5) },
+            );
+            (!label.is_empty()).then(|| PointLabel {
+                anchor: p,
+                text: if in_plane {
                     label.to_string()
                 } else {
                     format!("{label}′")
                 },
-                pos,
-                TextStyle::bold(small, [1.0, 1.0, 1.0, 1.0]).anchored(anchor),
-            );
-        }
-    };
+                color: style::INK,
+            })
+        };
     let w1 = crate::so3::log(&scene.from);
     let w2 = crate::so3::log(&scene.to);
     if let Some(t) = t {
         mark(o, &scene.swept_vector(t), "", [0.85, 0.1, 0.1, 1.0]);
     }
-    mark(o, &w1, "R₁", style::INK);
-    mark(o, &w2, "R₂", style::INK);
+    let labels = [mark(o, &w1, "R₁", style::INK), mark(o, &w2, "R₂", style::INK)];
+    let centre = [area.x + side * 0.5, area.y + side * 0.5];
+    place_labels(o, &area, centre, labels.into_iter().flatten().collect(), small);
     // Colour bar under the axis label.
     let bar_y = y0 + side + tick + small + 11.0;
     let segments = 48;
@@ -542,12 +559,24 @@ fn heat_map_panel(
     })
 }
 
-/// The names of the slice's plane coordinates (u, v).
-fn plane_axis_names(scene: &MetricsScene) -> (&'static str, &'static str) {
+/// The names of the slice's plane coordinates (u, v), each as wordings from the most explicit to
+/// the shortest: the coordinate axes' names, or for a spanned plane the projections ω·u, ω·v
+/// with the vectors written out.
+fn plane_axis_names(scene: &MetricsScene) -> (Vec<String>, Vec<String>) {
     use crate::so3::metrics::BallPlane;
+    let named = |a: &str, b: &str| (vec![a.to_string()], vec![b.to_string()]);
     match scene.plane {
-        BallPlane::Xy => ("ω_x", "ω_y"),
-        BallPlane::Yz => ("ω_y", "ω_z"),
-        BallPlane::Zx => ("ω_z", "ω_x"),
+        BallPlane::Xy => named("ω_x", "ω_y"),
+        BallPlane::Yz => named("ω_y", "ω_z"),
+        BallPlane::Zx => named("ω_z", "ω_x"),
+        BallPlane::Spanned { u, v } => {
+            let vector = |n: &str, a: nalgebra::Vector3<f64>| {
+                vec![
+                    format!("ω·{n}, {n} = ({:.2}, {:.2}, {:.2})", a.x, a.y, a.z),
+                    format!("ω·{n}"),
+                ]
+            };
+            (vector("u", u), vector("v", v))
+        }
     }
 }

@@ -102,17 +102,12 @@ impl MetricsScene {
 
     /// The plane coordinates (u, v) of an angle-axis vector's projection onto the slice plane.
     pub fn plane_coordinates(&self, w: &Vector3<f64>) -> (f64, f64) {
-        match self.plane {
-            BallPlane::Xy => (w.x, w.y),
-            BallPlane::Yz => (w.y, w.z),
-            BallPlane::Zx => (w.z, w.x),
-        }
+        self.plane.coordinates(w)
     }
 
     /// The distance of `w` from the slice plane (0 when the vector lies in it).
     pub fn off_plane(&self, w: &Vector3<f64>) -> f64 {
-        let (u, v) = self.plane_coordinates(w);
-        (w.norm_squared() - u * u - v * v).max(0.0).sqrt()
+        self.plane.distance_from(w)
     }
 
     /// The text printed on stdout: one line per metric with its value and unit.
@@ -148,6 +143,13 @@ impl MetricsScene {
                 .collect(),
             geodesic_angle_deg: self.distances[0].1.to_degrees(),
             slice_plane: self.plane.name(),
+            plane: {
+                let (u, v) = self.plane.axes();
+                PlaneEntry {
+                    u: [u.x, u.y, u.z],
+                    v: [v.x, v.y, v.z],
+                }
+            },
             sweep_axis: [self.sweep_axis.x, self.sweep_axis.y, self.sweep_axis.z],
             frame_sweep_angles: (0..self.frame_count).map(|i| self.sweep_angle(i)).collect(),
         }
@@ -163,6 +165,15 @@ pub fn metric_unit(metric: Metric) -> &'static str {
         Metric::Frobenius => "(chord in R^9, no unit)",
         Metric::Quaternion | Metric::QuaternionLecture => "(chord in R^4, no unit)",
     }
+}
+
+/// The heat maps' plane through 0 of the angle-axis space.
+#[derive(Serialize, Debug)]
+pub struct PlaneEntry {
+    /// The map's horizontal axis, a unit vector.
+    pub u: [f64; 3],
+    /// The map's vertical axis, a unit vector orthogonal to u.
+    pub v: [f64; 3],
 }
 
 /// manifest.json of `metrics`.
@@ -184,8 +195,11 @@ pub struct MetricsManifest {
     pub units: BTreeMap<String, &'static str>,
     /// d_R(R1, R2) in degrees.
     pub geodesic_angle_deg: f64,
-    /// The slice of the heat maps: xy, yz or zx.
+    /// The slice of the heat maps: xy, yz, zx, or "spanned" (by `plane.u`, `plane.v`).
     pub slice_plane: &'static str,
+    /// The slice's orthonormal axes in the angle-axis space: the heat maps' point (a, b) is
+    /// w = a u + b v.
+    pub plane: PlaneEntry,
     /// The unit axis n of the sweep exp(t n).
     pub sweep_axis: [f64; 3],
     /// The sweep angle t (radians) each frame marks.

@@ -138,8 +138,9 @@ impl Metric {
     }
 }
 
-/// A plane through the centre of the angle-axis ball (|w| <= pi), spanned by two coordinate axes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// A plane through the centre of the angle-axis ball (|w| <= pi): spanned by two coordinate axes,
+/// or by any two orthonormal vectors u, v (w = u_coord u + v_coord v).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BallPlane {
     /// w = (u, v, 0).
     Xy,
@@ -147,25 +148,87 @@ pub enum BallPlane {
     Yz,
     /// w = (v, 0, u).
     Zx,
+    /// w = a u + b v for orthonormal u, v ([`BallPlane::containing`]).
+    Spanned { u: Vector3<f64>, v: Vector3<f64> },
 }
 
+/// Below this sine of the angle between two vectors they count as collinear (and a vector whose
+/// length is below it, as zero) when choosing a plane that contains them.
+const COLLINEAR: f64 = 1e-9;
+
 impl BallPlane {
+    /// The coordinate planes, in the order they are preferred.
+    pub const COORDINATE: [BallPlane; 3] = [BallPlane::Xy, BallPlane::Yz, BallPlane::Zx];
+
     /// The angle-axis vector at plane coordinates (u, v).
     pub fn point(self, u: f64, v: f64) -> Vector3<f64> {
+        let (a, b) = self.axes();
+        a * u + b * v
+    }
+
+    /// The plane's orthonormal axes (u, v): x, y for xy; y, z for yz; z, x for zx.
+    pub fn axes(self) -> (Vector3<f64>, Vector3<f64>) {
         match self {
-            BallPlane::Xy => Vector3::new(u, v, 0.0),
-            BallPlane::Yz => Vector3::new(0.0, u, v),
-            BallPlane::Zx => Vector3::new(v, 0.0, u),
+            BallPlane::Xy => (Vector3::x(), Vector3::y()),
+            BallPlane::Yz => (Vector3::y(), Vector3::z()),
+            BallPlane::Zx => (Vector3::z(), Vector3::x()),
+            BallPlane::Spanned { u, v } => (u, v),
         }
     }
 
-    /// "xy", "yz" or "zx".
+    /// The plane coordinates (w . u, w . v) of `w`'s orthogonal projection onto the plane.
+    pub fn coordinates(self, w: &Vector3<f64>) -> (f64, f64) {
+        let (a, b) = self.axes();
+        (w.dot(&a), w.dot(&b))
+    }
+
+    /// The distance of `w` from the plane: |w - (w . u) u - (w . v) v|.
+    pub fn distance_from(self, w: &Vector3<f64>) -> f64 {
+        let (a, b) = self.axes();
+        let (cu, cv) = self.coordinates(w);
+        (w - a * cu - b * cv).norm()
+    }
+
+    /// "xy", "yz", "zx", or "spanned" for a plane of two given vectors.
     pub fn name(self) -> &'static str {
         match self {
             BallPlane::Xy => "xy",
             BallPlane::Yz => "yz",
             BallPlane::Zx => "zx",
+            BallPlane::Spanned { .. } => "spanned",
         }
+    }
+
+    /// A plane through 0 that contains `w1` and `w2` (to 1e-9 of their length): the first
+    /// coordinate plane (xy, yz, zx) that does; else the plane spanned by them: u along the
+    /// longer one, v = (w - (w . u) u) normalised for the other w (Gram-Schmidt); when they are
+    /// collinear (or the shorter is 0), v = the coordinate axis least aligned with u, made
+    /// orthogonal to it. (Both 0 lie in xy.)
+    pub fn containing(w1: &Vector3<f64>, w2: &Vector3<f64>) -> BallPlane {
+        let scale = w1.norm().max(w2.norm()).max(1.0);
+        if let Some(plane) = Self::COORDINATE
+            .into_iter()
+            .find(|p| p.distance_from(w1) <= COLLINEAR * scale && p.distance_from(w2) <= COLLINEAR * scale)
+        {
+            return plane;
+        }
+        let (long, other) = if w1.norm() >= w2.norm() {
+            (w1, w2)
+        } else {
+            (w2, w1)
+        };
+        let u = long.normalize();
+        let rest = other - u * other.dot(&u);
+        let v = if other.norm() > COLLINEAR && rest.norm() > COLLINEAR * other.norm() {
+            rest.normalize()
+        } else {
+            let least = (0..3)
+                .min_by(|&i, &j| u[i].abs().total_cmp(&u[j].abs()))
+                .unwrap_or(0);
+            let e = Vector3::ith(least, 1.0);
+            (e - u * e.dot(&u)).normalize()
+        };
+        BallPlane::Spanned { u, v }
     }
 }
 

@@ -239,3 +239,75 @@ fn mean_and_metrics_render_their_frames() {
     assert!(purple > 10, "{purple} viridis-purple pixels");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The default heat-map plane contains log R1 and log R2 (issue 17): for two rotations about z,
+/// a plane with z in it, not xy; `--plane` still chooses a coordinate plane.
+#[test]
+fn metrics_default_plane_contains_both_log_vectors_and_plane_overrides_it() {
+    let logs = |from: &str, to: &str| -> [[f64; 3]; 2] {
+        let degrees = |s: &str| -> [f64; 4] {
+            let v: Vec<f64> = s
+                .trim_start_matches("axis-angle:")
+                .split(',')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            [v[0], v[1], v[2], v[3]]
+        };
+        [from, to].map(|s| {
+            let [x, y, z, deg] = degrees(s);
+            let n = (x * x + y * y + z * z).sqrt();
+            // The principal log of an angle in (-180, 180): the axis times the signed angle.
+            [x / n, y / n, z / n].map(|c| c * deg.to_radians())
+        })
+    };
+    for (k, (from, to, plane, want_name)) in [
+        ("axis-angle:0,0,1,179", "axis-angle:0,0,1,-179", None, "yz"),
+        ("axis-angle:1,0,0,30", "axis-angle:0,1,1,100", None, "spanned"),
+        ("axis-angle:1,2,3,40", "axis-angle:-2,1,0.5,120", None, "spanned"),
+        ("axis-angle:1,1,1,60", "axis-angle:1,1,1,-20", None, "spanned"),
+        ("axis-angle:0,0,1,179", "axis-angle:0,0,1,-179", Some("xy"), "xy"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = scratch(&format!("metrics-plane-{k}"));
+        let d = dir.to_string_lossy().to_string();
+        let mut args = vec![
+            "metrics",
+            "--from",
+            from,
+            "--to",
+            to,
+            "--data-only",
+            "--quiet",
+            "--out",
+            &d,
+        ];
+        if let Some(p) = plane {
+            args.extend(["--plane", p]);
+        }
+        run_ok(&args);
+        let json = manifest(&dir);
+        assert_eq!(json["slice_plane"], want_name, "{from} {to}");
+        let axis = |k: &str| -> [f64; 3] {
+            let a = json["plane"][k].as_array().unwrap();
+            [0, 1, 2].map(|i| a[i].as_f64().unwrap())
+        };
+        let (u, v) = (axis("u"), axis("v"));
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        assert!(
+            (dot(u, u) - 1.0).abs() < 1e-12 && (dot(v, v) - 1.0).abs() < 1e-12 && dot(u, v).abs() < 1e-12
+        );
+        if plane.is_none() {
+            for w in logs(from, to) {
+                let (a, b) = (dot(w, u), dot(w, v));
+                let off = [0, 1, 2].map(|i| w[i] - a * u[i] - b * v[i]);
+                assert!(
+                    dot(off, off).sqrt() < 1e-9,
+                    "{from} {to}: log vector {w:?} is off the plane {u:?} {v:?}"
+                );
+            }
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

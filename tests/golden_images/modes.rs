@@ -120,11 +120,14 @@ fn mean_frame(width: u32, height: u32) -> Result<DrawList> {
     )
 }
 
-/// The metrics image of the gallery's pair (150 deg about +x and about -x): the five heat maps and
-/// the angle sweep where the log wraps.
+/// The metrics image of the gallery's pair (150 deg about +x and about -x) in the default plane
+/// (xy, the first coordinate plane that holds both log vectors): the five heat maps, the header
+/// with all five distances, and the angle sweep where the log wraps.
 fn metrics_frame(width: u32, height: u32) -> Result<DrawList> {
     let about_x = |deg: f64| so3anim::so3::exp(&(Vector3::x() * deg.to_radians()));
-    let scene = MetricsScene::new(about_x(150.0), about_x(-150.0), BallPlane::Xy, 1, true)?;
+    let (r1, r2) = (about_x(150.0), about_x(-150.0));
+    let plane = BallPlane::containing(&so3anim::so3::log(&r1), &so3anim::so3::log(&r2));
+    let scene = MetricsScene::new(r1, r2, plane, 1, true)?;
     so3anim::draw::metrics::draw_frame(&scene, 0, width, height)
 }
 

@@ -8,5 +8,6 @@ mod ik_captions;
 mod interp;
 mod mean;
 mod metrics;
+mod metrics_captions;
 mod sizes;
 mod support;
