@@ -54,7 +54,7 @@ fn in_between_frames_are_labelled_between_two_iterations_and_flagged_in_the_mani
         "{labels:?}"
     );
     // No panel claims to show iteration 1: every unfinished run says "between".
-    assert!(!labels.iter().any(|t| *t == "iteration 1"), "{labels:?}");
+    assert!(!labels.contains(&"iteration 1"), "{labels:?}");
     let unfinished = scene.frames[6].solvers.iter().filter(|s| !s.finished).count();
     assert_eq!(
         labels
