@@ -29,7 +29,15 @@ pub fn run(job: &BenchJob) -> Result<()> {
                 script: dir.join("peer_matplotlib_interp.py"),
                 frames: 30,
             });
-            let report = render::run(job.count, &job.scratch, job.adapter.clone(), peer.as_ref())?;
+            let options = render::RenderBenchOptions {
+                frames: job.count,
+                width: job.width,
+                height: job.height,
+                msaa: job.msaa,
+                adapter: job.adapter.clone(),
+                scratch: job.scratch.clone(),
+            };
+            let report = render::run(&options, peer.as_ref())?;
             println!("{report}");
         }
         BenchTarget::Mean => println!("{}", mean::run(job.count, 42)?),

@@ -178,6 +178,12 @@ pub enum Command {
         /// Where the render benchmark writes its frames (default out/bench).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// `bench render` only: the image size as WIDTHxHEIGHT (default 1280x720, the peer's).
+        #[arg(long, allow_hyphen_values = true)]
+        size: Option<String>,
+        /// `bench render` only: MSAA samples, 1 or 4 (default: the renderer's choice for the adapter).
+        #[arg(long, allow_negative_numbers = true)]
+        msaa: Option<i64>,
         /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
         #[arg(long)]
         adapter: Option<String>,
@@ -205,6 +211,11 @@ pub struct BenchJob {
     pub peer: Option<(PathBuf, PathBuf)>,
     /// `bench ik --urdf`: the arm's URDF file.
     pub urdf: Option<PathBuf>,
+    /// `bench render`: the image size (1280x720 unless `--size`).
+    pub width: u32,
+    pub height: u32,
+    /// `bench render --msaa`: the samples asked for; `None` lets the renderer choose.
+    pub msaa: Option<u32>,
 }
 
 /// Where and how an animation is written.
@@ -298,6 +309,8 @@ impl Cli {
                 peer_dir,
                 frames,
                 out,
+                size,
+                msaa,
                 adapter,
             }) => {
                 if urdf.is_some() && what != BenchTarget::Ik {
@@ -305,6 +318,16 @@ impl Cli {
                         "--urdf belongs to `so3anim bench ik`: it measures pose IK on that arm",
                     ));
                 }
+                if what != BenchTarget::Render
+                    && let Some(option) = [(size.is_some(), "--size"), (msaa.is_some(), "--msaa")]
+                        .into_iter()
+                        .find_map(|(given, name)| given.then_some(name))
+                {
+                    return Err(Error::input(format!(
+                        "{option} belongs to `so3anim bench render`: it sets the rendered frames"
+                    )));
+                }
+                let (width, height) = parse_size(size.as_deref().unwrap_or("1280x720"))?;
                 let count = match frames {
                     None => match what {
                         BenchTarget::Render => 120,
@@ -326,6 +349,9 @@ impl Cli {
                     adapter: adapter.or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
                     peer: peer.map(|p| (p, peer_dir)),
                     urdf,
+                    width,
+                    height,
+                    msaa: parse_msaa(msaa)?,
                 }));
             }
             Some(Command::Ik { args, common }) => {
@@ -427,10 +453,15 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .adapter
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
-        msaa: match common.msaa {
-            None => None,
-            Some(n @ (1 | 4)) => Some(n as u32),
-            Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
-        },
+        msaa: parse_msaa(common.msaa)?,
     })
+}
+
+/// `--msaa N`: 1 or 4 samples, or `None` when not given.
+fn parse_msaa(msaa: Option<i64>) -> Result<Option<u32>> {
+    match msaa {
+        None => Ok(None),
+        Some(n @ (1 | 4)) => Ok(Some(n as u32)),
+        Some(n) => Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
+    }
 }

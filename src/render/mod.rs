@@ -40,6 +40,7 @@ use prepare::FramePlan;
 use readback::Targets;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 use text_atlas::GlyphAtlas;
 
 /// How to open the renderer.
@@ -71,6 +72,21 @@ impl std::fmt::Display for AdapterSummary {
             self.name, self.backend, self.driver, self.driver_info
         )
     }
+}
+
+/// Where one frame's time went in [`Renderer::render_timed`], each stage run alone (nothing
+/// overlaps, unlike [`Renderer::render_sequence`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// DrawList -> frame plan on the CPU: meshes placed, tubes swept, glyphs laid out as vertices.
+    pub prepare: Duration,
+    /// Glyph atlas and vertex buffer writes, command encoding and submission.
+    pub upload: Duration,
+    /// Waiting for the GPU: the render pass (clear, draws, MSAA resolve) and the copy of the image
+    /// into its staging buffer.
+    pub raster: Duration,
+    /// Mapping the staging buffer and copying its rows into an image.
+    pub readback: Duration,
 }
 
 /// Frames in flight at most in [`Renderer::render_sequence`]: the size of the staging ring.
@@ -269,10 +285,36 @@ impl Renderer {
         self.max_size
     }
 
+    /// The antialiasing in use, in words ("MSAA x4", or "none (MSAA x1)").
+    pub fn antialiasing(&self) -> String {
+        match self.samples {
+            1 => "none (MSAA x1)".to_string(),
+            n => format!("MSAA x{n}"),
+        }
+    }
+
     /// Renders one frame and reads it back.
     pub fn render(&mut self, list: &DrawList) -> crate::Result<image::RgbaImage> {
         let index = self.submit(list, 0)?;
         self.read(0, index)
+    }
+
+    /// [`Renderer::render`], timing each stage on its own: the frame is prepared, uploaded and
+    /// submitted, waited for, then read back, one after the other.
+    pub fn render_timed(&mut self, list: &DrawList) -> crate::Result<(image::RgbaImage, StageTimes)> {
+        let start = Instant::now();
+        let (index, prepare) = self.submit_measured(list, 0)?;
+        let submitted = Instant::now();
+        self.wait(index)?;
+        let rastered = Instant::now();
+        let image = self.read_staging(0)?;
+        let times = StageTimes {
+            prepare,
+            upload: submitted.duration_since(start).saturating_sub(prepare),
+            raster: rastered.duration_since(submitted),
+            readback: rastered.elapsed(),
+        };
+        Ok((image, times))
     }
 
     /// Renders frames `0..n`, overlapping GPU work, readback and the sink (which does PNG
@@ -356,6 +398,15 @@ impl Renderer {
 
     /// Builds, uploads, encodes and submits one frame whose pixels go to staging slot `slot`.
     fn submit(&mut self, list: &DrawList, slot: usize) -> crate::Result<wgpu::SubmissionIndex> {
+        self.submit_measured(list, slot).map(|(index, _)| index)
+    }
+
+    /// [`Renderer::submit`], also returning how long building the frame plan took.
+    fn submit_measured(
+        &mut self,
+        list: &DrawList,
+        slot: usize,
+    ) -> crate::Result<(wgpu::SubmissionIndex, Duration)> {
         let (w, h) = (list.width, list.height);
         if w == 0 || h == 0 || w > self.max_size || h > self.max_size {
             return Err(Error::input(format!(
@@ -367,10 +418,12 @@ impl Renderer {
             self.targets = Some(Targets::new(&self.device, w, h, self.samples, STAGING_RING));
         }
         let mut plan = std::mem::take(&mut self.plan);
+        let start = Instant::now();
         let built = plan.build(list, &self.pool, &mut self.atlas);
+        let prepare = start.elapsed();
         let result = built.and_then(|()| self.encode(&plan, slot));
         self.plan = plan;
-        result
+        result.map(|index| (index, prepare))
     }
 
     fn sync_atlas(&mut self) {
@@ -532,12 +585,23 @@ impl Renderer {
 
     /// Waits for submission `index`, then copies staging slot `slot` into an image.
     fn read(&mut self, slot: usize, index: wgpu::SubmissionIndex) -> crate::Result<image::RgbaImage> {
+        self.wait(index)?;
+        self.read_staging(slot)
+    }
+
+    /// Waits until the GPU has finished submission `index`.
+    fn wait(&self, index: wgpu::SubmissionIndex) -> crate::Result<()> {
         self.device
             .poll(wgpu::PollType::Wait {
                 submission_index: Some(index),
                 timeout: None,
             })
-            .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))?;
+            .map(|_| ())
+            .map_err(|e| Error::env(format!("waiting for the GPU failed: {e}")))
+    }
+
+    /// Copies the finished staging slot `slot` into an image.
+    fn read_staging(&mut self, slot: usize) -> crate::Result<image::RgbaImage> {
         let targets = self
             .targets
             .as_mut()

@@ -417,8 +417,18 @@ fn compare_and_bench_take_only_their_own_options() {
         let before = [extra.as_slice(), &["compare", golden, golden]].concat();
         assert_refused(&so3anim(&before), &before, "cannot be used with");
     }
-    let args = ["bench", "mean", "--size", "640x360"];
-    assert_refused(&so3anim(&args), &args, "unexpected argument '--size'");
+    // bench takes --size and --msaa for `bench render` only.
+    for option in [["--size", "640x360"], ["--msaa", "4"]] {
+        for what in ["mean", "ik"] {
+            let args = [&["bench", what], option.as_slice()].concat();
+            let expect = format!("{} belongs to `so3anim bench render`", option[0]);
+            assert_refused(&so3anim(&args), &args, &expect);
+        }
+    }
+    let args = ["bench", "render", "--msaa", "2"];
+    assert_refused(&so3anim(&args), &args, "--msaa 2: give 1 or 4 samples");
+    let args = ["bench", "render", "--size", "0x720"];
+    assert_refused(&so3anim(&args), &args, "--size");
     // The rendering commands still take them.
     let dir = scratch("own-options");
     let d = dir.to_string_lossy().into_owned();

@@ -2,7 +2,7 @@
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
 //! gallery is its seven animations in order.
 
-use crate::cli_support::{manifest, run_ok as so3anim, scratch};
+use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
 #[test]
 fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
@@ -488,4 +488,46 @@ fn a_disk_full_during_a_rerun_leaves_the_earlier_run_whole() {
         "the failed run left its new folder: {:?}",
         entries(&fresh)
     );
+}
+
+#[test]
+fn bench_render_honours_frames_size_and_msaa_and_breaks_a_frame_into_stages() {
+    // It used to render 120 frames at 1280x720 with the adapter's default MSAA whatever was asked.
+    let dir = scratch("bench-render");
+    let d = dir.to_string_lossy().into_owned();
+    for (msaa, said) in [
+        ("4", "antialiasing: MSAA x4 (asked for with --msaa 4)"),
+        ("1", "antialiasing: none (MSAA x1) (asked for with --msaa 1)"),
+    ] {
+        let args = [
+            "bench", "render", "--frames", "3", "--size", "320x180", "--msaa", msaa, "--out", &d,
+        ];
+        let out = text(&run_ok(&args).stdout);
+        assert!(
+            out.starts_with("bench render: 3 frames of the 5-method interp comparison at 320x180 on "),
+            "{out}"
+        );
+        assert!(out.contains(said), "{out}");
+        // The stages in pipeline order, each with a time and a share, and nothing else in between.
+        let stages: Vec<&str> = out
+            .lines()
+            .skip_while(|l| !l.starts_with("per frame, each stage alone"))
+            .skip(1)
+            .map(|l| l.split_whitespace().next().unwrap_or(""))
+            .collect();
+        assert_eq!(
+            stages,
+            ["layout", "prepare", "upload", "raster", "readback", "encode"],
+            "{out}"
+        );
+        let frames: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n.starts_with("frame_"))
+            .collect();
+        assert_eq!(frames.len(), 3, "{frames:?}");
+        let first = image::open(dir.join("frame_0000.png")).unwrap();
+        assert_eq!((first.width(), first.height()), (320, 180));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
