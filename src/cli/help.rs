@@ -100,7 +100,6 @@ Examples:
 /// `so3anim bench --help`.
 pub const BENCH: &str = "\
 Examples:
-  so3anim bench render
   so3anim bench render --peer /tmp/so3peers/bin/python --peer-dir ../shared/peers
   so3anim bench render --msaa 4 --size 1920x1080 --frames 60
   so3anim bench ik --frames 500";
