@@ -10,9 +10,17 @@ use crate::scene::ik::{Goal, IkScene, IkSetup};
 use nalgebra::Vector3;
 
 /// Every solver's run of the job, as an animation (its frame count is the scene's, not
-/// `--frames`: the job's setup already holds the frames asked for).
+/// `--frames`: the job's setup already holds the frames asked for), with the URDF arm's labels and
+/// the job's warnings; every warning (solvers left out, a solver's limitation on this chain) is
+/// printed on stderr and kept in the manifest.
 pub fn animation(job: &IkJob) -> Result<IkAnimation> {
-    let scene = IkScene::new(job.setup.clone())?;
+    let mut scene = IkScene::new(job.setup.clone())?;
+    scene.arm = job.arm.clone();
+    let caveats = std::mem::take(&mut scene.warnings);
+    scene.warnings = job.warnings.iter().cloned().chain(caveats).collect();
+    for warning in &scene.warnings {
+        eprintln!("warning: {warning}");
+    }
     Ok(IkAnimation::new(scene, job.output.width, job.output.height))
 }
 

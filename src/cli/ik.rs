@@ -5,18 +5,22 @@
 //! so3anim ik --bones 1.0,0.8,0.6 --target 1.2,0.4,0.8 [--solver newton|transpose|dls|ccd|fabrik|all]
 //!            [--start rest|ROT/ROT/...] [--max-iters N] [--tol E] [--substeps K]
 //!            [--chain FILE] [--target-path circle:CX,CY,CZ,R[,N]]
+//! so3anim ik --urdf FILE [--base LINK] [--tip LINK] --target-pose X,Y,Z/ROT [--mask ...]
 //! ```
+//!
+//! The URDF and pose-target arguments are [`IkArmArgs`] (ik_arm.rs).
 //!
 //! `--frames N` is the total frame count: at least the 1 + m (K + 1) frames that show every one of
 //! the m iterations with K substeps each; the frames left over hold the final pose. Without it the
 //! count is 1 + m (K + 1) + [`HOLD_FRAMES`](crate::scene::ik::HOLD_FRAMES).
 
+use super::ik_arm::{IkArmArgs, parse_arm_start, supported_solvers};
 use super::values::{parse_name_list, parse_numbers, parse_rotation};
 use super::{OutputOptions, count_in_range};
 use crate::chain::file::read_chain_file;
 use crate::chain::{Chain, Configuration, SolverKind};
 use crate::error::quote_number;
-use crate::scene::ik::{Goal, IkSetup, TargetCircle};
+use crate::scene::ik::{ArmLabels, Goal, IkSetup, TargetCircle};
 use crate::so3::log;
 use crate::{Error, Result};
 use clap::Args;
@@ -69,6 +73,9 @@ pub struct IkArgs {
     /// R about (CX, CY, CZ), N samples, default 36).
     #[arg(long, allow_hyphen_values = true)]
     pub target_path: Option<String>,
+    /// A URDF arm and a pose target (ik_arm.rs).
+    #[command(flatten)]
+    pub arm: IkArmArgs,
 }
 
 /// A validated IK animation.
@@ -76,6 +83,10 @@ pub struct IkArgs {
 pub struct IkJob {
     pub setup: IkSetup,
     pub output: OutputOptions,
+    /// The URDF arm the chain came from, if any.
+    pub arm: Option<ArmLabels>,
+    /// What the run should say on stderr and in the manifest (solvers left out of `all`).
+    pub warnings: Vec<String>,
 }
 
 /// Parses `--solver`: one name, a comma-separated list (no repeats), or `all`.
@@ -162,12 +173,14 @@ pub fn parse_start(s: &str, chain: &Chain, default: &Configuration) -> Result<Co
 impl IkArgs {
     /// Checks every value; `frames` is `--frames` if given.
     pub fn into_job(self, output: OutputOptions, frames: Option<usize>) -> Result<IkJob> {
-        let (chain, default_start) = match (&self.chain, &self.bones) {
-            (Some(path), _) => {
+        let arm = self.arm.arm()?;
+        let (chain, default_start) = match (&arm, &self.chain, &self.bones) {
+            (Some(arm), _, _) => (arm.chain.clone(), arm.start.clone()),
+            (None, Some(path), _) => {
                 let file = read_chain_file(path)?;
                 (file.chain, file.start)
             }
-            (None, bones) => {
+            (None, None, bones) => {
                 let lengths = match bones {
                     Some(b) => parse_numbers("--bones", b, None, "--bones 1.0,0.8,0.6")?,
                     None => DEFAULT_BONES.to_vec(),
@@ -177,21 +190,33 @@ impl IkArgs {
                 (chain, rest)
             }
         };
-        let start = match &self.start {
-            Some(s) => parse_start(s, &chain, &default_start)?,
-            None => default_start,
+        let start = match (&self.start, &arm) {
+            (Some(s), Some(arm)) => parse_arm_start(s, arm)?,
+            (Some(s), None) => parse_start(s, &chain, &default_start)?,
+            (None, _) => default_start,
         };
-        let goal = match (&self.target, &self.target_path) {
-            (Some(t), None) => {
+        let point = match &self.target {
+            Some(t) => {
                 let v = parse_numbers("--target", t, Some(3), "--target 1.2,0.4,0.8")?;
-                Goal::Point(Vector3::new(v[0], v[1], v[2]))
+                Some(Vector3::new(v[0], v[1], v[2]))
             }
-            (None, Some(p)) => Goal::Circle(parse_target_path(p)?),
+            None => None,
+        };
+        let goal = match (self.arm.pose_goal(point)?, point, &self.target_path) {
+            (Some(goal), _, _) => goal,
+            (None, Some(q), None) => Goal::Point(q),
+            (None, None, Some(p)) => Goal::Circle(parse_target_path(p)?),
             _ => {
                 return Err(Error::input(
-                    "ik needs a target: --target X,Y,Z (metres) or --target-path circle:CX,CY,CZ,R[,N]",
+                    "ik needs a target: --target X,Y,Z (metres), --target-pose X,Y,Z/ROT or --target-path \
+                     circle:CX,CY,CZ,R[,N]",
                 ));
             }
+        };
+        let (solvers, warnings) = if self.solver.trim().eq_ignore_ascii_case("all") {
+            supported_solvers(&chain, &goal)
+        } else {
+            (parse_solvers(&self.solver)?, Vec::new())
         };
         let max_iterations = count_in_range(
             "--max-iters",
@@ -218,13 +243,15 @@ impl IkArgs {
                 chain,
                 start,
                 goal,
-                solvers: parse_solvers(&self.solver)?,
+                solvers,
                 tolerance: self.tol,
                 max_iterations,
                 substeps,
                 frames,
             },
             output,
+            arm: arm.map(|a| a.labels),
+            warnings,
         })
     }
 }

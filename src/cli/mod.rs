@@ -10,12 +10,14 @@
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
+//! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
+pub mod ik_arm;
 pub mod mean;
 pub mod values;
 

@@ -4,14 +4,49 @@
 //! its label and every recorded iteration (joint positions and angle-axis rotations, residual,
 //! step length, sigma_min(J), damping, kicks), with a path's per-sample summaries. Lengths in
 //! metres, angles in radians.
+//!
+//! With a pose target or a URDF arm it also holds: `urdf` (file, robot, base and tip links, the
+//! movable joints' names), `target_pose` (the 4x4 [R_t q; 0 1], row-major), `mask`,
+//! `orientation_weight`, and per solver `final` and per iteration the joint values (the movable
+//! joints base to tip, rad or m; three angle-axis components per ball joint), the tip pose
+//! [R_e p_n; 0 1] (4x4, row-major), `position_error` |q - p_n| and `orientation_error`
+//! |log(R_e^T R_t)| over every component, and `residual` / `rotation_residual` over the masked
+//! ones (what `converged` tests).
 
-use crate::chain::JointKind;
-use nalgebra::Vector3;
+use crate::chain::{Chain, JointKind, Pose};
+use nalgebra::{Rotation3, Vector3};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
 use super::run::solution_target;
-use super::{Goal, IkScene, RunStatus};
+use super::{Goal, IkScene, PoseErrors, RunStatus};
+
+/// The rigid transform [R p; 0 1] as a row-major 4x4 array.
+pub fn pose_matrix(rotation: &Rotation3<f64>, position: &Vector3<f64>) -> [[f64; 4]; 4] {
+    let r = rotation.matrix();
+    let mut m = [[0.0; 4]; 4];
+    for (i, row) in m.iter_mut().enumerate().take(3) {
+        *row = [r[(i, 0)], r[(i, 1)], r[(i, 2)], position[i]];
+    }
+    m[3][3] = 1.0;
+    m
+}
+
+/// The joint values, tip pose and errors of `pose` (configuration `config`) against `target`.
+fn pose_state(
+    chain: &Chain,
+    config: &crate::chain::Configuration,
+    pose: &Pose,
+    errors: PoseErrors,
+) -> PoseState {
+    PoseState {
+        joint_values: chain.joint_values(config),
+        tip_pose: pose_matrix(&pose.end_orientation(), &pose.end_effector()),
+        position_error: errors.position_error,
+        orientation_error: errors.orientation_error,
+        rotation_residual: errors.rotation_residual,
+    }
+}
 
 impl IkScene {
     /// Everything drawn, as manifest.json stores it.
@@ -26,7 +61,9 @@ impl IkScene {
                 for (sample, solution) in run.solutions.iter().enumerate() {
                     let target = solution_target(run, sample);
                     for it in &solution.trace {
+                        let errors = setup.goal.errors(&it.pose, &target);
                         iterations.push(IterationEntry {
+                            state: pose_state(&setup.chain, &it.configuration, &it.pose, errors),
                             index: it.index,
                             sample: self.tracking().then_some(sample),
                             target: self.tracking().then(|| v(&target)),
@@ -70,7 +107,15 @@ impl IkScene {
                         })
                         .collect()
                 });
+                let last = run.solutions.last().expect("a run holds at least one solution");
+                let last_target = solution_target(run, run.solutions.len() - 1);
+                let final_errors = setup.goal.errors(&last.pose, &last_target);
                 let entry = SolverEntry {
+                    final_state: FinalEntry {
+                        state: pose_state(&setup.chain, &last.configuration, &last.pose, final_errors),
+                        residual: final_errors.residual,
+                        joints_at_limits: last.joints_at_limits.clone(),
+                    },
                     converged: run.status.succeeded(),
                     outcome,
                     label: run.status.label(),
@@ -84,6 +129,7 @@ impl IkScene {
             .collect();
         let (target, target_path) = match &setup.goal {
             Goal::Point(q) => (Some(v(q)), None),
+            Goal::Pose(p) => (Some(v(&p.target.position)), None),
             Goal::Circle(c) => (
                 None,
                 Some(TargetPathEntry {
@@ -115,6 +161,21 @@ impl IkScene {
             base: v(&setup.start.base_translation),
             start_rotations: setup.start.joint_rotations.iter().map(v).collect(),
             target,
+            target_pose: setup
+                .goal
+                .orientation()
+                .zip(target)
+                .map(|(r, q)| pose_matrix(&r, &Vector3::from(q))),
+            mask: setup.goal.mask().names(),
+            orientation_weight: setup.goal.orientation().map(|_| setup.goal.orientation_weight()),
+            urdf: self.arm.as_ref().map(|a| UrdfEntry {
+                file: a.file.clone(),
+                robot: a.robot.clone(),
+                base: a.base.clone(),
+                tip: a.tip.clone(),
+                joint_names: a.joint_names.clone(),
+            }),
+            warnings: self.warnings.clone(),
             target_path,
             tolerance: setup.tolerance,
             max_iterations: setup.max_iterations,
@@ -158,6 +219,19 @@ pub struct IkManifest {
     /// The fixed target q, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<[f64; 3]>,
+    /// With an orientation target: [R_t q; 0 1], row-major.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_pose: Option<[[f64; 4]; 4]>,
+    /// The error components that count, of x, y, z, rx, ry, rz.
+    pub mask: Vec<&'static str>,
+    /// With an orientation target: w, metres per radian, the weight of the rotation rows.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_weight: Option<f64>,
+    /// The URDF arm, if the chain came from one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<UrdfEntry>,
+    /// Solvers left out and solvers' limitations on this chain (also printed on stderr).
+    pub warnings: Vec<String>,
     /// The moving target, if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_path: Option<TargetPathEntry>,
@@ -169,6 +243,49 @@ pub struct IkManifest {
     pub frames: Vec<FrameEntry>,
     /// Per solver, in the order drawn.
     pub solvers: BTreeMap<String, SolverEntry>,
+}
+
+/// The URDF arm of `--urdf`.
+#[derive(Serialize, Debug)]
+pub struct UrdfEntry {
+    /// The file as given.
+    pub file: String,
+    /// The `<robot name>`.
+    pub robot: String,
+    /// The base link (the world frame).
+    pub base: String,
+    /// The tip link (the end effector is its origin).
+    pub tip: String,
+    /// The movable joints base to tip: the order of `joint_values`.
+    pub joint_names: Vec<String>,
+}
+
+/// The joint values, tip pose and errors of one recorded state.
+#[derive(Serialize, Debug)]
+pub struct PoseState {
+    /// The movable joints' values base to tip (rad or m; 3 angle-axis components per ball joint).
+    pub joint_values: Vec<f64>,
+    /// [R_e p_n; 0 1], row-major.
+    pub tip_pose: [[f64; 4]; 4],
+    /// |q - p_n| over all three coordinates (metres).
+    pub position_error: f64,
+    /// |log(R_e^T R_t)| (radians), with an orientation target.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub orientation_error: Option<f64>,
+    /// The masked components of log(R_e^T R_t), their norm (radians), with an orientation target.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rotation_residual: Option<f64>,
+}
+
+/// A solver's final state.
+#[derive(Serialize, Debug)]
+pub struct FinalEntry {
+    #[serde(flatten)]
+    pub state: PoseState,
+    /// The masked ||p_n - q|| (metres).
+    pub residual: f64,
+    /// The joints (indices into the chain, fixed ones counted) at a finite end of their limits.
+    pub joints_at_limits: Vec<usize>,
 }
 
 /// The moving target of `--target-path`.
@@ -197,6 +314,9 @@ pub struct FrameEntry {
 /// One solver's run.
 #[derive(Serialize, Debug)]
 pub struct SolverEntry {
+    /// The last state: joint values, tip pose, errors.
+    #[serde(rename = "final")]
+    pub final_state: FinalEntry,
     /// Converged (for a path: every sample converged).
     pub converged: bool,
     /// "converged", "iteration-cap", "unreachable" or "tracked".
@@ -224,11 +344,14 @@ pub struct IterationEntry {
     pub sample: Option<usize>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target: Option<[f64; 3]>,
+    /// Joint values, tip pose and errors.
+    #[serde(flatten)]
+    pub state: PoseState,
     /// World positions of joint 0 (the base) .. the end effector.
     pub joint_positions: Vec<[f64; 3]>,
     /// Angle-axis rotation omega_i of every joint relative to its parent (radians).
     pub joint_rotations: Vec<[f64; 3]>,
-    /// ||p_n - q|| (metres).
+    /// ||p_n - q|| over the masked components (metres).
     pub residual: f64,
     /// The tangent norm of the step that led here.
     pub step_length: f64,

@@ -5,7 +5,7 @@
 //!
 //! | file | content |
 //! |------|---------|
-//! | setup.rs | [`IkSetup`], [`Goal`], [`TargetCircle`]: what the animation is made from |
+//! | setup.rs | [`IkSetup`], [`Goal`], [`PoseGoal`], [`TargetCircle`], [`ArmLabels`]: what the animation is made from |
 //! | run.rs | [`SolverRun`]: one solver's keyframes toward the goal, and its [`RunStatus`] |
 //! | timeline.rs | [`IkScene`]: every run on one frame schedule, each frame's [`IkFrame`] |
 //! | manifest.rs | [`IkManifest`]: every number drawn, as manifest.json stores it |
@@ -15,7 +15,10 @@ mod run;
 mod setup;
 mod timeline;
 
-pub use manifest::{FrameEntry, IkManifest, IterationEntry, SampleEntry, SolverEntry, TargetPathEntry};
+pub use manifest::{
+    FinalEntry, FrameEntry, IkManifest, IterationEntry, PoseState, SampleEntry, SolverEntry, TargetPathEntry,
+    UrdfEntry, pose_matrix,
+};
 pub use run::{Keyframe, RunStatus, SolverRun};
-pub use setup::{Goal, IkSetup, MAX_LENGTH, TargetCircle};
+pub use setup::{ArmLabels, Goal, IkSetup, MAX_LENGTH, PoseErrors, PoseGoal, TargetCircle};
 pub use timeline::{HOLD_FRAMES, IkFrame, IkScene, MAX_FRAMES, SolverFrame};

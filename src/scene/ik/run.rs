@@ -6,11 +6,13 @@
 //!   sample j - 1 (a warm start; sample 0 from the start configuration), its step length the
 //!   tangent norm of that change.
 //!
-//! Every solve uses the setup's tolerance (||p_n - q|| in metres) and iteration cap; the
-//! [`RunStatus`] is what the run's panel says.
+//! Every solve uses the setup's tolerance (||p_n - q|| in metres; with an orientation target the
+//! same number in radians for |log(R_t^T R_e)|), iteration cap and the goal's orientation weight;
+//! the [`RunStatus`] is what the run's panel says.
 
 use crate::Result;
 use crate::chain::{Configuration, Outcome, Pose, Solution, SolverKind, SolverOptions, Target, solve};
+use crate::error::Error;
 use nalgebra::Vector3;
 
 use super::{IkSetup, TargetCircle};
@@ -22,8 +24,10 @@ pub struct Keyframe {
     pub pose: Pose,
     /// The target q this keyframe aims at.
     pub target: Vector3<f64>,
-    /// ||p_n - q|| (metres).
+    /// ||p_n - q|| over the masked components (metres).
     pub residual: f64,
+    /// |log(R_t^T R_e)| over the masked components (radians), with an orientation target.
+    pub rotation_residual: Option<f64>,
     /// Fixed target: the step norm, sigma_min(J) and damping of the step that led here.
     pub step_length: f64,
     pub smallest_singular_value: Option<f64>,
@@ -96,8 +100,10 @@ pub struct SolverRun {
 fn solver_options(setup: &IkSetup, start: &Configuration) -> SolverOptions {
     SolverOptions {
         tolerance: setup.tolerance,
+        rotation_tolerance: setup.tolerance,
         max_iterations: setup.max_iterations,
         start: Some(start.clone()),
+        orientation_weight: setup.goal.orientation_weight(),
         ..SolverOptions::default()
     }
 }
@@ -125,14 +131,24 @@ fn status_of(solution: &Solution) -> RunStatus {
     }
 }
 
+/// The solve of `solver` toward `target` from `start`; a solver's refusal (CCD and FABRIK cannot
+/// follow an orientation or a mask, nor move prismatic joints) names the solver and the way out.
+fn solve_for(
+    setup: &IkSetup,
+    solver: SolverKind,
+    target: &Target,
+    start: &Configuration,
+) -> Result<Solution> {
+    solver
+        .check_supports(&setup.chain, target)
+        .map_err(|e| Error::input(format!("--solver {solver}: {e}")))?;
+    solve(&setup.chain, target, solver, &solver_options(setup, start))
+}
+
 /// The run of `solver` toward a fixed target: one keyframe per trace entry.
-pub(super) fn point_run(setup: &IkSetup, solver: SolverKind, q: Vector3<f64>) -> Result<SolverRun> {
-    let solution = solve(
-        &setup.chain,
-        &Target::position(q),
-        solver,
-        &solver_options(setup, &setup.start),
-    )?;
+pub(super) fn point_run(setup: &IkSetup, solver: SolverKind, target: &Target) -> Result<SolverRun> {
+    let q = target.position;
+    let solution = solve_for(setup, solver, target, &setup.start)?;
     let keyframes = solution
         .trace
         .iter()
@@ -141,6 +157,7 @@ pub(super) fn point_run(setup: &IkSetup, solver: SolverKind, q: Vector3<f64>) ->
             pose: it.pose.clone(),
             target: q,
             residual: it.position_residual,
+            rotation_residual: it.rotation_residual,
             step_length: it.step_length,
             smallest_singular_value: it.smallest_singular_value,
             damping: it.damping,
@@ -163,17 +180,13 @@ pub(super) fn path_run(setup: &IkSetup, solver: SolverKind, circle: &TargetCircl
     let mut keyframes = Vec::new();
     let mut solutions = Vec::new();
     for q in circle.points() {
-        let solution = solve(
-            &setup.chain,
-            &Target::position(q),
-            solver,
-            &solver_options(setup, &start),
-        )?;
+        let solution = solve_for(setup, solver, &setup.goal.target_at(q), &start)?;
         keyframes.push(Keyframe {
             configuration: solution.configuration.clone(),
             pose: solution.pose.clone(),
             target: q,
             residual: solution.position_residual,
+            rotation_residual: solution.rotation_residual,
             step_length: setup
                 .chain
                 .tangent_difference(&start, &solution.configuration)

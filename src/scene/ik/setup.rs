@@ -6,13 +6,16 @@
 //! q_j = c + r (cos t_j, sin t_j, 0),   t_j = 2 pi (j mod N) / N,   j = 0 ..= N
 //! ```
 //!
-//! (the first point again at the end, so that the loop closes). Every length is at most
-//! [`MAX_LENGTH`].
+//! (the first point again at the end, so that the loop closes). A [`PoseGoal`] is a fixed target
+//! with an orientation R_t and/or a mask of the six error components (position x, y, z and
+//! rotation rx, ry, rz of (q - p_n, log(R_e^T R_t))), solved with the orientation weight w (metres
+//! per radian) on the rotation rows. Every length is at most [`MAX_LENGTH`].
 
 use crate::Result;
-use crate::chain::{Chain, Configuration, SolverKind};
+use crate::chain::{Chain, ComponentMask, Configuration, Pose, SolverKind, Target};
 use crate::error::Error;
-use nalgebra::Vector3;
+use crate::so3::log;
+use nalgebra::{Rotation3, Vector3};
 
 /// The largest length (metres) a setup may hold in any bone, base coordinate, target coordinate
 /// or path radius: the solvers square lengths, and far larger ones overflow to an infinite
@@ -42,13 +45,103 @@ impl TargetCircle {
     }
 }
 
+/// A fixed pose target: a position q, optionally an orientation R_t, the error components that
+/// count ([`Target::mask`]) and the weight w of the rotation rows (`--target-pose`, `--mask`,
+/// `--orientation-weight`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PoseGoal {
+    /// q, R_t and the mask.
+    pub target: Target,
+    /// w, metres per radian (> 0): the residual's rotation rows are w log(R_t^T R_e).
+    pub orientation_weight: f64,
+}
+
 /// What the end effector should reach.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Goal {
-    /// A fixed target position q.
+    /// A fixed target position q (the lecture's target: x, y, z all count).
     Point(Vector3<f64>),
+    /// A fixed target with an orientation or a mask.
+    Pose(PoseGoal),
     /// A moving target, tracked with warm starts.
     Circle(TargetCircle),
+}
+
+/// How far a pose is from a goal, as the drawing and the manifest report it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseErrors {
+    /// The norm of the masked position components of p_n - q (what `converged` tests), metres.
+    pub residual: f64,
+    /// The norm of the masked rotation components of log(R_e^T R_t), radians, with an orientation.
+    pub rotation_residual: Option<f64>,
+    /// |q - p_n| over all three coordinates, metres.
+    pub position_error: f64,
+    /// |log(R_e^T R_t)|, the whole angle between the tip's and the target's frames, radians.
+    pub orientation_error: Option<f64>,
+}
+
+impl Goal {
+    /// The orientation R_t of a pose target, if any.
+    pub fn orientation(&self) -> Option<Rotation3<f64>> {
+        match self {
+            Goal::Pose(p) => p.target.orientation,
+            Goal::Point(_) | Goal::Circle(_) => None,
+        }
+    }
+
+    /// The error components that count: x, y, z unless a pose target masks others.
+    pub fn mask(&self) -> ComponentMask {
+        match self {
+            Goal::Pose(p) => p.target.mask,
+            Goal::Point(_) | Goal::Circle(_) => ComponentMask::POSITION,
+        }
+    }
+
+    /// The weight w of the rotation rows (1 m/rad where there is no pose target).
+    pub fn orientation_weight(&self) -> f64 {
+        match self {
+            Goal::Pose(p) => p.orientation_weight,
+            Goal::Point(_) | Goal::Circle(_) => 1.0,
+        }
+    }
+
+    /// What a solve aims at when the target position is `q`: q with this goal's orientation and
+    /// mask.
+    pub fn target_at(&self, q: Vector3<f64>) -> Target {
+        match self {
+            Goal::Pose(p) => Target {
+                position: q,
+                ..p.target.clone()
+            },
+            Goal::Point(_) | Goal::Circle(_) => Target::position(q),
+        }
+    }
+
+    /// The errors of `pose` against target position `q` and this goal's orientation and mask.
+    pub fn errors(&self, pose: &Pose, q: &Vector3<f64>) -> PoseErrors {
+        let dp = pose.end_effector() - q;
+        let mask = self.mask();
+        let rotation = self
+            .orientation()
+            .map(|goal| log(&(pose.end_orientation().transpose() * goal)));
+        PoseErrors {
+            residual: mask.position_norm(&dp),
+            rotation_residual: rotation.map(|r| mask.rotation_norm(&r)),
+            position_error: dp.norm(),
+            orientation_error: rotation.map(|r| r.norm()),
+        }
+    }
+}
+
+/// Where a URDF arm came from, for the manifest and the panels: the file, the robot's name, the
+/// base and tip links and the movable joints' names base to tip (the order of the joint values).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmLabels {
+    pub file: String,
+    pub robot: String,
+    pub base: String,
+    pub tip: String,
+    pub joint_names: Vec<String>,
 }
 
 /// Everything an IK animation is made from (validated by the command line).
@@ -79,6 +172,7 @@ impl IkSetup {
         }
         let goal_lengths: Vec<f64> = match &self.goal {
             Goal::Point(q) => q.iter().copied().collect(),
+            Goal::Pose(p) => p.target.position.iter().copied().collect(),
             Goal::Circle(c) => c.center.iter().copied().chain([c.radius]).collect(),
         };
         let start = &self.start;

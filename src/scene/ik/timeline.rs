@@ -13,14 +13,14 @@
 //! [`MAX_FRAMES`] in all.
 
 use crate::Result;
-use crate::chain::{Chain, Pose};
+use crate::chain::{Pose, Target};
 use crate::error::Error;
 use nalgebra::Vector3;
 
 #[cfg(doc)]
 use super::MAX_LENGTH;
 use super::run::{path_run, point_run};
-use super::{Goal, IkSetup, SolverRun};
+use super::{ArmLabels, Goal, IkSetup, PoseErrors, SolverRun};
 
 /// Frames the final poses are held for when `--frames` is not given (half a second at 24 fps).
 pub const HOLD_FRAMES: usize = 12;
@@ -39,8 +39,10 @@ pub struct SolverFrame {
     pub pose: Pose,
     /// The target at this frame.
     pub target: Vector3<f64>,
-    /// ||p_n - q|| of this pose (metres).
+    /// ||p_n - q|| of this pose over the masked components (metres).
     pub residual: f64,
+    /// Its errors against the goal: masked and whole, position and orientation.
+    pub errors: PoseErrors,
     /// Whether the run has shown its final keyframe.
     pub finished: bool,
 }
@@ -62,6 +64,14 @@ pub struct IkScene {
     /// 1 + m (K + 1): the frames that show every keyframe and substep.
     pub natural_frames: usize,
     pub frames: Vec<IkFrame>,
+    /// The URDF arm the chain came from, if any (set by the recipe).
+    pub arm: Option<ArmLabels>,
+    /// What a reader of the result should know: a solver left out of `--solver all` because it
+    /// cannot follow the goal, a solver's limitation on this chain ([`SolverKind::caveat`]).
+    /// Printed on stderr and kept in the manifest.
+    ///
+    /// [`SolverKind::caveat`]: crate::chain::SolverKind::caveat
+    pub warnings: Vec<String>,
 }
 
 impl IkScene {
@@ -74,7 +84,8 @@ impl IkScene {
             .solvers
             .iter()
             .map(|&solver| match &setup.goal {
-                Goal::Point(q) => point_run(&setup, solver, *q),
+                Goal::Point(q) => point_run(&setup, solver, &Target::position(*q)),
+                Goal::Pose(p) => point_run(&setup, solver, &p.target),
                 Goal::Circle(c) => path_run(&setup, solver, c),
             })
             .collect::<Result<Vec<_>>>()?;
@@ -107,7 +118,7 @@ impl IkScene {
             };
             let solvers = runs
                 .iter()
-                .map(|run| solver_frame(&setup.chain, run, step, fraction))
+                .map(|run| solver_frame(&setup, run, step, fraction))
                 .collect::<Result<Vec<_>>>()?;
             frames.push(IkFrame {
                 step,
@@ -115,11 +126,17 @@ impl IkScene {
                 solvers,
             });
         }
+        let warnings = runs
+            .iter()
+            .filter_map(|run| run.solver.caveat(&setup.chain))
+            .collect();
         Ok(IkScene {
             setup,
             runs,
             natural_frames,
             frames,
+            arm: None,
+            warnings,
         })
     }
 
@@ -171,7 +188,7 @@ impl IkScene {
 }
 
 /// What `run` shows at timeline position (`step`, `fraction`).
-fn solver_frame(chain: &Chain, run: &SolverRun, step: usize, fraction: f64) -> Result<SolverFrame> {
+fn solver_frame(setup: &IkSetup, run: &SolverRun, step: usize, fraction: f64) -> Result<SolverFrame> {
     let last = run.keyframes.len() - 1;
     if step >= last {
         let k = &run.keyframes[last];
@@ -181,6 +198,7 @@ fn solver_frame(chain: &Chain, run: &SolverRun, step: usize, fraction: f64) -> R
             pose: k.pose.clone(),
             target: k.target,
             residual: k.residual,
+            errors: setup.goal.errors(&k.pose, &k.target),
             finished: true,
         });
     }
@@ -189,17 +207,20 @@ fn solver_frame(chain: &Chain, run: &SolverRun, step: usize, fraction: f64) -> R
         (a.pose.clone(), a.target)
     } else {
         (
-            chain.interpolate_pose(&a.configuration, &b.configuration, fraction)?,
+            setup
+                .chain
+                .interpolate_pose(&a.configuration, &b.configuration, fraction)?,
             a.target * (1.0 - fraction) + b.target * fraction,
         )
     };
-    let residual = (pose.end_effector() - target).norm();
+    let errors = setup.goal.errors(&pose, &target);
     Ok(SolverFrame {
         keyframe: step,
         fraction,
         pose,
         target,
-        residual,
+        residual: errors.residual,
+        errors,
         finished: false,
     })
 }
