@@ -10,5 +10,6 @@ mod errors;
 mod fuzz;
 mod gimbal;
 mod ik;
+mod ik_urdf;
 mod mean_and_metrics;
 mod run;

@@ -92,7 +92,8 @@ impl SolverKind {
             .iter()
             .any(|j| matches!(j, crate::chain::JointKind::Hinge { .. }));
         (self == SolverKind::Fabrik && hinges).then(|| {
-            "fabrik moves joint positions as if every joint were a ball joint and projects them onto the hinges              afterwards; on a chain with hinges that can stall it short of a target the chain reaches"
+            "fabrik moves joint positions as if every joint were a ball joint and projects them onto the hinges \
+             afterwards; on a chain with hinges that can stall it short of a target the chain reaches"
                 .to_string()
         })
     }
