@@ -251,11 +251,15 @@ pub enum Task {
 pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
-    Winding { job: InterpJob, turns: u32 },
+    Winding {
+        job: InterpJob,
+        turns: u32,
+    },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
-    Ik(ik::IkJob),
+    /// Boxed: a pose target and a URDF arm's labels make it far larger than the other jobs.
+    Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
 }
 
@@ -335,9 +339,9 @@ impl Cli {
                     .frames
                     .map(|n| count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count"))
                     .transpose()?;
-                Ok(Job::Ik(
+                Ok(Job::Ik(Box::new(
                     args.into_job(output_options(&common, "out/ik")?, frames)?,
-                ))
+                )))
             }
             Some(Command::Winding {
                 from,

@@ -4,6 +4,7 @@
 
 mod gimbal;
 mod ik;
+mod ik_urdf;
 mod interp;
 mod mean;
 mod metrics;

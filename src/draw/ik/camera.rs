@@ -1,6 +1,7 @@
 //! The IK camera: one fixed view that frames every joint, target and foot of every frame, and the
 //! world sizes the drawing scales with the chain.
 
+use super::joints::{rail_ends, target_frame_tips};
 use super::point;
 use crate::draw::Camera;
 use crate::scene::ik::IkScene;
@@ -73,7 +74,8 @@ pub(super) fn fitted_camera(scene: &IkScene, ws: WorldSizes, aspect: f32) -> Cam
 }
 
 /// The points the camera must frame: every joint and target of every frame (each widened by a
-/// small margin), the feet of the target drop lines and the foot of the base stand.
+/// small margin), the feet of the target drop lines and the foot of the base stand, prismatic
+/// joints' rails and an orientation target's frame.
 fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
     let margin = 0.1 * ws.unit;
     let mut points = Vec::new();
@@ -97,7 +99,14 @@ fn framed_points(scene: &IkScene, ws: WorldSizes) -> Vec<Point3<f32>> {
         for s in &f.solvers {
             let base = point(&s.pose.joint_positions[0]);
             points.push(Point3::new(base.x, base.y, ws.floor_z));
+            points.extend(rail_ends(&scene.setup.chain, &s.pose, ws));
         }
+    }
+    if let (Some(orientation), Some(s)) = (
+        scene.setup.goal.orientation(),
+        scene.frames.first().and_then(|f| f.solvers.first()),
+    ) {
+        points.extend(target_frame_tips(&s.target, &orientation, ws));
     }
     points
 }

@@ -7,24 +7,29 @@
 //! Each 3D view, from one fixed camera that frames everything the animation ever draws: a
 //! ground grid, the target q (a translucent sphere with a cross and a drop line to the floor),
 //! faded ghosts of the last [`GHOSTS`] keyframes, the bones as solid octahedra rolled with their
-//! joint frames, joints as spheres with small RGB frame triads, and the path of the end effector
-//! p so far.
+//! joint frames, each joint as its kind (ball joints as spheres with RGB frame triads, hinges as
+//! cylinders along their axes, prismatic joints as sliders on their travel, limits as arcs near
+//! them), the tip's frame and an orientation target's frame as triads, and the path of the end
+//! effector p so far.
 //!
 //! | file | content |
 //! |------|---------|
 //! | [`camera`](mod@camera) | the fixed camera that frames the whole animation, world sizes |
 //! | [`grid`] | where the header, panels, info column and plot go at one image size |
-//! | [`world`] | the 3D content: ground, stand, target, bones, joints, ghosts |
+//! | [`world`] | the 3D content: ground, stand, target, bones, ghosts |
+//! | [`joints`] | each joint as its kind, limit arcs, the tip's and the target's frames |
 //! | [`panels`] | the info column and the panels' title and status strips |
 //! | [`residual`] | the residual plot |
 
 mod camera;
 mod grid;
+mod joints;
 mod panels;
 mod residual;
 mod world;
 
 pub use camera::{FILL, VIEW_ANGLES, ik_camera};
+pub use joints::{FRAME_TRIAD, JOINT_COLOR, LIMIT_COLOR, NEAR_LIMIT, RAIL_COLOR};
 
 use crate::Result;
 use crate::chain::SolverKind;
@@ -97,12 +102,22 @@ fn fitted(text: &str, size: f32, max_w: f32, weight: Weight) -> (String, f32) {
 
 /// A distance for a label: three decimals from 1 cm up, scientific notation below, 0 as "0 m".
 pub fn metres(d: f64) -> String {
-    if d == 0.0 {
-        "0 m".to_string()
-    } else if d >= 0.01 {
-        format!("{d:.3} m")
+    with_unit(d, "m")
+}
+
+/// An angle for a label: three decimals from 0.01 rad up, scientific notation below, 0 as "0 rad".
+pub fn radians(a: f64) -> String {
+    with_unit(a, "rad")
+}
+
+/// `v` with three decimals from 0.01 up, in scientific notation below, 0 as "0", and its unit.
+fn with_unit(v: f64, unit: &str) -> String {
+    if v == 0.0 {
+        format!("0 {unit}")
+    } else if v >= 0.01 {
+        format!("{v:.3} {unit}")
     } else {
-        format!("{d:.1e} m")
+        format!("{v:.1e} {unit}")
     }
 }
 

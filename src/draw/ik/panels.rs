@@ -1,8 +1,11 @@
 //! The IK panels' text: the single-solver info column and each 3D panel's title and status
 //! strips, around the 3D view of a run.
 
+use super::joints::target_frame;
 use super::world::{backdrop, bones, chain_meshes, ghost_keyframes, target_marker};
-use super::{IkDrawing, TARGET_COLOR, fitted, metres, point, solver_color, solver_label, status_color};
+use super::{
+    IkDrawing, TARGET_COLOR, fitted, metres, point, radians, solver_color, solver_label, status_color,
+};
 use crate::draw::TextStyle;
 use crate::draw::identity::Identified;
 use crate::draw::primitives::sphere;
@@ -64,6 +67,14 @@ pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, 
         style::INK,
         body,
     ));
+    if let Some(r) = state.errors.rotation_residual {
+        lines.push((
+            format!("rotation error {}", radians(r)),
+            Weight::Regular,
+            style::INK,
+            body,
+        ));
+    }
     let shown = shown_keyframe(&run.keyframes, state);
     if scene.tracking() {
         if let (Some(k), Some(warm)) = (shown.iterations_used, shown.warm_start_residual) {
@@ -112,19 +123,26 @@ pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, 
         style::MUTED_INK,
         body,
     ));
-    let bones: Vec<String> = scene
-        .setup
-        .start
-        .bone_lengths
-        .iter()
-        .map(|l| format!("{l:.2}"))
-        .collect();
-    lines.push((
-        format!("bones {} m", bones.join(", ")),
-        Weight::Regular,
-        style::MUTED_INK,
-        body,
-    ));
+    let chain_line = match &scene.arm {
+        Some(arm) => format!(
+            "{}: {} joints, {} → {}",
+            arm.robot,
+            arm.joint_names.len(),
+            arm.base,
+            arm.tip
+        ),
+        None => {
+            let bones: Vec<String> = scene
+                .setup
+                .start
+                .bone_lengths
+                .iter()
+                .map(|l| format!("{l:.2}"))
+                .collect();
+            format!("bones {} m", bones.join(", "))
+        }
+    };
+    lines.push((chain_line, Weight::Regular, style::MUTED_INK, body));
     let fitting = ((col.h - 2.0 * pad) / line_h).floor().max(2.0) as usize;
     lines.truncate(fitting);
     let height = pad * 2.0 + line_h * lines.len() as f32;
@@ -190,7 +208,10 @@ impl IkDrawing<'_> {
                     Weight::Regular,
                 )
             };
-            let residual = format!("‖p − q‖ = {}", metres(state.residual));
+            let residual = match state.errors.rotation_residual {
+                Some(r) => format!("‖p − q‖ = {}, rotation {}", metres(state.residual), radians(r)),
+                None => format!("‖p − q‖ = {}", metres(state.residual)),
+            };
             let top = rect.y + rect.h - info_h + 3.0 * s.scale;
             for (k, (text, c, weight)) in [
                 (status, status_c, weight),
@@ -216,6 +237,9 @@ impl IkDrawing<'_> {
         view.background = Some(style::PANEL_BACKGROUND);
         backdrop(&mut view, scene, &state.pose, ws);
         target_marker(&mut view, &state.target, ws);
+        if let Some(orientation) = scene.setup.goal.orientation() {
+            target_frame(&mut view, &state.target, &orientation, ws);
+        }
         for (age, k) in ghost_keyframes(state).into_iter().enumerate() {
             let alpha = 0.32 - 0.04 * age as f32;
             bones(
@@ -237,7 +261,13 @@ impl IkDrawing<'_> {
                 color,
             });
         }
-        chain_meshes(&mut view, &state.pose, ws);
+        chain_meshes(
+            &mut view,
+            &scene.setup.chain,
+            &state.configuration,
+            &state.pose,
+            ws,
+        );
         let tip = point(&state.pose.end_effector());
         view.meshes.push(sphere(tip, 0.05 * ws.unit, color));
         list.scenes.push(view);

@@ -2,13 +2,14 @@
 //! bones, joints and joint frames of a pose, and which keyframes are ghosted.
 
 use super::camera::WorldSizes;
+use super::joints::joint_meshes;
 use super::{BONE_COLOR, GHOSTS, TARGET_COLOR, point};
-use crate::chain::Pose;
-use crate::draw::primitives::{along_with_side, circle, cylinder, ground_grid, sphere, triad};
+use crate::chain::{Chain, Configuration, Pose};
+use crate::draw::primitives::{along_with_side, circle, cylinder, ground_grid, sphere};
 use crate::draw::style::{self, with_alpha};
 use crate::draw::{Color, MeshInstance, Scene3d, Shape, Tube};
 use crate::scene::ik::{IkScene, SolverFrame};
-use nalgebra::{Matrix3, Point3, Unit, Vector3};
+use nalgebra::{Point3, Unit, Vector3};
 
 /// The keyframes drawn as ghosts at a frame, newest first: up to [`GHOSTS`] before the pose shown.
 pub(super) fn ghost_keyframes(state: &SolverFrame) -> Vec<usize> {
@@ -85,11 +86,13 @@ pub(super) fn target_marker(view: &mut Scene3d, q: &Vector3<f64>, ws: WorldSizes
     view.meshes.push(sphere(c, r, with_alpha(TARGET_COLOR, 0.35)));
 }
 
-/// The bones of `pose` as octahedra rolled with their joint frames (side = the frame's y axis).
+/// The bones of `pose` as octahedra rolled with their joint frames (side = the frame's y axis),
+/// each from where the link a joint moves starts (past a prismatic joint's slide) to the next
+/// joint; a zero bone (two joints at one point) draws nothing.
 pub(super) fn bones(view: &mut Scene3d, pose: &Pose, ws: WorldSizes, color: Color) {
     let p = &pose.joint_positions;
     for k in 0..p.len() - 1 {
-        let (a, b) = (point(&p[k]), point(&p[k + 1]));
+        let (a, b) = (point(&pose.link_origins[k]), point(&p[k + 1]));
         let length = (b - a).norm();
         let side: Vector3<f32> = pose.joint_frames[k].matrix().column(1).map(|v| v as f32);
         let radius = (0.075 * length).min(0.09 * ws.unit);
@@ -103,17 +106,15 @@ pub(super) fn bones(view: &mut Scene3d, pose: &Pose, ws: WorldSizes, color: Colo
     }
 }
 
-/// The current pose: bones, joint spheres and every joint's frame triad.
-pub(super) fn chain_meshes(view: &mut Scene3d, pose: &Pose, ws: WorldSizes) {
+/// The current pose: bones, and every joint drawn as its kind ([`joint_meshes`]) with the tip's
+/// frame.
+pub(super) fn chain_meshes(
+    view: &mut Scene3d,
+    chain: &Chain,
+    config: &Configuration,
+    pose: &Pose,
+    ws: WorldSizes,
+) {
     bones(view, pose, ws, BONE_COLOR);
-    let n = pose.joint_positions.len();
-    for (k, (p, frame)) in pose.joint_positions.iter().zip(&pose.joint_frames).enumerate() {
-        let c = point(p);
-        if k + 1 < n {
-            view.meshes.push(sphere(c, 0.045 * ws.unit, style::INK));
-        }
-        let m: Matrix3<f32> = frame.matrix().map(|v| v as f32);
-        view.meshes
-            .extend(triad(c, &m, 0.24 * ws.unit, 0.011 * ws.unit, 1.0));
-    }
+    joint_meshes(view, chain, config, pose, ws);
 }

@@ -13,7 +13,7 @@
 //! [`MAX_FRAMES`] in all.
 
 use crate::Result;
-use crate::chain::{Pose, Target};
+use crate::chain::{Configuration, Pose, Target};
 use crate::error::Error;
 use nalgebra::Vector3;
 
@@ -35,6 +35,8 @@ pub struct SolverFrame {
     pub keyframe: usize,
     /// The fraction of the way to the next keyframe, 0 on a keyframe and once finished.
     pub fraction: f64,
+    /// The joint values, interpolated between keyframes (within the limits, as both ends are).
+    pub configuration: Configuration,
     /// Every joint's world frame, interpolated along the geodesic between keyframes.
     pub pose: Pose,
     /// The target at this frame.
@@ -195,6 +197,7 @@ fn solver_frame(setup: &IkSetup, run: &SolverRun, step: usize, fraction: f64) ->
         return Ok(SolverFrame {
             keyframe: last,
             fraction: 0.0,
+            configuration: k.configuration.clone(),
             pose: k.pose.clone(),
             target: k.target,
             residual: k.residual,
@@ -203,13 +206,15 @@ fn solver_frame(setup: &IkSetup, run: &SolverRun, step: usize, fraction: f64) ->
         });
     }
     let (a, b) = (&run.keyframes[step], &run.keyframes[step + 1]);
-    let (pose, target) = if fraction == 0.0 {
-        (a.pose.clone(), a.target)
+    let (configuration, pose, target) = if fraction == 0.0 {
+        (a.configuration.clone(), a.pose.clone(), a.target)
     } else {
+        let chain = &setup.chain;
+        let configuration = chain.interpolate_configuration(&a.configuration, &b.configuration, fraction)?;
+        let pose = chain.forward_kinematics(&configuration)?;
         (
-            setup
-                .chain
-                .interpolate_pose(&a.configuration, &b.configuration, fraction)?,
+            configuration,
+            pose,
             a.target * (1.0 - fraction) + b.target * fraction,
         )
     };
@@ -217,6 +222,7 @@ fn solver_frame(setup: &IkSetup, run: &SolverRun, step: usize, fraction: f64) ->
     Ok(SolverFrame {
         keyframe: step,
         fraction,
+        configuration,
         pose,
         target,
         residual: errors.residual,
