@@ -5,6 +5,7 @@
 mod gimbal;
 mod ik;
 mod ik_captions;
+mod ik_urdf;
 mod interp;
 mod mean;
 mod metrics;
