@@ -54,14 +54,18 @@ impl Session {
     }
 }
 
-/// Writes `animation` into `out.dir` ([`AnimationWriter`] with the default sinks: frames,
-/// contact sheet, manifest last), on the session's renderer, honouring `--data-only` and
-/// `--quiet`. The one function that runs any animation.
+/// Writes `animation` into `out.dir` ([`AnimationWriter`] with the media sinks: frames unless
+/// `--no-frames`, contact sheet, the `--video` file, manifest last), on the session's renderer,
+/// honouring `--data-only` and `--quiet`. The one function that runs any animation.
 pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
-    AnimationWriter::new(&out.dir)
-        .data_only(out.data_only)
-        .quiet(out.quiet)
-        .write(animation, || session.renderer(out))?;
+    let media = &out.media;
+    AnimationWriter::with_sinks(
+        &out.dir,
+        AnimationWriter::media_sinks(media.frames, media.video.as_ref()),
+    )
+    .data_only(out.data_only)
+    .quiet(out.quiet)
+    .write(animation, || session.renderer(out))?;
     Ok(())
 }
 
@@ -110,6 +114,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
     for animation in animations {
         let sub = OutputOptions {
             dir: out.dir.join(animation.name()),
+            media: out.media.for_example(animation.name()),
             ..out.clone()
         };
         animate(session, animation.as_ref(), &sub)?;

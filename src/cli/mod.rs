@@ -11,12 +11,14 @@
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
 pub mod mean;
+pub mod media;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -71,6 +73,8 @@ pub struct CommonArgs {
     /// as lavapipe, where 4 costs about three times the frame time).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
+    #[command(flatten)]
+    pub media: media::MediaArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -208,7 +212,7 @@ pub struct BenchJob {
 }
 
 /// Where and how an animation is written.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct OutputOptions {
     pub dir: PathBuf,
     pub frames: usize,
@@ -219,6 +223,8 @@ pub struct OutputOptions {
     pub adapter: Option<String>,
     /// MSAA samples asked for; `None` lets the renderer choose.
     pub msaa: Option<u32>,
+    /// `--video`, `--fps`, `--no-frames`.
+    pub media: media::MediaOptions,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -432,5 +438,6 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             Some(n @ (1 | 4)) => Some(n as u32),
             Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
         },
+        media: media::media_options(&common.media, common.data_only)?,
     })
 }

@@ -169,7 +169,7 @@ struct WithFiles<'a, M: Serialize> {
 
 /// The outermost ancestor of `dir` (or `dir` itself) that does not exist yet: what
 /// `create_dir_all(dir)` will create. `None` when `dir` exists.
-fn outermost_missing(dir: &Path) -> Option<PathBuf> {
+pub(crate) fn outermost_missing(dir: &Path) -> Option<PathBuf> {
     let mut missing = None;
     for ancestor in dir.ancestors() {
         if ancestor.as_os_str().is_empty() || ancestor.exists() {

@@ -14,6 +14,7 @@
 //! | [`contact_sheet`] | a grid of evenly spaced frames, the streaming choice of which frames to keep, its sink |
 //! | [`compare`] | per-channel and FLIP comparison of two images, with a tolerance and a diff image |
 //! | [`golden`] | the golden-image harness: reference files, `UPDATE_GOLDEN=1`, adapter records |
+//! | [`video`] | `--video FILE`: MP4 (H.264), GIF and animated PNG encoded in process, its sink |
 //!
 //! Every file is first written under a temporary name in the same folder and then renamed, so a
 //! reader (or an interrupted run) never sees a half-written file.
@@ -26,6 +27,7 @@ pub mod interrupt;
 pub mod manifest;
 pub mod png;
 pub mod sink;
+pub mod video;
 pub mod writer;
 
 use crate::{Error, Result};

@@ -45,6 +45,12 @@ pub trait FrameSink {
 
     /// Completes every file in `dir` (the sequence's folder) and returns their paths.
     fn finish(&mut self, dir: &Path) -> Result<Vec<PathBuf>>;
+
+    /// The sink's own entry in `manifest.json`, a key and its value (the video sink's `video`:
+    /// its file, codec and fps), asked for after [`FrameSink::finish`]. None by default.
+    fn manifest_entry(&self) -> Option<(&'static str, serde_json::Value)> {
+        None
+    }
 }
 
 /// The error of a sink called out of order ([`FrameSink::frame`] or [`FrameSink::finish`] without

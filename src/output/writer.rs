@@ -4,14 +4,21 @@
 //! folder, and then swaps the finished run into place with `manifest.json` last
 //! ([`super::folder`]): a manifest means "this run finished and these are its files", and a run
 //! that fails or is interrupted anywhere leaves the folder as it was.
+//!
+//! The manifest is the animation's own ([`Animation::manifest`]) with, after its keys, `render`
+//! (which adapter drew the frames: `adapter`, `backend`, `driver`, `msaa`; absent with
+//! `--data-only`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
 
 use super::contact_sheet::ContactSheetSink;
 use super::folder::Staging;
 use super::png::PngSequence;
 use super::sink::{FrameSink, Sequence};
-use crate::draw::animation::Animation;
+use super::video::{VideoOptions, VideoSink};
+use crate::draw::animation::{Animation, Manifest};
 use crate::render::Renderer;
 use crate::{Error, Result};
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -31,6 +38,30 @@ pub struct AnimationWriter {
     sinks: Vec<Box<dyn FrameSink>>,
     data_only: bool,
     quiet: bool,
+    /// The manifest's `render` entry, once the renderer opened.
+    render: Option<RenderRecord>,
+}
+
+/// The manifest's `render` entry: the adapter that drew the frames and how.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct RenderRecord {
+    pub adapter: String,
+    /// `Vulkan`, `Gl`, ...
+    pub backend: String,
+    pub driver: String,
+    /// MSAA samples (1 = none).
+    pub msaa: u32,
+}
+
+/// The manifest as written: the animation's keys, then `render` and the sinks' entries.
+#[derive(Serialize)]
+struct RunManifest<'a> {
+    #[serde(flatten)]
+    animation: &'a Manifest<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    render: Option<&'a RenderRecord>,
+    #[serde(flatten)]
+    entries: BTreeMap<&'static str, serde_json::Value>,
 }
 
 impl AnimationWriter {
@@ -46,12 +77,27 @@ impl AnimationWriter {
             sinks,
             data_only: false,
             quiet: false,
+            render: None,
         }
     }
 
     /// What every animation writes: the PNG sequence and the contact sheet.
     pub fn default_sinks() -> Vec<Box<dyn FrameSink>> {
-        vec![Box::new(PngSequence::new()), Box::new(ContactSheetSink::new())]
+        Self::media_sinks(true, None)
+    }
+
+    /// The PNG sequence unless `png_frames` is false (`--no-frames`), the contact sheet, and the
+    /// `video` when there is one (`--video FILE`).
+    pub fn media_sinks(png_frames: bool, video: Option<&VideoOptions>) -> Vec<Box<dyn FrameSink>> {
+        let mut sinks: Vec<Box<dyn FrameSink>> = Vec::new();
+        if png_frames {
+            sinks.push(Box::new(PngSequence::new()));
+        }
+        sinks.push(Box::new(ContactSheetSink::new()));
+        if let Some(video) = video {
+            sinks.push(Box::new(VideoSink::new(video.clone())));
+        }
+        sinks
     }
 
     /// Adds `sink` after the others.
@@ -88,9 +134,20 @@ impl AnimationWriter {
         } else {
             self.render(animation, renderer, staging.path())?
         };
-        let written = staging.commit(&files, &animation.manifest())?;
+        let entries: BTreeMap<_, _> = self.sinks.iter().filter_map(|s| s.manifest_entry()).collect();
+        let manifest = RunManifest {
+            animation: &animation.manifest(),
+            render: self.render.as_ref(),
+            entries,
+        };
+        let written = staging.commit(&files, &manifest)?;
         if !self.quiet {
             eprintln!("so3anim: wrote {}", self.dir.display());
+            for entry in manifest.entries.values() {
+                if let Some(file) = entry.get("file").and_then(|f| f.as_str()) {
+                    eprintln!("so3anim: wrote {file}");
+                }
+            }
             for line in animation.summary() {
                 eprintln!("so3anim: {line}");
             }
@@ -119,6 +176,15 @@ impl AnimationWriter {
         let (width, height) = (first.width, first.height);
         let mut first = Some(first);
         let renderer = renderer()?;
+        let adapter = renderer.adapter();
+        self.render = Some(RenderRecord {
+            adapter: adapter.name.clone(),
+            backend: adapter.backend.clone(),
+            driver: format!("{} {}", adapter.driver, adapter.driver_info)
+                .trim()
+                .to_owned(),
+            msaa: renderer.msaa(),
+        });
         let sequence = Sequence {
             dir: folder,
             name: animation.name(),

@@ -49,6 +49,7 @@ fn the_gallery_is_its_seven_animations_in_order() {
         quiet: true,
         adapter: None,
         msaa: None,
+        ..Default::default()
     };
     let animations = so3anim::app::gallery_animations(&out).unwrap();
     let shape: Vec<(&str, usize)> = animations.iter().map(|a| (a.name(), a.frame_count())).collect();

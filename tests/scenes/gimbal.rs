@@ -464,6 +464,7 @@ fn the_gallery_example_passes_through_the_lock_at_any_frame_count() {
             quiet: true,
             adapter: None,
             msaa: None,
+            ..Default::default()
         };
         let example = so3anim::app::gimbal::gallery_example(&out);
         let scene = example.scene();
