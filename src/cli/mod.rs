@@ -432,7 +432,9 @@ fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
             "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
              within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
              matrix: to interpolate its canonical angles",
-            angles[0], angles[1], angles[2]
+            crate::error::quote_number(angles[0]),
+            crate::error::quote_number(angles[1]),
+            crate::error::quote_number(angles[2])
         ))),
         _ => Ok(()),
     }
