@@ -13,3 +13,4 @@ mod ik;
 mod ik_urdf;
 mod mean_and_metrics;
 mod run;
+mod video;
