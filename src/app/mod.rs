@@ -7,7 +7,7 @@
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
-//! | [`ik`] | `ik` and its gallery example |
+//! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
@@ -118,7 +118,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+/// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -148,6 +148,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         Box::new(interp(&comparison, "interp")),
         Box::new(interp(&winding, "winding")),
         Box::new(ik::gallery_example(out)?),
+        Box::new(ik::urdf_gallery_example(out)?),
     ];
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));

@@ -33,7 +33,7 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 /// every number drawn.
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
-    /// `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+    /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.
@@ -98,6 +98,7 @@ pub struct IkAnimation {
     drawing: IkDrawing<'static>,
     width: u32,
     height: u32,
+    name: &'static str,
 }
 
 impl IkAnimation {
@@ -107,7 +108,14 @@ impl IkAnimation {
             drawing: IkDrawing::new(scene, width, height),
             width,
             height,
+            name: "ik",
         }
+    }
+
+    /// This animation under another gallery name (its folder), e.g. `ik_urdf`.
+    pub fn named(mut self, name: &'static str) -> Self {
+        self.name = name;
+        self
     }
 
     /// The scene drawn.
@@ -118,7 +126,7 @@ impl IkAnimation {
 
 impl Animation for IkAnimation {
     fn name(&self) -> &'static str {
-        "ik"
+        self.name
     }
 
     fn frame_count(&self) -> usize {

@@ -22,6 +22,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("interp", "interp"),
         ("winding", "winding"),
         ("ik", "ik"),
+        ("ik_urdf", "ik"),
         ("mean", "mean"),
         ("mean_sweep", "mean-sweep"),
         ("metrics", "metrics"),
@@ -38,8 +39,11 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The iiwa example's frames: Newton's 31 iterations with 2 substeps each, the start and the hold.
+const IK_URDF_FRAMES: usize = 1 + 31 * 3 + 12;
+
 #[test]
-fn the_gallery_is_its_seven_animations_in_order() {
+fn the_gallery_is_its_eight_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -53,13 +57,15 @@ fn the_gallery_is_its_seven_animations_in_order() {
     let animations = so3anim::app::gallery_animations(&out).unwrap();
     let shape: Vec<(&str, usize)> = animations.iter().map(|a| (a.name(), a.frame_count())).collect();
     // IK plays every iteration and substep of its longest run (transpose: 1 + 21 x (3 + 1)) and
-    // a 12-frame hold, whatever --frames says; metrics is one picture.
+    // a 12-frame hold, whatever --frames says (the iiwa: Newton's 31 iterations x (2 + 1) + 1 + 12);
+    // metrics is one picture.
     assert_eq!(
         shape,
         [
             ("interp", 4),
             ("winding", 4),
             ("ik", 97),
+            ("ik_urdf", IK_URDF_FRAMES),
             ("mean", 4),
             ("mean_sweep", 4),
             ("metrics", 1),

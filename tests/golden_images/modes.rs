@@ -104,6 +104,14 @@ fn ik_newton_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::ik::draw_frame(&ik_scene(&[SolverKind::Newton], 2), 5, width, height)
 }
 
+/// The gallery's iiwa (`ik --urdf`) with DLS alone reaching its pose target, frame 20 with 2
+/// substeps: two thirds of the way from iteration 6 to 7, the hinges as cylinders, limit marks,
+/// the tip's frame near the target's translucent one.
+fn ik_iiwa_frame(width: u32, height: u32) -> Result<DrawList> {
+    let scene = so3anim::app::ik::urdf_example_scene(&[SolverKind::Dls])?;
+    so3anim::draw::ik::draw_frame(&scene, 20, width, height)
+}
+
 /// Every solver in sync, frame 9 with 1 substep: the five panels mid-descent and the shared plot.
 fn ik_all_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::ik::draw_frame(&ik_scene(&SolverKind::ALL, 1), 9, width, height)
@@ -162,6 +170,7 @@ golden_modes! {
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
     ik_newton: ik_newton_frame, (320, 180), Tolerance::default();
     ik_all: ik_all_frame, (480, 270), Tolerance::default();
+    ik_iiwa: ik_iiwa_frame, (640, 360), MODE_TOLERANCE;
     mean: mean_frame, (640, 360), MODE_TOLERANCE;
     metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
     gimbal: gimbal_frame, (640, 360), MODE_TOLERANCE;
