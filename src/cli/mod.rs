@@ -12,6 +12,7 @@
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
 pub mod gimbal;
@@ -19,6 +20,7 @@ pub mod help;
 pub mod ik;
 pub mod ik_arm;
 pub mod mean;
+pub mod media;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -73,6 +75,8 @@ pub struct CommonArgs {
     /// as lavapipe, where 4 costs about three times the frame time).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
+    #[command(flatten)]
+    pub media: media::MediaArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -221,7 +225,7 @@ pub struct BenchJob {
 }
 
 /// Where and how an animation is written.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct OutputOptions {
     pub dir: PathBuf,
     pub frames: usize,
@@ -232,6 +236,8 @@ pub struct OutputOptions {
     pub adapter: Option<String>,
     /// MSAA samples asked for; `None` lets the renderer choose.
     pub msaa: Option<u32>,
+    /// `--video`, `--fps`, `--no-frames`.
+    pub media: media::MediaOptions,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -432,7 +438,9 @@ fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
             "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
              within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
              matrix: to interpolate its canonical angles",
-            angles[0], angles[1], angles[2]
+            crate::error::quote_number(angles[0]),
+            crate::error::quote_number(angles[1]),
+            crate::error::quote_number(angles[2])
         ))),
         _ => Ok(()),
     }
@@ -460,6 +468,7 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
+        media: media::media_options(&common.media, common.data_only)?,
     })
 }
 
