@@ -11,6 +11,7 @@
 //! | [`sink`] | the [`sink::FrameSink`] trait every output format implements |
 //! | [`png`] | atomic PNG writing, [`png::FrameWriter`] (encoder threads with back-pressure), the PNG sequence sink |
 //! | [`manifest`] | atomic pretty JSON that refuses NaN / infinity, rotation matrices as row-major arrays |
+//! | [`player`] | `index.html`: the HTML player of the frames, with the manifest's numbers and a plot |
 //! | [`contact_sheet`] | a grid of evenly spaced frames, the streaming choice of which frames to keep, its sink |
 //! | [`compare`] | per-channel and FLIP comparison of two images, with a tolerance and a diff image |
 //! | [`golden`] | the golden-image harness: reference files, `UPDATE_GOLDEN=1`, adapter records |
@@ -24,6 +25,7 @@ pub mod folder;
 pub mod golden;
 pub mod interrupt;
 pub mod manifest;
+pub mod player;
 pub mod png;
 pub mod sink;
 pub mod writer;

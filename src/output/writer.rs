@@ -31,22 +31,35 @@ pub struct AnimationWriter {
     sinks: Vec<Box<dyn FrameSink>>,
     data_only: bool,
     quiet: bool,
+    /// Whether `index.html`, the player ([`super::player`]), joins the frames.
+    player: bool,
 }
 
 impl AnimationWriter {
-    /// A writer into `dir` with the [`default_sinks`](Self::default_sinks).
+    /// A writer into `dir` with the [`default_sinks`](Self::default_sinks) and the
+    /// [`player`](Self::player).
     pub fn new(dir: impl Into<PathBuf>) -> Self {
-        Self::with_sinks(dir, Self::default_sinks())
+        Self::with_sinks(dir, Self::default_sinks()).player(true)
     }
 
-    /// A writer into `dir` that hands the frames to `sinks` (in this order) and to no others.
+    /// A writer into `dir` that hands the frames to `sinks` (in this order) and to no others,
+    /// without the player.
     pub fn with_sinks(dir: impl Into<PathBuf>, sinks: Vec<Box<dyn FrameSink>>) -> Self {
         AnimationWriter {
             dir: dir.into(),
             sinks,
             data_only: false,
             quiet: false,
+            player: false,
         }
+    }
+
+    /// Whether the folder gets `index.html`, the HTML player of its PNG frames
+    /// ([`super::player`]), written after the sinks' files (and listed with them) when there
+    /// are frames to play.
+    pub fn player(mut self, player: bool) -> Self {
+        self.player = player;
+        self
     }
 
     /// What every animation writes: the PNG sequence and the contact sheet.
@@ -156,9 +169,25 @@ impl AnimationWriter {
         for sink in &mut self.sinks {
             files.extend(sink.finish(folder)?);
         }
+        if self.player {
+            files.extend(write_player(folder, animation, (width, height), &files)?);
+        }
         progress.finish_and_clear();
         Ok(files)
     }
+}
+
+/// The player of the frames among `files`, with the numbers of `animation`'s manifest.
+fn write_player(
+    folder: &Path,
+    animation: &dyn Animation,
+    size: (u32, u32),
+    files: &[PathBuf],
+) -> Result<Option<PathBuf>> {
+    // A NaN becomes null here; the manifest itself is checked (and refused) when it is written.
+    let manifest = serde_json::to_value(animation.manifest())
+        .map_err(|e| Error::env(format!("cannot read the manifest for the player: {e}")))?;
+    super::player::write_player(folder, animation.name(), size, files, &manifest)
 }
 
 /// A progress bar over `n` frames labelled with `dir`; hidden when `quiet` or when stderr is not

@@ -11,4 +11,5 @@ mod fuzz;
 mod gimbal;
 mod ik;
 mod mean_and_metrics;
+mod player;
 mod run;
