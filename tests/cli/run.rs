@@ -393,7 +393,7 @@ fn a_rerun_killed_at_a_random_frame_leaves_the_earlier_run_and_the_next_run_no_l
         assert!(leftovers(&dir).is_empty(), "{name}: {:?}", leftovers(&dir));
         assert_eq!(
             assert_manifest_agrees_with_the_folder(&dir).len(),
-            6 + 1,
+            6 + 2, // the frames, the contact sheet and the player
             "{name}"
         );
     }
