@@ -8,6 +8,7 @@ use so3anim::draw::animation::{Animation, Manifest};
 use so3anim::output::contact_sheet::{self, ContactSheetBuilder, GAP, GAP_COLOR};
 use so3anim::output::png::{FrameWriter, PngSettings, encode_png_with, frame_path, read_rgba};
 use so3anim::output::sink::{FrameSink, Sequence};
+use so3anim::output::player::PLAYER_FILE;
 use so3anim::output::writer::AnimationWriter;
 use so3anim::output::{CONTACT_SHEET_FILE, MANIFEST_FILE, write_atomic};
 use so3anim::render::{Renderer, RendererOptions};
@@ -379,9 +380,13 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     expected.extend([
         dir.join(CONTACT_SHEET_FILE),
         dir.join("recorded.txt"),
+        dir.join(PLAYER_FILE),
         dir.join(MANIFEST_FILE),
     ]);
-    assert_eq!(files, expected, "sinks' files in sink order, the manifest last");
+    assert_eq!(
+        files, expected,
+        "sinks' files in sink order, the player after them, the manifest last"
+    );
     let log = log.borrow();
     // The sinks write into the run's staging folder; the writer swaps their files in.
     let staging = dir.join(format!(".so3anim-run-{}", std::process::id()));
@@ -415,6 +420,7 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
             "frame_0003.png",
             "frame_0004.png",
             "frame_final.png",
+            "index.html",
             "manifest.json",
             "notes.txt",
             "recorded.txt",
@@ -427,7 +433,7 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
         manifest,
         "{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5,\n  \"files\": [\n    \"frame_0000.png\",\n    \
          \"frame_0001.png\",\n    \"frame_0002.png\",\n    \"frame_0003.png\",\n    \"frame_0004.png\",\n    \
-         \"contact_sheet.png\",\n    \"recorded.txt\"\n  ]\n}\n"
+         \"contact_sheet.png\",\n    \"recorded.txt\",\n    \"index.html\"\n  ]\n}\n"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -480,7 +486,7 @@ fn a_failing_sink_or_frame_leaves_the_old_manifest_and_no_temporary_file() {
         .quiet(true)
         .write(&Flat::new(5), || Ok(&mut renderer))
         .unwrap();
-    assert_eq!(files.len(), 5 + 2);
+    assert_eq!(files.len(), 5 + 3, "frames, contact sheet, player, manifest");
     assert_ne!(std::fs::read(dir.join(MANIFEST_FILE)).unwrap(), b"old");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -635,7 +641,7 @@ fn a_rerun_that_fails_half_way_leaves_the_earlier_run_whole() {
         .write(&Flat::new(3), || Ok(&mut renderer))
         .unwrap();
     let before = snapshot(&dir);
-    assert_eq!(before.len(), 3 + 2, "{:?}", names_in(&dir));
+    assert_eq!(before.len(), 3 + 3, "{:?}", names_in(&dir));
     let log = Rc::new(RefCell::new(Log::default()));
     let failing = Recorder {
         fail_at: Some(4),
