@@ -14,3 +14,4 @@ mod ik_urdf;
 mod mean_and_metrics;
 mod player;
 mod run;
+mod video;

@@ -27,8 +27,8 @@ use std::path::{Path, PathBuf};
 /// The player's file name in an animation folder: `DIR/index.html`.
 pub const PLAYER_FILE: &str = "index.html";
 
-/// Frames per second of the player at speed 1.
-pub const DEFAULT_FPS: f64 = 30.0;
+/// Frames per second of the player at speed 1 when no `--fps` is given.
+pub const DEFAULT_FPS: u32 = 30;
 
 /// The page, with `SO3ANIM_TITLE` and `SO3ANIM_DATA` to fill.
 const PAGE: &str = include_str!("page.html");
@@ -39,19 +39,21 @@ struct PlayerData<'a> {
     name: &'a str,
     width: u32,
     height: u32,
-    fps: f64,
+    fps: u32,
     /// The frame files in order, relative to the page.
     frames: &'a [String],
     table: table::Table,
 }
 
 /// Writes `folder/index.html` for the frames among `files` (`frame_NNNN.png`, in index order),
-/// `width` x `height`, with the numbers of `manifest` (the animation's manifest as JSON).
-/// `None` when `files` holds no frame (nothing to play: `--no-frames`).
+/// `width` x `height`, played at `fps` frames per second at speed 1, with the numbers of
+/// `manifest` (the animation's manifest as JSON). `None` when `files` holds no frame (nothing to
+/// play: `--no-frames`).
 pub fn write_player(
     folder: &Path,
     name: &str,
     (width, height): (u32, u32),
+    fps: u32,
     files: &[PathBuf],
     manifest: &serde_json::Value,
 ) -> Result<Option<PathBuf>> {
@@ -69,7 +71,7 @@ pub fn write_player(
         name,
         width,
         height,
-        fps: DEFAULT_FPS,
+        fps: fps.max(1),
         table: table::build(manifest, frames.len()),
         frames: &frames,
     };
@@ -119,7 +121,7 @@ mod tests {
             .map(|n| dir.join(n))
             .collect();
         let manifest = json!({"mode": "x</script><b>", "frames": [{"lambda": 0.0}, {"lambda": 1.0}]});
-        let path = write_player(&dir, "interp", (64, 48), &files, &manifest)
+        let path = write_player(&dir, "interp", (64, 48), 30, &files, &manifest)
             .unwrap()
             .unwrap();
         let page = std::fs::read_to_string(&path).unwrap();
@@ -133,7 +135,7 @@ mod tests {
         for outside in ["http:", "https:", "//cdn", "@import", "src=\"/"] {
             assert!(!page.contains(outside), "the page references {outside}");
         }
-        let none = write_player(&dir, "interp", (64, 48), &files[1..2], &manifest).unwrap();
+        let none = write_player(&dir, "interp", (64, 48), 30, &files[1..2], &manifest).unwrap();
         assert!(none.is_none(), "no frames, no player");
         let _ = std::fs::remove_dir_all(&dir);
     }
