@@ -321,16 +321,37 @@ fn method_panel(
             );
         }
     }
+    let winding = matches!(method, Method::Winding { .. });
     for (axis, &axis_color) in AXIS_COLORS.iter().enumerate() {
-        for piece in scene.trail(m, axis, frame.lambda) {
-            scene3d.tubes.push(Tube {
-                points: piece.iter().map(|p| Point3::from(p.map(|v| v as f32))).collect(),
-                radius: 0.014,
-                color: lighten(axis_color, 0.15),
-            });
+        if winding {
+            winding_trail(&mut scene3d, scene, m, axis, frame.lambda);
+        } else {
+            for piece in scene.trail(m, axis, frame.lambda) {
+                scene3d.tubes.push(Tube {
+                    points: piece.iter().map(|p| Point3::from(p.map(|v| v as f32))).collect(),
+                    radius: 0.014,
+                    color: lighten(axis_color, 0.15),
+                });
+            }
         }
         let tip = Point3::from(r.column(axis).into_owned());
         scene3d.meshes.push(sphere(tip, 0.035, axis_color));
+    }
+    if winding {
+        // The turn under way, beside the x tip's trail.
+        let turn = scene
+            .trail_by_turn(m, 0, frame.lambda)
+            .last()
+            .map_or(0, |(t, _)| *t);
+        let total = scene.turn_count(m);
+        let at = Point3::from(r.column(0).into_owned() * (1.0 + WINDING_TURN_OFFSET * turn as f32) * 1.16);
+        if let Some(p) = camera.project(&at, &viewport) {
+            list.overlay.text(
+                format!("turn {} of {total}", turn + 1),
+                p,
+                TextStyle::bold(s.small, style::INK).anchored(Anchor::Center),
+            );
+        }
     }
     scene3d
         .meshes
@@ -355,6 +376,31 @@ fn method_panel(
             ],
             TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
+    }
+}
+
+/// How far outwards each further turn of a winding trail is drawn, as a fraction of the sphere's
+/// radius: turn j at radius 1 + j WINDING_TURN_OFFSET, so that the turns, which retrace one
+/// circle on the sphere, lie side by side.
+pub const WINDING_TURN_OFFSET: f32 = 0.06;
+
+/// A winding method's trail of axis `axis` up to `lambda`, one tube per turn
+/// ([`InterpScene::trail_by_turn`]): turn j pushed out to radius 1 + j [`WINDING_TURN_OFFSET`]
+/// and the earlier turns lighter, the one under way in the axis colour.
+fn winding_trail(scene3d: &mut Scene3d, scene: &InterpScene, m: usize, axis: usize, lambda: f64) {
+    let pieces = scene.trail_by_turn(m, axis, lambda);
+    let current = pieces.last().map_or(0, |(t, _)| *t);
+    for (turn, points) in pieces {
+        let radius = 1.0 + WINDING_TURN_OFFSET * turn as f32;
+        let shade = 0.15 + 0.5 * (current - turn) as f32 / (current + 1) as f32;
+        scene3d.tubes.push(Tube {
+            points: points
+                .iter()
+                .map(|p| Point3::from(p.map(|v| v as f32) * radius))
+                .collect(),
+            radius: 0.014,
+            color: lighten(AXIS_COLORS[axis], shade),
+        });
     }
 }
 

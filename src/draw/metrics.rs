@@ -13,7 +13,7 @@ use super::identity::Identified;
 use super::labels::{PointLabel, place_labels};
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
-use super::text::{MIN_TEXT_PX, fit_text, fit_variant, measure};
+use super::text::{MIN_TEXT_PX, fit_variant, measure};
 use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
 use crate::scene::metrics::MetricsScene;
 use crate::so3::metrics::{BallSlice, Metric};
@@ -390,7 +390,7 @@ fn heat_map_panel(
     let y0 = top.round();
     let area = Rect::new(x0, y0, side, side);
     let res = slice.resolution;
-    let max = slice.max().max(1e-12);
+    let max = colour_max(scene, slice);
     // Cells on whole-pixel boundaries; row 0 (v = -pi) at the bottom.
     let edge = |i: usize| (side * i as f32 / res as f32).round();
     let mut cells = 0;
@@ -513,28 +513,44 @@ fn heat_map_panel(
     let labels = [mark(o, &w1, "R₁", style::INK), mark(o, &w2, "R₂", style::INK)];
     let centre = [area.x + side * 0.5, area.y + side * 0.5];
     place_labels(o, &area, centre, labels.into_iter().flatten().collect(), small);
-    // Colour bar under the axis label.
+    // Colour bar under the axis label, its unit right of it.
     let bar_y = y0 + side + tick + small + 11.0;
+    let unit = bar_unit(slice.metric);
+    let unit_w = measure(unit, tick, Weight::Regular)[0];
+    let bar_w = (side - unit_w - 6.0).max(side * 0.5);
     let segments = 48;
     for k in 0..segments {
-        let xa = (x0 + side * k as f32 / segments as f32).round();
-        let xb = (x0 + side * (k + 1) as f32 / segments as f32).round();
+        let xa = (x0 + bar_w * k as f32 / segments as f32).round();
+        let xb = (x0 + bar_w * (k + 1) as f32 / segments as f32).round();
         o.rects.push((
             Rect::new(xa, bar_y, xb - xa, bar_h),
             colormap((k as f64 + 0.5) / segments as f64),
         ));
     }
-    let bar_step = nice_step(max, 3);
-    for v in ticks_in(0.0, max, bar_step) {
-        let x = x0 + side * (v / max) as f32;
+    o.text(
+        unit,
+        [x0 + bar_w + 4.0, bar_y + bar_h * 0.5],
+        TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterLeft),
+    );
+    for (v, label) in bar_ticks(slice.metric, max) {
+        let x = x0 + bar_w * (v / max) as f32;
         o.text(
-            super::plot::format_tick(v, bar_step),
+            label,
             [x, bar_y + bar_h + 1.0],
             TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
     // What the marks mean, where there is room below the colour bar.
     let mut notes = Vec::new();
+    if slice.metric == Metric::Hyperbolic {
+        // d_H = sqrt(2) |w - w1| is sqrt(2) times an angle in radians; from R1 = I it is
+        // sqrt(2) d_R (the slide's "similar to Riemannian").
+        notes.push(if crate::so3::angle(&scene.from) < 1e-9 {
+            "R₁ = I: d_H = √2 d_R"
+        } else {
+            "d_H = √2 × an angle in rad"
+        });
+    }
     if t.is_some() {
         notes.push("red: exp(t n) at the cursor");
     }
@@ -543,8 +559,9 @@ fn heat_map_panel(
     }
     let note_y = bar_y + bar_h + tick + 4.0;
     if !notes.is_empty() && note_y + tick <= rect.y + rect.h - 2.0 {
-        let note = notes.join("   ");
-        let (note, size) = fit_text(&note, tick, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
+        // All the notes where they fit, else the first ones (the unit note leads).
+        let variants: Vec<String> = (0..notes.len()).rev().map(|n| notes[..=n].join("   ")).collect();
+        let (note, size) = fit_variant(&variants, tick, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
         o.text(
             note,
             [rect.x + rect.w * 0.5, note_y],
@@ -557,6 +574,62 @@ fn heat_map_panel(
         contour_segments,
         max,
     })
+}
+
+/// The top of a heat map's colour scale: for d_R its supremum pi and for d_H its supremum over
+/// the ball, sqrt(2) (pi + |log R1|) (so that the bar's pi marks sit where they belong; the
+/// sampled cells stop a little short of them), for the chords the slice's largest value.
+fn colour_max(scene: &MetricsScene, slice: &BallSlice) -> f64 {
+    use std::f64::consts::{PI, SQRT_2};
+    match slice.metric {
+        Metric::Geodesic => PI,
+        Metric::Hyperbolic => SQRT_2 * (PI + crate::so3::log(&scene.from).norm()),
+        _ => slice.max().max(1e-12),
+    }
+}
+
+/// The unit written beside a heat map's colour bar: radians for d_R, sqrt(2) radians for d_H
+/// (sqrt(2) |w - w1| with angle-axis vectors in radians), none for the chords.
+pub fn bar_unit(metric: Metric) -> &'static str {
+    match metric {
+        Metric::Geodesic => "rad",
+        Metric::Hyperbolic => "√2·rad",
+        Metric::Frobenius | Metric::Quaternion | Metric::QuaternionLecture => "no unit",
+    }
+}
+
+/// The colour bar's ticks of `metric` over [0, `max`]: d_R at 0, π/2 and π (its whole range);
+/// d_H at 1-2-5 values and at √2 π and 2√2 π (the half turn and a full turn of the angle-axis
+/// distance), numbers too close to those left out; the chords at 1-2-5 values.
+pub fn bar_ticks(metric: Metric, max: f64) -> Vec<(f64, String)> {
+    use std::f64::consts::{PI, SQRT_2};
+    let step = nice_step(max, 3);
+    let numbers = || {
+        ticks_in(0.0, max, step)
+            .into_iter()
+            .map(|v| (v, super::plot::format_tick(v, step)))
+    };
+    match metric {
+        Metric::Geodesic => [(0.0, "0"), (PI / 2.0, "π/2"), (PI, "π")]
+            .into_iter()
+            .filter(|(v, _)| *v <= max * (1.0 + 1e-9))
+            .map(|(v, l)| (v, l.to_string()))
+            .collect(),
+        Metric::Hyperbolic => {
+            let marks: Vec<(f64, String)> = [(SQRT_2 * PI, "√2π"), (2.0 * SQRT_2 * PI, "2√2π")]
+                .into_iter()
+                .filter(|(v, _)| *v <= max * (1.0 + 1e-9))
+                .map(|(v, l)| (v, l.to_string()))
+                .collect();
+            let mut ticks: Vec<(f64, String)> = numbers()
+                .filter(|(v, _)| marks.iter().all(|(m, _)| (v - m).abs() > 0.15 * max))
+                .collect();
+            ticks.extend(marks);
+            ticks.sort_by(|a, b| a.0.total_cmp(&b.0));
+            ticks
+        }
+        _ => numbers().collect(),
+    }
 }
 
 /// The names of the slice's plane coordinates (u, v), each as wordings from the most explicit to

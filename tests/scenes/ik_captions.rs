@@ -189,3 +189,80 @@ fn every_view_has_a_world_triad_with_its_axes_named() {
         }
     }
 }
+
+#[test]
+fn an_unreachable_target_plots_its_plateau_against_the_closest_reachable_distance() {
+    // The command: `ik --target 2.5,1.5,1.0 --solver all --max-iters 25`.
+    let chain = Chain::new(&[1.0, 0.8, 0.6]).unwrap();
+    let start = chain.rest_configuration();
+    let scene = IkScene::new(IkSetup {
+        chain,
+        start,
+        goal: Goal::Point(Vector3::new(2.5, 1.5, 1.0)),
+        solvers: SolverKind::ALL.to_vec(),
+        tolerance: 1e-9,
+        max_iterations: 25,
+        substeps: 0,
+        frames: None,
+    })
+    .unwrap();
+    // The closest reachable point of a 2.4 m chain of ball joints at the origin: |q| - 2.4.
+    let closest = Vector3::new(2.5, 1.5, 1.0).norm() - 2.4;
+    let list = draw_frame(&scene, scene.frame_count() - 1, 1280, 720).unwrap();
+    let labels = texts(&list);
+    let reference = format!("closest reachable {}", so3anim::draw::ik::metres(closest));
+    assert!(
+        labels.contains(&reference.as_str()),
+        "{reference} not in {labels:?}"
+    );
+    // No tolerance line 1e-9 stretching the axis far below every curve; a linear axis from 0.
+    assert!(!labels.iter().any(|t| t.starts_with("tolerance")), "{labels:?}");
+    assert!(
+        !labels.iter().any(|t| t.contains("10⁻")),
+        "a log axis: {labels:?}"
+    );
+    assert!(labels.contains(&"Residual ‖p − q‖ per iteration"));
+}
+
+#[test]
+fn a_moving_target_plots_the_iterations_per_sample_and_counts_samples_alike() {
+    let chain = Chain::new(&[1.0, 0.8, 0.6]).unwrap();
+    let start = chain.rest_configuration();
+    let scene = IkScene::new(IkSetup {
+        chain,
+        start,
+        goal: Goal::Circle(so3anim::scene::ik::TargetCircle {
+            center: Vector3::new(1.0, 0.0, 0.8),
+            radius: 0.6,
+            samples: 24,
+        }),
+        solvers: vec![SolverKind::Newton, SolverKind::Transpose],
+        tolerance: 1e-9,
+        max_iterations: 200,
+        substeps: 0,
+        frames: None,
+    })
+    .unwrap();
+    let list = draw_frame(&scene, 12, 1280, 720).unwrap();
+    let labels = texts(&list);
+    for run in &scene.runs {
+        let total: usize = run.keyframes.iter().filter_map(|k| k.iterations_used).sum();
+        let name = so3anim::draw::identity::short_solver_label(run.solver);
+        let entry = format!("{name}: {total} in total");
+        assert!(labels.contains(&entry.as_str()), "{entry} not in {labels:?}");
+    }
+    assert!(
+        labels.contains(&"Iterations per target sample, warm-started"),
+        "{labels:?}"
+    );
+    // The header and the panels count the 25 solves alike (24 samples, the first again).
+    assert!(labels.contains(&"target sample 13 of 25"), "{labels:?}");
+    let last = draw_frame(&scene, scene.frame_count() - 1, 1280, 720).unwrap();
+    let last = texts(&last);
+    assert!(last.contains(&"target sample 25 of 25"), "{last:?}");
+    assert!(
+        last.iter()
+            .any(|t| t.starts_with("tracked") && t.ends_with("/25 samples")),
+        "{last:?}"
+    );
+}

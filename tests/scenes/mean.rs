@@ -335,21 +335,21 @@ fn closed_form_means_match_an_independent_computation() {
 }
 
 #[test]
-fn the_zoom_measures_x_tip_deflections_in_degrees_from_the_truths() {
-    use so3anim::draw::mean::x_tip_offset;
+fn the_zoom_measures_the_error_rotation_in_degrees_in_the_truths_frame() {
+    use so3anim::draw::mean::error_vector_deg;
     let truth = from_euler_xyz_degrees(30.0, -20.0, 45.0);
-    let [u, v] = x_tip_offset(&truth, &truth).unwrap();
-    assert!(u.abs() < 1e-12 && v.abs() < 1e-12, "{u} {v}");
-    // Turning by a about the truth's own z axis swings its x tip towards its y axis by a;
-    // about its y axis, away from its z axis.
+    let e = error_vector_deg(&truth, &truth);
+    assert!(e.iter().all(|c| c.abs() < 1e-12), "{e:?}");
+    // Turning by a about the truth's own axis k puts a into component k, and nothing else.
     let a = 4.0f64;
-    let about = |axis: Vector3<f64>| truth * so3anim::so3::exp(&(axis * a.to_radians()));
-    let [u, v] = x_tip_offset(&truth, &about(Vector3::z())).unwrap();
-    assert!((u - a).abs() < 1e-12 && v.abs() < 1e-12, "{u} {v}");
-    let [u, v] = x_tip_offset(&truth, &about(Vector3::y())).unwrap();
-    assert!(u.abs() < 1e-12 && (v + a).abs() < 1e-12, "{u} {v}");
-    // The far hemisphere has no place in the zoom.
-    assert!(x_tip_offset(&truth, &(truth * so3anim::so3::exp(&(Vector3::z() * 2.0)))).is_none());
+    for k in 0..3 {
+        let axis = Vector3::ith(k, 1.0);
+        let e = error_vector_deg(&truth, &(truth * so3anim::so3::exp(&(axis * a.to_radians()))));
+        for (i, c) in e.iter().enumerate() {
+            let want = if i == k { a } else { 0.0 };
+            assert!((c - want).abs() < 1e-9, "axis {k}: {e:?}");
+        }
+    }
 }
 
 #[test]

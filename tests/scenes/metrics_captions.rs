@@ -149,3 +149,58 @@ fn close_r1_and_r2_labels_never_overprint() {
         }
     }
 }
+
+#[test]
+fn colour_bars_name_their_units_and_mark_pi() {
+    use so3anim::draw::metrics::{bar_ticks, bar_unit};
+    use std::f64::consts::{PI, SQRT_2};
+    // R1 = I: d_R runs to pi, d_H = sqrt(2) d_R to sqrt(2) pi.
+    let scene = MetricsScene::new(
+        Rotation3::identity(),
+        about([0.0, 0.0, 1.0], 90.0),
+        BallPlane::Xy,
+        1,
+        true,
+    )
+    .unwrap();
+    let list = draw_frame(&scene, 0, 1280, 720).unwrap();
+    let labels: Vec<&str> = list.overlay.labels.iter().map(|l| l.text.as_str()).collect();
+    for unit in ["rad", "√2·rad", "no unit"] {
+        assert!(labels.contains(&unit), "{unit} missing");
+    }
+    assert!(labels.contains(&"π") && labels.contains(&"π/2"));
+    assert!(labels.contains(&"√2π"), "{labels:?}");
+    assert!(
+        labels.iter().any(|l| l.contains("R₁ = I: d_H = √2 d_R")),
+        "{labels:?}"
+    );
+    let geodesic = bar_ticks(Metric::Geodesic, PI);
+    assert_eq!(geodesic.last().unwrap(), &(PI, "π".to_string()));
+    let hyperbolic = bar_ticks(Metric::Hyperbolic, SQRT_2 * PI);
+    assert!(
+        hyperbolic
+            .iter()
+            .any(|(v, l)| (*v - SQRT_2 * PI).abs() < 1e-12 && l == "√2π")
+    );
+    // Numbers too close to the mark are left out, so no two labels crowd.
+    for w in hyperbolic.windows(2) {
+        assert!(w[1].0 - w[0].0 > 0.14 * SQRT_2 * PI, "{hyperbolic:?}");
+    }
+    assert_eq!(bar_unit(Metric::Frobenius), "no unit");
+    // Away from the identity the note says what d_H is in general.
+    let moved = MetricsScene::new(
+        about([1.0, 0.0, 0.0], 150.0),
+        about([1.0, 0.0, 0.0], -150.0),
+        BallPlane::Xy,
+        1,
+        true,
+    )
+    .unwrap();
+    let list = draw_frame(&moved, 0, 1280, 720).unwrap();
+    assert!(
+        list.overlay
+            .labels
+            .iter()
+            .any(|l| l.text.contains("d_H = √2 × an angle in rad"))
+    );
+}

@@ -1,8 +1,10 @@
 //! The rotation-averaging layout: one big 3D panel on the left with the samples as faint frames
 //! (their axis tips as dots on the unit sphere, outliers grey), the truth as a long thin black
 //! frame and each mean as a bold frame in its method's colour, labelled near its x tip; on the
-//! right each method's geodesic error to the truth as bars, and the step norm of the Karcher
-//! and median iterations on a log axis with a cursor at the iterate shown. During an iterative
+//! right each method's geodesic error to the truth as bars, a zoom on the error rotations
+//! log(R_truthᵀ R) (from [`MIN_ZOOM_WIDTH`] pixels wide; narrower images say where it went),
+//! and the step norm of the Karcher and median iterations on a log axis with a cursor at the
+//! iterate shown. During an iterative
 //! stage the current iterate is bold and the path of its x, y, z tips is drawn.
 //!
 //! The noise sweep ([`draw_sweep_frame`]) keeps the 3D panel (the samples at the frame's noise
@@ -11,7 +13,7 @@
 //! | file | content |
 //! |------|---------|
 //! | [`sphere`] | the 3D panel: samples, truth, means, iterate paths, labels, its camera |
-//! | [`zoom`] | the x tips seen from the truth's, magnified |
+//! | [`zoom`] | the errors log(R_truthᵀ R), all three components, magnified |
 //! | [`bars`] | the error bars |
 //!
 //! Labels beside the frames and dots are placed by [`crate::draw::labels`].
@@ -20,8 +22,8 @@ mod bars;
 mod sphere;
 mod zoom;
 
-pub use sphere::camera_for;
-pub use zoom::x_tip_offset;
+pub use sphere::{camera_for, step_formula};
+pub use zoom::error_vector_deg;
 
 use super::TextStyle;
 use super::fit;
@@ -36,7 +38,7 @@ use crate::so3::average::MeanMethod;
 use bars::{bar_rows_min_height, error_bars};
 use nalgebra::{Matrix3, Rotation3};
 use sphere::sphere_panel;
-use zoom::x_tip_zoom;
+use zoom::error_zoom;
 
 /// Opacity of a sample's (inlier's) frame arrows.
 pub const SAMPLE_ALPHA: f32 = 0.28;
@@ -55,6 +57,9 @@ pub const MEAN_RADIUS: f32 = 0.02;
 
 /// The text of the truth's label.
 pub const TRUTH_LABEL: &str = "truth";
+
+/// The narrowest image that shows the zoom on the errors beside the convergence plot.
+pub const MIN_ZOOM_WIDTH: u32 = 900;
 
 /// The smallest image (width, height) the averaging layouts fit in.
 pub const MIN_SIZE: (u32, u32) = (560, 300);
@@ -152,9 +157,10 @@ fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Re
     } else {
         bottom.h.min(bottom.w * 0.5)
     };
-    let show_zoom = width >= 900 && zoom_w >= 200.0;
-    if show_zoom {
-        x_tip_zoom(
+    let show_zoom = width >= MIN_ZOOM_WIDTH && zoom_w >= 200.0;
+    // Without the zoom, a line at the foot of the column says that it is left out and how to see it.
+    let bottom = if show_zoom {
+        error_zoom(
             &mut list,
             scene,
             &frame,
@@ -162,7 +168,30 @@ fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Re
             &s,
             &t,
         );
-    }
+        bottom
+    } else {
+        let line_h = t.small + 6.0;
+        let note = [
+            format!(
+                "The zoom on the errors log(R_truthᵀR) needs an image {MIN_ZOOM_WIDTH} px wide or more (--size 1280x720)"
+            ),
+            format!("Zoom on the errors left out: needs {MIN_ZOOM_WIDTH} px width"),
+            "Zoom on the errors left out".to_string(),
+        ];
+        let (note, px) = super::text::fit_variant(
+            &note,
+            t.small,
+            super::Weight::Regular,
+            bottom.w,
+            super::text::MIN_TEXT_PX,
+        );
+        list.overlay.text(
+            note,
+            [bottom.x + bottom.w * 0.5, bottom.y + bottom.h],
+            TextStyle::regular(px, style::MUTED_INK).anchored(super::Anchor::BottomCenter),
+        );
+        Rect::new(bottom.x, bottom.y, bottom.w, bottom.h - line_h)
+    };
     if !iterative.is_empty() {
         let rect = if show_zoom {
             Rect::new(

@@ -11,7 +11,7 @@ use crate::draw::labels::{PointLabel, place_labels};
 use crate::draw::primitives::{sphere, triad};
 use crate::draw::sphere_view::{sphere_camera, unit_sphere_backdrop};
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
-use crate::draw::text::{MIN_TEXT_PX, fit_text};
+use crate::draw::text::{MIN_TEXT_PX, fit_variant};
 use crate::draw::{AXIS_COLORS, Anchor, Camera, DrawList, Rect, Scene3d, TextStyle, Tube, Weight};
 use crate::scene::mean::{MeanFrame, MeanScene, Stage};
 use crate::so3::average::MeanMethod;
@@ -64,7 +64,8 @@ pub(super) fn sphere_panel(
     t: &Text,
 ) {
     let title_h = t.heading + 14.0 * s.scale;
-    let info_h = 2.0 * t.small + 14.0 * s.scale;
+    // Three lines: what the frames and dots are, and the step of the iteration under way.
+    let info_h = 3.0 * t.small + 18.0 * s.scale;
     let viewport = style::panel_strips(list, rect, title_h, info_h);
     let (caption, active) = stage_caption(scene, frame);
     let caption_color = active.map_or(style::INK, |m| m.identity().ink());
@@ -195,17 +196,44 @@ pub(super) fn sphere_panel(
         },
         "long black frame: the truth   bold: the means, by method".to_string(),
     ];
-    for (k, line) in lines.iter().enumerate() {
-        // Shrunk to the panel's width where it would not fit.
-        let (line, size) = fit_text(line, t.small, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
+    let formula: Vec<String> = step_formula(active).iter().map(|v| v.to_string()).collect();
+    let lines: Vec<Vec<String>> = lines
+        .into_iter()
+        .map(|l| vec![l])
+        .chain((!formula.is_empty()).then_some(formula))
+        .collect();
+    for (k, variants) in lines.iter().enumerate() {
+        // The shortest wording that fits the panel's width, shrunk where none would.
+        let (line, size) = fit_variant(variants, t.small, Weight::Regular, rect.w - 8.0, MIN_TEXT_PX);
+        let ink = if k == 2 { style::INK } else { style::MUTED_INK };
         list.overlay.text(
             line,
             [
                 rect.x + rect.w * 0.5,
                 rect.y + rect.h - info_h + 5.0 * s.scale + k as f32 * (t.small + 4.0 * s.scale),
             ],
-            TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
+            TextStyle::regular(size, ink).anchored(Anchor::TopCenter),
         );
+    }
+}
+
+/// The step the iteration under way takes, as the animation computes it (n samples R_i, the
+/// current iterate R): Manton's Karcher step is the mean of the logs, with its 1/n (the slide
+/// writes the bare sum, which is n times too long); Weiszfeld's is their weighted mean with
+/// weights 1/|v_i|.
+/// Each as wordings from the fullest to the shortest; empty outside an iterative stage.
+pub fn step_formula(method: Option<MeanMethod>) -> &'static [&'static str] {
+    match method {
+        Some(MeanMethod::Karcher) => &[
+            "Karcher step: r = (1/n) Σ log(R⁻¹Rᵢ),  R ← R exp(r)",
+            "Karcher: r = (1/n) Σ log(R⁻¹Rᵢ)",
+        ],
+        Some(MeanMethod::Median) => &[
+            "Weiszfeld step: r = Σ vᵢ/‖vᵢ‖ / Σ 1/‖vᵢ‖,  vᵢ = log(R⁻¹Rᵢ),  R ← R exp(r)",
+            "Weiszfeld: r = Σ vᵢ/‖vᵢ‖ / Σ 1/‖vᵢ‖, vᵢ = log(R⁻¹Rᵢ)",
+            "r = Σ vᵢ/‖vᵢ‖ / Σ 1/‖vᵢ‖",
+        ],
+        _ => &[],
     }
 }
 

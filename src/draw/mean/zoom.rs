@@ -1,33 +1,29 @@
-//! The averaging layout's zoom on the x tips: every sample's, mean's and iterate's x axis tip seen
-//! from the truth's, in degrees, with the truth as a cross and the means labelled.
+//! The averaging layout's zoom on the errors: every sample's, mean's and iterate's rotation error
+//! e = log(R_truthᵀ R) in degrees, in the truth's own frame, with all three components shown: a
+//! square of (e_y, e_z), the turns about the truth's y and z axes (which tilt its x axis), and
+//! under it a strip of e_x, the roll about the truth's x axis, on the same scale. The truth is at
+//! 0 in both; |e| = d_R(R_truth, R), the error the bars show.
 
 use super::{OUTLIER_COLOR, TRUTH_COLOR, TRUTH_LABEL, Text, trim_number};
 use crate::draw::identity::Identified;
 use crate::draw::labels::{PointLabel, place_labels};
 use crate::draw::plot::{nice_ceil, nice_step, ticks_in};
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
-use crate::draw::text::measure;
-use crate::draw::{AXIS_COLORS, Anchor, Color, DrawList, Overlay, Rect, TextStyle, Weight};
+use crate::draw::text::{MIN_TEXT_PX, fit_variant, measure};
+use crate::draw::{Anchor, Color, DrawList, Overlay, Rect, TextStyle, Weight};
 use crate::scene::mean::{MeanFrame, MeanScene};
 use nalgebra::Rotation3;
 
-/// Where the x tip of `r` lies seen from the truth's x tip, in degrees: the angles
-/// (atan2(p . u, p . t), atan2(p . v, p . t)) of p = R e_x towards u = R_truth e_y and
-/// v = R_truth e_z, t = R_truth e_x. `None` on the far hemisphere (p . t <= 0).
-pub fn x_tip_offset(truth: &Rotation3<f64>, r: &Rotation3<f64>) -> Option<[f64; 2]> {
-    let p = r.matrix().column(0).into_owned();
-    let m = truth.matrix();
-    let depth = p.dot(&m.column(0));
-    (depth > 0.0).then(|| {
-        [
-            p.dot(&m.column(1)).atan2(depth).to_degrees(),
-            p.dot(&m.column(2)).atan2(depth).to_degrees(),
-        ]
-    })
+/// The rotation error of `r` from the truth in the truth's frame, in degrees:
+/// e = log(R_truthᵀ R) (its length is d_R(R_truth, R); e_x is the roll about the truth's x axis,
+/// e_y and e_z the turns about its y and z axes).
+pub fn error_vector_deg(truth: &Rotation3<f64>, r: &Rotation3<f64>) -> [f64; 3] {
+    let e = crate::so3::log(&(truth.inverse() * r));
+    [e.x.to_degrees(), e.y.to_degrees(), e.z.to_degrees()]
 }
 
-/// The zoom's half-width in degrees: every mean and iterate within 3/4 of it, a 1-2-5 value,
-/// at least 1 degree; fixed for the whole animation.
+/// The zoom's half-width in degrees: every component of every mean's and iterate's error within
+/// 3/4 of it, a 1-2-5 value, at least 1 degree; fixed for the whole animation.
 fn zoom_half_width(scene: &MeanScene) -> f64 {
     let truth = &scene.params.truth;
     let largest = scene
@@ -36,17 +32,16 @@ fn zoom_half_width(scene: &MeanScene) -> f64 {
         .flat_map(|m| {
             std::iter::once(m.rotation).chain(m.iterations.iter().flat_map(|it| it.iterates.iter().copied()))
         })
-        .filter_map(|r| x_tip_offset(truth, &r))
-        .map(|o| o[0].abs().max(o[1].abs()))
+        .map(|r| error_vector_deg(truth, &r))
+        .map(|e| e.iter().fold(0.0f64, |m, c| m.max(c.abs())))
         .fold(0.0f64, f64::max);
-    let wanted = (largest / 0.75).max(1.0);
-    nice_ceil(wanted, 1)
+    nice_ceil((largest / 0.75).max(1.0), 1)
 }
 
-/// The x tips near the truth's, magnified: samples as dots (outliers grey), the truth as a
-/// cross, the means on screen as labelled dots, and during an iterative stage the path of its
-/// iterates so far.
-pub(super) fn x_tip_zoom(
+/// The errors near the truth, magnified: samples as dots (outliers grey), the truth as a cross,
+/// the means on screen as labelled dots, and during an iterative stage the path of its iterates
+/// so far; (e_y, e_z) in the square, e_x in the strip under it.
+pub(super) fn error_zoom(
     list: &mut DrawList,
     scene: &MeanScene,
     frame: &MeanFrame,
@@ -60,27 +55,43 @@ pub(super) fn x_tip_zoom(
     let tick_w = measure(&format!("−{}", trim_number(half)), t.small, Weight::Regular)[0] + 6.0;
     let o = &mut list.overlay;
     o.rects.push((rect, style::PANEL_BACKGROUND));
+    let (title, title_px) = fit_variant(
+        &["Errors log(R_truthᵀR), degrees", "Errors, degrees"],
+        t.body,
+        Weight::Bold,
+        rect.w - 2.0 * pad,
+        MIN_TEXT_PX,
+    );
     o.text(
-        "x-axis tips, zoomed on the truth's",
+        title,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        TextStyle::bold(t.body, style::INK).anchored(Anchor::TopCenter),
+        TextStyle::bold(title_px, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.body + 8.0;
-    let side = (rect.w - 2.0 * pad - tick_w).min(rect.y + rect.h - pad - 2.0 * t.small - 10.0 - top);
+    // Below the square: tick labels, the axis label, the roll strip and its label.
+    let strip_h = (2.2 * t.small).max(14.0);
+    let below = t.small + 3.0 + t.small + 8.0 + strip_h + t.small + 6.0;
+    let side = (rect.w - 2.0 * pad - tick_w)
+        .min(rect.y + rect.h - pad - below - top)
+        .max(8.0);
     let area = Rect::new(
         rect.x + pad + tick_w + (rect.w - 2.0 * pad - tick_w - side) * 0.5,
         top,
         side,
         side,
     );
-    let to_px = |d: [f64; 2]| -> [f32; 2] {
-        [
-            area.x + ((d[0] / half + 1.0) * 0.5) as f32 * side,
-            area.y + ((1.0 - d[1] / half) * 0.5) as f32 * side,
-        ]
-    };
-    let inside = |d: &[f64; 2]| d[0].abs() <= half && d[1].abs() <= half;
-    // Grid, frame, ticks.
+    let strip = Rect::new(
+        area.x,
+        area.y + side + t.small + 3.0 + t.small + 8.0,
+        side,
+        strip_h,
+    );
+    let px_x = |d: f64| area.x + ((d / half + 1.0) * 0.5) as f32 * side;
+    let to_px =
+        |d: [f64; 2]| -> [f32; 2] { [px_x(d[0]), area.y + ((1.0 - d[1] / half) * 0.5) as f32 * side] };
+    let strip_y = strip.y + strip.h * 0.5;
+    let inside = |d: f64| d.abs() <= half;
+    // Grid, frames, ticks.
     let step = nice_step(half, 2);
     for k in ticks_in(-half, half, step) {
         let [x, y] = to_px([k, k]);
@@ -91,6 +102,7 @@ pub(super) fn x_tip_zoom(
         };
         o.line(vec![[x, area.y], [x, area.y + side]], 1.0, grid);
         o.line(vec![[area.x, y], [area.x + side, y]], 1.0, grid);
+        o.line(vec![[x, strip.y], [x, strip.y + strip.h]], 1.0, grid);
         let label = trim_number(k).replace('-', "\u{2212}");
         o.text(
             label.clone(),
@@ -103,42 +115,65 @@ pub(super) fn x_tip_zoom(
             TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterRight),
         );
     }
-    let (x0, y0, x1, y1) = (area.x, area.y, area.x + side, area.y + side);
-    o.line(
-        vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]],
-        1.0,
-        style::MUTED_INK,
+    for r in [area, strip] {
+        let (x0, y0, x1, y1) = (r.x, r.y, r.x + r.w, r.y + r.h);
+        o.line(
+            vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]],
+            1.0,
+            style::MUTED_INK,
+        );
+    }
+    let (u_label, u_px) = fit_variant(
+        &[
+            "e_y: about the truth's y axis →   (↑ e_z: about its z)",
+            "e_y →   (↑ e_z)",
+        ],
+        t.small,
+        Weight::Regular,
+        rect.w - 2.0 * pad,
+        MIN_TEXT_PX,
     );
     o.text(
-        "degrees towards the truth's y axis →   (↑ towards z)",
+        u_label,
         [area.x + side * 0.5, area.y + side + t.small + 6.0],
-        TextStyle::regular(t.small, style::INK).anchored(Anchor::TopCenter),
+        TextStyle::regular(u_px, style::INK).anchored(Anchor::TopCenter),
+    );
+    let (x_label, x_px) = fit_variant(
+        &["e_x: the roll about the truth's x axis", "e_x: roll about x"],
+        t.small,
+        Weight::Regular,
+        rect.w - 2.0 * pad,
+        MIN_TEXT_PX,
+    );
+    o.text(
+        x_label,
+        [area.x + side * 0.5, strip.y + strip.h + 3.0],
+        TextStyle::regular(x_px, style::INK).anchored(Anchor::TopCenter),
     );
     let dot = |o: &mut Overlay, p: [f32; 2], d: f32, c: Color| {
         o.line(vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]], d, c);
     };
     for sample in &scene.set.samples {
-        if let Some(d) = x_tip_offset(&truth, &sample.rotation).filter(inside) {
-            let c = if sample.is_outlier {
-                OUTLIER_COLOR
-            } else {
-                with_alpha(lighten(AXIS_COLORS[0], 0.3), 0.7)
-            };
-            dot(o, to_px(d), 5.0 * s.scale.max(0.7), c);
+        let e = error_vector_deg(&truth, &sample.rotation);
+        let c = if sample.is_outlier {
+            OUTLIER_COLOR
+        } else {
+            with_alpha([0.45, 0.50, 0.62, 1.0], 0.55)
+        };
+        let size = 5.0 * s.scale.max(0.7);
+        if inside(e[1]) && inside(e[2]) {
+            dot(o, to_px([e[1], e[2]]), size, c);
+        }
+        if inside(e[0]) {
+            dot(o, [px_x(e[0]), strip_y], size, c);
         }
     }
     let centre = to_px([0.0, 0.0]);
     let arm = 7.0 * s.scale.max(0.7);
-    o.line(
-        vec![[centre[0] - arm, centre[1]], [centre[0] + arm, centre[1]]],
-        2.5,
-        TRUTH_COLOR,
-    );
-    o.line(
-        vec![[centre[0], centre[1] - arm], [centre[0], centre[1] + arm]],
-        2.5,
-        TRUTH_COLOR,
-    );
+    for c in [centre, [px_x(0.0), strip_y]] {
+        o.line(vec![[c[0] - arm, c[1]], [c[0] + arm, c[1]]], 2.5, TRUTH_COLOR);
+        o.line(vec![[c[0], c[1] - arm], [c[0], c[1] + arm]], 2.5, TRUTH_COLOR);
+    }
     let active = frame.stage.method();
     let mut labels = vec![PointLabel {
         anchor: [centre[0] + arm * 0.5, centre[1] - arm * 0.5],
@@ -153,10 +188,14 @@ pub(super) fn x_tip_zoom(
         let color = identity.color;
         let bold = active.is_none_or(|m| m == mean.method);
         if let (Some(it), Some(k), true) = (&mean.iterations, frame.iteration, active == Some(mean.method)) {
-            let path: Vec<[f32; 2]> = it.iterates[..=k]
+            let errors: Vec<[f64; 3]> = it.iterates[..=k]
                 .iter()
-                .filter_map(|r| x_tip_offset(&truth, r))
-                .map(to_px)
+                .map(|r| error_vector_deg(&truth, r))
+                .collect();
+            let path: Vec<[f32; 2]> = errors
+                .iter()
+                .filter(|e| inside(e[1]) && inside(e[2]))
+                .map(|e| to_px([e[1], e[2]]))
                 .collect();
             if path.len() >= 2 {
                 o.line(path.clone(), 1.5, lighten(color, 0.2));
@@ -164,21 +203,34 @@ pub(super) fn x_tip_zoom(
             for p in path {
                 dot(o, p, 5.0, lighten(color, 0.2));
             }
+            for e in errors.iter().filter(|e| inside(e[0])) {
+                dot(o, [px_x(e[0]), strip_y], 5.0, lighten(color, 0.2));
+            }
         }
         let (rotation, _) = scene.shown_rotation(mean, frame);
-        if let Some(d) = x_tip_offset(&truth, &rotation).filter(inside) {
-            let p = to_px(d);
-            if bold {
-                dot(o, p, 11.0, style::PANEL_BACKGROUND);
-                dot(o, p, 8.0, color);
-                labels.push(PointLabel {
-                    anchor: p,
-                    text: identity.label.to_string(),
-                    color: identity.ink(),
-                });
-            } else {
-                dot(o, p, 7.0, with_alpha(color, 0.6));
+        let e = error_vector_deg(&truth, &rotation);
+        let (size, ring, c) = if bold {
+            (8.0, Some(11.0), color)
+        } else {
+            (7.0, None, with_alpha(color, 0.6))
+        };
+        for (p, show) in [
+            (to_px([e[1], e[2]]), inside(e[1]) && inside(e[2])),
+            ([px_x(e[0]), strip_y], inside(e[0])),
+        ] {
+            if show {
+                if let Some(ring) = ring {
+                    dot(o, p, ring, style::PANEL_BACKGROUND);
+                }
+                dot(o, p, size, c);
             }
+        }
+        if bold && inside(e[1]) && inside(e[2]) {
+            labels.push(PointLabel {
+                anchor: to_px([e[1], e[2]]),
+                text: identity.label.to_string(),
+                color: identity.ink(),
+            });
         }
     }
     place_labels(&mut list.overlay, &area, centre, labels, t.small);

@@ -258,6 +258,54 @@ impl InterpScene {
         pieces
     }
 
+    /// The turns completed by curve `curve` at its dense sample `s`: floor(angle turned / 2 pi)
+    /// (to 1e-9 of a turn, so that a sample exactly at R1 again starts the next turn).
+    fn turn_of(s: &Sample) -> usize {
+        (s.angle_turned / std::f64::consts::TAU + 1e-9).floor().max(0.0) as usize
+    }
+
+    /// The number of turns curve `curve` begins over the whole animation (1 for a path shorter
+    /// than a full turn; a winding path of angle theta + 2 pi n begins n + 1).
+    pub fn turn_count(&self, curve: usize) -> usize {
+        let c = &self.curves[curve];
+        c.samples
+            .iter()
+            .filter(|s| s.lambda < 1.0)
+            .map(Self::turn_of)
+            .max()
+            .map_or(1, |t| t + 1)
+    }
+
+    /// [`InterpScene::trail`] split into turns: each polyline with the turn j (0-based) its
+    /// points belong to, a turn being the stretch between angles 2 pi j and 2 pi (j + 1) turned
+    /// since R1 (each ends back at R1's tip). The point where one turn ends starts the next too,
+    /// so the pieces join. A winding trail's later turns retrace the earlier ones on the sphere;
+    /// these pieces let a drawing tell them apart.
+    pub fn trail_by_turn(&self, curve: usize, axis: usize, lambda: f64) -> Vec<(usize, Vec<Vector3<f64>>)> {
+        let c = &self.curves[curve];
+        let tip = |r: &Rotation3<f64>| r.matrix().column(axis).into_owned();
+        let mut out: Vec<(usize, usize, Vec<Vector3<f64>>)> = Vec::new();
+        for s in c.samples.iter().take_while(|s| s.lambda < lambda) {
+            let (turn, p) = (Self::turn_of(s), tip(&s.rotation));
+            match out.last_mut() {
+                Some((t, piece, points)) if *t == turn && *piece == s.piece => points.push(p),
+                Some((_, piece, points)) if *piece == s.piece => {
+                    points.push(p);
+                    out.push((turn, s.piece, vec![p]));
+                }
+                _ => out.push((turn, s.piece, vec![p])),
+            }
+        }
+        let current = tip(&c.interpolation.at(lambda));
+        match out.last_mut() {
+            Some((_, piece, points)) if c.jump_at(lambda).is_none() && c.piece_at(lambda) == *piece => {
+                points.push(current)
+            }
+            _ => out.push((0, usize::MAX, vec![current])),
+        }
+        out.into_iter().map(|(turn, _, points)| (turn, points)).collect()
+    }
+
     /// The strokes of curve `curve`'s path in the angle-axis ball up to `lambda`
     /// ([`ball::strokes`]).
     pub fn ball_path(&self, curve: usize, lambda: f64) -> Vec<BallStroke> {
