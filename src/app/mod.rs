@@ -17,6 +17,7 @@ pub mod mean;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::animation::{Animation, InterpAnimation};
+use crate::draw::interp::View;
 use crate::output::writer::AnimationWriter;
 use crate::render::{Renderer, RendererOptions};
 use crate::scene::interp::InterpScene;
@@ -92,7 +93,7 @@ pub fn interp(job: &InterpJob, mode: &'static str) -> InterpAnimation {
     let out = &job.output;
     let typed = job.typed_euler_deg.map(|t| t.map(|a| a.map(f64::to_radians)));
     let scene = InterpScene::with_euler(job.from, job.to, typed, &job.methods, out.frames);
-    InterpAnimation::new(scene, mode, out.width, out.height)
+    InterpAnimation::new(scene, mode, out.width, out.height).with_views(&job.views)
 }
 
 /// The default gallery: every example of [`gallery_animations`], each in its folder
@@ -135,6 +136,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
             Method::Matrix,
             Method::Nlerp,
         ],
+        views: View::DEFAULT.to_vec(),
         output: out.clone(),
     };
     let winding = InterpJob {
@@ -142,6 +144,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         to: e(0.0, 0.0, 120.0),
         typed_euler_deg: [Some([0.0, 0.0, 0.0]), Some([0.0, 0.0, 120.0])],
         methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
+        views: View::DEFAULT.to_vec(),
         output: out.clone(),
     };
     let mut animations: Vec<Box<dyn Animation>> = vec![

@@ -19,12 +19,13 @@ pub mod ik;
 pub mod mean;
 pub mod values;
 
+use crate::draw::interp::View;
 use crate::so3::interp::Method;
 use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::Rotation3;
 use std::path::PathBuf;
-use values::{Rot, parse_methods, parse_rot, parse_size};
+use values::{Rot, parse_methods, parse_rot, parse_size, parse_views};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -87,6 +88,10 @@ pub enum Command {
         /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
         #[arg(long, default_value = "slerp,euler,axis-angle,matrix,nlerp")]
         methods: String,
+        /// Comma-separated views: sphere (a panel per method), ball (the angle-axis ball),
+        /// quaternion (the double cover on S^3).
+        #[arg(long, default_value = "sphere,ball")]
+        views: String,
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
@@ -105,6 +110,10 @@ pub enum Command {
         /// Extra passes n, 0 to 20: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
         #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
         turns: i64,
+        /// Comma-separated views: sphere (a panel per method), ball (the angle-axis ball),
+        /// quaternion (the double cover on S^3).
+        #[arg(long, default_value = "sphere,ball")]
+        views: String,
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
@@ -231,6 +240,8 @@ pub struct InterpJob {
     /// Euler method interpolates those exactly (the canonical triple for the other ends).
     pub typed_euler_deg: [Option<[f64; 3]>; 2],
     pub methods: Vec<Method>,
+    /// The views drawn, in order ([`View::DEFAULT`] unless `--views` is given).
+    pub views: Vec<View>,
     pub output: OutputOptions,
 }
 
@@ -274,6 +285,7 @@ impl Cli {
                 from,
                 to,
                 methods,
+                views,
                 project,
                 common,
             }) => {
@@ -288,6 +300,7 @@ impl Cli {
                     to: to.rotation,
                     typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods,
+                    views: parse_views(&views)?,
                     output: output_options(&common, "out/interp")?,
                 }))
             }
@@ -341,6 +354,7 @@ impl Cli {
                 from,
                 to,
                 turns,
+                views,
                 project,
                 common,
             }) => {
@@ -352,6 +366,7 @@ impl Cli {
                     to: to.rotation,
                     typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods: vec![Method::Slerp, Method::Winding { turns }],
+                    views: parse_views(&views)?,
                     output: output_options(&common, "out/winding")?,
                 };
                 Ok(Job::Winding { job, turns })

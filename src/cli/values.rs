@@ -1,6 +1,7 @@
 //! Parsers of argument values: rotations (ROT), image sizes, method lists. Each returns a
 //! checked value or an [`Error::Input`] that says what was wrong and gives an example.
 
+use crate::draw::interp::View;
 use crate::so3::direction::direction;
 use crate::so3::interp::Method;
 use crate::so3::{euler, project, quat};
@@ -75,6 +76,20 @@ pub fn parse_methods(s: &str) -> Result<Vec<Method>> {
                 .map_err(|e: Error| Error::input(format!("--methods: {e}")))
         },
         "--methods: give at least one method, e.g. slerp,euler",
+    )
+}
+
+/// Parses `--views`: a comma-separated list of view names (sphere, ball, quaternion), rejecting
+/// unknown names (with the list of views) and repeats.
+pub fn parse_views(s: &str) -> Result<Vec<View>> {
+    parse_name_list(
+        "--views",
+        s,
+        |name| {
+            name.parse()
+                .map_err(|e: Error| Error::input(format!("--views: {e}")))
+        },
+        "--views: give at least one view of sphere, ball, quaternion, e.g. sphere,ball",
     )
 }
 

@@ -18,6 +18,8 @@
 use super::DrawList;
 use super::gimbal::GimbalDrawing;
 use super::ik::IkDrawing;
+use super::interp::View;
+use super::interp::quaternion::Chart;
 use crate::Result;
 use crate::scene::gimbal::GimbalScene;
 use crate::scene::ik::IkScene;
@@ -57,21 +59,33 @@ pub trait Animation {
 /// ([`super::interp::draw_frame`]).
 pub struct InterpAnimation {
     scene: InterpScene,
+    views: Vec<View>,
+    /// The quaternion view's chart, made once (None without that view).
+    chart: Option<Chart>,
     mode: &'static str,
     width: u32,
     height: u32,
 }
 
 impl InterpAnimation {
-    /// `scene` at `width` x `height`; `mode` is its name and the manifest's `mode`: `"interp"` or
-    /// `"winding"`.
+    /// `scene` at `width` x `height` in the default views ([`View::DEFAULT`]); `mode` is its name
+    /// and the manifest's `mode`: `"interp"` or `"winding"`.
     pub fn new(scene: InterpScene, mode: &'static str, width: u32, height: u32) -> Self {
         InterpAnimation {
             scene,
+            views: View::DEFAULT.to_vec(),
+            chart: None,
             mode,
             width,
             height,
         }
+    }
+
+    /// The same animation in `views` (at least one, each once; see [`View`]).
+    pub fn with_views(mut self, views: &[View]) -> Self {
+        self.chart = views.contains(&View::Quaternion).then(|| Chart::new(&self.scene));
+        self.views = views.to_vec();
+        self
     }
 }
 
@@ -85,11 +99,20 @@ impl Animation for InterpAnimation {
     }
 
     fn manifest(&self) -> Manifest<'_> {
-        Box::new(self.scene.manifest(self.mode, (self.width, self.height)))
+        let mut manifest = self.scene.manifest(self.mode, (self.width, self.height));
+        manifest.views = Some(self.views.iter().map(View::name).collect());
+        Box::new(manifest)
     }
 
     fn draw(&self, index: usize) -> Result<DrawList> {
-        super::interp::draw_frame(&self.scene, index, self.width, self.height)
+        super::interp::draw_frame_with_chart(
+            &self.scene,
+            &self.views,
+            self.chart.as_ref(),
+            index,
+            self.width,
+            self.height,
+        )
     }
 }
 

@@ -514,3 +514,54 @@ fn a_size_too_small_for_a_layout_prints_nothing_and_leaves_no_folder() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--views` takes sphere, ball and quaternion: an unknown name is refused with the list of
+/// views, a repeat and an empty list with what to give, for interp and winding alike.
+#[test]
+fn unknown_views_are_refused_with_the_list_of_views() {
+    for command in [
+        &QUARTER_TURN[..],
+        &["winding", "--from", "euler:0,0,0", "--to", "euler:0,0,90"],
+    ] {
+        let with = |views: &'static str| [command, &["--views", views]].concat();
+        let msg = refused(&with("sphere,cube"), "unknown view 'cube'");
+        assert!(msg.contains("valid views are sphere, ball, quaternion"), "{msg}");
+        refused(&with("ball,ball"), "--views: ball is listed twice");
+        refused(
+            &with(","),
+            "--views: give at least one view of sphere, ball, quaternion",
+        );
+    }
+}
+
+/// The views chosen are in the manifest, in the order given (default: sphere, ball).
+#[test]
+fn the_manifest_names_the_views_drawn() {
+    for (views, expected) in [
+        (None, vec!["sphere", "ball"]),
+        (Some("quaternion,ball"), vec!["quaternion", "ball"]),
+    ] {
+        let dir = scratch(&format!("views-manifest-{}", views.unwrap_or("default")));
+        let d = dir.to_string_lossy().to_string();
+        let mut args = QUARTER_TURN.to_vec();
+        args.extend(["--frames", "3", "--data-only", "--quiet", "--out", &d]);
+        if let Some(v) = views {
+            args.extend(["--views", v]);
+        }
+        run_ok(&args);
+        let json = crate::cli_support::manifest(&dir);
+        let got: Vec<&str> = json["views"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        assert_eq!(got, expected);
+        // Every frame has each method's ball point and quaternion, whatever is drawn.
+        assert_eq!(json["frames"][1]["ball"]["slerp"].as_array().unwrap().len(), 3);
+        assert_eq!(
+            json["frames"][1]["quaternion"]["slerp"].as_array().unwrap().len(),
+            4
+        );
+    }
+}

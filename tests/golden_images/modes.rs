@@ -13,6 +13,7 @@ use so3anim::Result;
 use so3anim::chain::{Chain, SolverKind};
 use so3anim::draw::DrawList;
 use so3anim::draw::gimbal::GimbalDrawing;
+use so3anim::draw::interp::View;
 use so3anim::output::compare::{Comparison, Tolerance, compare};
 use so3anim::output::golden::default_golden_dir;
 use so3anim::output::png::read_rgba;
@@ -55,12 +56,29 @@ fn interp_scene(to: Rotation3<f64>) -> InterpScene {
         Method::Matrix,
         Method::Nlerp,
     ];
-    InterpScene::new(from_euler_xyz_degrees(a, b, g), to, &methods, INTERP_FRAMES)
+    // The angles as typed, as the binary blends them (`interp --from euler:10,20,30 ...`); an end
+    // turned away from the typed one is blended from its canonical angles.
+    let typed_to = (to == interp_to()).then_some(INTERP_TO);
+    let typed = [Some(INTERP_FROM), typed_to].map(|e| e.map(|e| e.map(f64::to_radians)));
+    InterpScene::with_euler(
+        from_euler_xyz_degrees(a, b, g),
+        to,
+        typed,
+        &methods,
+        INTERP_FRAMES,
+    )
 }
 
 fn interp_to() -> Rotation3<f64> {
     let [a, b, g] = INTERP_TO;
     from_euler_xyz_degrees(a, b, g)
+}
+
+/// Frame `index` of the interp case in the sphere view alone (its method panels as large as the
+/// image allows): what the coarse policy's test compares.
+fn interp_spheres_frame(index: usize, width: u32, height: u32) -> DrawList {
+    so3anim::draw::interp::draw_frame_in(&interp_scene(interp_to()), &[View::Sphere], index, width, height)
+        .expect("the interp case lays out")
 }
 
 fn interp_frame(width: u32, height: u32) -> Result<DrawList> {
@@ -69,15 +87,25 @@ fn interp_frame(width: u32, height: u32) -> Result<DrawList> {
 
 /// The winding animation of the gallery (identity to Rz(120 deg), one extra turn), frame 15 of 24:
 /// past the first pass through R2, so the pass counters and the long trail show.
-fn winding_frame(width: u32, height: u32) -> Result<DrawList> {
+fn winding_scene() -> InterpScene {
     let methods = [Method::Slerp, Method::Winding { turns: 1 }];
-    let scene = InterpScene::new(
+    InterpScene::new(
         Rotation3::identity(),
         from_euler_xyz_degrees(0.0, 0.0, 120.0),
         &methods,
         24,
-    );
-    so3anim::draw::interp::draw_frame(&scene, 15, width, height)
+    )
+}
+
+fn winding_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::interp::draw_frame(&winding_scene(), 15, width, height)
+}
+
+/// The same winding frame in all three views (`--views sphere,ball,quaternion`): past the pass
+/// through the ball's surface (a dot at the top and the bottom, the chord between them), and on
+/// S^3 the path round the great circle past -q1 towards -q2, q and -q both drawn.
+fn winding_views_frame(width: u32, height: u32) -> Result<DrawList> {
+    so3anim::draw::interp::draw_frame_in(&winding_scene(), &View::ALL, 15, width, height)
 }
 
 /// The IK chain of the CLI's default (bones 1.0, 0.8, 0.6 from the rest pose) reaching for
@@ -160,6 +188,7 @@ macro_rules! golden_modes {
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
+    winding_views: winding_views_frame, (640, 360), MODE_TOLERANCE;
     ik_newton: ik_newton_frame, (320, 180), Tolerance::default();
     ik_all: ik_all_frame, (480, 270), Tolerance::default();
     mean: mean_frame, (640, 360), MODE_TOLERANCE;
@@ -242,13 +271,14 @@ fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
 /// What the coarse cross-adapter policy still catches and what it lets through, measured here:
 /// the same frame from two other rasterisers one machine offers, llvmpipe's GL backend (when it
 /// is installed) and lavapipe with 4x MSAA, passes it while failing the tight tolerance; the next
-/// frame of the animation and a frame with a missing 3D panel fail it.
+/// frame of the animation and a frame with a missing 3D panel fail it (the sphere view alone, whose
+/// method panels are as large as the image allows).
 #[test]
 fn coarse_policy_still_catches_a_wrong_picture() {
     let coarse = cross_adapter(&MODE_TOLERANCE);
     let (w, h) = (640, 360);
     let mut r = renderer();
-    let base = render(&mut r, &interp_frame(w, h).unwrap());
+    let base = render(&mut r, &interp_spheres_frame(INTERP_FRAME, w, h));
     let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(4))];
     for (filter, msaa) in others {
         let options = so3anim::render::RendererOptions {
@@ -272,7 +302,7 @@ fn coarse_policy_still_catches_a_wrong_picture() {
             description.lines().next().unwrap_or(""),
             other.msaa()
         );
-        let image = render(&mut other, &interp_frame(w, h).unwrap());
+        let image = render(&mut other, &interp_spheres_frame(INTERP_FRAME, w, h));
         let c = compare(&base, &image, &coarse);
         report(&format!("{what} under the coarse policy"), &c);
         assert!(c.passed(), "{c}");
@@ -284,12 +314,12 @@ fn coarse_policy_still_catches_a_wrong_picture() {
         );
     }
 
-    let next = so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME + 1, w, h).unwrap();
+    let next = interp_spheres_frame(INTERP_FRAME + 1, w, h);
     let c = compare(&base, &render(&mut r, &next), &coarse);
     report("frame 5 vs frame 6 under the coarse policy", &c);
     assert!(!c.passed(), "{c}");
 
-    let mut missing = interp_frame(w, h).unwrap();
+    let mut missing = interp_spheres_frame(INTERP_FRAME, w, h);
     missing.scenes.remove(2);
     let c = compare(&base, &render(&mut r, &missing), &coarse);
     report("a missing 3D panel under the coarse policy", &c);

@@ -12,7 +12,8 @@ use so3anim::so3::interp::{Interpolation, Method};
 use so3anim::so3::maps::{angle, log};
 use std::f64::consts::PI;
 
-const METHODS: [Method; 5] = [
+/// The comparison's methods, in the command's order.
+pub const METHODS: [Method; 5] = [
     Method::Slerp,
     Method::Euler,
     Method::AxisAngle,
@@ -198,7 +199,8 @@ fn trails_are_dense_smooth_and_independent_of_the_frame_count() {
 fn the_drawlist_of_a_known_frame_has_the_moving_triad_and_trails() {
     let s = scene(9);
     let list = so3anim::draw::interp::draw_frame(&s, 4, 1280, 720).unwrap();
-    assert_eq!(list.scenes.len(), METHODS.len());
+    // A panel per method, then the angle-axis ball (the default views).
+    assert_eq!(list.scenes.len(), METHODS.len() + 1);
     let f = s.frame(4);
     for (m, (panel, state)) in list.scenes.iter().zip(&f.methods).enumerate() {
         // Full-opacity cones are the moving triad's arrow heads; their tips are R(l)'s columns.

@@ -5,6 +5,7 @@
 mod gimbal;
 mod ik;
 mod interp;
+mod interp_views;
 mod mean;
 mod metrics;
 mod sizes;

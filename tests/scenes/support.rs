@@ -5,6 +5,18 @@ use nalgebra::{Matrix3, Rotation3};
 use so3anim::draw::DrawList;
 use so3anim::draw::text::label_box;
 
+/// The slide sizes every layout must fit (the team's rules): 16:9 small to large, 4:3, square,
+/// portrait 9:16 and a small 16:9.
+pub const SLIDE_SIZES: [(u32, u32); 7] = [
+    (1280, 720),
+    (1920, 1080),
+    (3840, 2160),
+    (1024, 768),
+    (1080, 1080),
+    (720, 1280),
+    (640, 360),
+];
+
 /// A rotation as the manifest writes it: a 3x3 matrix as three rows of three numbers.
 pub fn rotation_from_rows(rows: &serde_json::Value) -> Rotation3<f64> {
     let v: Vec<f64> = rows

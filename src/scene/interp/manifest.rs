@@ -20,6 +20,10 @@ pub struct InterpManifest {
     /// Geodesic angle between `from` and `to`, radians.
     pub geodesic_angle: f64,
     pub methods: Vec<String>,
+    /// The views the frames draw (`--views`: sphere, ball, quaternion), set by the drawing;
+    /// absent where no drawing was chosen.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub views: Option<Vec<&'static str>>,
     /// What `distance_to_geodesic` and `slerp_lag` are measured against: "segment" (SLERP's
     /// path from R1 to R2, mu in [0, 1]) or "closed" (the whole closed geodesic, winding).
     pub geodesic_reference: &'static str,
@@ -150,6 +154,7 @@ pub fn build(scene: &InterpScene, mode: &'static str, size: (u32, u32)) -> Inter
         to: row_major(&scene.to),
         geodesic_angle: scene.geodesic_angle(),
         methods: names.clone(),
+        views: None,
         geodesic_reference: scene.reference.name(),
         euler_from_deg: scene.euler.map(|e| degrees(e.angles[0])),
         euler_to_deg: scene.euler.map(|e| degrees(e.angles[1])),
