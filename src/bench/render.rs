@@ -13,6 +13,7 @@
 //! with the matplotlib + pytransform3d peer run in the same process tree when its Python is given.
 
 use crate::draw::animation::{Animation, InterpAnimation};
+use crate::draw::interp::View;
 use crate::output::png::encode_png;
 use crate::output::writer::AnimationWriter;
 use crate::render::{Renderer, RendererOptions, StageTimes};
@@ -181,7 +182,8 @@ pub fn run(opts: &RenderBenchOptions, peer: Option<&Peer>) -> Result<RenderBench
         ],
         frames,
     );
-    let animation = InterpAnimation::new(scene, "interp", width, height);
+    // The method panels alone, the picture earlier figures (and the peer) measured.
+    let animation = InterpAnimation::new(scene, "interp", width, height).with_views(&[View::Sphere]);
     // A size the layout cannot fit fails here, naming the smallest that does, before the GPU opens.
     animation.draw(0)?;
     let draw = |i: usize| animation.draw(i);

@@ -25,16 +25,14 @@ projected); the default is sphere,ball.
 
 Examples:
   so3anim interp --from euler:120,20,60 --to euler:-100,-30,-120
-  so3anim interp --from quat:1,0,0,0 --to axis-angle:1,1,0,170 --methods slerp,nlerp --size 1080x1080
-  so3anim interp --from euler:10,20,30 --to euler:150,-60,120 --frames 12 --size 640x360 --out /tmp/e2e
-  so3anim interp --from euler:0,0,0 --to euler:0,0,180 --views ball,quaternion";
+  so3anim interp --from quat:1,0,0,0 --to axis-angle:1,1,0,170 --methods slerp,nlerp --views sphere,quaternion --size 1080x1080
+  so3anim interp --from euler:10,20,30 --to euler:150,-60,120 --frames 12 --size 640x360 --out /tmp/e2e";
 
 /// `so3anim winding --help`.
 pub const WINDING: &str = "\
 Examples:
   so3anim winding --from euler:0,0,0 --to euler:0,0,120 --turns 2
-  so3anim winding --from euler:0,0,0 --to euler:0,0,120 --views sphere,ball,quaternion
-  so3anim winding --from euler:0,0,0 --to axis-angle:1,1,1,90 --turns 0 --frames 60
+  so3anim winding --from euler:0,0,0 --to axis-angle:1,1,1,90 --turns 0 --frames 60 --views ball,quaternion
   so3anim winding --from rotvec:0,0,0.5 --to rotvec:0,0,2 --turns 3 --size 1080x1920";
 
 /// `so3anim mean --help`.

@@ -91,11 +91,12 @@ fn is_winding(scene: &InterpScene) -> bool {
         .any(|c| matches!(c.method, Method::Winding { .. }))
 }
 
-/// The smallest height of a method's 3D panel, in pixels: less shows no sphere worth reading.
-const MIN_PANEL_HEIGHT: f32 = 48.0;
+/// The smallest width of a method's panel and height of its 3D view, in pixels: less shows no
+/// sphere worth reading (a 320x180 comparison of five methods has 40).
+const MIN_PANEL_HEIGHT: f32 = 32.0;
 
 /// The smallest side of a shared view's 3D viewport (the ball, the quaternions), in pixels.
-const MIN_VIEW_SIDE: f32 = 72.0;
+const MIN_VIEW_SIDE: f32 = 40.0;
 
 /// Where a frame's parts go: the method panels (the sphere view), the shared views (ball,
 /// quaternions) and the plots.

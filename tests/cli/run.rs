@@ -305,9 +305,13 @@ fn assert_manifest_agrees_with_the_folder(dir: &std::path::Path) -> Vec<String> 
 }
 
 /// `interp` over a quarter turn into `dir` with `frames` frames of `size`, quiet.
+/// (The method panels alone: these runs are about the writer, and the default views' ball needs
+/// more than 320x180.)
 fn interp_args<'a>(dir: &'a str, frames: &'a str, size: &'a str, to: &'a str) -> Vec<&'a str> {
     vec![
         "interp",
+        "--views",
+        "sphere",
         "--from",
         "euler:0,0,0",
         "--to",
