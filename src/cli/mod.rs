@@ -10,13 +10,17 @@
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
+//! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
+pub mod ik_arm;
 pub mod mean;
+pub mod media;
 pub mod values;
 
 use crate::draw::interp::View;
@@ -72,6 +76,8 @@ pub struct CommonArgs {
     /// as lavapipe, where 4 costs about three times the frame time).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
+    #[command(flatten)]
+    pub media: media::MediaArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -228,7 +234,7 @@ pub struct BenchJob {
 }
 
 /// Where and how an animation is written.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct OutputOptions {
     pub dir: PathBuf,
     pub frames: usize,
@@ -239,6 +245,8 @@ pub struct OutputOptions {
     pub adapter: Option<String>,
     /// MSAA samples asked for; `None` lets the renderer choose.
     pub msaa: Option<u32>,
+    /// `--video`, `--fps`, `--no-frames`.
+    pub media: media::MediaOptions,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -271,11 +279,15 @@ pub enum Task {
 pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
-    Winding { job: InterpJob, turns: u32 },
+    Winding {
+        job: InterpJob,
+        turns: u32,
+    },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
-    Ik(ik::IkJob),
+    /// Boxed: a pose target and a URDF arm's labels make it far larger than the other jobs.
+    Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
 }
 
@@ -372,9 +384,9 @@ impl Cli {
                     .frames
                     .map(|n| count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count"))
                     .transpose()?;
-                Ok(Job::Ik(
+                Ok(Job::Ik(Box::new(
                     args.into_job(output_options(&common, "out/ik")?, frames)?,
-                ))
+                )))
             }
             Some(Command::Winding {
                 from,
@@ -441,7 +453,9 @@ fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
             "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
              within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
              matrix: to interpolate its canonical angles",
-            angles[0], angles[1], angles[2]
+            crate::error::quote_number(angles[0]),
+            crate::error::quote_number(angles[1]),
+            crate::error::quote_number(angles[2])
         ))),
         _ => Ok(()),
     }
@@ -469,6 +483,7 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
+        media: media::media_options(&common.media, common.data_only)?,
     })
 }
 
