@@ -170,9 +170,13 @@ pub fn run(opts: &RenderBenchOptions, peer: Option<&Peer>) -> Result<RenderBench
     if frames == 0 {
         return Err(Error::input("bench render needs at least 1 frame"));
     }
-    let scene = InterpScene::new(
-        from_euler_xyz_degrees(10.0, 20.0, 30.0),
-        from_euler_xyz_degrees(150.0, -60.0, 120.0),
+    // The ends as `interp --from euler:10,20,30 --to euler:150,-60,120` types them.
+    let (e1, e2) = ([10.0, 20.0, 30.0], [150.0, -60.0, 120.0]);
+    let typed = [Some(e1), Some(e2)].map(|e: Option<[f64; 3]>| e.map(|e| e.map(f64::to_radians)));
+    let scene = InterpScene::with_euler(
+        from_euler_xyz_degrees(e1[0], e1[1], e1[2]),
+        from_euler_xyz_degrees(e2[0], e2[1], e2[2]),
+        typed,
         &[
             Method::Slerp,
             Method::Euler,

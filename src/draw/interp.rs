@@ -91,9 +91,11 @@ fn is_winding(scene: &InterpScene) -> bool {
         .any(|c| matches!(c.method, Method::Winding { .. }))
 }
 
-/// The smallest width of a method's panel and height of its 3D view, in pixels: less shows no
-/// sphere worth reading (a 320x180 comparison of five methods has 40).
-const MIN_PANEL_HEIGHT: f32 = 32.0;
+/// The smallest width and height of a method's panel, in pixels, and the smallest height of its
+/// 3D view: less shows no sphere worth reading (a 320x180 comparison of five methods is 60x81 px
+/// with a sphere of about 20).
+const MIN_PANEL_HEIGHT: f32 = 48.0;
+const MIN_PANEL_VIEW: f32 = 16.0;
 
 /// The smallest side of a shared view's 3D viewport (the ball, the quaternions), in pixels.
 const MIN_VIEW_SIDE: f32 = 40.0;
@@ -178,10 +180,10 @@ fn frame_layout(
         };
         let panel_h = (parts.panel_strips + panel_w).min(cap);
         let viewport_h = panel_h - parts.panel_strips;
-        if viewport_h < MIN_PANEL_HEIGHT || panel_w < MIN_PANEL_HEIGHT {
+        if panel_h < MIN_PANEL_HEIGHT || panel_w < MIN_PANEL_HEIGHT || viewport_h < MIN_PANEL_VIEW {
             return Err(crate::Error::input(format!(
-                "the method panels' 3D views would be {panel_w:.0}x{viewport_h:.0} px, below \
-                 {MIN_PANEL_HEIGHT} px"
+                "the method panels would be {panel_w:.0}x{panel_h:.0} px with {viewport_h:.0} px for \
+                 their 3D views, below {MIN_PANEL_HEIGHT} and {MIN_PANEL_VIEW} px"
             )));
         }
         let row_w = n * (panel_w + m) - m;

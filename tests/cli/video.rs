@@ -9,8 +9,11 @@ use std::path::{Path, PathBuf};
 
 /// The interp comparison at 320x180, `frames` frames, into `dir/interp`, with `extra` options.
 fn interp_args(dir: &Path, frames: &str, extra: &[&str]) -> Vec<String> {
+    // The method panels alone: the default views' ball needs more than 320x180.
     let mut args: Vec<String> = [
         "interp",
+        "--views",
+        "sphere",
         "--from",
         "euler:120,20,60",
         "--to",
