@@ -55,7 +55,7 @@ impl Session {
 }
 
 /// Writes `animation` into `out.dir` ([`AnimationWriter`] with the media sinks: frames unless
-/// `--no-frames`, contact sheet, the `--video` file, manifest last), on the session's renderer,
+/// `--no-frames`, contact sheet, the `--video` file, the player at `--fps`, manifest last), on the session's renderer,
 /// honouring `--data-only` and `--quiet`. The one function that runs any animation.
 pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
     let media = &out.media;
@@ -63,6 +63,8 @@ pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOpt
         &out.dir,
         AnimationWriter::media_sinks(media.frames, media.video.as_ref()),
     )
+    .player(true)
+    .player_fps(media.fps)
     .data_only(out.data_only)
     .quiet(out.quiet)
     .write(animation, || session.renderer(out))?;
