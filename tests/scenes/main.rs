@@ -7,6 +7,7 @@ mod ik;
 mod ik_captions;
 mod ik_urdf;
 mod interp;
+mod interp_views;
 mod mean;
 mod mean_captions;
 mod metrics;

@@ -43,18 +43,44 @@ pub(super) fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale:
     plot.x_label = "iteration".into();
     plot.y_label = if rect.w >= 360.0 { "metres" } else { "m" }.into();
     let single = scene.runs.len() == 1;
+    // With an orientation target each solver also has a dashed curve of its rotation error (the
+    // masked |log(R_t^T R_e)|, radians), which the same tolerance bounds.
+    let goal = &scene.setup.goal;
+    let oriented = goal.orientation().is_some() && goal.mask().has_rotation();
+    if oriented {
+        plot.y_label = if rect.w >= 360.0 {
+            "metres, radians"
+        } else {
+            "m, rad"
+        }
+        .into();
+    }
     for run in &scene.runs {
+        let name = short_solver_label(run.solver);
         let points = run
             .keyframes
             .iter()
             .enumerate()
             .map(|(k, kf)| [k as f64, floor(kf.residual)])
             .collect();
-        plot.series.push(Series::new(
-            short_solver_label(run.solver),
-            solver_color(run.solver),
-            points,
-        ));
+        plot.series
+            .push(Series::new(name, solver_color(run.solver), points));
+        if oriented {
+            let rotation = run
+                .keyframes
+                .iter()
+                .enumerate()
+                .filter_map(|(k, kf)| kf.rotation_residual.map(|r| [k as f64, floor(r)]))
+                .collect();
+            plot.series.push(
+                Series::new(
+                    format!("{name} rotation (rad)"),
+                    solver_color(run.solver),
+                    rotation,
+                )
+                .dashed(),
+            );
+        }
     }
     let steps = scene.steps().max(1) as f64;
     // The distance of the closest reachable point, where a run proved the target out of reach.
