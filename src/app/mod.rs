@@ -9,11 +9,13 @@
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
+//! | [`still`](mod@still) | `--still`: the still comparison figure of interp, winding, ik and mean |
 
 pub mod compare;
 pub mod gimbal;
 pub mod ik;
 pub mod mean;
+pub mod still;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::animation::{Animation, InterpAnimation};
@@ -58,6 +60,17 @@ impl Session {
 /// `--no-frames`, contact sheet, the `--video` file, the player at `--fps`, manifest last), on the session's renderer,
 /// honouring `--data-only` and `--quiet`. The one function that runs any animation.
 pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
+    animate_with_still(session, animation, out, None)
+}
+
+/// [`animate`], and `still` (the `--still` figure, [`still`](mod@still)) rendered into
+/// `DIR/still.png` with the frames.
+pub fn animate_with_still(
+    session: &mut Session,
+    animation: &dyn Animation,
+    out: &OutputOptions,
+    still: Option<crate::draw::DrawList>,
+) -> Result<()> {
     let media = &out.media;
     AnimationWriter::with_sinks(
         &out.dir,
@@ -65,6 +78,7 @@ pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOpt
     )
     .player(true)
     .player_fps(media.fps)
+    .still(still)
     .data_only(out.data_only)
     .quiet(out.quiet)
     .write(animation, || session.renderer(out))?;
@@ -76,9 +90,19 @@ pub fn run(job: Job) -> Result<()> {
     let mut session = Session::default();
     match job {
         Job::Gallery(out) => gallery(&mut session, &out),
-        Job::Interp(job) => animate(&mut session, &interp(&job, "interp"), &job.output),
-        Job::Winding { job, .. } => animate(&mut session, &interp(&job, "winding"), &job.output),
-        Job::Mean(job) => animate(&mut session, mean::mean(&job)?.as_ref(), &job.output),
+        Job::Interp(job) => {
+            let figure = still::interp(&job)?;
+            animate_with_still(&mut session, &interp(&job, "interp"), &job.output, figure)
+        }
+        Job::Winding { job, .. } => {
+            let figure = still::interp(&job)?;
+            animate_with_still(&mut session, &interp(&job, "winding"), &job.output, figure)
+        }
+        Job::Mean(job) => {
+            let animation = mean::mean(&job)?;
+            let figure = still::mean(&job)?;
+            animate_with_still(&mut session, animation.as_ref(), &job.output, figure)
+        }
         Job::Metrics(job) => {
             // The distances are printed once the files are written: a --size the picture cannot
             // use fails before anything is printed.
@@ -88,7 +112,11 @@ pub fn run(job: Job) -> Result<()> {
             Ok(())
         }
         Job::Compare(job) => compare::run(&job),
-        Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
+        Job::Ik(job) => {
+            let animation = ik::animation(&job)?;
+            let figure = still::ik(&job)?;
+            animate_with_still(&mut session, &animation, &job.output, figure)
+        }
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
     }
 }

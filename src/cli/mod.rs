@@ -12,6 +12,7 @@
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`still`] | `--still V1,V2,...` and `--still-size`: the still figure's request |
 //! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
@@ -21,6 +22,7 @@ pub mod ik;
 pub mod ik_arm;
 pub mod mean;
 pub mod media;
+pub mod still;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -77,6 +79,8 @@ pub struct CommonArgs {
     pub msaa: Option<i64>,
     #[command(flatten)]
     pub media: media::MediaArgs,
+    #[command(flatten)]
+    pub still: still::StillArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -238,6 +242,8 @@ pub struct OutputOptions {
     pub msaa: Option<u32>,
     /// `--video`, `--fps`, `--no-frames`.
     pub media: media::MediaOptions,
+    /// `--still V1,V2,...` and `--still-size`.
+    pub still: Option<still::StillRequest>,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -290,8 +296,14 @@ impl Cli {
     /// Checks every value and turns the arguments into a [`Task`].
     pub fn into_task(self) -> Result<Task> {
         let job = match self.command {
-            None => Ok(Job::Gallery(output_options(&self.common, "out")?)),
-            Some(Command::Gallery { common }) => Ok(Job::Gallery(output_options(&common, "out")?)),
+            None => {
+                self.common.still.refuse("the gallery")?;
+                Ok(Job::Gallery(output_options(&self.common, "out")?))
+            }
+            Some(Command::Gallery { common }) => {
+                common.still.refuse("the gallery")?;
+                Ok(Job::Gallery(output_options(&common, "out")?))
+            }
             Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
                 from,
@@ -397,12 +409,19 @@ impl Cli {
             Some(Command::Mean { args, common }) => {
                 Ok(Job::Mean(args.into_job(output_options(&common, "out/mean")?)?))
             }
-            Some(Command::Gimbal { args, common }) => Ok(Job::Gimbal(
-                args.into_job(output_options(&common, "out/gimbal")?)?,
-            )),
-            Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
-                args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
-            )),
+            Some(Command::Gimbal { args, common }) => {
+                common.still.refuse("gimbal")?;
+                Ok(Job::Gimbal(
+                    args.into_job(output_options(&common, "out/gimbal")?)?,
+                ))
+            }
+            Some(Command::Metrics { args, common }) => {
+                common.still.refuse("metrics")?;
+                Ok(Job::Metrics(args.into_job(
+                    output_options(&common, "out/metrics")?,
+                    common.frames.is_some(),
+                )?))
+            }
         };
         job.map(Task::Job)
     }
@@ -469,6 +488,7 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
         media: media::media_options(&common.media, common.data_only)?,
+        still: common.still.request()?,
     })
 }
 

@@ -19,6 +19,7 @@
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`gimbal`] | Euler angles and gimbal lock: the rings, the Euler-rate map's singular values, three triples of one rotation, the (0, 2 pi) dial |
+//! | [`still`] | still comparison figures: one row per method or solver, one column per λ or iteration |
 //! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
@@ -36,6 +37,7 @@ pub mod metrics;
 pub mod plot;
 pub mod primitives;
 pub mod sphere_view;
+pub mod still;
 pub mod style;
 pub mod text;
 

@@ -14,6 +14,7 @@ use super::folder::Staging;
 use super::png::PngSequence;
 use super::sink::{FrameSink, Sequence};
 use super::video::{VideoOptions, VideoSink};
+use crate::draw::DrawList;
 use crate::draw::animation::{Animation, Manifest};
 use crate::render::Renderer;
 use crate::{Error, Result};
@@ -41,6 +42,8 @@ pub struct AnimationWriter {
     /// Whether `index.html`, the player ([`super::player`]), joins the frames, and its frame rate.
     player: bool,
     player_fps: u32,
+    /// The still figure to render into `still.png` after the frames, if any.
+    still: Option<DrawList>,
     /// The manifest's `render` entry, once the renderer opened.
     render: Option<RenderRecord>,
 }
@@ -84,6 +87,7 @@ impl AnimationWriter {
             quiet: false,
             player: false,
             player_fps: super::player::DEFAULT_FPS,
+            still: None,
             render: None,
         }
     }
@@ -119,6 +123,14 @@ impl AnimationWriter {
             sinks.push(Box::new(VideoSink::new(video.clone())));
         }
         sinks
+    }
+
+    /// `--still`: `list` (a still figure, [`crate::draw::still`]) is rendered on the animation's
+    /// renderer after its frames and written as `still.png` ([`STILL_FILE`]), listed with the
+    /// frames; not with [`data_only`](Self::data_only).
+    pub fn still(mut self, list: Option<DrawList>) -> Self {
+        self.still = list;
+        self
     }
 
     /// Adds `sink` after the others.
@@ -243,6 +255,9 @@ impl AnimationWriter {
         for sink in &mut self.sinks {
             files.extend(sink.finish(folder)?);
         }
+        if let Some(list) = self.still.take() {
+            files.push(render_still(renderer, list, folder)?);
+        }
         if self.player {
             let size = (width, height);
             files.extend(write_player(folder, animation, size, self.player_fps, &files)?);
@@ -250,6 +265,34 @@ impl AnimationWriter {
         progress.finish_and_clear();
         Ok(files)
     }
+}
+
+/// The still figure's file name in an animation folder: `DIR/still.png`.
+pub const STILL_FILE: &str = "still.png";
+
+/// Renders `list` into `folder/still.png`.
+fn render_still(renderer: &mut Renderer, list: DrawList, folder: &Path) -> Result<PathBuf> {
+    let max = renderer.max_image_size();
+    if list.width > max || list.height > max {
+        return Err(Error::input(format!(
+            "--still-size {}x{}: the adapter {} draws images of at most {max}x{max} pixels; give a \
+             smaller --still-size",
+            list.width,
+            list.height,
+            renderer.adapter().name
+        )));
+    }
+    let path = folder.join(STILL_FILE);
+    let mut list = Some(list);
+    renderer.render_sequence(
+        1,
+        |_| {
+            list.take()
+                .ok_or_else(|| Error::env("the still was drawn twice; this is a bug in so3anim"))
+        },
+        |_, image| super::png::write_png_atomic(&path, &image),
+    )?;
+    Ok(path)
 }
 
 /// The player of the frames among `files`, with the numbers of `animation`'s manifest.

@@ -14,4 +14,5 @@ mod ik_urdf;
 mod mean_and_metrics;
 mod player;
 mod run;
+mod still;
 mod video;
