@@ -34,8 +34,12 @@ pub const MIN_BENCH_SECONDS: f64 = 0.3;
 pub struct IkBenchRow {
     /// The solver.
     pub solver: SolverKind,
-    /// Median over passes of the mean wall time per solve (microseconds).
+    /// Median over passes of the mean wall time per solve (microseconds), every iteration recorded
+    /// in the trace as the `ik` animation records it.
     pub micros_per_solve: f64,
+    /// The same without the trace (only the first and last iteration kept): the answer alone, as
+    /// the ikpy peer computes it.
+    pub micros_without_trace: f64,
     /// How many targets were solved (converged and checked by forward kinematics).
     pub solved: usize,
     /// The mean number of iterations per solve.
@@ -73,8 +77,14 @@ impl fmt::Display for IkBenchReport {
         for row in &self.rows {
             writeln!(
                 f,
-                "{}: {:.2} us/solve, {}/{} solved ({:.1} iterations on average, median of {} passes)",
-                row.solver, row.micros_per_solve, row.solved, self.targets, row.mean_iterations, row.passes
+                "{}: {:.2} us/solve, {}/{} solved ({:.1} iterations on average, median of {} passes; {:.2} us without the trace)",
+                row.solver,
+                row.micros_per_solve,
+                row.solved,
+                self.targets,
+                row.mean_iterations,
+                row.passes,
+                row.micros_without_trace
             )?;
         }
         Ok(())
@@ -100,7 +110,7 @@ pub fn random_reachable_targets(n: usize, seed: u64) -> Vec<Vector3<f64>> {
     targets
 }
 
-/// Runs every solver on `targets` random targets drawn from `seed`.
+/// Runs every solver on `targets` random targets drawn from `seed`, with and without the trace.
 pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
     if targets == 0 {
         return Err(Error::input("bench ik needs at least 1 target"));
@@ -112,39 +122,70 @@ pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
         max_iterations: MAX_ITERATIONS,
         ..SolverOptions::default()
     };
+    let untraced = SolverOptions {
+        record_trace: false,
+        ..options.clone()
+    };
     let mut rows = Vec::new();
     for solver in SolverKind::ALL {
-        let mut pass_times = Vec::new();
-        let mut solved = 0;
-        let mut iterations = 0;
-        let started = Instant::now();
-        while pass_times.len() < 3
-            || (started.elapsed() < Duration::from_secs_f64(MIN_BENCH_SECONDS) && pass_times.len() < 100)
-        {
-            solved = 0;
-            iterations = 0;
-            let pass = Instant::now();
-            for q in &points {
-                let solution = solve(&chain, &Target::position(*q), solver, &options)?;
-                iterations += solution.iterations;
-                let tip = solution.pose.end_effector();
-                if solution.converged() && (tip - q).norm() <= TOLERANCE {
-                    solved += 1;
-                }
-            }
-            pass_times.push(pass.elapsed().as_secs_f64());
-        }
-        pass_times.sort_by(f64::total_cmp);
-        let median = pass_times[pass_times.len() / 2];
+        let traced = time_passes(&chain, &points, solver, &options)?;
+        let bare = time_passes(&chain, &points, solver, &untraced)?;
         rows.push(IkBenchRow {
             solver,
-            micros_per_solve: median * 1e6 / targets as f64,
-            solved,
-            mean_iterations: iterations as f64 / targets as f64,
-            passes: pass_times.len(),
+            micros_per_solve: traced.micros_per_solve,
+            micros_without_trace: bare.micros_per_solve,
+            solved: traced.solved.min(bare.solved),
+            mean_iterations: traced.mean_iterations,
+            passes: traced.passes,
         });
     }
     Ok(IkBenchReport { targets, seed, rows })
+}
+
+/// What [`time_passes`] measured of one solver.
+struct Passes {
+    micros_per_solve: f64,
+    solved: usize,
+    mean_iterations: f64,
+    passes: usize,
+}
+
+/// Solves every target with `solver` in repeated passes ([`MIN_BENCH_SECONDS`], 3 to 100 passes):
+/// the median pass time per solve and the last pass's counts.
+fn time_passes(
+    chain: &Chain,
+    points: &[Vector3<f64>],
+    solver: SolverKind,
+    options: &SolverOptions,
+) -> Result<Passes> {
+    let mut pass_times = Vec::new();
+    let mut solved = 0;
+    let mut iterations = 0;
+    let started = Instant::now();
+    while pass_times.len() < 3
+        || (started.elapsed() < Duration::from_secs_f64(MIN_BENCH_SECONDS) && pass_times.len() < 100)
+    {
+        solved = 0;
+        iterations = 0;
+        let pass = Instant::now();
+        for q in points {
+            let solution = solve(chain, &Target::position(*q), solver, options)?;
+            iterations += solution.iterations;
+            let tip = solution.pose.end_effector();
+            if solution.converged() && (tip - q).norm() <= TOLERANCE {
+                solved += 1;
+            }
+        }
+        pass_times.push(pass.elapsed().as_secs_f64());
+    }
+    pass_times.sort_by(f64::total_cmp);
+    let median = pass_times[pass_times.len() / 2];
+    Ok(Passes {
+        micros_per_solve: median * 1e6 / points.len() as f64,
+        solved,
+        mean_iterations: iterations as f64 / points.len() as f64,
+        passes: pass_times.len(),
+    })
 }
 
 /// The ikpy peer (`peer_ikpy.py N`): its Python interpreter and script.

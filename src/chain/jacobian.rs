@@ -34,7 +34,7 @@ use crate::chain::fk::{Pose, pose_of};
 use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
 
 use crate::error::Result;
-use crate::so3::maps::{exp, hat, log, right_jacobian};
+use crate::so3::maps::{exp, log, right_jacobian};
 
 /// Which Jacobian of forward kinematics to use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -93,31 +93,56 @@ impl Chain {
         kind: JacobianKind,
         with_orientation: bool,
     ) -> DMatrix<f64> {
+        let mut jac = DMatrix::zeros(0, 0);
+        self.jacobian_into(config, pose, kind, with_orientation, &mut jac);
+        jac
+    }
+
+    /// [`Chain::jacobian_unchecked`] written into `jac`, whose storage is reused when it has the
+    /// right shape (a solver step allocates no Jacobian).
+    pub(crate) fn jacobian_into(
+        &self,
+        config: &Configuration,
+        pose: &Pose,
+        kind: JacobianKind,
+        with_orientation: bool,
+        jac: &mut DMatrix<f64>,
+    ) {
         if kind == JacobianKind::CentralDifference {
-            return self.central_difference_jacobian(config, pose, with_orientation);
+            *jac = self.central_difference_jacobian(config, pose, with_orientation);
+            return;
         }
         let rows = if with_orientation { 6 } else { 3 };
-        let mut jac = DMatrix::zeros(rows, self.parameter_count());
+        if jac.shape() == (rows, self.parameter_count()) {
+            jac.fill(0.0);
+        } else {
+            *jac = DMatrix::zeros(rows, self.parameter_count());
+        }
         let tip = pose.end_effector();
         let end_frame_t = pose.end_orientation().transpose();
         let mut k = 0;
         for (i, (w, joint)) in config.joint_rotations.iter().zip(self.joints()).enumerate() {
             let frame = pose.joint_frames[i].matrix();
-            let lever = -hat(&(tip - pose.joint_positions[i]));
-            let position_block = lever * frame;
-            let orientation_block = end_frame_t.matrix() * frame;
+            // -hat(d_i) W_i column by column: -d_i x W_i e_c = W_i e_c x d_i.
+            let lever = tip - pose.joint_positions[i];
+            let position_block = Matrix3::from_columns(&[
+                frame.column(0).cross(&lever),
+                frame.column(1).cross(&lever),
+                frame.column(2).cross(&lever),
+            ]);
+            let orientation_block = || end_frame_t.matrix() * frame;
             match joint {
                 JointKind::Ball => {
-                    let to_tangent: Matrix3<f64> = match kind {
-                        JacobianKind::Manifold => Matrix3::identity(),
-                        JacobianKind::Exact => right_jacobian(w),
-                        _ => exp(w).matrix().transpose(),
+                    let to_tangent: Option<Matrix3<f64>> = match kind {
+                        JacobianKind::Manifold => None,
+                        JacobianKind::Exact => Some(right_jacobian(w)),
+                        _ => Some(exp(w).matrix().transpose()),
                     };
-                    jac.fixed_view_mut::<3, 3>(0, k)
-                        .copy_from(&(position_block * to_tangent));
+                    let along = |block: Matrix3<f64>| to_tangent.map_or(block, |t| block * t);
+                    jac.fixed_view_mut::<3, 3>(0, k).copy_from(&along(position_block));
                     if with_orientation {
                         jac.fixed_view_mut::<3, 3>(3, k)
-                            .copy_from(&(orientation_block * to_tangent));
+                            .copy_from(&along(orientation_block()));
                     }
                     k += 3;
                 }
@@ -126,7 +151,7 @@ impl Chain {
                         .copy_from(&(position_block * axis.into_inner()));
                     if with_orientation {
                         jac.fixed_view_mut::<3, 1>(3, k)
-                            .copy_from(&(orientation_block * axis.into_inner()));
+                            .copy_from(&(orientation_block() * axis.into_inner()));
                     }
                     k += 1;
                 }
@@ -148,7 +173,6 @@ impl Chain {
         if self.movable_base() {
             jac.fixed_view_mut::<3, 3>(0, k).copy_from(&Matrix3::identity());
         }
-        jac
     }
 
     /// (f(x + h e_k) - f(x - h e_k)) / 2h column by column, f = p_n and (optionally) the end

@@ -193,7 +193,7 @@ pub struct Chain {
 
 /// The values of all joints and bones: T_0, omega_0 .. omega_{n-1}, d_0 .. d_{n-1} and
 /// l_0 .. l_{n-1}. Forward kinematics is a function of this and the chain's fixed geometry.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Configuration {
     /// T_0: the world position of joint 0 (metres).
     pub base_translation: Vector3<f64>,
@@ -205,6 +205,26 @@ pub struct Configuration {
     pub joint_displacements: Vec<f64>,
     /// The length of each bone (metres), bone i from joint i to joint i + 1 (or the end effector).
     pub bone_lengths: Vec<f64>,
+}
+
+impl Clone for Configuration {
+    fn clone(&self) -> Self {
+        Configuration {
+            base_translation: self.base_translation,
+            joint_rotations: self.joint_rotations.clone(),
+            joint_displacements: self.joint_displacements.clone(),
+            bone_lengths: self.bone_lengths.clone(),
+        }
+    }
+
+    /// Field by field, reusing the vectors' storage (a derived `Clone` would allocate three new
+    /// vectors: the solvers' trials copy a configuration every step).
+    fn clone_from(&mut self, source: &Self) {
+        self.base_translation = source.base_translation;
+        self.joint_rotations.clone_from(&source.joint_rotations);
+        self.joint_displacements.clone_from(&source.joint_displacements);
+        self.bone_lengths.clone_from(&source.bone_lengths);
+    }
 }
 
 /// Checks that every bone length is a positive finite number; `what` names the list in the error.
@@ -412,6 +432,7 @@ impl Chain {
 
     /// Whether joint i's mount is a rotation other than the identity (forward kinematics skips the
     /// product with an identity mount).
+    #[inline]
     pub(crate) fn is_mounted(&self, i: usize) -> bool {
         self.mounts[i] != Rotation3::identity()
     }

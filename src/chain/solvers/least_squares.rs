@@ -21,7 +21,6 @@ use crate::chain::solvers::{Candidate, Proposal, SolverState, TransposeStep};
 use crate::so3::maps::right_jacobian_inverse;
 
 use super::linear::{DampedSolver, pseudo_inverse_solve, smallest_singular_value};
-use super::target::Residual;
 
 /// A step shorter than this (in parameter units) counts as no step: the state is stationary.
 const NO_STEP: f64 = 1e-14;
@@ -42,7 +41,8 @@ const MIN_DAMPING: f64 = 1e-12;
 pub(super) const AT_LIMIT: f64 = 1e-12;
 
 /// The Jacobian of the residual e at the state's configuration: the masked rows of the 3 (or, with
-/// an orientation target, 6) rows of [`residual_rows`].
+/// an orientation target, 6) rows of [`residual_rows`]. Hand it back with
+/// [`SolverState::keep_jacobian`] so that the next step refills its storage.
 pub(super) fn residual_jacobian(state: &SolverState<'_>) -> DMatrix<f64> {
     let full = residual_rows(state);
     let mask = state.target.mask;
@@ -57,11 +57,13 @@ pub(super) fn residual_jacobian(state: &SolverState<'_>) -> DMatrix<f64> {
 /// w J_r^-1(log(R_t^T R_e)) J_o.
 fn residual_rows(state: &SolverState<'_>) -> DMatrix<f64> {
     let with_orientation = state.residual.rotation.is_some();
-    let mut jac = state.chain.jacobian_unchecked(
+    let mut jac = state.jacobian_buffer.replace(DMatrix::zeros(0, 0));
+    state.chain.jacobian_into(
         &state.config,
         &state.pose,
         state.options.jacobian,
         with_orientation,
+        &mut jac,
     );
     if let Some(rotation_error) = state.residual.rotation {
         let inverse = right_jacobian_inverse(&rotation_error);
@@ -165,7 +167,9 @@ fn trial(state: &SolverState<'_>, dx: &DVector<f64>) -> Candidate {
         &candidate.rotations,
         &mut candidate.pose,
     );
-    candidate.residual = Residual::of(&state.target, &candidate.pose, state.options.orientation_weight);
+    candidate
+        .residual
+        .update(&state.target, &candidate.pose, state.options.orientation_weight);
     // On the manifold the step's tangent norm is ||dx|| itself while every |delta_i| < pi (log
     // returns delta_i), unless an extensible length or a limited joint was projected.
     let exact_length = parameterisation == Parameterisation::Manifold
@@ -207,9 +211,11 @@ pub(super) fn newton_step(state: &mut SolverState<'_>) -> Proposal {
             }
         }
     };
+    let sigma = recorded_sigma(state, &jac);
+    state.keep_jacobian(jac);
     Proposal {
         next,
-        smallest_singular_value: recorded_sigma(state, &jac),
+        smallest_singular_value: sigma,
         damping: None,
     }
 }
@@ -263,9 +269,11 @@ pub(super) fn transpose_step(state: &mut SolverState<'_>) -> Proposal {
     let dx = limited_step(state, &jac, |j| {
         transpose_direction(j, &state.residual.vector, step)
     });
+    let sigma = recorded_sigma(state, &jac);
+    state.keep_jacobian(jac);
     Proposal {
         next: (dx.norm() >= NO_STEP).then(|| trial(state, &dx)),
-        smallest_singular_value: recorded_sigma(state, &jac),
+        smallest_singular_value: sigma,
         damping: None,
     }
 }
@@ -294,6 +302,8 @@ pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
         let candidate = trial(state, &dx);
         if candidate.residual.norm() < current {
             state.damping = (lambda / 3.0).max(MIN_DAMPING);
+            drop(full);
+            state.keep_jacobian(jac);
             return Proposal {
                 next: Some(candidate),
                 smallest_singular_value: sigma,
@@ -304,6 +314,8 @@ pub(super) fn dls_step(state: &mut SolverState<'_>) -> Proposal {
         lambda *= 4.0;
     }
     state.damping = state.options.initial_damping;
+    drop(full);
+    state.keep_jacobian(jac);
     Proposal {
         next: None,
         smallest_singular_value: sigma,

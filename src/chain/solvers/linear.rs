@@ -14,7 +14,7 @@
 //! dx = sum_i f(sigma_i) (u_i . e) v_i,   f(s) = 1/s (Newton, s above the cutoff), s / (s^2 + lambda^2) (DLS)
 //! ```
 
-use nalgebra::{DMatrix, DVector, Dyn, Matrix3, Matrix6, SVD, Vector6};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix3, SVD};
 
 /// The Gram matrix is used for the pseudo-inverse only when its smallest Cholesky pivot is at least
 /// this fraction of its largest diagonal entry (sigma_min / sigma_max above about 1e-4); nearer a
@@ -22,10 +22,11 @@ use nalgebra::{DMatrix, DVector, Dyn, Matrix3, Matrix6, SVD, Vector6};
 const WELL_CONDITIONED: f64 = 1e-8;
 
 /// The Gram matrix G of the m x P Jacobian J: J J^T (by rows) when m <= P, else J^T J, of size
-/// d = min(m, P) <= 6, held in the top-left corner of a 6 x 6 matrix whose rest is the identity
-/// (so that one fixed-size Cholesky factorisation, on the stack, serves every size).
+/// d = min(m, P) <= 6, its lower triangle in the top-left corner of a 6 x 6 array on the stack, so
+/// that one Cholesky factorisation written for d <= 6 serves every size (3 x 3 for a position
+/// target: 9 multiply-adds to factor instead of a padded 6 x 6's 56).
 struct Gram {
-    padded: Matrix6<f64>,
+    g: [[f64; 6]; 6],
     size: usize,
     by_rows: bool,
     largest_diagonal: f64,
@@ -40,11 +41,28 @@ impl Gram {
         if size > 6 || size == 0 {
             return None;
         }
-        let mut padded = Matrix6::identity();
+        let mut g = [[0.0; 6]; 6];
         let columns = jac.as_slice().chunks_exact(m);
-        if by_rows {
+        if m == 3 && by_rows {
+            // The position Jacobian: the six sums of the lower triangle in registers.
+            let [mut g00, mut g10, mut g11, mut g20, mut g21, mut g22] = [0.0; 6];
+            for c in columns {
+                let (x, y, z) = (c[0], c[1], c[2]);
+                g00 += x * x;
+                g10 += y * x;
+                g11 += y * y;
+                g20 += z * x;
+                g21 += z * y;
+                g22 += z * z;
+            }
+            g[0][0] = g00;
+            g[1][0] = g10;
+            g[1][1] = g11;
+            g[2][0] = g20;
+            g[2][1] = g21;
+            g[2][2] = g22;
+        } else if by_rows {
             // G = sum over columns c of J of c c^T.
-            let mut g = [[0.0; 6]; 6];
             for c in columns {
                 for i in 0..m {
                     for j in 0..=i {
@@ -52,66 +70,118 @@ impl Gram {
                     }
                 }
             }
-            for i in 0..m {
-                for j in 0..=i {
-                    padded[(i, j)] = g[i][j];
-                    padded[(j, i)] = g[i][j];
-                }
-            }
         } else {
             let columns: Vec<&[f64]> = columns.collect();
             for i in 0..p {
                 for j in 0..=i {
-                    let v = dot(columns[i], columns[j]);
-                    padded[(i, j)] = v;
-                    padded[(j, i)] = v;
+                    g[i][j] = dot(columns[i], columns[j]);
                 }
             }
         }
-        let largest_diagonal = (0..size).map(|i| padded[(i, i)]).fold(0.0, f64::max);
+        let largest_diagonal = (0..size).map(|i| g[i][i]).fold(0.0, f64::max);
         Some(Gram {
-            padded,
+            g,
             size,
             by_rows,
             largest_diagonal,
         })
     }
 
-    /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
-    /// (dx = y); `None` if the factorisation fails or its smallest pivot^2 is below
-    /// [`WELL_CONDITIONED`] times the largest diagonal entry of G.
-    fn solve(&self, jac: &DMatrix<f64>, e: &DVector<f64>, lambda2: f64) -> Option<DVector<f64>> {
+    /// The Cholesky factor L (lower triangle) of G + lambda^2 I, G = L L^T; `None` if a pivot is
+    /// not positive or its square is below [`WELL_CONDITIONED`] times the largest diagonal entry of
+    /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
+    fn cholesky(&self, lambda2: f64) -> Option<[[f64; 6]; 6]> {
         let d = self.size;
-        let mut a = self.padded;
-        for i in 0..d {
-            a[(i, i)] += lambda2;
-        }
-        let chol = a.cholesky()?;
-        let l = chol.l_dirty();
-        let smallest = (0..d)
-            .map(|i| l[(i, i)] * l[(i, i)])
-            .fold(f64::INFINITY, f64::min);
-        if !(smallest >= WELL_CONDITIONED * self.largest_diagonal && self.largest_diagonal > 0.0) {
+        if !(self.largest_diagonal > 0.0) {
             return None;
         }
+        let floor = WELL_CONDITIONED * self.largest_diagonal;
+        let mut l = [[0.0; 6]; 6];
+        for j in 0..d {
+            let mut pivot = self.g[j][j] + lambda2;
+            for k in 0..j {
+                pivot -= l[j][k] * l[j][k];
+            }
+            if !(pivot >= floor) {
+                return None;
+            }
+            let root = pivot.sqrt();
+            l[j][j] = root;
+            for i in j + 1..d {
+                let mut v = self.g[i][j];
+                for k in 0..j {
+                    v -= l[i][k] * l[j][k];
+                }
+                l[i][j] = v / root;
+            }
+        }
+        Some(l)
+    }
+
+    /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
+    /// (dx = y); `None` if [`Gram::cholesky`] refuses.
+    fn solve(&self, jac: &DMatrix<f64>, e: &DVector<f64>, lambda2: f64) -> Option<DVector<f64>> {
+        let d = self.size;
+        let l = self.cholesky(lambda2)?;
         let m = jac.nrows();
         let columns = jac.as_slice().chunks_exact(m);
         let e = e.as_slice();
-        let mut rhs = Vector6::zeros();
+        let mut y = [0.0; 6];
         if self.by_rows {
-            rhs.as_mut_slice()[..d].copy_from_slice(e);
+            y[..d].copy_from_slice(e);
         } else {
-            for (r, c) in rhs.iter_mut().zip(columns.clone()) {
+            for (r, c) in y.iter_mut().zip(columns.clone()) {
                 *r = dot(c, e);
             }
         }
-        let y = chol.solve(&rhs);
+        // L z = rhs, then L^T y = z, in place.
+        for i in 0..d {
+            let mut v = y[i];
+            for k in 0..i {
+                v -= l[i][k] * y[k];
+            }
+            y[i] = v / l[i][i];
+        }
+        for i in (0..d).rev() {
+            let mut v = y[i];
+            for k in i + 1..d {
+                v -= l[k][i] * y[k];
+            }
+            y[i] = v / l[i][i];
+        }
         let dx = if self.by_rows {
-            DVector::from_iterator(jac.ncols(), columns.map(|c| dot(c, &y.as_slice()[..m])))
+            DVector::from_iterator(jac.ncols(), columns.map(|c| dot(c, &y[..m])))
         } else {
-            DVector::from_column_slice(&y.as_slice()[..d])
+            DVector::from_column_slice(&y[..d])
         };
         dx.iter().all(|v| v.is_finite()).then_some(dx)
+    }
+
+    /// The smallest eigenvalue of G (sigma_min(J)^2) when G is well conditioned (as
+    /// [`Gram::cholesky`] decides), in closed form for d = 3 (the trigonometric solution of the
+    /// characteristic cubic, absolute error ~ 1e-16 ||G||, so sigma_min to ~1e-8 relative at the
+    /// worst conditioning accepted, far better above it); `None` otherwise.
+    fn smallest_eigenvalue(&self) -> Option<f64> {
+        if self.size != 3 {
+            return None;
+        }
+        self.cholesky(0.0)?;
+        let g = &self.g;
+        let (a, b, c) = (g[0][0], g[1][1], g[2][2]);
+        let (x, y, z) = (g[1][0], g[2][0], g[2][1]);
+        let off = x * x + y * y + z * z;
+        let q = (a + b + c) / 3.0;
+        let (da, db, dc) = (a - q, b - q, c - q);
+        let p2 = da * da + db * db + dc * dc + 2.0 * off;
+        if p2 <= 0.0 {
+            return Some(q);
+        }
+        let p = (p2 / 6.0).sqrt();
+        // det((G - q I) / p) / 2, clamped into [-1, 1] against rounding.
+        let det = da * (db * dc - z * z) - x * (x * dc - z * y) + y * (x * z - db * y);
+        let r = (det / (2.0 * p * p * p)).clamp(-1.0, 1.0);
+        let phi = r.acos() / 3.0;
+        Some((q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos()).max(0.0))
     }
 }
 
@@ -167,10 +237,15 @@ impl<'a> DampedSolver<'a> {
     }
 }
 
-/// The smallest singular value of `jac` (0 for no columns).
+/// The smallest singular value of `jac` (0 for no columns): sqrt of the smallest eigenvalue of the
+/// 3 x 3 Gram matrix J J^T where that is well conditioned (the usual position Jacobian away from a
+/// singularity), else from the SVD.
 pub(super) fn smallest_singular_value(jac: &DMatrix<f64>) -> f64 {
     if jac.ncols() == 0 {
         return 0.0;
+    }
+    if let Some(lambda) = Gram::of(jac).and_then(|g| g.smallest_eigenvalue()) {
+        return lambda.sqrt();
     }
     extreme_singular_values(&jacobian_svd(jac).singular_values).0
 }
@@ -331,5 +406,66 @@ mod singular_tests {
         assert!((&v_t * v_t.transpose() - DMatrix::identity(3, 3)).amax() < 1e-14);
         let zeros = svd.singular_values.iter().filter(|&&s| s < 1e-14).count();
         assert_eq!(zeros, 2, "{}", svd.singular_values);
+    }
+}
+
+#[cfg(test)]
+mod gram_tests {
+    use super::*;
+
+    /// A well-spread pseudo-random entry in [-1, 1) (shifted sinusoids would span only two
+    /// dimensions).
+    fn entry(seed: usize, i: usize, j: usize) -> f64 {
+        let x = ((seed * 131 + i * 17 + j) as f64 * 12.9898).sin() * 43758.5453;
+        2.0 * (x - x.floor()) - 1.0
+    }
+
+    #[test]
+    fn the_gram_eigenvalue_gives_the_svds_smallest_singular_value() {
+        for seed in 0..50 {
+            let jac = DMatrix::from_fn(3, 9, |i, j| entry(seed, i, j));
+            let direct = jac
+                .singular_values()
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            let gram = Gram::of(&jac).unwrap().smallest_eigenvalue().unwrap().sqrt();
+            assert!(
+                (gram - direct).abs() <= 1e-12 * direct.max(1.0),
+                "{gram} vs {direct}"
+            );
+        }
+        // Nearly singular: the Gram matrix refuses and the SVD answers, the tiny value intact.
+        let mut jac = DMatrix::from_fn(3, 9, |i, j| ((i * 7 + j * 3) as f64 * 0.37).sin());
+        let row = jac.row(0) * 2.0 + jac.row(1) * 1e-9;
+        jac.set_row(2, &row);
+        assert!(Gram::of(&jac).unwrap().smallest_eigenvalue().is_none());
+        let direct = jac
+            .singular_values()
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        assert!((smallest_singular_value(&jac) - direct).abs() < 1e-14, "{direct}");
+    }
+
+    #[test]
+    fn the_hand_written_cholesky_solves_match_the_svd() {
+        let jac = DMatrix::from_fn(3, 9, |i, j| {
+            ((i * 5 + j * 2) as f64 * 0.41).cos() + 0.1 * i as f64
+        });
+        let e = DVector::from_column_slice(&[0.3, -0.2, 0.7]);
+        let svd = jacobian_svd(&jac);
+        for lambda in [0.0, 1e-3, 0.5] {
+            let l2: f64 = lambda * lambda;
+            let expected = filtered_solve(&svd, &e, |s| s / (s * s + l2));
+            let got = Gram::of(&jac).unwrap().solve(&jac, &e, l2).unwrap();
+            assert!((got - expected).amax() < 1e-13, "lambda {lambda}");
+        }
+        // A tall Jacobian (6 rows, 4 parameters) goes through J^T J.
+        let tall = DMatrix::from_fn(6, 4, |i, j| entry(200, i, j));
+        let e6 = DVector::from_fn(6, |i, _| (i as f64 * 0.7).cos());
+        let expected = filtered_solve(&tall.clone().svd_unordered(true, true), &e6, |s| 1.0 / s);
+        let got = Gram::of(&tall).unwrap().solve(&tall, &e6, 0.0).unwrap();
+        assert!((got - expected).amax() < 1e-12);
     }
 }

@@ -120,6 +120,12 @@ impl SolverState<'_> {
         })
     }
 
+    /// Keeps a step's Jacobian for the next step to refill (see
+    /// `least_squares::residual_jacobian`).
+    pub(super) fn keep_jacobian(&self, jac: nalgebra::DMatrix<f64>) {
+        self.jacobian_buffer.replace(jac);
+    }
+
     /// Keeps a candidate that was not taken (or the configuration a step left) for the next trial.
     pub(super) fn recycle(&self, candidate: Candidate) {
         let mut spare = self.spare.borrow_mut();
@@ -168,6 +174,8 @@ pub struct SolverState<'a> {
     history: Vec<f64>,
     /// Spent candidates whose vectors the next trials refill instead of allocating.
     spare: std::cell::RefCell<Vec<Candidate>>,
+    /// The last step's Jacobian, whose storage the next step refills.
+    pub(super) jacobian_buffer: std::cell::RefCell<nalgebra::DMatrix<f64>>,
     outcome: Option<Outcome>,
 }
 
@@ -239,6 +247,7 @@ impl<'a> SolverState<'a> {
             last_step: StepRecord::default(),
             history: Vec::new(),
             spare: std::cell::RefCell::new(Vec::new()),
+            jacobian_buffer: std::cell::RefCell::new(nalgebra::DMatrix::zeros(0, 0)),
             outcome: None,
         };
         state.history.push(state.residual.norm());
@@ -421,6 +430,7 @@ impl<'a> SolverState<'a> {
         }
         let jac = least_squares::residual_jacobian(self);
         let descent = -(jac.transpose() * &self.residual.vector);
+        self.keep_jacobian(jac);
         !least_squares::blocked_parameters(self, &descent).is_empty()
     }
 

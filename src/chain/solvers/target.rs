@@ -189,27 +189,31 @@ impl Residual {
     }
 
     pub(crate) fn of(target: &Target, pose: &Pose, orientation_weight: f64) -> Residual {
+        let mut residual = Residual::empty();
+        residual.update(target, pose, orientation_weight);
+        residual
+    }
+
+    /// [`Residual::of`] written into `self`, whose vector is reused when it has the right length
+    /// (a solver's trials allocate nothing).
+    pub(crate) fn update(&mut self, target: &Target, pose: &Pose, orientation_weight: f64) {
         let dp = pose.end_effector() - target.position;
         let mask = target.mask;
         let rotation = target
             .orientation
             .as_ref()
             .map(|goal| log(&(goal.transpose() * pose.end_orientation())));
-        let vector = if mask == ComponentMask::POSITION {
-            DVector::from_column_slice(dp.as_slice())
-        } else {
-            let dr = rotation.unwrap_or_else(Vector3::zeros) * orientation_weight;
-            DVector::from_iterator(
-                mask.count(),
-                mask.rows().map(|i| if i < 3 { dp[i] } else { dr[i - 3] }),
-            )
-        };
-        Residual {
-            vector,
-            position: mask.position_norm(&dp),
-            rotation,
-            rotation_norm: rotation.map(|r| mask.rotation_norm(&r)),
+        let rows = mask.count();
+        if self.vector.len() != rows {
+            self.vector = DVector::zeros(rows);
         }
+        let dr = rotation.unwrap_or_else(Vector3::zeros) * orientation_weight;
+        for (slot, i) in self.vector.iter_mut().zip(mask.rows()) {
+            *slot = if i < 3 { dp[i] } else { dr[i - 3] };
+        }
+        self.position = mask.position_norm(&dp);
+        self.rotation = rotation;
+        self.rotation_norm = rotation.map(|r| mask.rotation_norm(&r));
     }
 
     /// ||e||, the quantity the line searches and damping decisions compare.
