@@ -10,13 +10,17 @@
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
+//! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
+pub mod ik_arm;
 pub mod mean;
+pub mod media;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -71,6 +75,8 @@ pub struct CommonArgs {
     /// as lavapipe, where 4 costs about three times the frame time).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
+    #[command(flatten)]
+    pub media: media::MediaArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -178,6 +184,12 @@ pub enum Command {
         /// Where the render benchmark writes its frames (default out/bench).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// `bench render` only: the image size as WIDTHxHEIGHT (default 1280x720, the peer's).
+        #[arg(long, allow_hyphen_values = true)]
+        size: Option<String>,
+        /// `bench render` only: MSAA samples, 1 or 4 (default: the renderer's choice for the adapter).
+        #[arg(long, allow_negative_numbers = true)]
+        msaa: Option<i64>,
         /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
         #[arg(long)]
         adapter: Option<String>,
@@ -205,10 +217,15 @@ pub struct BenchJob {
     pub peer: Option<(PathBuf, PathBuf)>,
     /// `bench ik --urdf`: the arm's URDF file.
     pub urdf: Option<PathBuf>,
+    /// `bench render`: the image size (1280x720 unless `--size`).
+    pub width: u32,
+    pub height: u32,
+    /// `bench render --msaa`: the samples asked for; `None` lets the renderer choose.
+    pub msaa: Option<u32>,
 }
 
 /// Where and how an animation is written.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct OutputOptions {
     pub dir: PathBuf,
     pub frames: usize,
@@ -219,6 +236,8 @@ pub struct OutputOptions {
     pub adapter: Option<String>,
     /// MSAA samples asked for; `None` lets the renderer choose.
     pub msaa: Option<u32>,
+    /// `--video`, `--fps`, `--no-frames`.
+    pub media: media::MediaOptions,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -249,11 +268,15 @@ pub enum Task {
 pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
-    Winding { job: InterpJob, turns: u32 },
+    Winding {
+        job: InterpJob,
+        turns: u32,
+    },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
-    Ik(ik::IkJob),
+    /// Boxed: a pose target and a URDF arm's labels make it far larger than the other jobs.
+    Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
 }
 
@@ -298,6 +321,8 @@ impl Cli {
                 peer_dir,
                 frames,
                 out,
+                size,
+                msaa,
                 adapter,
             }) => {
                 if urdf.is_some() && what != BenchTarget::Ik {
@@ -305,6 +330,16 @@ impl Cli {
                         "--urdf belongs to `so3anim bench ik`: it measures pose IK on that arm",
                     ));
                 }
+                if what != BenchTarget::Render
+                    && let Some(option) = [(size.is_some(), "--size"), (msaa.is_some(), "--msaa")]
+                        .into_iter()
+                        .find_map(|(given, name)| given.then_some(name))
+                {
+                    return Err(Error::input(format!(
+                        "{option} belongs to `so3anim bench render`: it sets the rendered frames"
+                    )));
+                }
+                let (width, height) = parse_size(size.as_deref().unwrap_or("1280x720"))?;
                 let count = match frames {
                     None => match what {
                         BenchTarget::Render => 120,
@@ -326,6 +361,9 @@ impl Cli {
                     adapter: adapter.or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
                     peer: peer.map(|p| (p, peer_dir)),
                     urdf,
+                    width,
+                    height,
+                    msaa: parse_msaa(msaa)?,
                 }));
             }
             Some(Command::Ik { args, common }) => {
@@ -333,9 +371,9 @@ impl Cli {
                     .frames
                     .map(|n| count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count"))
                     .transpose()?;
-                Ok(Job::Ik(
+                Ok(Job::Ik(Box::new(
                     args.into_job(output_options(&common, "out/ik")?, frames)?,
-                ))
+                )))
             }
             Some(Command::Winding {
                 from,
@@ -400,7 +438,9 @@ fn check_typed_euler(flag: &str, rot: &Rot) -> Result<()> {
             "{flag} euler:{},{},{}: the Euler interpolation turns through the angles as typed; give each \
              within ±{MAX_TYPED_EULER_DEG} degrees (ten turns), or the rotation as axis-angle:, quat: or \
              matrix: to interpolate its canonical angles",
-            angles[0], angles[1], angles[2]
+            crate::error::quote_number(angles[0]),
+            crate::error::quote_number(angles[1]),
+            crate::error::quote_number(angles[2])
         ))),
         _ => Ok(()),
     }
@@ -427,10 +467,16 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .adapter
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
-        msaa: match common.msaa {
-            None => None,
-            Some(n @ (1 | 4)) => Some(n as u32),
-            Some(n) => return Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
-        },
+        msaa: parse_msaa(common.msaa)?,
+        media: media::media_options(&common.media, common.data_only)?,
     })
+}
+
+/// `--msaa N`: 1 or 4 samples, or `None` when not given.
+fn parse_msaa(msaa: Option<i64>) -> Result<Option<u32>> {
+    match msaa {
+        None => Ok(None),
+        Some(n @ (1 | 4)) => Ok(Some(n as u32)),
+        Some(n) => Err(Error::input(format!("--msaa {n}: give 1 or 4 samples"))),
+    }
 }
