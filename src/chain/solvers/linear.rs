@@ -92,27 +92,21 @@ impl Gram {
     /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
     fn cholesky(&self, lambda2: f64) -> Option<[[f64; 6]; 6]> {
         let d = self.size;
-        if !(self.largest_diagonal > 0.0) {
+        if self.largest_diagonal.is_nan() || self.largest_diagonal <= 0.0 {
             return None;
         }
         let floor = WELL_CONDITIONED * self.largest_diagonal;
         let mut l = [[0.0; 6]; 6];
         for j in 0..d {
-            let mut pivot = self.g[j][j] + lambda2;
-            for k in 0..j {
-                pivot -= l[j][k] * l[j][k];
-            }
-            if !(pivot >= floor) {
+            let pivot = self.g[j][j] + lambda2 - l[j][..j].iter().map(|x| x * x).sum::<f64>();
+            if pivot.is_nan() || pivot < floor {
                 return None;
             }
             let root = pivot.sqrt();
             l[j][j] = root;
             for i in j + 1..d {
-                let mut v = self.g[i][j];
-                for k in 0..j {
-                    v -= l[i][k] * l[j][k];
-                }
-                l[i][j] = v / root;
+                let known: f64 = l[i][..j].iter().zip(&l[j][..j]).map(|(a, b)| a * b).sum();
+                l[i][j] = (self.g[i][j] - known) / root;
             }
         }
         Some(l)
