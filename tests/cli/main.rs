@@ -12,5 +12,6 @@ mod gimbal;
 mod ik;
 mod ik_urdf;
 mod mean_and_metrics;
+mod player;
 mod run;
 mod video;
