@@ -12,6 +12,7 @@
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
+//! | [`still`] | `--still V1,V2,...` and `--still-size`: the still figure's request |
 //! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
 
 pub mod compare;
@@ -21,14 +22,16 @@ pub mod ik;
 pub mod ik_arm;
 pub mod mean;
 pub mod media;
+pub mod still;
 pub mod values;
 
+use crate::draw::interp::View;
 use crate::so3::interp::Method;
 use crate::{Error, Result};
 use clap::{Args, Parser, Subcommand};
 use nalgebra::Rotation3;
 use std::path::PathBuf;
-use values::{Rot, parse_methods, parse_rot, parse_size};
+use values::{Rot, parse_methods, parse_rot, parse_size, parse_views};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -77,6 +80,8 @@ pub struct CommonArgs {
     pub msaa: Option<i64>,
     #[command(flatten)]
     pub media: media::MediaArgs,
+    #[command(flatten)]
+    pub still: still::StillArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -93,6 +98,10 @@ pub enum Command {
         /// Comma-separated subset of slerp,quat-slerp,euler,axis-angle,matrix,nlerp.
         #[arg(long, default_value = "slerp,euler,axis-angle,matrix,nlerp")]
         methods: String,
+        /// Comma-separated views: sphere (a panel per method), ball (the angle-axis ball),
+        /// quaternion (the double cover on S^3).
+        #[arg(long, default_value = "sphere,ball")]
+        views: String,
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
@@ -111,6 +120,10 @@ pub enum Command {
         /// Extra passes n, 0 to 20: the path turns theta + 2 pi n about the geodesic axis (0 is SLERP).
         #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
         turns: i64,
+        /// Comma-separated views: sphere (a panel per method), ball (the angle-axis ball),
+        /// quaternion (the double cover on S^3).
+        #[arg(long, default_value = "sphere,ball")]
+        views: String,
         /// Accept a `matrix:` ROT that is not orthogonal by projecting it onto SO(3).
         #[arg(long)]
         project: bool,
@@ -238,6 +251,8 @@ pub struct OutputOptions {
     pub msaa: Option<u32>,
     /// `--video`, `--fps`, `--no-frames`.
     pub media: media::MediaOptions,
+    /// `--still V1,V2,...` and `--still-size`.
+    pub still: Option<still::StillRequest>,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -250,6 +265,8 @@ pub struct InterpJob {
     /// Euler method interpolates those exactly (the canonical triple for the other ends).
     pub typed_euler_deg: [Option<[f64; 3]>; 2],
     pub methods: Vec<Method>,
+    /// The views drawn, in order ([`View::DEFAULT`] unless `--views` is given).
+    pub views: Vec<View>,
     pub output: OutputOptions,
 }
 
@@ -290,13 +307,20 @@ impl Cli {
     /// Checks every value and turns the arguments into a [`Task`].
     pub fn into_task(self) -> Result<Task> {
         let job = match self.command {
-            None => Ok(Job::Gallery(output_options(&self.common, "out")?)),
-            Some(Command::Gallery { common }) => Ok(Job::Gallery(output_options(&common, "out")?)),
+            None => {
+                self.common.still.refuse("the gallery")?;
+                Ok(Job::Gallery(output_options(&self.common, "out")?))
+            }
+            Some(Command::Gallery { common }) => {
+                common.still.refuse("the gallery")?;
+                Ok(Job::Gallery(output_options(&common, "out")?))
+            }
             Some(Command::Compare(args)) => Ok(Job::Compare(args.into_job()?)),
             Some(Command::Interp {
                 from,
                 to,
                 methods,
+                views,
                 project,
                 common,
             }) => {
@@ -311,6 +335,7 @@ impl Cli {
                     to: to.rotation,
                     typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods,
+                    views: parse_views(&views)?,
                     output: output_options(&common, "out/interp")?,
                 }))
             }
@@ -379,6 +404,7 @@ impl Cli {
                 from,
                 to,
                 turns,
+                views,
                 project,
                 common,
             }) => {
@@ -390,6 +416,7 @@ impl Cli {
                     to: to.rotation,
                     typed_euler_deg: [from.euler_deg, to.euler_deg],
                     methods: vec![Method::Slerp, Method::Winding { turns }],
+                    views: parse_views(&views)?,
                     output: output_options(&common, "out/winding")?,
                 };
                 Ok(Job::Winding { job, turns })
@@ -397,12 +424,19 @@ impl Cli {
             Some(Command::Mean { args, common }) => {
                 Ok(Job::Mean(args.into_job(output_options(&common, "out/mean")?)?))
             }
-            Some(Command::Gimbal { args, common }) => Ok(Job::Gimbal(
-                args.into_job(output_options(&common, "out/gimbal")?)?,
-            )),
-            Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
-                args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
-            )),
+            Some(Command::Gimbal { args, common }) => {
+                common.still.refuse("gimbal")?;
+                Ok(Job::Gimbal(
+                    args.into_job(output_options(&common, "out/gimbal")?)?,
+                ))
+            }
+            Some(Command::Metrics { args, common }) => {
+                common.still.refuse("metrics")?;
+                Ok(Job::Metrics(args.into_job(
+                    output_options(&common, "out/metrics")?,
+                    common.frames.is_some(),
+                )?))
+            }
         };
         job.map(Task::Job)
     }
@@ -469,6 +503,7 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
         media: media::media_options(&common.media, common.data_only)?,
+        still: common.still.request()?,
     })
 }
 

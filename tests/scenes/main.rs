@@ -6,6 +6,7 @@ mod gimbal;
 mod ik;
 mod ik_urdf;
 mod interp;
+mod interp_views;
 mod mean;
 mod metrics;
 mod sizes;
