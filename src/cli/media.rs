@@ -1,7 +1,8 @@
-//! The media options every animation command takes (`--video`, `--fps`, `--no-frames`) -> [`MediaOptions`]. Kept apart from the other common options so that each
+//! The media options every animation command takes (`--video`, `--fps`, `--video-quality`,
+//! `--no-frames`) -> [`MediaOptions`]. Kept apart from the other common options so that each
 //! output format's flags live in one place.
 
-use crate::output::video::{DEFAULT_FPS, MAX_FPS, VideoFormat, VideoOptions, gif};
+use crate::output::video::{DEFAULT_FPS, MAX_FPS, Mp4Quality, VideoFormat, VideoOptions, gif, mp4};
 use crate::{Error, Result};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -10,14 +11,18 @@ use std::path::{Path, PathBuf};
 #[derive(Args, Debug, Clone, Default)]
 pub struct MediaArgs {
     /// Also write the animation as one video file, encoded in process; the format follows the
-    /// extension: .gif, .apng or .png (animated PNG). The gallery writes one file
-    /// per example, FILE's name with _EXAMPLE added (out/talk.gif -> out/talk_interp.gif, ...).
+    /// extension: .mp4 (H.264), .gif, .apng or .png (animated PNG). The gallery writes one file
+    /// per example, FILE's name with _EXAMPLE added (out/talk.mp4 -> out/talk_interp.mp4, ...).
     #[arg(long, value_name = "FILE")]
     pub video: Option<PathBuf>,
     /// Frames per second of the video, 1 to 240 (a GIF: 1 to 50; its delays are whole hundredths,
     /// 30 fps plays as 3, 4, 3 hundredths). Default 30.
     #[arg(long, allow_negative_numbers = true)]
     pub fps: Option<i64>,
+    /// The MP4's bitrate: low, medium or high (0.04, 0.08, 0.14 bits per pixel and frame; default
+    /// high), or a rate such as 4000k or 8M (bits per second).
+    #[arg(long, value_name = "QUALITY", allow_hyphen_values = true)]
+    pub video_quality: Option<String>,
     /// Write no frame_NNNN.png files (only with --video): the video, the contact sheet and the
     /// manifest.
     #[arg(long)]
@@ -69,6 +74,36 @@ pub fn example_path(path: &Path, name: &str) -> PathBuf {
     path.with_file_name(file)
 }
 
+/// Parses `--video-quality`: `low`, `medium`, `high`, or a bitrate `N`, `Nk` or `NM` (bits per
+/// second, kilobits, megabits; N may have a fraction) from 100k to 1000M.
+pub fn parse_quality(text: &str) -> Result<Mp4Quality> {
+    let fix = "give low, medium, high, or a bitrate such as 4000k or 8M";
+    let t = text.trim();
+    match t.to_ascii_lowercase().as_str() {
+        "low" => return Ok(Mp4Quality::BitsPerPixel(mp4::LOW_BPP)),
+        "medium" => return Ok(Mp4Quality::BitsPerPixel(mp4::MEDIUM_BPP)),
+        "high" => return Ok(Mp4Quality::BitsPerPixel(mp4::HIGH_BPP)),
+        _ => {}
+    }
+    let (number, scale) = match t.char_indices().last() {
+        Some((i, 'k' | 'K')) => (&t[..i], 1e3),
+        Some((i, 'm' | 'M')) => (&t[..i], 1e6),
+        _ => (t, 1.0),
+    };
+    let bps = number
+        .parse::<f64>()
+        .ok()
+        .filter(|n| n.is_finite())
+        .map(|n| n * scale)
+        .ok_or_else(|| Error::input(format!("--video-quality {text:?}: not a quality; {fix}")))?;
+    if !(f64::from(mp4::MIN_BITRATE)..=1e9).contains(&bps) {
+        return Err(Error::input(format!(
+            "--video-quality {text}: a bitrate of {bps} bits per second is outside 100k to 1000M; {fix}"
+        )));
+    }
+    Ok(Mp4Quality::Bitrate(bps.round() as u32))
+}
+
 /// Checks the media arguments; `data_only` is `--data-only` (which writes no images).
 pub fn media_options(args: &MediaArgs, data_only: bool) -> Result<MediaOptions> {
     let fps = match args.fps {
@@ -89,13 +124,29 @@ pub fn media_options(args: &MediaArgs, data_only: bool) -> Result<MediaOptions> 
             if format == VideoFormat::Gif {
                 gif::check_fps(fps)?;
             }
+            let quality = match (&args.video_quality, format) {
+                (None, _) => Mp4Quality::default(),
+                (Some(q), VideoFormat::Mp4) => parse_quality(q)?,
+                (Some(q), _) => {
+                    return Err(Error::input(format!(
+                        "--video-quality {q}: only an .mp4 has a bitrate to set (a GIF and an animated PNG \
+                         have none); drop --video-quality or write an .mp4"
+                    )));
+                }
+            };
             Some(VideoOptions {
                 path: path.clone(),
                 format,
                 fps,
+                quality,
             })
         }
     };
+    if video.is_none() && args.video_quality.is_some() {
+        return Err(Error::input(
+            "--video-quality sets the bitrate of the --video FILE.mp4; give --video too",
+        ));
+    }
     if args.no_frames && video.is_none() {
         return Err(Error::input(
             "--no-frames leaves out the PNG frames in favour of the --video file; give --video FILE too",
@@ -116,6 +167,19 @@ pub fn media_options(args: &MediaArgs, data_only: bool) -> Result<MediaOptions> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quality_words_and_bitrates() {
+        assert_eq!(
+            parse_quality("high").unwrap(),
+            Mp4Quality::BitsPerPixel(mp4::HIGH_BPP)
+        );
+        assert_eq!(parse_quality("4000k").unwrap(), Mp4Quality::Bitrate(4_000_000));
+        assert_eq!(parse_quality("2.5M").unwrap(), Mp4Quality::Bitrate(2_500_000));
+        for bad in ["", "best", "10", "5G", "nanM", "-4M", "2000M"] {
+            assert!(parse_quality(bad).is_err(), "{bad}");
+        }
+    }
 
     #[test]
     fn gallery_examples_get_their_own_files() {

@@ -132,7 +132,15 @@ impl AnimationWriter {
         let files = if self.data_only {
             Vec::new()
         } else {
-            self.render(animation, renderer, staging.path())?
+            match self.render(animation, renderer, staging.path()) {
+                Ok(files) => files,
+                Err(e) => {
+                    // The sinks' temporary files go first, so that the staging folder's drop
+                    // finds the folders it made empty and removes them.
+                    self.sinks.clear();
+                    return Err(e);
+                }
+            }
         };
         let entries: BTreeMap<_, _> = self.sinks.iter().filter_map(|s| s.manifest_entry()).collect();
         let manifest = RunManifest {

@@ -54,6 +54,8 @@ impl ApngEncoder {
                 frames: 0,
                 width: sequence.width,
                 height: sequence.height,
+                padded: false,
+                bitrate_bps: None,
                 delay_cycle_cs: None,
             },
         })

@@ -30,7 +30,7 @@ pub fn check_fps(fps: u32) -> Result<()> {
     if fps > MAX_FPS {
         return Err(Error::input(format!(
             "--fps {fps}: GIF delays are whole hundredths of a second and browsers show a delay under 2 as 10; \
-             give --fps {MAX_FPS} or less for a GIF, or write an .apng"
+             give --fps {MAX_FPS} or less for a GIF, or write an .mp4 or .apng"
         )));
     }
     Ok(())
@@ -99,6 +99,8 @@ impl GifEncoder {
                 frames: 0,
                 width,
                 height,
+                padded: false,
+                bitrate_bps: None,
                 delay_cycle_cs: Some(delay_cycle(options.fps)),
             },
         })

@@ -3,6 +3,7 @@
 //!
 //! | extension | format | encoder | file |
 //! |-----------|--------|---------|------|
+//! | `.mp4` | H.264 (Constrained Baseline), yuv420p, fast-start MP4 | OpenH264 from its bundled source, muxed by `muxide` | [`mp4`] |
 //! | `.gif` | GIF89a, looping | the `gif` crate: an exact palette when a frame has at most 256 colours, NeuQuant otherwise | [`gif`] |
 //! | `.apng`, `.png` | animated PNG, lossless, looping | the `png` crate | [`apng`] |
 //!
@@ -15,6 +16,7 @@
 
 pub mod apng;
 pub mod gif;
+pub mod mp4;
 
 use super::interrupt;
 use super::sink::{FrameSink, Sequence, not_begun};
@@ -38,12 +40,13 @@ pub const QUEUE: usize = 2;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum VideoFormat {
+    Mp4,
     Gif,
     Apng,
 }
 
 impl VideoFormat {
-    /// The format of `path` by its extension (case-insensitive): `.gif`, `.apng` or
+    /// The format of `path` by its extension (case-insensitive): `.mp4`, `.gif`, `.apng` or
     /// `.png`; [`Error::Input`] naming the extensions otherwise.
     pub fn from_path(path: &Path) -> Result<VideoFormat> {
         let extension = path
@@ -51,10 +54,11 @@ impl VideoFormat {
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         match extension.as_deref() {
+            Some("mp4") => Ok(VideoFormat::Mp4),
             Some("gif") => Ok(VideoFormat::Gif),
             Some("apng" | "png") => Ok(VideoFormat::Apng),
             other => Err(Error::input(format!(
-                "--video {}: {}; name the file .gif or .apng / .png (animated PNG)",
+                "--video {}: {}; name the file .mp4 (H.264), .gif or .apng / .png (animated PNG)",
                 path.display(),
                 match other {
                     Some(e) => format!("so3anim writes no video format with the extension .{e}"),
@@ -62,6 +66,22 @@ impl VideoFormat {
                 }
             ))),
         }
+    }
+}
+
+/// What `--video-quality` asks of an MP4: a bitrate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mp4Quality {
+    /// Bits per pixel and frame: the bitrate is `bpp * width * height * fps`.
+    BitsPerPixel(f64),
+    /// A fixed bitrate in bits per second.
+    Bitrate(u32),
+}
+
+impl Default for Mp4Quality {
+    /// `high`: [`mp4::HIGH_BPP`].
+    fn default() -> Self {
+        Mp4Quality::BitsPerPixel(mp4::HIGH_BPP)
     }
 }
 
@@ -73,6 +93,8 @@ pub struct VideoOptions {
     pub format: VideoFormat,
     /// Frames per second, in `1..=MAX_FPS` (and at most [`gif::MAX_FPS`] for a GIF).
     pub fps: u32,
+    /// The MP4's bitrate (the command line refuses `--video-quality` for the other formats).
+    pub quality: Mp4Quality,
 }
 
 /// The manifest's `video` entry: what was written and how.
@@ -86,9 +108,16 @@ pub struct VideoRecord {
     /// The frame rate asked for; for a GIF see `delay_cycle_cs` for what it became.
     pub fps: u32,
     pub frames: usize,
-    /// The video's picture size.
+    /// The video's picture size (an MP4 of an odd size is padded by one pixel, see `padded`).
     pub width: u32,
     pub height: u32,
+    /// True when the picture was padded to an even size (H.264's 4:2:0 needs one), repeating the
+    /// last column or row.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub padded: bool,
+    /// The MP4's target bitrate, bits per second.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bitrate_bps: Option<u32>,
     /// The GIF's frame delays in hundredths of a second, one cycle of the repeating pattern
     /// (30 fps: `[3, 4, 3]`, 10 hundredths per 3 frames).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -110,6 +139,7 @@ pub type VideoFile = BufWriter<std::fs::File>;
 /// format cannot hold (an [`Error::Input`] naming the largest).
 fn encoder(options: &VideoOptions, sequence: &Sequence, file: VideoFile) -> Result<Box<dyn Encoder>> {
     Ok(match options.format {
+        VideoFormat::Mp4 => Box::new(mp4::Mp4Encoder::new(options, sequence, file)?),
         VideoFormat::Gif => Box::new(gif::GifEncoder::new(options, sequence, file)?),
         VideoFormat::Apng => Box::new(apng::ApngEncoder::new(options, sequence, file)?),
     })
@@ -178,7 +208,7 @@ impl FrameSink for VideoSink {
         let fix = "choose another --video path, or make its folder writable by this user";
         if path.is_dir() {
             return Err(Error::env(format!(
-                "--video {}: that is a folder; give a file name such as {}/animation.gif",
+                "--video {}: that is a folder; give a file name such as {}/animation.mp4",
                 path.display(),
                 path.display()
             )));
@@ -296,6 +326,7 @@ mod tests {
             path: path.to_path_buf(),
             format: VideoFormat::from_path(path).unwrap(),
             fps: 10,
+            quality: Mp4Quality::default(),
         })
     }
 
