@@ -7,7 +7,7 @@
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
-//! | [`ik`] | `ik` and its gallery example |
+//! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
@@ -55,7 +55,7 @@ impl Session {
 }
 
 /// Writes `animation` into `out.dir` ([`AnimationWriter`] with the media sinks: frames unless
-/// `--no-frames`, contact sheet, the `--video` file, manifest last), on the session's renderer,
+/// `--no-frames`, contact sheet, the `--video` file, the player at `--fps`, manifest last), on the session's renderer,
 /// honouring `--data-only` and `--quiet`. The one function that runs any animation.
 pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
     let media = &out.media;
@@ -63,6 +63,8 @@ pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOpt
         &out.dir,
         AnimationWriter::media_sinks(media.frames, media.video.as_ref()),
     )
+    .player(true)
+    .player_fps(media.fps)
     .data_only(out.data_only)
     .quiet(out.quiet)
     .write(animation, || session.renderer(out))?;
@@ -123,7 +125,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+/// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -153,6 +155,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         Box::new(interp(&comparison, "interp")),
         Box::new(interp(&winding, "winding")),
         Box::new(ik::gallery_example(out)?),
+        Box::new(ik::urdf_gallery_example(out)?),
     ];
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));
