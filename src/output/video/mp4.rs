@@ -5,8 +5,10 @@
 //! Colour: each RGB frame becomes limited-range BT.709 Y'CbCr, the matrix the stream's VUI
 //! declares (so players convert it back exactly as it was made):
 //!
-//!     Y' = 16 + 219 (0.2126 R + 0.7152 G + 0.0722 B) / 255
-//!     Cb = 128 + 224 (B - Y'₀) / (1.8556 · 255),  Cr = 128 + 224 (R - Y'₀) / (1.5748 · 255)
+//! ```text
+//! Y' = 16 + 219 (0.2126 R + 0.7152 G + 0.0722 B) / 255
+//! Cb = 128 + 224 (B - Y'₀) / (1.8556 · 255),  Cr = 128 + 224 (R - Y'₀) / (1.5748 · 255)
+//! ```
 //!
 //! with R, G, B in 0..=255 and Y'₀ = 0.2126 R + 0.7152 G + 0.0722 B; Cb and Cr from the mean
 //! colour of each 2x2 block (4:2:0). Translucent pixels are composited over black first (H.264
