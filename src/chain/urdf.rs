@@ -29,12 +29,15 @@ use nalgebra::{Rotation3, Vector3};
 use quick_xml::events::Event;
 
 use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Segment, check_length_bound};
-use crate::error::{Error, Result, quote_vector};
+use crate::error::{Error, Result, quote_number, quote_vector};
 
 /// The largest URDF file read (bytes): far above any real robot description (the KUKA iiwa's is
 /// 6 kB; meshes live in separate files), and small enough that a wrong path to a huge file fails
 /// at once instead of filling memory.
 pub const MAX_URDF_BYTES: u64 = 16 * 1024 * 1024;
+
+/// The farthest from 0 a revolute joint's limits may keep its start angle: 1000 turns (rad).
+pub const MAX_REVOLUTE_START: f64 = 1000.0 * std::f64::consts::TAU;
 
 /// The URDF joint types a chain can hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -481,6 +484,31 @@ impl<'a> Tree<'a> {
                     // MAX_LENGTH would put it there (infinite ends leave it at 0).
                     for end in [lower, upper].into_iter().filter(|e| e.is_finite()) {
                         check_length_bound(end, "its limit").map_err(|e| self.joint_error(j, e))?;
+                    }
+                }
+                if joint_type == UrdfJointType::Revolute {
+                    // The start angle is 0 moved into the limits: an end on the far side of 0
+                    // beyond MAX_REVOLUTE_START would start the joint at an angle that has no
+                    // digits left modulo a turn (1e300 rad overflows Rodrigues' formula).
+                    let start = if lower > 0.0 {
+                        lower
+                    } else if upper < 0.0 {
+                        upper
+                    } else {
+                        0.0
+                    };
+                    if start.abs() > MAX_REVOLUTE_START {
+                        return Err(self.joint_error(
+                            j,
+                            format!(
+                                "its limits [{}, {}] keep it {} rad from 0, beyond {} turns: give the \
+                                 limits modulo a full turn (2 pi rad)",
+                                quote_number(lower),
+                                quote_number(upper),
+                                quote_number(start),
+                                MAX_REVOLUTE_START / std::f64::consts::TAU
+                            ),
+                        ));
                     }
                 }
                 Some(JointLimits::new(lower, upper).map_err(|_| {

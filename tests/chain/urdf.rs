@@ -455,6 +455,15 @@ fn broken_files_are_refused_with_what_is_wrong_and_where() {
             vec!["not a range"],
         ),
         (
+            two(
+                "revolute",
+                r#"<axis xyz="0 0 1"/><limit lower="1e300" upper="1.7976931348623157e308" effort="1" velocity="1"/>"#,
+            ),
+            None,
+            None,
+            vec!["line 11", "joint 'j2'", "1e300", "beyond 1000 turns"],
+        ),
+        (
             two("revolute", &format!("<origin xyz=\"0 NaN 0\"/>{LIMIT}")),
             None,
             None,
