@@ -36,8 +36,10 @@ use crate::error::{Error, Result, quote_number, quote_vector};
 /// at once instead of filling memory.
 pub const MAX_URDF_BYTES: u64 = 16 * 1024 * 1024;
 
-/// The farthest from 0 a revolute joint's limits may keep its start angle: 1000 turns (rad).
-pub const MAX_REVOLUTE_START: f64 = 1000.0 * std::f64::consts::TAU;
+/// The farthest from 0 a revolute joint's limits may keep its start angle, in turns.
+pub const MAX_REVOLUTE_START_TURNS: f64 = 1000.0;
+/// The same bound in radians.
+pub const MAX_REVOLUTE_START: f64 = MAX_REVOLUTE_START_TURNS * std::f64::consts::TAU;
 
 /// The URDF joint types a chain can hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -506,7 +508,7 @@ impl<'a> Tree<'a> {
                                 quote_number(lower),
                                 quote_number(upper),
                                 quote_number(start),
-                                MAX_REVOLUTE_START / std::f64::consts::TAU
+                                MAX_REVOLUTE_START_TURNS
                             ),
                         ));
                     }
