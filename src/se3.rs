@@ -147,6 +147,79 @@ pub fn log(transform: &Isometry3<f64>) -> Se3Tangent {
     )
 }
 
+/// Below this rotation angle (radians) a motion counts as a pure translation for its screw: the
+/// axis point q = omega x rho / theta^2 runs off to infinity as theta -> 0.
+pub const SCREW_MIN_ANGLE: f64 = 1e-9;
+
+/// The screw of a rigid motion exp(rho, omega) (Chasles' theorem): a rotation by theta about an
+/// axis combined with a translation d along it. With theta = |omega| and w = omega / theta,
+///
+/// ```text
+/// axis direction  w,            a point of the axis  q = omega x rho / theta^2 (the closest to 0),
+/// pitch           h = (omega . rho) / theta^2   (translation along the axis per radian),
+/// along the axis  d = h theta = w . rho
+/// ```
+///
+/// so that exp(rho, omega) q = q + d w: points of the axis slide along it, every other point turns
+/// about it on a helix. A pure translation (theta below [`SCREW_MIN_ANGLE`]) has the direction
+/// of rho, the point 0 and no finite pitch; the identity has no direction either.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Screw {
+    /// The rotation angle theta = |omega|, radians (in [0, pi] for a principal log).
+    pub angle: f64,
+    /// The axis direction: omega / theta, or for a pure translation rho / |rho|; `None` for the
+    /// identity.
+    pub direction: Option<Vector3<f64>>,
+    /// The point of the axis closest to the origin of the frame the tangent is expressed in.
+    pub point: Point3<f64>,
+    /// h = (omega . rho) / theta^2 (length per radian); `None` (infinite) for a pure translation.
+    pub pitch: Option<f64>,
+    /// The translation along the axis, d = w . rho (|rho| for a pure translation).
+    pub translation_along_axis: f64,
+}
+
+impl Screw {
+    /// The screw of exp(`xi`).
+    pub fn of(xi: &Se3Tangent) -> Screw {
+        let theta = xi.omega.norm();
+        if theta < SCREW_MIN_ANGLE {
+            let length = xi.rho.norm();
+            return Screw {
+                angle: theta,
+                direction: (length > 0.0).then(|| xi.rho / length),
+                point: Point3::origin(),
+                pitch: None,
+                translation_along_axis: length,
+            };
+        }
+        let w = xi.omega / theta;
+        Screw {
+            angle: theta,
+            direction: Some(w),
+            point: Point3::from(xi.omega.cross(&xi.rho) / (theta * theta)),
+            pitch: Some(xi.omega.dot(&xi.rho) / (theta * theta)),
+            translation_along_axis: w.dot(&xi.rho),
+        }
+    }
+
+    /// The same screw seen from another frame: `frame` maps the tangent's frame into it (for
+    /// the screw of xi, the axis of the world motion T1 exp(xi) T1^-1); the point is again the
+    /// axis' closest to the origin.
+    pub fn transformed(&self, frame: &Isometry3<f64>) -> Screw {
+        let direction = self.direction.map(|d| frame.rotation * d);
+        let moved = frame * self.point;
+        let point = match (direction, self.pitch) {
+            (Some(d), Some(_)) => moved - d * d.dot(&moved.coords),
+            _ => moved,
+        };
+        Screw {
+            direction,
+            point,
+            ..*self
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,12 +8,14 @@
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery example |
+//! | [`se3`](mod@se3) | `se3` and its gallery example |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
 pub mod gimbal;
 pub mod ik;
 pub mod mean;
+pub mod se3;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::animation::{Animation, InterpAnimation};
@@ -84,6 +86,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
+        Job::Se3(job) => animate(&mut session, &se3::animation(&job), &job.output),
     }
 }
 
@@ -118,7 +121,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -151,5 +154,6 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     ];
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));
+    animations.push(Box::new(se3::gallery_example(out)?));
     Ok(animations)
 }

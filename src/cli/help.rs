@@ -75,9 +75,20 @@ Examples:
   so3anim gimbal --from euler:170,20,0 --to euler:-170,60,30 --size 1080x1080
   so3anim gimbal --from euler:0,0,0 --to quat:0.7071,0,0.7071,0 --frames 30 --data-only";
 
+/// `so3anim se3 --help`.
+pub const SE3: &str = "\
+POSE is ROT@X,Y,Z: a rotation (any ROT form) and the position of the body's origin. Both paths \
+start at --from (default: the identity at the origin) and end at --to, and turn the body alike; \
+the lecture's moves its origin on a straight line, the screw's on a helix about the screw axis.
+
+Examples:
+  so3anim se3 --to axis-angle:0,0,1,150@1,0.6,0.8
+  so3anim se3 --from euler:0,30,0@0,0,1 --to axis-angle:1,1,0,120@1.5,-0.5,0.4 --size 1080x1080
+  so3anim se3 --to axis-angle:0,0,1,120@1,0.5,0 --frames 30 --data-only";
+
 /// `so3anim gallery --help`.
 pub const GALLERY: &str = "\
-Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal.
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3.
 
 Examples:
   so3anim gallery

@@ -10,6 +10,7 @@
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
+//! | [`se3`] | `so3anim se3` arguments -> [`se3::Se3Job`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
 pub mod compare;
@@ -17,6 +18,7 @@ pub mod gimbal;
 pub mod help;
 pub mod ik;
 pub mod mean;
+pub mod se3;
 pub mod values;
 
 use crate::so3::interp::Method;
@@ -147,6 +149,16 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
+    /// A rigid motion from one pose to another along the lecture's twist path
+    /// T1 [e^(l w^) l t; 0 1] and along the true SE(3) geodesic T1 exp(l log(T1^-1 T2)) (a screw
+    /// motion), in sync, with the screw axis, its pitch and the distance between the paths.
+    #[command(after_help = help::SE3)]
+    Se3 {
+        #[command(flatten)]
+        args: se3::Se3Args,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Render the default gallery (the same as no command).
     #[command(after_help = help::GALLERY)]
     Gallery {
@@ -255,6 +267,7 @@ pub enum Job {
     Compare(compare::CompareJob),
     Ik(ik::IkJob),
     Gimbal(gimbal::GimbalJob),
+    Se3(se3::Se3Job),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -362,6 +375,9 @@ impl Cli {
             Some(Command::Gimbal { args, common }) => Ok(Job::Gimbal(
                 args.into_job(output_options(&common, "out/gimbal")?)?,
             )),
+            Some(Command::Se3 { args, common }) => {
+                Ok(Job::Se3(args.into_job(output_options(&common, "out/se3")?)?))
+            }
             Some(Command::Metrics { args, common }) => Ok(Job::Metrics(
                 args.into_job(output_options(&common, "out/metrics")?, common.frames.is_some())?,
             )),

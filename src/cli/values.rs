@@ -5,7 +5,7 @@ use crate::so3::direction::direction;
 use crate::so3::interp::Method;
 use crate::so3::{euler, project, quat};
 use crate::{Error, Result};
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// Largest ||M^T M - I||_F for which a `matrix:` rotation is accepted as given (then re-orthonormalised).
 pub const MATRIX_ORTHOGONALITY_TOLERANCE: f64 = 1e-6;
@@ -193,6 +193,38 @@ fn parse_rotation_form(s: &str, project: bool) -> Result<Rotation3<f64>> {
             "unknown rotation kind {other:?} in {s:?}; use euler, rotvec, axis-angle, quat or matrix"
         ))),
     }
+}
+
+/// The largest |coordinate| of a POSE's translation, world units: beyond it the drawing's
+/// single-precision geometry loses the body (and squares overflow long before f64 does).
+pub const MAX_POSE_COORDINATE: f64 = 1e6;
+
+/// An example of a good POSE, quoted by every POSE error.
+pub const POSE_EXAMPLE: &str = "axis-angle:0,0,1,120@1,0.5,0";
+
+/// Parses a POSE, `ROT@X,Y,Z`: the rotation (any ROT form, see [`parse_rot`]) and the position
+/// of the body's origin, each coordinate finite and at most [`MAX_POSE_COORDINATE`] in size.
+pub fn parse_pose(s: &str, project: bool) -> Result<Isometry3<f64>> {
+    let (rot, position) = s.rsplit_once('@').ok_or_else(|| {
+        Error::input(format!(
+            "{s:?} is not a pose: give ROT@X,Y,Z, a rotation and the origin's position, for example \
+             {POSE_EXAMPLE}"
+        ))
+    })?;
+    let rotation = parse_rotation(rot, project)
+        .map_err(|e| Error::input(format!("{e} (a pose is ROT@X,Y,Z, for example {POSE_EXAMPLE})")))?;
+    let p = parse_numbers("the position", position, Some(3), POSE_EXAMPLE)
+        .map_err(|e| Error::input(format!("{s:?}: {e}")))?;
+    if let Some(big) = p.iter().find(|v| v.abs() > MAX_POSE_COORDINATE) {
+        return Err(Error::input(format!(
+            "{s:?}: the coordinate {big:e} is beyond ±{MAX_POSE_COORDINATE:e}; give the position in \
+             smaller units, for example {POSE_EXAMPLE}"
+        )));
+    }
+    Ok(Isometry3::from_parts(
+        Translation3::new(p[0], p[1], p[2]),
+        UnitQuaternion::from_rotation_matrix(&rotation),
+    ))
 }
 
 #[cfg(test)]

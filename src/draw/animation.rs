@@ -12,8 +12,11 @@
 //! | [`SweepAnimation`] | `mean --sweep` (`mean_sweep`) |
 //! | [`MetricsAnimation`] | `metrics` |
 //! | [`GimbalAnimation`] | `gimbal` |
+//! | [`Se3Animation`] (the drawing itself) | `se3` |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
+
+pub use super::se3::Se3Drawing as Se3Animation;
 
 use super::DrawList;
 use super::gimbal::GimbalDrawing;
@@ -33,7 +36,7 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 /// every number drawn.
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
-    /// `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+    /// `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.

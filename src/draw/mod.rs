@@ -19,6 +19,7 @@
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`gimbal`] | Euler angles and gimbal lock: the rings, the Euler-rate map's singular values, three triples of one rotation, the (0, 2 pi) dial |
+//! | [`se3`] | a rigid motion: the lecture's twist path and the SE(3) screw, the screw axis, the paths' distance |
 //! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
@@ -35,6 +36,7 @@ pub mod mean;
 pub mod metrics;
 pub mod plot;
 pub mod primitives;
+pub mod se3;
 pub mod sphere_view;
 pub mod style;
 pub mod text;
@@ -109,6 +111,61 @@ impl Camera {
             up: Vector3::z(),
             fov_y_deg,
         }
+    }
+
+    /// The orbit camera at `azimuth_deg`, `elevation_deg` (as in [`Camera::orbit`]) that sees
+    /// every one of `points` inside `fill` of a viewport of `aspect` = width / height, as close
+    /// as that allows, aimed so that the points' projection is centred.
+    ///
+    /// With forward f, right r, up u and the eye at c - d f, a point at view coordinates
+    /// (x, y, z) = (r, u, f) . (p - c) lands at x / ((d + z) tan(fov_x / 2)) in normalised
+    /// coordinates, so d = max over p of max(|x| / (fill tan(fov_x / 2)), |y| / (fill tan(fov_y / 2))) - z;
+    /// the centre c starts at the points' bounding box centre and moves once by the middle of
+    /// their normalised extent.
+    pub fn framing(
+        points: &[Point3<f32>],
+        azimuth_deg: f32,
+        elevation_deg: f32,
+        fov_y_deg: f32,
+        aspect: f32,
+        fill: f32,
+    ) -> Self {
+        let forward = -Self::orbit_direction(azimuth_deg, elevation_deg);
+        let right = forward.cross(&Vector3::z()).normalize();
+        let up = right.cross(&forward);
+        let ty = (fov_y_deg.to_radians() / 2.0).tan();
+        let tx = ty * aspect;
+        let (lo, hi) = points.iter().fold(
+            (Vector3::repeat(f32::MAX), Vector3::repeat(f32::MIN)),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let mut center = if points.is_empty() {
+            Point3::origin()
+        } else {
+            Point3::from((lo + hi) * 0.5)
+        };
+        let view = |c: &Point3<f32>, p: &Point3<f32>| {
+            let v = p - c;
+            (right.dot(&v), up.dot(&v), forward.dot(&v))
+        };
+        let distance = |c: &Point3<f32>| {
+            points.iter().fold(1e-3_f32, |d, p| {
+                let (x, y, z) = view(c, p);
+                d.max((x.abs() / (fill * tx)).max(y.abs() / (fill * ty)) - z)
+            })
+        };
+        let d = distance(&center);
+        let (mut xr, mut yr) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
+        for p in points {
+            let (x, y, z) = view(&center, p);
+            let (nx, ny) = (x / ((d + z) * tx), y / ((d + z) * ty));
+            xr = (xr.0.min(nx), xr.1.max(nx));
+            yr = (yr.0.min(ny), yr.1.max(ny));
+        }
+        if !points.is_empty() {
+            center += right * (0.5 * (xr.0 + xr.1) * d * tx) + up * (0.5 * (yr.0 + yr.1) * d * ty);
+        }
+        Camera::orbit(center, distance(&center), azimuth_deg, elevation_deg, fov_y_deg)
     }
 
     /// The unit vector from an orbit camera's target to its eye:

@@ -8,6 +8,7 @@
 //! | [`interp`] | interpolation comparison between two rotations; also the winding animation |
 //! | [`mean`] | rotation averaging: noisy samples, every mean, Karcher and median iterations, noise sweep |
 //! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
+//! | [`se3`] | a rigid motion along the lecture's twist path and along the SE(3) screw |
 //! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
 pub mod gimbal;
@@ -15,6 +16,7 @@ pub mod ik;
 pub mod interp;
 pub mod mean;
 pub mod metrics;
+pub mod se3;
 
 use nalgebra::{Matrix3, Rotation3};
 

@@ -12,3 +12,4 @@ mod gimbal;
 mod ik;
 mod mean_and_metrics;
 mod run;
+mod se3;

@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its seven animations in order.
+//! gallery is its eight animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, scratch};
 
@@ -9,7 +9,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
     let dir = scratch("gallery");
     let d = dir.to_string_lossy().to_string();
     so3anim(&["--data-only", "--quiet", "--frames", "4", "--out", &d]);
-    for example in ["interp", "winding", "gimbal"] {
+    for example in ["interp", "winding", "gimbal", "se3"] {
         let m = manifest(&dir.join(example));
         assert_eq!(m["frames"].as_array().map(Vec::len), Some(4), "{example}");
     }
@@ -26,6 +26,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("mean_sweep", "mean-sweep"),
         ("metrics", "metrics"),
         ("gimbal", "gimbal"),
+        ("se3", "se3"),
     ];
     for (example, mode) in modes {
         assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
@@ -39,7 +40,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
 }
 
 #[test]
-fn the_gallery_is_its_seven_animations_in_order() {
+fn the_gallery_is_its_eight_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -64,6 +65,7 @@ fn the_gallery_is_its_seven_animations_in_order() {
             ("mean_sweep", 4),
             ("metrics", 1),
             ("gimbal", 4),
+            ("se3", 4),
         ]
     );
 }

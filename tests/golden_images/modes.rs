@@ -157,6 +157,21 @@ macro_rules! golden_modes {
     )*};
 }
 
+/// The gallery's rigid motion (identity to 150 deg about z at (1, 0.6, 0.8)), frame 3 of 9: the
+/// two bodies apart, both trails part-way, the screw axis, the distance plot's cursor.
+fn se3_frame(width: u32, height: u32) -> Result<DrawList> {
+    use so3anim::app::se3::{GALLERY_FROM, GALLERY_TO};
+    use so3anim::cli::values::parse_pose;
+    let scene = so3anim::scene::se3::Se3Scene::new(
+        parse_pose(GALLERY_FROM, false)?,
+        parse_pose(GALLERY_TO, false)?,
+        GALLERY_FROM,
+        GALLERY_TO,
+        9,
+    );
+    so3anim::draw::se3::Se3Drawing::new(scene, width, height).frame(3)
+}
+
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
@@ -165,6 +180,7 @@ golden_modes! {
     mean: mean_frame, (640, 360), MODE_TOLERANCE;
     metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
     gimbal: gimbal_frame, (640, 360), MODE_TOLERANCE;
+    se3: se3_frame, (640, 360), MODE_TOLERANCE;
 }
 
 /// Proof that the gimbal's golden check can fail: the frame one step before the lock (beta 88

@@ -241,7 +241,7 @@ fn the_manifest_has_every_field_the_frames_draw() {
 
 mod drawing {
     use super::through_the_lock;
-    use crate::support::assert_labels_inside;
+    use crate::support::{SLIDE_SIZES, assert_labels_inside};
     use so3anim::draw::gimbal::GimbalDrawing;
     use so3anim::draw::gimbal::model::LOCK;
     use so3anim::draw::text::label_box;
@@ -391,15 +391,7 @@ mod drawing {
 
     #[test]
     fn every_slide_shape_lays_out_without_overlap() {
-        for (w, h) in [
-            (1280, 720),
-            (1920, 1080),
-            (3840, 2160),
-            (1024, 768),
-            (1080, 1080),
-            (720, 1280),
-            (640, 360),
-        ] {
+        for (w, h) in SLIDE_SIZES {
             let drawing = GimbalDrawing::new(through_the_lock(91), w, h);
             let layout = drawing.layout();
             assert_eq!(layout.landscape, w as f32 / h as f32 >= 1.5, "{w}x{h}");

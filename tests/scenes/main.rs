@@ -7,5 +7,6 @@ mod ik;
 mod interp;
 mod mean;
 mod metrics;
+mod se3;
 mod sizes;
 mod support;

@@ -30,3 +30,15 @@ pub fn assert_labels_inside(list: &DrawList) {
         );
     }
 }
+
+/// The slide sizes every layout must fit (or name the smallest size that does): 16:9 at three
+/// sizes, 4:3, square, portrait and small 16:9.
+pub const SLIDE_SIZES: [(u32, u32); 7] = [
+    (1280, 720),
+    (1920, 1080),
+    (3840, 2160),
+    (1024, 768),
+    (1080, 1080),
+    (720, 1280),
+    (640, 360),
+];

@@ -20,6 +20,7 @@ mod perceptual;
 
 use super::Color;
 use crate::chain::SolverKind;
+use crate::scene::se3::Se3Path;
 use crate::so3::average::MeanMethod;
 use crate::so3::interp::Method;
 use crate::so3::metrics::Metric;
@@ -177,6 +178,21 @@ impl Identified for Metric {
     }
 }
 
+impl Identified for Se3Path {
+    /// The lecture's path is linear in its exponential coordinates (l omega, l t), as angle-axis
+    /// interpolation is; the screw is the geodesic of SE(3).
+    fn identity(&self) -> Identity {
+        let (label, entry) = match self {
+            Se3Path::Lecture => ("lecture's twist", 2),
+            Se3Path::Screw => ("SE(3) screw", 0),
+        };
+        Identity {
+            label,
+            color: PALETTE[entry],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -206,6 +222,7 @@ mod tests {
         assert!(distinct(&colours(&MeanMethod::all())), "mean");
         assert!(distinct(&colours(&SolverKind::ALL)), "ik");
         assert!(distinct(&colours(&Metric::all())), "metrics");
+        assert!(distinct(&colours(&Se3Path::BOTH)), "se3");
         // Labels too, within each kind.
         let labels: HashSet<&str> = MeanMethod::all().iter().map(|m| m.identity().label).collect();
         assert_eq!(labels.len(), MeanMethod::all().len());
