@@ -10,6 +10,7 @@
 //! | [`compare`] | `so3anim compare`: image comparison arguments -> [`compare::CompareJob`] |
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
+//! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`se3`] | `so3anim se3` arguments -> [`se3::Se3Job`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 
@@ -17,6 +18,7 @@ pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
+pub mod ik_arm;
 pub mod mean;
 pub mod se3;
 pub mod values;
@@ -272,11 +274,15 @@ pub enum Task {
 pub enum Job {
     Gallery(OutputOptions),
     Interp(InterpJob),
-    Winding { job: InterpJob, turns: u32 },
+    Winding {
+        job: InterpJob,
+        turns: u32,
+    },
     Mean(mean::MeanJob),
     Metrics(mean::MetricsJob),
     Compare(compare::CompareJob),
-    Ik(ik::IkJob),
+    /// Boxed: a pose target and a URDF arm's labels make it far larger than the other jobs.
+    Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
     Se3(se3::Se3Job),
 }
@@ -372,9 +378,9 @@ impl Cli {
                     .frames
                     .map(|n| count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count"))
                     .transpose()?;
-                Ok(Job::Ik(
+                Ok(Job::Ik(Box::new(
                     args.into_job(output_options(&common, "out/ik")?, frames)?,
-                ))
+                )))
             }
             Some(Command::Winding {
                 from,
