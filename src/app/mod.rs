@@ -8,7 +8,7 @@
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery example |
-//! | [`se3`](mod@se3) | `se3` and its gallery example |
+//! | [`se3`](mod@se3) | `se3` (and `se3 --compose`) and their gallery examples |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
 pub mod compare;
@@ -86,7 +86,7 @@ pub fn run(job: Job) -> Result<()> {
         Job::Compare(job) => compare::run(&job),
         Job::Ik(job) => animate(&mut session, &ik::animation(&job)?, &job.output),
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
-        Job::Se3(job) => animate(&mut session, &se3::animation(&job), &job.output),
+        Job::Se3(job) => animate(&mut session, se3::animation(&job).as_ref(), &job.output),
     }
 }
 
@@ -121,7 +121,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`.
+/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`, `se3_compose`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -155,5 +155,6 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));
     animations.push(Box::new(se3::gallery_example(out)?));
+    animations.push(Box::new(se3::gallery_compose_example(out)?));
     Ok(animations)
 }

@@ -79,16 +79,19 @@ Examples:
 pub const SE3: &str = "\
 POSE is ROT@X,Y,Z: a rotation (any ROT form) and the position of the body's origin. Both paths \
 start at --from (default: the identity at the origin) and end at --to, and turn the body alike; \
-the lecture's moves its origin on a straight line, the screw's on a helix about the screw axis.
+the lecture's moves its origin on a straight line, the screw's on a helix about the screw axis. \
+With --compose XI1 XI2 (twists WX,WY,WZ,TX,TY,TZ, w in radians, the lecture's [e^w^ t; 0 1]) it \
+shows e^XI1 e^XI2 p beside e^XI2 e^XI1 p: the first twist from the world, then the second in \
+the first's frame; the two orders end apart unless the twists commute.
 
 Examples:
   so3anim se3 --to axis-angle:0,0,1,150@1,0.6,0.8
   so3anim se3 --from euler:0,30,0@0,0,1 --to axis-angle:1,1,0,120@1.5,-0.5,0.4 --size 1080x1080
-  so3anim se3 --to axis-angle:0,0,1,120@1,0.5,0 --frames 30 --data-only";
+  so3anim se3 --compose 0,0,1.5708,1,0,0 1.5708,0,0,0.6,0,0 --point 0.6,0.3,0.2";
 
 /// `so3anim gallery --help`.
 pub const GALLERY: &str = "\
-Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3.
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3, se3_compose.
 
 Examples:
   so3anim gallery

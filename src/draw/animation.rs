@@ -13,10 +13,12 @@
 //! | [`MetricsAnimation`] | `metrics` |
 //! | [`GimbalAnimation`] | `gimbal` |
 //! | [`Se3Animation`] (the drawing itself) | `se3` |
+//! | [`ComposeAnimation`] (the drawing itself) | `se3 --compose` (`se3_compose`) |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
 
 pub use super::se3::Se3Drawing as Se3Animation;
+pub use super::se3::compose::ComposeDrawing as ComposeAnimation;
 
 use super::DrawList;
 use super::gimbal::GimbalDrawing;

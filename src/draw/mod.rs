@@ -338,3 +338,39 @@ impl DrawList {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every point projects inside `fill` of the viewport, and the extremes touch it.
+    #[test]
+    fn a_framing_camera_sees_every_point_inside_the_fill() {
+        let points: Vec<Point3<f32>> = [
+            [0.0, 0.0, 0.0],
+            [1.2, 1.2, 0.3],
+            [1.3, -0.2, 0.6],
+            [0.6, 0.3, 0.2],
+            [-0.4, 0.1, 0.9],
+        ]
+        .iter()
+        .map(|p| Point3::from(*p))
+        .collect();
+        for aspect in [0.6_f32, 1.0, 1.8] {
+            let viewport = Rect::new(10.0, 20.0, 300.0 * aspect, 300.0);
+            let camera = Camera::framing(&points, -58.0, 24.0, 30.0, aspect, 0.8);
+            let mut widest = 0.0_f32;
+            for p in &points {
+                let [x, y] = camera.project(p, &viewport).expect("in front");
+                let nx = (x - viewport.x) / viewport.w * 2.0 - 1.0;
+                let ny = (y - viewport.y) / viewport.h * 2.0 - 1.0;
+                assert!(
+                    nx.abs() <= 0.8 + 1e-3 && ny.abs() <= 0.8 + 1e-3,
+                    "aspect {aspect}: {p} at {nx}, {ny}"
+                );
+                widest = widest.max(nx.abs()).max(ny.abs());
+            }
+            assert!(widest > 0.7, "aspect {aspect}: the points fill only {widest}");
+        }
+    }
+}

@@ -9,6 +9,7 @@
 //! | [`mean`] | rotation averaging: noisy samples, every mean, Karcher and median iterations, noise sweep |
 //! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
 //! | [`se3`] | a rigid motion along the lecture's twist path and along the SE(3) screw |
+//! | [`se3_compose`] | the lecture's twists composed in both orders, e^xi1 e^xi2 p and e^xi2 e^xi1 p |
 //! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
 pub mod gimbal;
@@ -17,6 +18,7 @@ pub mod interp;
 pub mod mean;
 pub mod metrics;
 pub mod se3;
+pub mod se3_compose;
 
 use nalgebra::{Matrix3, Rotation3};
 

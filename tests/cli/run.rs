@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its eight animations in order.
+//! gallery is its nine animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
@@ -27,6 +27,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("metrics", "metrics"),
         ("gimbal", "gimbal"),
         ("se3", "se3"),
+        ("se3_compose", "se3-compose"),
     ];
     for (example, mode) in modes {
         assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
@@ -40,7 +41,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
 }
 
 #[test]
-fn the_gallery_is_its_eight_animations_in_order() {
+fn the_gallery_is_its_nine_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -66,6 +67,7 @@ fn the_gallery_is_its_eight_animations_in_order() {
             ("metrics", 1),
             ("gimbal", 4),
             ("se3", 4),
+            ("se3_compose", 4),
         ]
     );
 }

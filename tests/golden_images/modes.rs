@@ -172,6 +172,16 @@ fn se3_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::se3::Se3Drawing::new(scene, width, height).frame(3)
 }
 
+/// The gallery's composition (e^xi1 e^xi2 p beside e^xi2 e^xi1 p), frame 6 of 9: half-way
+/// through the second twist, acting in the first's frame.
+fn se3_compose_frame(width: u32, height: u32) -> Result<DrawList> {
+    let [a, b] = so3anim::app::se3::GALLERY_COMPOSE;
+    let twist = so3anim::cli::se3::parse_twist;
+    let point = nalgebra::Point3::from(so3anim::cli::se3::DEFAULT_POINT);
+    let scene = so3anim::scene::se3_compose::ComposeScene::new(twist(a)?, twist(b)?, point, 9);
+    so3anim::draw::se3::compose::ComposeDrawing::new(scene, width, height).frame(6)
+}
+
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
@@ -181,6 +191,7 @@ golden_modes! {
     metrics: metrics_frame, (640, 360), MODE_TOLERANCE;
     gimbal: gimbal_frame, (640, 360), MODE_TOLERANCE;
     se3: se3_frame, (640, 360), MODE_TOLERANCE;
+    se3_compose: se3_compose_frame, (640, 360), MODE_TOLERANCE;
 }
 
 /// Proof that the gimbal's golden check can fail: the frame one step before the lock (beta 88

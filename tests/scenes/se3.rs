@@ -158,3 +158,110 @@ fn the_layout_fits_the_slide_sizes() {
         "{small}"
     );
 }
+
+mod compose {
+    use crate::support::{SLIDE_SIZES, assert_labels_inside};
+    use nalgebra::{Point3, Vector3};
+    use so3anim::draw::animation::{Animation, ComposeAnimation};
+    use so3anim::scene::se3_compose::{ComposeScene, Order};
+    use so3anim::se3::Twist;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn twist(v: [f64; 6]) -> Twist {
+        Twist::new(Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]))
+    }
+
+    fn scene(frames: usize) -> ComposeScene {
+        ComposeScene::new(
+            twist([0.0, 0.0, FRAC_PI_2, 1.0, 0.0, 0.0]),
+            twist([FRAC_PI_2, 0.0, 0.0, 0.6, 0.0, 0.0]),
+            Point3::new(0.6, 0.3, 0.2),
+            frames,
+        )
+    }
+
+    #[test]
+    fn each_order_ends_at_its_product_and_the_orders_differ() {
+        let s = scene(9);
+        let (e1, e2) = (s.xi1.lecture_transform(), s.xi2.lecture_transform());
+        let p = s.point;
+        let pts = s.points();
+        assert!((pts.xi1_xi2_p - e1 * (e2 * p)).norm() < 1e-15);
+        assert!((pts.xi2_xi1_p - e2 * (e1 * p)).norm() < 1e-15);
+        // The twist composition of se3 gives the same transform (xi2 in xi1's frame).
+        let composed = s.xi1.compose(&s.xi2).lecture_transform();
+        assert!((composed.to_homogeneous() - s.composed(Order::Xi1Xi2).to_homogeneous()).norm() < 1e-12);
+        for (order, end) in [(Order::Xi1Xi2, pts.xi1_xi2_p), (Order::Xi2Xi1, pts.xi2_xi1_p)] {
+            let last = s.state(order, s.moment(8));
+            assert_eq!(last.stage, 2);
+            assert!((last.point - end).norm() < 1e-12, "{order:?}");
+            // Stage 1 ends where stage 2 starts.
+            let a = s.state(order, 1.0 - 1e-12);
+            let b = s.state(order, 1.0);
+            assert!((a.point - b.point).norm() < 1e-9 && a.stage == 1 && b.stage == 2);
+        }
+        // The lecture's numbers: e^xi1 e^xi2 p = (1.2, 1.2, 0.3), e^xi2 e^xi1 p = (1.3, -0.2, 0.6).
+        assert!((pts.xi1_xi2_p - Point3::new(1.2, 1.2, 0.3)).norm() < 1e-12);
+        assert!((pts.xi2_xi1_p - Point3::new(1.3, -0.2, 0.6)).norm() < 1e-12);
+    }
+
+    /// Stage 2 is the second twist's own motion of p carried by the first twist's frame: xi2
+    /// expressed in the frame induced by xi1.
+    #[test]
+    fn the_second_stage_is_the_second_twist_carried_by_the_first_frame() {
+        let s = scene(5);
+        let f1 = s.xi1.lecture_transform();
+        for k in 0..=10 {
+            let l = k as f64 / 10.0;
+            let alone = Twist::new(s.xi2.omega * l, s.xi2.t * l).lecture_transform() * s.point;
+            let state = s.state(Order::Xi1Xi2, 1.0 + l);
+            assert!((state.point - f1 * alone).norm() < 1e-12, "l = {l}");
+        }
+        // Twists that commute (both about z, translations along z) end at one point.
+        let c = ComposeScene::new(
+            twist([0.0, 0.0, 0.7, 0.0, 0.0, 0.5]),
+            twist([0.0, 0.0, -1.9, 0.0, 0.0, 1.5]),
+            Point3::new(0.6, 0.3, 0.2),
+            3,
+        );
+        let pts = c.points();
+        assert!((pts.xi1_xi2_p - pts.xi2_xi1_p).norm() < 1e-12);
+    }
+
+    #[test]
+    fn the_manifest_has_the_four_transforms_and_points() {
+        let m = serde_json::to_value(scene(3).manifest((640, 360))).unwrap();
+        assert_eq!(m["mode"], "se3-compose");
+        for key in ["xi1", "xi2", "xi1_xi2", "xi2_xi1"] {
+            assert_eq!(m["transforms"][key].as_array().map(Vec::len), Some(4), "{key}");
+        }
+        for key in ["p", "xi2_p", "xi1_xi2_p", "xi2_xi1_p"] {
+            assert_eq!(m["points"][key].as_array().map(Vec::len), Some(3), "{key}");
+        }
+        assert!(m["orders_apart"].as_f64().unwrap() > 1.0);
+        let frames = m["frames"].as_array().unwrap();
+        assert_eq!(frames.len(), 3);
+        assert_eq!(frames[0]["xi1_xi2"]["stage"], 1);
+        assert_eq!(frames[2]["xi2_xi1"]["stage"], 2);
+    }
+
+    #[test]
+    fn the_layout_fits_the_slide_sizes() {
+        for (w, h) in SLIDE_SIZES {
+            let a = ComposeAnimation::new(scene(5), w, h);
+            for i in [0, 2, 4] {
+                let list = a.draw(i).unwrap_or_else(|e| panic!("{w}x{h}: {e}"));
+                assert_labels_inside(&list);
+                assert_eq!(list.scenes.len(), 2);
+            }
+        }
+        let small = ComposeAnimation::new(scene(3), 160, 120)
+            .draw(0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            small.starts_with("--size 160x120 is too small for the se3 composition layout: give at least "),
+            "{small}"
+        );
+    }
+}

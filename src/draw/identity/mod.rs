@@ -21,6 +21,7 @@ mod perceptual;
 use super::Color;
 use crate::chain::SolverKind;
 use crate::scene::se3::Se3Path;
+use crate::scene::se3_compose::Order;
 use crate::so3::average::MeanMethod;
 use crate::so3::interp::Method;
 use crate::so3::metrics::Metric;
@@ -193,6 +194,19 @@ impl Identified for Se3Path {
     }
 }
 
+impl Identified for Order {
+    fn identity(&self) -> Identity {
+        let (label, entry) = match self {
+            Order::Xi1Xi2 => ("e^ξ₁ e^ξ₂", 7),
+            Order::Xi2Xi1 => ("e^ξ₂ e^ξ₁", 4),
+        };
+        Identity {
+            label,
+            color: PALETTE[entry],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -223,6 +237,7 @@ mod tests {
         assert!(distinct(&colours(&SolverKind::ALL)), "ik");
         assert!(distinct(&colours(&Metric::all())), "metrics");
         assert!(distinct(&colours(&Se3Path::BOTH)), "se3");
+        assert!(distinct(&colours(&Order::BOTH)), "se3 --compose");
         // Labels too, within each kind.
         let labels: HashSet<&str> = MeanMethod::all().iter().map(|m| m.identity().label).collect();
         assert_eq!(labels.len(), MeanMethod::all().len());

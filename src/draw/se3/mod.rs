@@ -14,7 +14,6 @@
 //! Landscape (width / height at least [`LANDSCAPE_ASPECT`]): the view on the left, the info
 //! lines and the plot on the right; otherwise the view on top, then the lines, then the plot.
 
-use super::animation::{Animation, Manifest};
 use super::gimbal::layout::design_height;
 use super::gimbal::panels::degrees;
 use super::header::{self, HeaderLayout};
@@ -26,6 +25,8 @@ use super::style::{self, MUTED_INK, Sizes, lighten, with_alpha};
 use super::text::{MIN_TEXT_PX, TextStyle, fit_text};
 use super::{Anchor, Camera, Color, DrawList, Rect, Scene3d, Tube, fit};
 use crate::scene::se3::{Se3Path, Se3Sample, Se3Scene};
+
+pub mod compose;
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
@@ -47,7 +48,6 @@ pub struct Se3Layout {
     pub info: Rect,
     pub plot: Rect,
     pub landscape: bool,
-    line_h: f32,
     widest_info: f32,
 }
 
@@ -61,8 +61,7 @@ impl Se3Layout {
         let m = sizes.margin.max(4.0);
         let top = header.height;
         let (cw, ch) = (w - 2.0 * m, h - top - m);
-        let line_h = (sizes.small * 1.25).max(MIN_TEXT_PX * 1.25);
-        let info_h = lines as f32 * line_h + 8.0 * sizes.scale;
+        let info_h = info_lines_height(&sizes, lines);
         let landscape = w / h >= LANDSCAPE_ASPECT;
         let (view, info, plot) = if landscape {
             let vw = (cw * 0.58).round();
@@ -88,7 +87,6 @@ impl Se3Layout {
             info,
             plot,
             landscape,
-            line_h,
             widest_info,
         }
     }
@@ -123,11 +121,12 @@ fn status_text(lambda: f64, distance: f64) -> String {
 }
 
 /// `value` with `decimals` decimals, a true minus sign and no negative zero.
-fn number(value: f64, decimals: usize) -> String {
+pub(super) fn number(value: f64, decimals: usize) -> String {
     degrees(value, decimals).trim_end_matches('°').to_owned()
 }
 
-fn vector(v: &Vector3<f64>, decimals: usize) -> String {
+/// (x, y, z) with `decimals` decimals each ([`number`]).
+pub(super) fn vector(v: &Vector3<f64>, decimals: usize) -> String {
     format!(
         "({}, {}, {})",
         number(v.x, decimals),
@@ -137,17 +136,91 @@ fn vector(v: &Vector3<f64>, decimals: usize) -> String {
 }
 
 /// One info line: an optional swatch, the text (a longer and a shorter wording) and its colour.
-struct InfoLine {
-    swatch: Option<Color>,
-    texts: [String; 2],
-    color: Color,
+pub(super) struct InfoLine {
+    pub(super) swatch: Option<Color>,
+    pub(super) texts: [String; 2],
+    pub(super) color: Color,
+}
+
+impl InfoLine {
+    /// A line without a swatch.
+    pub(super) fn plain(texts: [String; 2], color: Color) -> InfoLine {
+        InfoLine {
+            swatch: None,
+            texts,
+            color,
+        }
+    }
 }
 
 fn line(texts: [String; 2], color: Color) -> InfoLine {
-    InfoLine {
-        swatch: None,
-        texts,
-        color,
+    InfoLine::plain(texts, color)
+}
+
+/// The height of a line of info text at the house sizes `s`.
+fn info_line_height(s: &Sizes) -> f32 {
+    (s.small * 1.25).max(MIN_TEXT_PX * 1.25)
+}
+
+/// The height of a strip of `lines` info lines.
+pub(super) fn info_lines_height(s: &Sizes, lines: usize) -> f32 {
+    lines as f32 * info_line_height(s) + 8.0 * s.scale
+}
+
+/// Paints `lines` into `rect` on the panel background, each in its longer wording where that
+/// fits at 85 % of the small size, else the shorter one shrunk to the text floor; an error when
+/// a shorter wording does not fit even there.
+pub(super) fn paint_info_lines(list: &mut DrawList, rect: Rect, lines: &[InfoLine], s: &Sizes) -> Result<()> {
+    list.overlay.rects.push((rect, style::PANEL_BACKGROUND));
+    let pad = 6.0 * s.scale;
+    let max_w = rect.w - 2.0 * pad;
+    let line_h = info_line_height(s);
+    let weight = super::Weight::Regular;
+    for (k, info) in lines.iter().enumerate() {
+        let y = rect.y + 4.0 * s.scale + k as f32 * line_h;
+        let room = swatch_room(s.small, info);
+        if let Some(c) = info.swatch {
+            let side = s.small * 0.7;
+            list.overlay
+                .rects
+                .push((Rect::new(rect.x + pad, y + (s.small - side) * 0.5, side, side), c));
+        }
+        let long = fit_text(&info.texts[0], s.small, weight, max_w - room, s.small * 0.85);
+        let (text, px) = if long.0 == info.texts[0] {
+            long
+        } else {
+            fit_text(&info.texts[1], s.small, weight, max_w - room, MIN_TEXT_PX)
+        };
+        if text != info.texts[1] && text != info.texts[0] {
+            return Err(Error::input(format!(
+                "the info line {:?} does not fit {max_w:.0} px even at the text floor",
+                info.texts[1]
+            )));
+        }
+        list.overlay.text(
+            text,
+            [rect.x + pad + room, y],
+            TextStyle::regular(px, info.color).anchored(Anchor::TopLeft),
+        );
+    }
+    Ok(())
+}
+
+/// A ground grid under a view: `reach` to each side of `target` (rounded to the grid's step), at
+/// height `floor_z`, lines scaled to the body size `unit`.
+pub(super) fn add_ground(view: &mut Scene3d, target: Point3<f32>, reach: f32, floor_z: f32, unit: f32) {
+    let spacing = crate::draw::plot::nice_step(f64::from(reach), 4) as f32;
+    let cells = ((2.0 * reach / spacing).ceil() as usize).clamp(2, 40);
+    let shift = Vector3::new(
+        (target.x / spacing).round() * spacing,
+        (target.y / spacing).round() * spacing,
+        floor_z,
+    );
+    for mut tube in ground_grid(0.0, cells, spacing, 0.006 * unit, style::GUIDE) {
+        for p in &mut tube.points {
+            *p += shift;
+        }
+        view.tubes.push(tube);
     }
 }
 
@@ -258,7 +331,8 @@ struct World {
 /// Azimuth and elevation (degrees) of the se3 camera.
 pub const VIEW_ANGLES: (f32, f32) = (-58.0, 24.0);
 
-fn point(p: &Point3<f64>) -> Point3<f32> {
+/// A world point in the drawing's single precision.
+pub(super) fn point(p: &Point3<f64>) -> Point3<f32> {
     p.map(|v| v as f32)
 }
 
@@ -398,7 +472,7 @@ impl Se3Drawing {
             s,
         );
         self.draw_view(&mut list, &sample);
-        self.draw_info(&mut list);
+        self.draw_info(&mut list)?;
         self.draw_plot(&mut list, &sample)?;
         Ok(list)
     }
@@ -409,20 +483,7 @@ impl Se3Drawing {
         let viewport = self.layout.view;
         let mut view = Scene3d::new(viewport, w.camera);
         view.background = Some(style::PANEL_BACKGROUND);
-        let spacing = crate::draw::plot::nice_step(f64::from(w.reach), 4) as f32;
-        let cells = ((2.0 * w.reach / spacing).ceil() as usize).clamp(2, 40);
-        let mut grid = ground_grid(0.0, cells, spacing, 0.006 * u, style::GUIDE);
-        let shift = Vector3::new(
-            (w.camera.target.x / spacing).round() * spacing,
-            (w.camera.target.y / spacing).round() * spacing,
-            w.floor_z,
-        );
-        for t in &mut grid {
-            for p in &mut t.points {
-                *p += shift;
-            }
-        }
-        view.tubes.extend(grid);
+        add_ground(&mut view, w.camera.target, w.reach, w.floor_z, u);
         // Ghosts of the ends.
         let ghost = with_alpha(style::MUTED_INK, 0.22);
         for pose in [&self.scene.from, &self.scene.to] {
@@ -511,36 +572,13 @@ impl Se3Drawing {
         );
     }
 
-    fn draw_info(&self, list: &mut DrawList) {
-        let l = &self.layout;
-        let s = &l.sizes;
-        list.overlay.rects.push((l.info, style::PANEL_BACKGROUND));
-        let pad = 6.0 * s.scale;
-        let max_w = l.info.w - 2.0 * pad;
-        for (k, info) in info_lines(&self.scene).iter().enumerate() {
-            let y = l.info.y + 4.0 * s.scale + k as f32 * l.line_h;
-            let mut x = l.info.x + pad;
-            let room = swatch_room(s.small, info);
-            if let Some(c) = info.swatch {
-                let side = s.small * 0.7;
-                list.overlay
-                    .rects
-                    .push((Rect::new(x, y + (s.small - side) * 0.5, side, side), c));
-            }
-            x += room;
-            let weight = super::Weight::Regular;
-            let long = fit_text(&info.texts[0], s.small, weight, max_w - room, s.small * 0.85);
-            let (text, px) = if long.0 == info.texts[0] {
-                long
-            } else {
-                fit_text(&info.texts[1], s.small, weight, max_w - room, MIN_TEXT_PX)
-            };
-            list.overlay.text(
-                text,
-                [x, y],
-                TextStyle::regular(px, info.color).anchored(Anchor::TopLeft),
-            );
-        }
+    fn draw_info(&self, list: &mut DrawList) -> Result<()> {
+        paint_info_lines(
+            list,
+            self.layout.info,
+            &info_lines(&self.scene),
+            &self.layout.sizes,
+        )
     }
 
     fn draw_plot(&self, list: &mut DrawList, sample: &Se3Sample) -> Result<()> {
@@ -571,24 +609,33 @@ impl Se3Drawing {
     }
 }
 
-/// The se3 animation is its drawing: the scene, the layout and the camera made once.
-impl Animation for Se3Drawing {
-    fn name(&self) -> &'static str {
-        "se3"
-    }
+/// `impl Animation` for a drawing of this module that holds its `scene` (with `frame_count`
+/// and `manifest(size)`), its `width` and `height` and draws with `frame(index)`: the animation is
+/// the drawing, its layout and camera made once.
+macro_rules! drawing_is_the_animation {
+    ($drawing:ty, $name:literal) => {
+        impl $crate::draw::animation::Animation for $drawing {
+            fn name(&self) -> &'static str {
+                $name
+            }
 
-    fn frame_count(&self) -> usize {
-        self.scene.frame_count
-    }
+            fn frame_count(&self) -> usize {
+                self.scene.frame_count
+            }
 
-    fn manifest(&self) -> Manifest<'_> {
-        Box::new(self.scene.manifest((self.width, self.height)))
-    }
+            fn manifest(&self) -> $crate::draw::animation::Manifest<'_> {
+                Box::new(self.scene.manifest((self.width, self.height)))
+            }
 
-    fn draw(&self, index: usize) -> Result<DrawList> {
-        self.frame(index)
-    }
+            fn draw(&self, index: usize) -> $crate::Result<$crate::draw::DrawList> {
+                self.frame(index)
+            }
+        }
+    };
 }
+use drawing_is_the_animation;
+
+drawing_is_the_animation!(Se3Drawing, "se3");
 
 /// The room a line's swatch takes before its text.
 fn swatch_room(size: f32, line: &InfoLine) -> f32 {
