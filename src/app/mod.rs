@@ -7,7 +7,7 @@
 //! |------|----------|
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
-//! | [`ik`] | `ik` and its gallery example |
+//! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
 //! | [`se3`](mod@se3) | `se3` (and `se3 --compose`) and their gallery examples |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 
@@ -56,14 +56,20 @@ impl Session {
     }
 }
 
-/// Writes `animation` into `out.dir` ([`AnimationWriter`] with the default sinks: frames,
-/// contact sheet, manifest last), on the session's renderer, honouring `--data-only` and
-/// `--quiet`. The one function that runs any animation.
+/// Writes `animation` into `out.dir` ([`AnimationWriter`] with the media sinks: frames unless
+/// `--no-frames`, contact sheet, the `--video` file, the player at `--fps`, manifest last), on the session's renderer,
+/// honouring `--data-only` and `--quiet`. The one function that runs any animation.
 pub fn animate(session: &mut Session, animation: &dyn Animation, out: &OutputOptions) -> Result<()> {
-    AnimationWriter::new(&out.dir)
-        .data_only(out.data_only)
-        .quiet(out.quiet)
-        .write(animation, || session.renderer(out))?;
+    let media = &out.media;
+    AnimationWriter::with_sinks(
+        &out.dir,
+        AnimationWriter::media_sinks(media.frames, media.video.as_ref()),
+    )
+    .player(true)
+    .player_fps(media.fps)
+    .data_only(out.data_only)
+    .quiet(out.quiet)
+    .write(animation, || session.renderer(out))?;
     Ok(())
 }
 
@@ -113,6 +119,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
     for animation in animations {
         let sub = OutputOptions {
             dir: out.dir.join(animation.name()),
+            media: out.media.for_example(animation.name()),
             ..out.clone()
         };
         animate(session, animation.as_ref(), &sub)?;
@@ -121,7 +128,8 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`, `se3_compose`.
+/// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
+/// `se3_compose`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -151,6 +159,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         Box::new(interp(&comparison, "interp")),
         Box::new(interp(&winding, "winding")),
         Box::new(ik::gallery_example(out)?),
+        Box::new(ik::urdf_gallery_example(out)?),
     ];
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));

@@ -38,7 +38,8 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 /// every number drawn.
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
-    /// `ik`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`.
+    /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
+    /// `se3_compose`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.
@@ -103,6 +104,7 @@ pub struct IkAnimation {
     drawing: IkDrawing<'static>,
     width: u32,
     height: u32,
+    name: &'static str,
 }
 
 impl IkAnimation {
@@ -112,7 +114,14 @@ impl IkAnimation {
             drawing: IkDrawing::new(scene, width, height),
             width,
             height,
+            name: "ik",
         }
+    }
+
+    /// This animation under another gallery name (its folder), e.g. `ik_urdf`.
+    pub fn named(mut self, name: &'static str) -> Self {
+        self.name = name;
+        self
     }
 
     /// The scene drawn.
@@ -123,7 +132,7 @@ impl IkAnimation {
 
 impl Animation for IkAnimation {
     fn name(&self) -> &'static str {
-        "ik"
+        self.name
     }
 
     fn frame_count(&self) -> usize {

@@ -4,14 +4,21 @@
 //! folder, and then swaps the finished run into place with `manifest.json` last
 //! ([`super::folder`]): a manifest means "this run finished and these are its files", and a run
 //! that fails or is interrupted anywhere leaves the folder as it was.
+//!
+//! The manifest is the animation's own ([`Animation::manifest`]) with, after its keys, `render`
+//! (which adapter drew the frames: `adapter`, `backend`, `driver`, `msaa`; absent with
+//! `--data-only`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
 
 use super::contact_sheet::ContactSheetSink;
 use super::folder::Staging;
 use super::png::PngSequence;
 use super::sink::{FrameSink, Sequence};
-use crate::draw::animation::Animation;
+use super::video::{VideoOptions, VideoSink};
+use crate::draw::animation::{Animation, Manifest};
 use crate::render::Renderer;
 use crate::{Error, Result};
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -31,27 +38,87 @@ pub struct AnimationWriter {
     sinks: Vec<Box<dyn FrameSink>>,
     data_only: bool,
     quiet: bool,
+    /// Whether `index.html`, the player ([`super::player`]), joins the frames, and its frame rate.
+    player: bool,
+    player_fps: u32,
+    /// The manifest's `render` entry, once the renderer opened.
+    render: Option<RenderRecord>,
+}
+
+/// The manifest's `render` entry: the adapter that drew the frames and how.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct RenderRecord {
+    pub adapter: String,
+    /// `Vulkan`, `Gl`, ...
+    pub backend: String,
+    pub driver: String,
+    /// MSAA samples (1 = none).
+    pub msaa: u32,
+}
+
+/// The manifest as written: the animation's keys, then `render` and the sinks' entries.
+#[derive(Serialize)]
+struct RunManifest<'a> {
+    #[serde(flatten)]
+    animation: &'a Manifest<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    render: Option<&'a RenderRecord>,
+    #[serde(flatten)]
+    entries: BTreeMap<&'static str, serde_json::Value>,
 }
 
 impl AnimationWriter {
-    /// A writer into `dir` with the [`default_sinks`](Self::default_sinks).
+    /// A writer into `dir` with the [`default_sinks`](Self::default_sinks) and the
+    /// [`player`](Self::player).
     pub fn new(dir: impl Into<PathBuf>) -> Self {
-        Self::with_sinks(dir, Self::default_sinks())
+        Self::with_sinks(dir, Self::default_sinks()).player(true)
     }
 
-    /// A writer into `dir` that hands the frames to `sinks` (in this order) and to no others.
+    /// A writer into `dir` that hands the frames to `sinks` (in this order) and to no others,
+    /// without the player.
     pub fn with_sinks(dir: impl Into<PathBuf>, sinks: Vec<Box<dyn FrameSink>>) -> Self {
         AnimationWriter {
             dir: dir.into(),
             sinks,
             data_only: false,
             quiet: false,
+            player: false,
+            player_fps: super::player::DEFAULT_FPS,
+            render: None,
         }
+    }
+
+    /// Whether the folder gets `index.html`, the HTML player of its PNG frames
+    /// ([`super::player`]), written after the sinks' files (and listed with them) when there
+    /// are frames to play.
+    pub fn player(mut self, player: bool) -> Self {
+        self.player = player;
+        self
+    }
+
+    /// The player's frame rate at speed 1 (`--fps`; default [`super::player::DEFAULT_FPS`]).
+    pub fn player_fps(mut self, fps: u32) -> Self {
+        self.player_fps = fps;
+        self
     }
 
     /// What every animation writes: the PNG sequence and the contact sheet.
     pub fn default_sinks() -> Vec<Box<dyn FrameSink>> {
-        vec![Box::new(PngSequence::new()), Box::new(ContactSheetSink::new())]
+        Self::media_sinks(true, None)
+    }
+
+    /// The PNG sequence unless `png_frames` is false (`--no-frames`), the contact sheet, and the
+    /// `video` when there is one (`--video FILE`).
+    pub fn media_sinks(png_frames: bool, video: Option<&VideoOptions>) -> Vec<Box<dyn FrameSink>> {
+        let mut sinks: Vec<Box<dyn FrameSink>> = Vec::new();
+        if png_frames {
+            sinks.push(Box::new(PngSequence::new()));
+        }
+        sinks.push(Box::new(ContactSheetSink::new()));
+        if let Some(video) = video {
+            sinks.push(Box::new(VideoSink::new(video.clone())));
+        }
+        sinks
     }
 
     /// Adds `sink` after the others.
@@ -88,9 +155,20 @@ impl AnimationWriter {
         } else {
             self.render(animation, renderer, staging.path())?
         };
-        let written = staging.commit(&files, &animation.manifest())?;
+        let entries: BTreeMap<_, _> = self.sinks.iter().filter_map(|s| s.manifest_entry()).collect();
+        let manifest = RunManifest {
+            animation: &animation.manifest(),
+            render: self.render.as_ref(),
+            entries,
+        };
+        let written = staging.commit(&files, &manifest)?;
         if !self.quiet {
             eprintln!("so3anim: wrote {}", self.dir.display());
+            for entry in manifest.entries.values() {
+                if let Some(file) = entry.get("file").and_then(|f| f.as_str()) {
+                    eprintln!("so3anim: wrote {file}");
+                }
+            }
             for line in animation.summary() {
                 eprintln!("so3anim: {line}");
             }
@@ -119,6 +197,15 @@ impl AnimationWriter {
         let (width, height) = (first.width, first.height);
         let mut first = Some(first);
         let renderer = renderer()?;
+        let adapter = renderer.adapter();
+        self.render = Some(RenderRecord {
+            adapter: adapter.name.clone(),
+            backend: adapter.backend.clone(),
+            driver: format!("{} {}", adapter.driver, adapter.driver_info)
+                .trim()
+                .to_owned(),
+            msaa: renderer.msaa(),
+        });
         let sequence = Sequence {
             dir: folder,
             name: animation.name(),
@@ -156,9 +243,27 @@ impl AnimationWriter {
         for sink in &mut self.sinks {
             files.extend(sink.finish(folder)?);
         }
+        if self.player {
+            let size = (width, height);
+            files.extend(write_player(folder, animation, size, self.player_fps, &files)?);
+        }
         progress.finish_and_clear();
         Ok(files)
     }
+}
+
+/// The player of the frames among `files`, with the numbers of `animation`'s manifest.
+fn write_player(
+    folder: &Path,
+    animation: &dyn Animation,
+    size: (u32, u32),
+    fps: u32,
+    files: &[PathBuf],
+) -> Result<Option<PathBuf>> {
+    // A NaN becomes null here; the manifest itself is checked (and refused) when it is written.
+    let manifest = serde_json::to_value(animation.manifest())
+        .map_err(|e| Error::env(format!("cannot read the manifest for the player: {e}")))?;
+    super::player::write_player(folder, animation.name(), size, fps, files, &manifest)
 }
 
 /// A progress bar over `n` frames labelled with `dir`; hidden when `quiet` or when stderr is not

@@ -12,5 +12,7 @@ mod gimbal;
 mod ik;
 mod ik_urdf;
 mod mean_and_metrics;
+mod player;
 mod run;
 mod se3;
+mod video;

@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its nine animations in order.
+//! gallery is its ten animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
@@ -22,6 +22,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("interp", "interp"),
         ("winding", "winding"),
         ("ik", "ik"),
+        ("ik_urdf", "ik"),
         ("mean", "mean"),
         ("mean_sweep", "mean-sweep"),
         ("metrics", "metrics"),
@@ -40,8 +41,11 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The iiwa example's frames: Newton's 31 iterations with 2 substeps each, the start and the hold.
+const IK_URDF_FRAMES: usize = 1 + 31 * 3 + 12;
+
 #[test]
-fn the_gallery_is_its_nine_animations_in_order() {
+fn the_gallery_is_its_ten_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -51,17 +55,20 @@ fn the_gallery_is_its_nine_animations_in_order() {
         quiet: true,
         adapter: None,
         msaa: None,
+        ..Default::default()
     };
     let animations = so3anim::app::gallery_animations(&out).unwrap();
     let shape: Vec<(&str, usize)> = animations.iter().map(|a| (a.name(), a.frame_count())).collect();
     // IK plays every iteration and substep of its longest run (transpose: 1 + 21 x (3 + 1)) and
-    // a 12-frame hold, whatever --frames says; metrics is one picture.
+    // a 12-frame hold, whatever --frames says (the iiwa: Newton's 31 iterations x (2 + 1) + 1 + 12);
+    // metrics is one picture.
     assert_eq!(
         shape,
         [
             ("interp", 4),
             ("winding", 4),
             ("ik", 97),
+            ("ik_urdf", IK_URDF_FRAMES),
             ("mean", 4),
             ("mean_sweep", 4),
             ("metrics", 1),
@@ -397,7 +404,7 @@ fn a_rerun_killed_at_a_random_frame_leaves_the_earlier_run_and_the_next_run_no_l
         assert!(leftovers(&dir).is_empty(), "{name}: {:?}", leftovers(&dir));
         assert_eq!(
             assert_manifest_agrees_with_the_folder(&dir).len(),
-            6 + 1,
+            6 + 2, // the frames, the contact sheet and the player
             "{name}"
         );
     }
