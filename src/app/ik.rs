@@ -40,6 +40,7 @@ pub fn gallery_example(out: &OutputOptions) -> Result<IkAnimation> {
         max_iterations: 40,
         substeps: 3,
         frames: None,
+        jacobian: crate::chain::JacobianKind::Manifold,
     };
     Ok(IkAnimation::new(IkScene::new(setup)?, out.width, out.height))
 }
@@ -74,6 +75,7 @@ pub fn urdf_example_scene(solvers: &[SolverKind]) -> Result<IkScene> {
         max_iterations: 100,
         substeps: 2,
         frames: None,
+        jacobian: crate::chain::JacobianKind::Manifold,
     };
     let mut scene = IkScene::new(setup)?;
     scene.arm = Some(ArmLabels {

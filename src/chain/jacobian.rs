@@ -58,6 +58,24 @@ pub enum JacobianKind {
 pub const CENTRAL_DIFFERENCE_STEP: f64 = 1e-6;
 
 impl JacobianKind {
+    /// The Jacobians `ik --jacobian` offers, with their names: the default first.
+    pub const NAMED: [(&'static str, JacobianKind); 4] = [
+        ("manifold", JacobianKind::Manifold),
+        ("exact", JacobianKind::Exact),
+        ("lecture", JacobianKind::Lecture),
+        ("numeric", JacobianKind::CentralDifference),
+    ];
+
+    /// The name `ik --jacobian` and the manifests use.
+    pub fn name(self) -> &'static str {
+        match self {
+            JacobianKind::Manifold => "manifold",
+            JacobianKind::Exact => "exact",
+            JacobianKind::Lecture => "lecture",
+            JacobianKind::CentralDifference => "numeric",
+        }
+    }
+
     /// How a step computed with this Jacobian is applied to a configuration.
     pub fn parameterisation(self) -> Parameterisation {
         match self {

@@ -18,7 +18,7 @@ use super::ik_arm::{IkArmArgs, parse_arm_start, supported_solvers};
 use super::values::{parse_name_list, parse_numbers, parse_rotation};
 use super::{OutputOptions, count_in_range};
 use crate::chain::file::read_chain_file;
-use crate::chain::{Chain, Configuration, SolverKind};
+use crate::chain::{Chain, Configuration, JacobianKind, SolverKind};
 use crate::error::quote_number;
 use crate::scene::ik::{ArmLabels, Goal, IkSetup, TargetCircle};
 use crate::so3::log;
@@ -51,6 +51,11 @@ pub struct IkArgs {
     /// newton, transpose, dls, ccd, fabrik, a comma-separated list of them, or all.
     #[arg(long, default_value = "newton")]
     pub solver: String,
+    /// The Jacobian of newton, transpose and dls: manifold (R exp(d^) steps), or in the angle-axis
+    /// parameters exact (through the SO(3) right Jacobian), lecture (d e^w / d theta = (d w^) e^w,
+    /// exact only at w = 0 or along w) or numeric (central differences).
+    #[arg(long, default_value = "manifold")]
+    pub jacobian: String,
     /// The start configuration: `rest` (straight along +x) or one ROT per joint separated by `/`,
     /// each the joint's rotation relative to its parent, e.g. euler:0,0,30/euler:0,0,-45/euler:0,20,0.
     #[arg(long, allow_hyphen_values = true)]
@@ -103,6 +108,19 @@ pub fn parse_solvers(s: &str) -> Result<Vec<SolverKind>> {
         },
         "--solver: give a solver, e.g. --solver newton or --solver all",
     )
+}
+
+/// Parses `--jacobian`: manifold, exact, lecture or numeric.
+pub fn parse_jacobian(s: &str) -> Result<JacobianKind> {
+    JacobianKind::NAMED
+        .iter()
+        .find(|(name, _)| name.eq_ignore_ascii_case(s.trim()))
+        .map(|(_, kind)| *kind)
+        .ok_or_else(|| {
+            Error::input(format!(
+                "--jacobian {s:?}: give manifold, exact, lecture or numeric, e.g. --jacobian lecture"
+            ))
+        })
 }
 
 /// Parses `--target-path circle:CX,CY,CZ,R[,N]`.
@@ -248,6 +266,7 @@ impl IkArgs {
                 max_iterations,
                 substeps,
                 frames,
+                jacobian: parse_jacobian(&self.jacobian)?,
             },
             output,
             arm: arm.map(|a| a.labels),

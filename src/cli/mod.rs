@@ -81,6 +81,9 @@ pub struct CommonArgs {
     pub media: media::MediaArgs,
 }
 
+// One value per process, parsed once: the size of its largest variant (ik's arguments) does not
+// matter, so nothing is boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.

@@ -131,6 +131,7 @@ fn assert_finite_everywhere(chain: &Chain, start: &Configuration) {
         max_iterations: 8,
         substeps: 1,
         frames: None,
+        jacobian: so3anim::chain::JacobianKind::Manifold,
     };
     match IkScene::new(setup) {
         Ok(scene) => so3anim::output::manifest::check_finite(&scene.manifest((640, 360)))

@@ -545,6 +545,7 @@ fn fuzz_findings_a_path_of_fixed_joints_and_a_huge_origin_are_refused_not_a_pani
             max_iterations: 10,
             substeps: 0,
             frames: None,
+            jacobian: so3anim::chain::JacobianKind::Manifold,
         };
         let msg = IkScene::new(setup)
             .err()

@@ -220,3 +220,63 @@ fn the_default_gallery_includes_the_five_solver_descent() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--jacobian`: the manifest and the header say which; from a start far from w = 0 the lecture's
+/// Jacobian (exact only at w = 0 or along w) misleads Newton, which the exact one takes to the
+/// target in a few iterations; an unknown name is refused with the choices.
+#[test]
+fn the_lecture_jacobian_changes_the_descent_from_a_far_start() {
+    let run = |jacobian: &str| {
+        let dir = scratch(&format!("ik-jacobian-{jacobian}"));
+        let d = dir.to_string_lossy().into_owned();
+        run_ok(&[
+            "ik",
+            "--target",
+            "1.2,0.9,0.7",
+            "--start",
+            "euler:0,0,150/euler:0,120,0/euler:90,0,60",
+            "--solver",
+            "newton,dls",
+            "--jacobian",
+            jacobian,
+            "--max-iters",
+            "60",
+            "--data-only",
+            "--quiet",
+            "--out",
+            &d,
+        ]);
+        let m = manifest(&dir);
+        let _ = std::fs::remove_dir_all(&dir);
+        assert_eq!(m["jacobian"], jacobian);
+        m
+    };
+    let exact = run("exact");
+    let lecture = run("lecture");
+    let newton = |m: &serde_json::Value| {
+        let iterations = m["solvers"]["newton"]["iterations"].as_array().unwrap().clone();
+        (
+            iterations.len(),
+            iterations.last().unwrap()["residual"].as_f64().unwrap(),
+        )
+    };
+    let (n_exact, r_exact) = newton(&exact);
+    let (n_lecture, r_lecture) = newton(&lecture);
+    assert_eq!(exact["solvers"]["newton"]["converged"], true);
+    assert!(
+        n_exact < 15 && r_exact < 1e-9,
+        "exact: {n_exact} iterations, {r_exact}"
+    );
+    assert!(
+        n_lecture > 2 * n_exact && r_lecture > 1e-3,
+        "lecture: {n_lecture} iterations, {r_lecture}"
+    );
+    // Numeric agrees with exact to its differences' accuracy: the same descent.
+    let numeric = run("numeric");
+    assert_eq!(newton(&numeric).0, n_exact);
+    refused_data_only(
+        "ik-jacobian-bad",
+        &["ik", "--target", "1,1,1", "--jacobian", "approx"],
+        "give manifold, exact, lecture or numeric",
+    );
+}

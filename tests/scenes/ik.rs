@@ -21,6 +21,7 @@ fn setup(solvers: &[SolverKind], goal: Goal, substeps: usize, frames: Option<usi
         max_iterations: 60,
         substeps,
         frames,
+        jacobian: so3anim::chain::JacobianKind::Manifold,
     }
 }
 

@@ -244,12 +244,17 @@ fn title(scene: &IkScene) -> String {
     }
 }
 
-/// The header's status at step `step`: the iteration or target sample of all.
+/// The header's status at step `step`: the iteration or target sample of all, and the Jacobian
+/// the solvers use when it is not the default on-manifold one (`ik --jacobian`).
 fn progress(scene: &IkScene, step: usize) -> String {
-    if scene.tracking() {
+    let at = if scene.tracking() {
         format!("target sample {step} of {}", scene.steps())
     } else {
         format!("iteration {step} of {}", scene.steps())
+    };
+    match scene.setup.jacobian {
+        crate::chain::JacobianKind::Manifold => at,
+        other => format!("{at}, {} Jacobian", other.name()),
     }
 }
 

@@ -145,6 +145,7 @@ impl IkScene {
             mode: "ik",
             width: size.0,
             height: size.1,
+            jacobian: setup.jacobian.name(),
             bones: setup.chain.bone_lengths().to_vec(),
             joints: setup
                 .chain
@@ -208,6 +209,8 @@ pub struct IkManifest {
     pub mode: &'static str,
     pub width: u32,
     pub height: u32,
+    /// The Jacobian of Newton, transpose and DLS: manifold, exact, lecture or numeric.
+    pub jacobian: &'static str,
     /// Bone lengths (metres), base to tip.
     pub bones: Vec<f64>,
     /// Joint kinds: "ball" or "hinge [x, y, z]".

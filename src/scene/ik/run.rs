@@ -104,6 +104,7 @@ fn solver_options(setup: &IkSetup, start: &Configuration) -> SolverOptions {
         max_iterations: setup.max_iterations,
         start: Some(start.clone()),
         orientation_weight: setup.goal.orientation_weight(),
+        jacobian: setup.jacobian,
         ..SolverOptions::default()
     }
 }

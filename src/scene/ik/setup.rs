@@ -12,7 +12,7 @@
 //! per radian) on the rotation rows. Every length is at most [`MAX_LENGTH`].
 
 use crate::Result;
-use crate::chain::{Chain, ComponentMask, Configuration, Pose, SolverKind, Target};
+use crate::chain::{Chain, ComponentMask, Configuration, JacobianKind, Pose, SolverKind, Target};
 use crate::error::Error;
 use crate::so3::log;
 use nalgebra::{Rotation3, Vector3};
@@ -161,6 +161,9 @@ pub struct IkSetup {
     pub substeps: usize,
     /// The total frame count if given (`--frames`); otherwise automatic.
     pub frames: Option<usize>,
+    /// The Jacobian of Newton, transpose and DLS (CCD and FABRIK use none): the on-manifold one
+    /// by default, or the exact, the lecture's or the numerical one of the angle-axis parameters.
+    pub jacobian: JacobianKind,
 }
 
 impl IkSetup {
