@@ -19,6 +19,7 @@ pub mod se3;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
 use crate::draw::animation::{Animation, InterpAnimation};
+use crate::draw::interp::View;
 use crate::output::writer::AnimationWriter;
 use crate::render::{Renderer, RendererOptions};
 use crate::scene::interp::InterpScene;
@@ -101,7 +102,7 @@ pub fn interp(job: &InterpJob, mode: &'static str) -> InterpAnimation {
     let out = &job.output;
     let typed = job.typed_euler_deg.map(|t| t.map(|a| a.map(f64::to_radians)));
     let scene = InterpScene::with_euler(job.from, job.to, typed, &job.methods, out.frames);
-    InterpAnimation::new(scene, mode, out.width, out.height)
+    InterpAnimation::new(scene, mode, out.width, out.height).with_views(&job.views)
 }
 
 /// The default gallery: every example of [`gallery_animations`], each in its folder
@@ -146,6 +147,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
             Method::Matrix,
             Method::Nlerp,
         ],
+        views: View::DEFAULT.to_vec(),
         output: out.clone(),
     };
     let winding = InterpJob {
@@ -153,6 +155,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
         to: e(0.0, 0.0, 120.0),
         typed_euler_deg: [Some([0.0, 0.0, 0.0]), Some([0.0, 0.0, 120.0])],
         methods: vec![Method::Slerp, Method::Winding { turns: 1 }],
+        views: View::DEFAULT.to_vec(),
         output: out.clone(),
     };
     let mut animations: Vec<Box<dyn Animation>> = vec![
