@@ -20,6 +20,7 @@
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`gimbal`] | Euler angles and gimbal lock: the rings, the Euler-rate map's singular values, three triples of one rotation, the (0, 2 pi) dial |
 //! | [`se3`] | a rigid motion: the lecture's twist path and the SE(3) screw, the screw axis, the paths' distance |
+//! | [`still`] | still comparison figures: one row per method or solver, one column per λ or iteration |
 //! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
@@ -38,6 +39,7 @@ pub mod plot;
 pub mod primitives;
 pub mod se3;
 pub mod sphere_view;
+pub mod still;
 pub mod style;
 pub mod text;
 

@@ -15,4 +15,5 @@ mod mean_and_metrics;
 mod player;
 mod run;
 mod se3;
+mod still;
 mod video;
