@@ -8,6 +8,7 @@
 //! | [`compare`] | `compare`: two images under a tolerance |
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
+//! | [`se3`](mod@se3) | `se3` (and `se3 --compose`) and their gallery examples |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 //! | [`still`](mod@still) | `--still`: the still comparison figure of interp, winding, ik and mean |
 
@@ -15,6 +16,7 @@ pub mod compare;
 pub mod gimbal;
 pub mod ik;
 pub mod mean;
+pub mod se3;
 pub mod still;
 
 use crate::cli::{InterpJob, Job, OutputOptions};
@@ -119,6 +121,7 @@ pub fn run(job: Job) -> Result<()> {
             animate_with_still(&mut session, &animation, &job.output, figure)
         }
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
+        Job::Se3(job) => animate(&mut session, se3::animation(&job).as_ref(), &job.output),
     }
 }
 
@@ -154,7 +157,8 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 }
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
-/// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`.
+/// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
+/// `se3_compose`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -190,5 +194,7 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     ];
     animations.extend(mean::gallery_examples(out)?);
     animations.push(Box::new(gimbal::gallery_example(out)));
+    animations.push(Box::new(se3::gallery_example(out)?));
+    animations.push(Box::new(se3::gallery_compose_example(out)?));
     Ok(animations)
 }

@@ -11,6 +11,7 @@
 //! | [`gimbal`] | `so3anim gimbal` arguments -> [`gimbal::GimbalJob`] |
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
+//! | [`se3`] | `so3anim se3` arguments -> [`se3::Se3Job`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 //! | [`still`] | `--still V1,V2,...` and `--still-size`: the still figure's request |
 //! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
@@ -22,6 +23,7 @@ pub mod ik;
 pub mod ik_arm;
 pub mod mean;
 pub mod media;
+pub mod se3;
 pub mod still;
 pub mod values;
 
@@ -84,6 +86,9 @@ pub struct CommonArgs {
     pub still: still::StillArgs,
 }
 
+// One value per process, parsed once: the size of its largest variant (ik's arguments) does not
+// matter, so nothing is boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compare interpolation methods between two rotations, one panel per method.
@@ -163,6 +168,16 @@ pub enum Command {
     Gimbal {
         #[command(flatten)]
         args: gimbal::GimbalArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
+    /// A rigid motion from one pose to another along the lecture's twist path
+    /// T1 [e^(l w^) l t; 0 1] and along the true SE(3) geodesic T1 exp(l log(T1^-1 T2)) (a screw
+    /// motion), in sync, with the screw axis, its pitch and the distance between the paths.
+    #[command(after_help = help::SE3)]
+    Se3 {
+        #[command(flatten)]
+        args: se3::Se3Args,
         #[command(flatten)]
         common: CommonArgs,
     },
@@ -295,6 +310,7 @@ pub enum Job {
     /// Boxed: a pose target and a URDF arm's labels make it far larger than the other jobs.
     Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
+    Se3(se3::Se3Job),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -429,6 +445,10 @@ impl Cli {
                 Ok(Job::Gimbal(
                     args.into_job(output_options(&common, "out/gimbal")?)?,
                 ))
+            }
+            Some(Command::Se3 { args, common }) => {
+                common.still.refuse("se3")?;
+                Ok(Job::Se3(args.into_job(output_options(&common, "out/se3")?)?))
             }
             Some(Command::Metrics { args, common }) => {
                 common.still.refuse("metrics")?;

@@ -12,8 +12,13 @@
 //! | [`SweepAnimation`] | `mean --sweep` (`mean_sweep`) |
 //! | [`MetricsAnimation`] | `metrics` |
 //! | [`GimbalAnimation`] | `gimbal` |
+//! | [`Se3Animation`] (the drawing itself) | `se3` |
+//! | [`ComposeAnimation`] (the drawing itself) | `se3 --compose` (`se3_compose`) |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
+
+pub use super::se3::Se3Drawing as Se3Animation;
+pub use super::se3::compose::ComposeDrawing as ComposeAnimation;
 
 use super::DrawList;
 use super::gimbal::GimbalDrawing;
@@ -35,7 +40,8 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 /// every number drawn.
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
-    /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`.
+    /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
+    /// `se3_compose`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.

@@ -19,6 +19,7 @@
 //! | [`metrics`] | the metrics layout: heat maps over the angle-axis ball, the angle sweep |
 //! | [`ik`] | the inverse-kinematics layout: chain panels and the residual plot |
 //! | [`gimbal`] | Euler angles and gimbal lock: the rings, the Euler-rate map's singular values, three triples of one rotation, the (0, 2 pi) dial |
+//! | [`se3`] | a rigid motion: the lecture's twist path and the SE(3) screw, the screw axis, the paths' distance |
 //! | [`still`] | still comparison figures: one row per method or solver, one column per λ or iteration |
 //! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
@@ -36,6 +37,7 @@ pub mod mean;
 pub mod metrics;
 pub mod plot;
 pub mod primitives;
+pub mod se3;
 pub mod sphere_view;
 pub mod still;
 pub mod style;
@@ -111,6 +113,61 @@ impl Camera {
             up: Vector3::z(),
             fov_y_deg,
         }
+    }
+
+    /// The orbit camera at `azimuth_deg`, `elevation_deg` (as in [`Camera::orbit`]) that sees
+    /// every one of `points` inside `fill` of a viewport of `aspect` = width / height, as close
+    /// as that allows, aimed so that the points' projection is centred.
+    ///
+    /// With forward f, right r, up u and the eye at c - d f, a point at view coordinates
+    /// (x, y, z) = (r, u, f) . (p - c) lands at x / ((d + z) tan(fov_x / 2)) in normalised
+    /// coordinates, so d = max over p of max(|x| / (fill tan(fov_x / 2)), |y| / (fill tan(fov_y / 2))) - z;
+    /// the centre c starts at the points' bounding box centre and moves once by the middle of
+    /// their normalised extent.
+    pub fn framing(
+        points: &[Point3<f32>],
+        azimuth_deg: f32,
+        elevation_deg: f32,
+        fov_y_deg: f32,
+        aspect: f32,
+        fill: f32,
+    ) -> Self {
+        let forward = -Self::orbit_direction(azimuth_deg, elevation_deg);
+        let right = forward.cross(&Vector3::z()).normalize();
+        let up = right.cross(&forward);
+        let ty = (fov_y_deg.to_radians() / 2.0).tan();
+        let tx = ty * aspect;
+        let (lo, hi) = points.iter().fold(
+            (Vector3::repeat(f32::MAX), Vector3::repeat(f32::MIN)),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let mut center = if points.is_empty() {
+            Point3::origin()
+        } else {
+            Point3::from((lo + hi) * 0.5)
+        };
+        let view = |c: &Point3<f32>, p: &Point3<f32>| {
+            let v = p - c;
+            (right.dot(&v), up.dot(&v), forward.dot(&v))
+        };
+        let distance = |c: &Point3<f32>| {
+            points.iter().fold(1e-3_f32, |d, p| {
+                let (x, y, z) = view(c, p);
+                d.max((x.abs() / (fill * tx)).max(y.abs() / (fill * ty)) - z)
+            })
+        };
+        let d = distance(&center);
+        let (mut xr, mut yr) = ((f32::MAX, f32::MIN), (f32::MAX, f32::MIN));
+        for p in points {
+            let (x, y, z) = view(&center, p);
+            let (nx, ny) = (x / ((d + z) * tx), y / ((d + z) * ty));
+            xr = (xr.0.min(nx), xr.1.max(nx));
+            yr = (yr.0.min(ny), yr.1.max(ny));
+        }
+        if !points.is_empty() {
+            center += right * (0.5 * (xr.0 + xr.1) * d * tx) + up * (0.5 * (yr.0 + yr.1) * d * ty);
+        }
+        Camera::orbit(center, distance(&center), azimuth_deg, elevation_deg, fov_y_deg)
     }
 
     /// The unit vector from an orbit camera's target to its eye:
@@ -280,6 +337,42 @@ impl DrawList {
             background,
             scenes: Vec::new(),
             overlay: Overlay::default(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every point projects inside `fill` of the viewport, and the extremes touch it.
+    #[test]
+    fn a_framing_camera_sees_every_point_inside_the_fill() {
+        let points: Vec<Point3<f32>> = [
+            [0.0, 0.0, 0.0],
+            [1.2, 1.2, 0.3],
+            [1.3, -0.2, 0.6],
+            [0.6, 0.3, 0.2],
+            [-0.4, 0.1, 0.9],
+        ]
+        .iter()
+        .map(|p| Point3::from(*p))
+        .collect();
+        for aspect in [0.6_f32, 1.0, 1.8] {
+            let viewport = Rect::new(10.0, 20.0, 300.0 * aspect, 300.0);
+            let camera = Camera::framing(&points, -58.0, 24.0, 30.0, aspect, 0.8);
+            let mut widest = 0.0_f32;
+            for p in &points {
+                let [x, y] = camera.project(p, &viewport).expect("in front");
+                let nx = (x - viewport.x) / viewport.w * 2.0 - 1.0;
+                let ny = (y - viewport.y) / viewport.h * 2.0 - 1.0;
+                assert!(
+                    nx.abs() <= 0.8 + 1e-3 && ny.abs() <= 0.8 + 1e-3,
+                    "aspect {aspect}: {p} at {nx}, {ny}"
+                );
+                widest = widest.max(nx.abs()).max(ny.abs());
+            }
+            assert!(widest > 0.7, "aspect {aspect}: the points fill only {widest}");
         }
     }
 }

@@ -14,5 +14,6 @@ mod ik_urdf;
 mod mean_and_metrics;
 mod player;
 mod run;
+mod se3;
 mod still;
 mod video;

@@ -12,6 +12,7 @@ mod mean;
 mod mean_captions;
 mod metrics;
 mod metrics_captions;
+mod se3;
 mod sizes;
 mod support;
 mod winding_captions;

@@ -20,6 +20,8 @@ mod perceptual;
 
 use super::Color;
 use crate::chain::SolverKind;
+use crate::scene::se3::Se3Path;
+use crate::scene::se3_compose::Order;
 use crate::so3::average::MeanMethod;
 use crate::so3::interp::Method;
 use crate::so3::metrics::Metric;
@@ -189,6 +191,34 @@ impl Identified for Metric {
     }
 }
 
+impl Identified for Se3Path {
+    /// The lecture's path is linear in its exponential coordinates (l omega, l t), as angle-axis
+    /// interpolation is; the screw is the geodesic of SE(3).
+    fn identity(&self) -> Identity {
+        let (label, entry) = match self {
+            Se3Path::Lecture => ("lecture's twist", 2),
+            Se3Path::Screw => ("SE(3) screw", 0),
+        };
+        Identity {
+            label,
+            color: PALETTE[entry],
+        }
+    }
+}
+
+impl Identified for Order {
+    fn identity(&self) -> Identity {
+        let (label, entry) = match self {
+            Order::Xi1Xi2 => ("e^ξ₁ e^ξ₂", 7),
+            Order::Xi2Xi1 => ("e^ξ₂ e^ξ₁", 4),
+        };
+        Identity {
+            label,
+            color: PALETTE[entry],
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -218,6 +248,8 @@ mod tests {
         assert!(distinct(&colours(&MeanMethod::all())), "mean");
         assert!(distinct(&colours(&SolverKind::ALL)), "ik");
         assert!(distinct(&colours(&Metric::all())), "metrics");
+        assert!(distinct(&colours(&Se3Path::BOTH)), "se3");
+        assert!(distinct(&colours(&Order::BOTH)), "se3 --compose");
         // Labels too, within each kind.
         let labels: HashSet<&str> = MeanMethod::all().iter().map(|m| m.identity().label).collect();
         assert_eq!(labels.len(), MeanMethod::all().len());

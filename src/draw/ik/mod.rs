@@ -257,14 +257,19 @@ fn title(scene: &IkScene) -> String {
 
 /// The header's status at timeline position (`step`, `between`): the iteration shown (or the two
 /// an in-between frame lies between), or the target sample, counted from 1 of the samples solved
-/// (a closed path's first sample is solved again at the end, so 24 samples make 25 solves).
+/// (a closed path's first sample is solved again at the end, so 24 samples make 25 solves),
+/// and the Jacobian the solvers use when it is not the default on-manifold one (`ik --jacobian`).
 fn progress(scene: &IkScene, step: usize, between: bool) -> String {
     let steps = scene.steps();
-    match (scene.tracking(), between) {
+    let at = match (scene.tracking(), between) {
         (true, false) => format!("target sample {} of {}", step + 1, steps + 1),
         (true, true) => format!("moving to target sample {} of {}", step + 2, steps + 1),
         (false, false) => format!("iteration {step} of {steps}"),
         (false, true) => format!("between iterations {step} and {} of {steps}", step + 1),
+    };
+    match scene.setup.jacobian {
+        crate::chain::JacobianKind::Manifold => at,
+        other => format!("{at}, {} Jacobian", other.name()),
     }
 }
 
