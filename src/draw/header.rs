@@ -75,6 +75,9 @@ pub fn draw(
 pub fn paint(list: &mut DrawList, layout: &HeaderLayout, status: &str, status_style: TextStyle, s: &Sizes) {
     let width = list.width as f32;
     let title_style = title_style(s).sized(layout.title_px);
+    let opened = list
+        .overlay
+        .open("header", super::Rect::new(0.0, 0.0, width, layout.height));
     list.overlay.text(
         layout.title.clone(),
         [s.margin, layout.row * 0.5],
@@ -86,8 +89,18 @@ pub fn paint(list: &mut DrawList, layout: &HeaderLayout, status: &str, status_st
         } else {
             ([width - s.margin, layout.row * 0.5], Anchor::CenterRight)
         };
-        list.overlay.text(status, pos, status_style.anchored(anchor));
+        // A wrapped status has the whole width; one wider still shrinks, then ends in an ellipsis.
+        let (status, px) = fit_text(
+            status,
+            status_style.size_px,
+            status_style.weight,
+            width - 2.0 * s.margin,
+            MIN_TEXT_PX,
+        );
+        list.overlay
+            .text(status, pos, status_style.sized(px).anchored(anchor));
     }
+    list.overlay.close(opened);
 }
 
 #[cfg(test)]

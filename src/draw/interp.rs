@@ -22,6 +22,7 @@ use super::TextStyle;
 use super::fit;
 use super::header;
 use super::identity::Identified;
+use super::labels::push_clear;
 use super::plot::range::y_range;
 use super::plot::{LegendPlacement, Plot, Series};
 use super::primitives::{oriented_body, sphere, triad};
@@ -436,7 +437,9 @@ fn shared_panel(
         None => ball::ball_scene(scene, frame, viewport, s.small),
     };
     list.scenes.push(scene3d);
-    list.overlay.labels.extend(labels);
+    for label in labels {
+        list.overlay.push_label(label);
+    }
 }
 
 /// The plots under the panels: speed, distance off SLERP's path and the lag along it for a
@@ -605,16 +608,15 @@ fn method_panel(
     unit_sphere_backdrop(&mut scene3d);
     let r = to_f32(&state.rotation);
     let origin = Point3::origin();
+    // The end names at their x tips, and a winding's turn label, each clear of those before it.
+    let mut taken = Vec::new();
     for (end, label) in [(&scene.from, "R₁"), (&scene.to, "R₂")] {
         let e = to_f32(end);
         scene3d.meshes.extend(triad(origin, &e, 1.0, 0.016, 0.28));
         let tip = Point3::from(e.column(0).into_owned() * 1.12);
         if let Some(p) = camera.project(&tip, &viewport) {
-            list.overlay.text(
-                label,
-                p,
-                TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center),
-            );
+            let style = TextStyle::bold(s.small, style::MUTED_INK).anchored(Anchor::Center);
+            push_clear(&mut list.overlay, style.label(label, p), &viewport, &mut taken);
         }
     }
     let winding = matches!(method, Method::Winding { .. });
@@ -642,11 +644,9 @@ fn method_panel(
         let total = scene.turn_count(m);
         let at = Point3::from(r.column(0).into_owned() * (1.0 + WINDING_TURN_OFFSET * turn as f32) * 1.16);
         if let Some(p) = camera.project(&at, &viewport) {
-            list.overlay.text(
-                format!("turn {} of {total}", turn + 1),
-                p,
-                TextStyle::bold(s.small, style::INK).anchored(Anchor::Center),
-            );
+            let style = TextStyle::bold(s.small, style::INK).anchored(Anchor::Center);
+            let label = style.label(format!("turn {} of {total}", turn + 1), p);
+            push_clear(&mut list.overlay, label, &viewport, &mut taken);
         }
     }
     scene3d

@@ -3,8 +3,8 @@
 //! move. Generic: any layout with labelled points uses it.
 
 use super::style::{self, with_alpha};
-use super::text::measure;
-use super::{Color, Overlay, Rect, TextStyle, Weight};
+use super::text::{label_box, measure};
+use super::{Color, Label, Overlay, Rect, TextStyle, Weight};
 
 /// A label to place beside a point, in pixels.
 #[derive(Clone, Debug, PartialEq)]
@@ -85,6 +85,33 @@ pub fn place_labels(
         overlay.text(label.text, [x, y], TextStyle::bold(size, label.color));
     }
     boxes
+}
+
+/// Adds `label` (placed on its point, e.g. an axis name at a tip) to `overlay`, moved into
+/// `within` if its box sticks out, and then, if it overlaps a box of `taken`, shifted up or down
+/// by the least multiple of a quarter of its height (up to three heights) that clears them all
+/// inside `within`; where no shift does, it stays put. Its box joins `taken`.
+pub fn push_clear(overlay: &mut Overlay, label: Label, within: &Rect, taken: &mut Vec<[f32; 4]>) {
+    let [x0, y0, x1, y1] = label_box(&label);
+    let (w, h) = (x1 - x0, y1 - y0);
+    // Into `within` (the left/top edge wins when the box is larger).
+    let dx = (within.x + within.w - x1).min(0.0).max(within.x - x0);
+    let dy = (within.y + within.h - y1).min(0.0).max(within.y - y0);
+    let (x0, y0) = (x0 + dx, y0 + dy);
+    let clear = |y: f32| {
+        y >= within.y - 0.01
+            && y + h <= within.y + within.h + 0.01
+            && taken
+                .iter()
+                .all(|b| x0 + w <= b[0] || b[2] <= x0 || y + h <= b[1] || b[3] <= y)
+    };
+    let shift = (0..=12)
+        .flat_map(|k| [k as f32 * 0.25 * h, -(k as f32) * 0.25 * h])
+        .find(|s| clear(y0 + s))
+        .unwrap_or(0.0);
+    taken.push([x0, y0 + shift, x0 + w, y0 + shift + h]);
+    let pos = [label.pos[0] + dx, label.pos[1] + dy + shift];
+    overlay.push_label(Label { pos, ..label });
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use super::identity::Identified;
 use super::labels::{PointLabel, place_labels};
 use super::plot::{LegendPlacement, Marker, Plot, Series, nice_step, ticks_in};
 use super::style::{self, Sizes, with_alpha};
-use super::text::{MIN_TEXT_PX, fit_variant, measure};
+use super::text::{MIN_TEXT_PX, fit_text, fit_variant, measure};
 use super::{Anchor, Color, DrawList, Overlay, Rect, Weight};
 use crate::scene::metrics::MetricsScene;
 use crate::so3::metrics::{BallSlice, Metric};
@@ -231,31 +231,84 @@ fn lay_out_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) ->
     let summary_style = TextStyle::regular(small, style::MUTED_INK);
     let header_h = header::draw(&mut list, title, &summary, summary_style, &s).height;
 
-    let n = scene.slices.len() as f32;
-    let panel_w = (w - s.margin * (n + 1.0)) / n;
-    // The sweep plot's text has a fixed pixel size: leave it at least 170 px.
-    let panel_h = (h * 0.52)
-        .min(panel_w + 4.0 * small + 60.0 * s.scale)
-        .min(h - header_h - 2.0 * s.margin - 170.0);
+    let n = scene.slices.len();
+    let grid = map_grid(n, w, h, header_h, &s);
     // One picture has no cursor; an animation moves it along the sweep.
     let t = (scene.frame_count > 1).then(|| scene.sweep_angle(index));
     for (k, slice) in scene.slices.iter().enumerate() {
-        let rect = Rect::new(
-            s.margin + k as f32 * (panel_w + s.margin),
-            header_h,
-            panel_w,
-            panel_h,
-        );
-        heat_map_panel(&mut list.overlay, scene, slice, rect, t, &s)?;
+        heat_map_panel(
+            &mut list.overlay,
+            scene,
+            slice,
+            grid.panel(k, n, w, header_h, &s),
+            t,
+            &s,
+        )?;
     }
+    let maps_h = grid.rows as f32 * grid.panel_h + (grid.rows - 1) as f32 * s.margin;
     let plot_rect = Rect::new(
         s.margin,
-        header_h + panel_h + s.margin,
+        header_h + maps_h + s.margin,
         w - 2.0 * s.margin,
-        h - header_h - panel_h - 2.0 * s.margin,
+        h - header_h - maps_h - 2.0 * s.margin,
     );
     sweep_plot(scene, t, plot_rect, s.scale).draw(&mut list.overlay)?;
     Ok(list)
+}
+
+/// How the heat maps are arranged: `cols` per row (the last row centred), `rows` rows of
+/// panels `panel_w` x `panel_h`.
+struct MapGrid {
+    cols: usize,
+    rows: usize,
+    panel_w: f32,
+    panel_h: f32,
+}
+
+impl MapGrid {
+    /// The rectangle of panel `k` of `n`.
+    fn panel(&self, k: usize, n: usize, w: f32, header_h: f32, s: &Sizes) -> Rect {
+        let (row, col) = (k / self.cols, k % self.cols);
+        let in_row = (n - row * self.cols).min(self.cols) as f32;
+        let row_w = in_row * self.panel_w + (in_row - 1.0) * s.margin;
+        Rect::new(
+            (w - row_w) * 0.5 + col as f32 * (self.panel_w + s.margin),
+            header_h + row as f32 * (self.panel_h + s.margin),
+            self.panel_w,
+            self.panel_h,
+        )
+    }
+}
+
+/// The heat maps' grid on a `w` x `h` image under a `header_h` header. At least 1.5 times as wide
+/// as tall: all `n` in one row, at most 52 % of the height and no taller than its square map
+/// needs, leaving the sweep plot 170 px. Narrower (4:3, square, portrait): the number of columns that gives the largest map,
+/// the maps taking at most 62 % of the height below the header.
+fn map_grid(n: usize, w: f32, h: f32, header_h: f32, s: &Sizes) -> MapGrid {
+    // What a panel needs besides its square map: titles, tick labels, axis label, colour bar.
+    let m = HeatMapMetrics::new(s);
+    let one_row = |cols: usize, rows: usize, budget: f32| {
+        let panel_w = (w - s.margin * (cols as f32 + 1.0)) / cols as f32;
+        let panel_h = ((budget - (rows - 1) as f32 * s.margin) / rows as f32)
+            .min(panel_w - m.beside + m.above + m.below);
+        MapGrid {
+            cols,
+            rows,
+            panel_w,
+            panel_h,
+        }
+    };
+    if w >= 1.5 * h {
+        return one_row(n, 1, (h * 0.52).min(h - header_h - 2.0 * s.margin - 170.0));
+    }
+    let budget = (h - header_h - s.margin) * 0.62;
+    (1..=n)
+        .map(|cols| one_row(cols, n.div_ceil(cols), budget))
+        .max_by(|a, b| {
+            let side = |g: &MapGrid| (g.panel_w - m.beside).min(g.panel_h - m.above - m.below);
+            side(a).total_cmp(&side(b))
+        })
+        .expect("at least one heat map")
 }
 
 /// Sweep angles (degrees) closer than this put the R1 and R2 markers' labels into one (24 degrees
@@ -274,7 +327,14 @@ fn sweep_plot(scene: &MetricsScene, t: Option<f64>, rect: Rect, scale: f32) -> P
         ),
     );
     plot.scale = scale;
-    plot.x_label = "t (degrees); past 180° the logarithm wraps to the far side of the ball".into();
+    let full = "t (degrees); past 180° the logarithm wraps to the far side of the ball";
+    let axis_px = crate::draw::plot::PlotSizes::for_scale(scale).axis_label;
+    plot.x_label = if measure(full, axis_px, Weight::Regular)[0] <= rect.w * 0.8 {
+        full
+    } else {
+        "t (degrees); log wraps past 180°"
+    }
+    .into();
     plot.y_label = "distance".into();
     plot.x_range = Some((0.0, 360.0));
     plot.legend = LegendPlacement::Outside;
@@ -348,6 +408,39 @@ fn break_jumps(points: impl Iterator<Item = [f64; 2]>) -> Vec<[f64; 2]> {
     out
 }
 
+/// The fixed parts of a heat map panel around its square map, in pixels.
+struct HeatMapMetrics {
+    /// From the panel's top to the map's: padding, name, formula, v label, half a tick label.
+    above: f32,
+    /// From the map's bottom to the panel's: u tick labels, u label, colour bar, its ticks, the
+    /// note line, padding.
+    below: f32,
+    /// The panel's width less the map's: padding both sides and the v tick labels.
+    beside: f32,
+    y_tick_w: f32,
+    bar_h: f32,
+}
+
+impl HeatMapMetrics {
+    fn new(s: &Sizes) -> Self {
+        let (heading, small) = (s.heading.max(11.5), s.small.max(10.0));
+        let tick = (12.0 * s.scale).max(MIN_TEXT_PX);
+        let pad = 6.0 * s.scale.max(0.6);
+        let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 7.0;
+        let bar_h = (8.0 * s.scale).max(5.0);
+        // The v label sits under the formula; the map's top under it, with room for half of the
+        // top tick label, which is centred on the map's top edge.
+        let v_label = pad + heading + small + 6.0 * s.scale.max(0.6);
+        HeatMapMetrics {
+            above: v_label + tick + 4.0 + 0.5 * tick,
+            below: tick + small + 11.0 + bar_h + tick + 4.0 + tick + 2.0 + pad,
+            beside: 2.0 * pad + y_tick_w,
+            y_tick_w,
+            bar_h,
+        }
+    }
+}
+
 /// One heat map with its title, axes, colour bar, contours and marks.
 fn heat_map_panel(
     o: &mut Overlay,
@@ -363,23 +456,26 @@ fn heat_map_panel(
     o.rects.push((rect, style::PANEL_BACKGROUND));
     let (name, formula) = metric_title(slice.metric);
     let pad = 6.0 * s.scale.max(0.6);
+    let opened = o.open(format!("heat map {name}"), rect);
+    let (name, name_px) = fit_text(name, heading, Weight::Bold, rect.w - 2.0 * pad, MIN_TEXT_PX);
     o.text(
         name,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        TextStyle::bold(heading, slice.metric.identity().ink()).anchored(Anchor::TopCenter),
+        TextStyle::bold(name_px, slice.metric.identity().ink()).anchored(Anchor::TopCenter),
     );
+    let (formula, formula_px) = fit_text(formula, small, Weight::Regular, rect.w - 2.0 * pad, MIN_TEXT_PX);
     o.text(
         formula,
         [rect.x + rect.w * 0.5, rect.y + pad + heading + 2.0],
-        TextStyle::regular(small, style::MUTED_INK).anchored(Anchor::TopCenter),
+        TextStyle::regular(formula_px, style::MUTED_INK).anchored(Anchor::TopCenter),
     );
+    let m = HeatMapMetrics::new(s);
     let v_label_y = rect.y + pad + heading + small + 6.0 * s.scale.max(0.6);
-    let top = v_label_y + tick + 4.0;
-    let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 7.0;
-    let bar_h = (8.0 * s.scale).max(5.0);
-    let bottom_reserve = tick + 6.0 + small + 4.0 + bar_h + tick + 8.0;
-    let avail_w = rect.w - 2.0 * pad - y_tick_w;
-    let avail_h = rect.y + rect.h - pad - bottom_reserve - top;
+    let top = rect.y + m.above;
+    let y_tick_w = m.y_tick_w;
+    let bar_h = m.bar_h;
+    let avail_w = rect.w - m.beside;
+    let avail_h = rect.h - m.above - m.below;
     let side = avail_w.min(avail_h).floor();
     if side < 24.0 {
         return Err(Error::input(format!(
@@ -451,10 +547,16 @@ fn heat_map_panel(
         );
         let [_, y] = plane_px(0.0, value);
         o.line(vec![[x0 - 4.0, y], [x0, y]], 1.0, style::MUTED_INK);
+        // The lowest v label sits above its line, clear of the u labels at the corner.
+        let anchor = if value < 0.0 {
+            Anchor::BottomRight
+        } else {
+            Anchor::CenterRight
+        };
         o.text(
             label,
             [x0 - 7.0, y],
-            TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterRight),
+            TextStyle::regular(tick, style::MUTED_INK).anchored(anchor),
         );
     }
     let u_label: Vec<String> = u_name.iter().map(|n| format!("{n} (rad) →")).collect();
@@ -517,7 +619,12 @@ fn heat_map_panel(
     let bar_y = y0 + side + tick + small + 11.0;
     let unit = bar_unit(slice.metric);
     let unit_w = measure(unit, tick, Weight::Regular)[0];
-    let bar_w = (side - unit_w - 6.0).max(side * 0.5);
+    // The last tick label is centred on the bar's end: the unit starts past its right half.
+    let ticks = bar_ticks(slice.metric, max);
+    let last_half = ticks
+        .last()
+        .map_or(0.0, |(_, l)| measure(l, tick, Weight::Regular)[0] * 0.5);
+    let bar_w = (side - unit_w - last_half - 6.0).max(side * 0.5);
     let segments = 48;
     for k in 0..segments {
         let xa = (x0 + bar_w * k as f32 / segments as f32).round();
@@ -529,11 +636,27 @@ fn heat_map_panel(
     }
     o.text(
         unit,
-        [x0 + bar_w + 4.0, bar_y + bar_h * 0.5],
+        [x0 + bar_w + last_half + 4.0, bar_y + bar_h * 0.5],
         TextStyle::regular(tick, style::MUTED_INK).anchored(Anchor::CenterLeft),
     );
-    for (v, label) in bar_ticks(slice.metric, max) {
+    // The tick labels that keep 4 px apart, from the left; the last one always (it replaces
+    // the one before it where they would touch).
+    let mut shown: Vec<(f32, String, f32)> = Vec::new();
+    let count = ticks.len();
+    for (k, (v, label)) in ticks.into_iter().enumerate() {
         let x = x0 + bar_w * (v / max) as f32;
+        let half_w = measure(&label, tick, Weight::Regular)[0] * 0.5;
+        match shown.last() {
+            Some((px, _, pw)) if x - half_w < px + pw + 4.0 => {
+                if k + 1 == count && shown.len() > 1 {
+                    shown.pop();
+                    shown.push((x, label, half_w));
+                }
+            }
+            _ => shown.push((x, label, half_w)),
+        }
+    }
+    for (x, label, _) in shown {
         o.text(
             label,
             [x, bar_y + bar_h + 1.0],
@@ -568,6 +691,7 @@ fn heat_map_panel(
             TextStyle::regular(size, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
     }
+    o.close(opened);
     Ok(HeatMapLayout {
         area,
         cells,

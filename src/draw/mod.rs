@@ -9,6 +9,7 @@
 //! |------|---------|
 //! | [`animation`] | the [`animation::Animation`] trait: a mode's scene drawn at one size, one per mode |
 //! | [`identity`] | the registry of display identity: each method's, solver's and metric's label and colour; the palette |
+//! | [`check`] | the layout check on a [`DrawList`]: text boxes apart, inside their panels and the image |
 //! | [`fit`] | the smallest `--size` a layout fits, for the message when it does not |
 //! | [`header`] | the header row of every layout: title left, status right |
 //! | [`primitives`] | shapes placed between two points, arrows, frame triads, spheres, grids |
@@ -26,6 +27,7 @@
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
 
 pub mod animation;
+pub mod check;
 pub mod fit;
 pub mod gimbal;
 pub mod header;
@@ -296,20 +298,71 @@ pub struct Label {
     pub size_px: f32,
     pub weight: Weight,
     pub color: Color,
+    /// The panel of [`Overlay::panels`] the label belongs to and must stay inside; `None`: the
+    /// image itself. [`Overlay::text`] sets it to the panel open at the time.
+    pub panel: Option<usize>,
+}
+
+/// A region of a layout that holds text: a header, a plot, a 3D panel with its strips, a legend.
+/// Nothing draws it; it states where its labels (and its child panels) must stay, so that a
+/// layout can be checked on the [`DrawList`] alone ([`check`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// What it is, for messages: "header", "plot", ...
+    pub name: String,
+    pub rect: Rect,
+    /// The panel it lies in (an index into [`Overlay::panels`]); `None`: the image.
+    pub parent: Option<usize>,
 }
 
 /// The 2D layer drawn over every 3D scene, in painter's order: rectangles, then lines, then text.
+/// `panels` and `open` only record the layout's structure ([`Panel`]); they draw nothing.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Overlay {
     pub rects: Vec<(Rect, Color)>,
     pub lines: Vec<Polyline2d>,
     pub labels: Vec<Label>,
+    pub panels: Vec<Panel>,
+    /// The panel that labels added now belong to ([`Overlay::open`]).
+    pub open: Option<usize>,
 }
 
+/// What [`Overlay::open`] returns, for [`Overlay::close`]: the panel open before.
+#[must_use = "close the panel with Overlay::close"]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Opened(Option<usize>);
+
 impl Overlay {
-    /// Adds a label of `text` at `pos` in `style`.
+    /// Adds a label of `text` at `pos` in `style`, in the open panel.
     pub fn text(&mut self, text: impl Into<String>, pos: [f32; 2], style: text::TextStyle) {
-        self.labels.push(style.label(text, pos));
+        let label = style.label(text, pos);
+        self.push_label(label);
+    }
+
+    /// Adds `label` in the open panel.
+    pub fn push_label(&mut self, label: Label) {
+        self.labels.push(Label {
+            panel: self.open,
+            ..label
+        });
+    }
+
+    /// Opens a panel `name` at `rect` inside the one open now: labels added until
+    /// [`Overlay::close`] belong to it.
+    pub fn open(&mut self, name: impl Into<String>, rect: Rect) -> Opened {
+        self.panels.push(Panel {
+            name: name.into(),
+            rect,
+            parent: self.open,
+        });
+        let before = Opened(self.open);
+        self.open = Some(self.panels.len() - 1);
+        before
+    }
+
+    /// Closes the panel [`Overlay::open`] opened: the one open before it is open again.
+    pub fn close(&mut self, opened: Opened) {
+        self.open = opened.0;
     }
 
     /// Adds a polyline.

@@ -94,6 +94,7 @@ impl TextStyle {
             size_px: self.size_px,
             weight: self.weight,
             color: self.color,
+            panel: None,
         }
     }
 }

@@ -213,6 +213,7 @@ mod tests {
             size_px: 16.0,
             weight: Weight::Regular,
             color: [0.0, 0.0, 0.0, 1.0],
+            panel: None,
         }
     }
 

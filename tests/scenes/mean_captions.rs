@@ -133,7 +133,7 @@ fn the_sweeps_sphere_labels_never_overlap() {
                     let (x, y) = (l.pos[0] - fx * bw, l.pos[1] - fy * bh);
                     [x, y, x + bw, y + bh]
                 })
-                .filter(|b| b[0] >= v.x && b[2] <= v.x + v.w)
+                .filter(|b| b[0] >= v.x && b[2] <= v.x + v.w && b[1] >= v.y && b[3] <= v.y + v.h)
                 .collect();
             assert_eq!(boxes.len(), names.len(), "{w}x{h} frame {frame}");
             for (i, a) in boxes.iter().enumerate() {

@@ -12,6 +12,7 @@ use super::{
 };
 use crate::draw::TextStyle;
 use crate::draw::identity::Identified;
+use crate::draw::labels::push_clear;
 use crate::draw::primitives::sphere;
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
 use crate::draw::text::{MIN_TEXT_PX, fit_variant};
@@ -287,31 +288,35 @@ impl IkDrawing<'_> {
 
         let label_px = s.small.max(MIN_TEXT_PX);
         let offset = 10.0 * s.scale.max(0.6);
-        // The world triad's axis names, just past its tips.
+        // The world triad's axis names, just past its tips, and the target and tip names, each
+        // moved clear of the ones placed before it (crate::draw::labels::push_clear).
+        let mut taken = Vec::new();
         let origin = world_triad_origin(&state.pose, ws);
         for (axis, name) in ["x", "y", "z"].into_iter().enumerate() {
             let mut tip = origin;
             tip[axis] += 1.3 * world_triad_length(ws);
             if let Some(p) = camera.project(&tip, &viewport) {
-                list.overlay.text(
-                    name,
-                    p,
-                    TextStyle::bold(label_px, AXIS_COLORS[axis]).anchored(Anchor::Center),
-                );
+                let style = TextStyle::bold(label_px, AXIS_COLORS[axis]).anchored(Anchor::Center);
+                push_clear(&mut list.overlay, style.label(name, p), &viewport, &mut taken);
             }
         }
         if let Some([x, y]) = camera.project(&point(&state.target), &viewport) {
-            list.overlay.text(
-                "q",
-                [x + offset, y - offset],
-                TextStyle::bold(label_px * 1.1, TARGET_COLOR).anchored(Anchor::BottomLeft),
+            let style = TextStyle::bold(label_px * 1.1, TARGET_COLOR).anchored(Anchor::BottomLeft);
+            push_clear(
+                &mut list.overlay,
+                style.label("q", [x + offset, y - offset]),
+                &viewport,
+                &mut taken,
             );
         }
         if let Some([x, y]) = camera.project(&tip, &viewport) {
-            list.overlay.text(
-                "p",
-                [x - offset, y + offset],
-                TextStyle::bold(label_px * 1.1, run.solver.identity().ink()).anchored(Anchor::TopRight),
+            let style =
+                TextStyle::bold(label_px * 1.1, run.solver.identity().ink()).anchored(Anchor::TopRight);
+            push_clear(
+                &mut list.overlay,
+                style.label("p", [x - offset, y + offset]),
+                &viewport,
+                &mut taken,
             );
         }
     }

@@ -5,14 +5,19 @@ use super::{Text, method_label, trim_number};
 use crate::draw::identity::Identified;
 use crate::draw::plot::{nice_ceil, nice_step};
 use crate::draw::style::{self, Sizes};
-use crate::draw::text::measure;
+use crate::draw::text::{MIN_TEXT_PX, fit_variant, measure};
 use crate::draw::{Anchor, DrawList, Rect, TextStyle, Weight};
 use crate::scene::mean::{MeanFrame, MeanScene};
 
-/// The height the bar panel needs for `rows` methods at the smallest row height.
-pub(super) fn bar_rows_min_height(rows: usize, t: &Text) -> f32 {
-    let title = t.heading + 16.0;
-    title + rows as f32 * (t.small + 6.0) + 26.0
+/// The panel's inner padding.
+fn pad(s: &Sizes) -> f32 {
+    10.0 * s.scale.max(0.6)
+}
+
+/// The height the bar panel needs for `rows` methods, each a name's line height and 4 px: the
+/// title, the rows, the degree axis with its labels, the padding ([`error_bars`]).
+pub(super) fn bar_rows_min_height(rows: usize, s: &Sizes, t: &Text) -> f32 {
+    2.0 * pad(s) + t.heading + 10.0 * s.scale + rows as f32 * (t.body + 4.0) + t.small + 8.0
 }
 
 /// The largest error any bar shows over the whole animation (means and every iterate), degrees.
@@ -48,11 +53,21 @@ pub(super) fn error_bars(
 ) {
     let o = &mut list.overlay;
     o.rects.push((rect, style::PANEL_BACKGROUND));
-    let pad = 10.0 * s.scale.max(0.6);
+    let pad = pad(s);
+    let (title, title_px) = fit_variant(
+        &[
+            "Geodesic error to the truth, d(R̄, R_truth)",
+            "Error d(R̄, R_truth)",
+        ],
+        t.heading,
+        Weight::Bold,
+        rect.w - 2.0 * pad,
+        MIN_TEXT_PX,
+    );
     o.text(
-        "Geodesic error to the truth, d(R̄, R_truth)",
+        title,
         [rect.x + rect.w * 0.5, rect.y + pad],
-        TextStyle::bold(t.heading, style::INK).anchored(Anchor::TopCenter),
+        TextStyle::bold(title_px, style::INK).anchored(Anchor::TopCenter),
     );
     let top = rect.y + pad + t.heading + 10.0 * s.scale;
     let axis_h = t.small + 8.0;
@@ -103,8 +118,11 @@ pub(super) fn error_bars(
         1.0,
         style::MUTED_INK,
     );
-    let step = nice_step(scale, 4);
-    let ticks = (scale / step).round() as usize;
+    // As many ticks (up to 4 steps) as leave each label twice its width.
+    let label_w = measure(&format!("{}°", trim_number(scale)), t.small, Weight::Regular)[0];
+    let steps = ((bar_w / (2.0 * label_w)).floor() as usize).clamp(1, 4);
+    let step = nice_step(scale, steps);
+    let ticks = (scale / step + 1e-9).floor() as usize;
     for k in 0..=ticks {
         let v = k as f64 * step;
         let x = bar_x + bar_w * (v / scale) as f32;

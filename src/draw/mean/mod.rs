@@ -61,6 +61,12 @@ pub const TRUTH_LABEL: &str = "truth";
 /// The narrowest image that shows the zoom on the errors beside the convergence plot.
 pub const MIN_ZOOM_WIDTH: u32 = 900;
 
+/// The least width / height at which the 3D panel and the plots stand side by side ([`columns`]).
+pub const SIDE_BY_SIDE_ASPECT: f32 = 1.2;
+
+/// The share of the height below the header that a stacked layout gives its 3D panel.
+pub const STACKED_PANEL_SHARE: f32 = 0.46;
+
 /// The smallest image (width, height) the averaging layouts fit in.
 pub const MIN_SIZE: (u32, u32) = (560, 300);
 
@@ -135,39 +141,47 @@ fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Re
         .map(|m| m.method)
         .filter(|m| crate::scene::mean::is_iterative(*m))
         .collect();
-    // Right column: the error bars on top; below them the zoom on the x tips (when the image is
-    // wide enough) beside the convergence plot.
-    let bars_h = (right.h * 0.40).max(bar_rows_min_height(scene.means.len(), &t));
+    // Side by side, the right column has the error bars on top and below them the zoom on the
+    // errors (when the image is wide enough) beside the convergence plot. Stacked, the part under
+    // the 3D panel has the bars over the convergence plot on the left and the zoom on the right.
+    let stacked = (width as f32) < SIDE_BY_SIDE_ASPECT * height as f32;
+    let (column, beside) = if stacked && width >= MIN_ZOOM_WIDTH {
+        let half = (right.w - s.margin) * 0.5;
+        (
+            Rect::new(right.x, right.y, half, right.h),
+            Some(Rect::new(right.x + half + s.margin, right.y, half, right.h)),
+        )
+    } else {
+        (right, None)
+    };
+    let bars_h = (column.h * 0.40).max(bar_rows_min_height(scene.means.len(), &s, &t));
     error_bars(
         &mut list,
         scene,
         &frame,
-        Rect::new(right.x, right.y, right.w, bars_h),
+        Rect::new(column.x, column.y, column.w, bars_h),
         &s,
         &t,
     );
     let bottom = Rect::new(
-        right.x,
-        right.y + bars_h + s.margin,
-        right.w,
-        right.h - bars_h - s.margin,
+        column.x,
+        column.y + bars_h + s.margin,
+        column.w,
+        column.h - bars_h - s.margin,
     );
     let zoom_w = if iterative.is_empty() {
         bottom.w
     } else {
         bottom.h.min(bottom.w * 0.5)
     };
-    let show_zoom = width >= MIN_ZOOM_WIDTH && zoom_w >= 200.0;
+    let zoom = match beside {
+        Some(rect) => Some(rect),
+        None => (width >= MIN_ZOOM_WIDTH && zoom_w >= 200.0)
+            .then(|| Rect::new(bottom.x, bottom.y, zoom_w, bottom.h)),
+    };
     // Without the zoom, a line at the foot of the column says that it is left out and how to see it.
-    let bottom = if show_zoom {
-        error_zoom(
-            &mut list,
-            scene,
-            &frame,
-            Rect::new(bottom.x, bottom.y, zoom_w, bottom.h),
-            &s,
-            &t,
-        );
+    let bottom = if let Some(rect) = zoom {
+        error_zoom(&mut list, scene, &frame, rect, &s, &t);
         bottom
     } else {
         let line_h = t.small + 6.0;
@@ -193,15 +207,14 @@ fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Re
         Rect::new(bottom.x, bottom.y, bottom.w, bottom.h - line_h)
     };
     if !iterative.is_empty() {
-        let rect = if show_zoom {
-            Rect::new(
+        let rect = match zoom {
+            Some(_) if beside.is_none() => Rect::new(
                 bottom.x + zoom_w + s.margin,
                 bottom.y,
                 bottom.w - zoom_w - s.margin,
                 bottom.h,
-            )
-        } else {
-            bottom
+            ),
+            _ => bottom,
         };
         convergence_plot(scene, &frame, rect, s.scale).draw(&mut list.overlay)?;
     }
@@ -246,9 +259,20 @@ fn sphere_page(
     (list, right)
 }
 
-/// The 3D panel (left, about square) and the right column below the header.
+/// The 3D panel and the column of bars and plots below the header: side by side (the panel left,
+/// about square) on an image at least [`SIDE_BY_SIDE_ASPECT`] times as wide as tall, else stacked
+/// (the panel on top, full width, [`STACKED_PANEL_SHARE`] of the height).
 fn columns(w: f32, h: f32, header_h: f32, s: &Sizes) -> (Rect, Rect) {
     let panel_h = h - header_h - s.margin;
+    if w < SIDE_BY_SIDE_ASPECT * h {
+        let top_h = (panel_h * STACKED_PANEL_SHARE).min(w * 1.05);
+        let top = Rect::new(s.margin, header_h, w - 2.0 * s.margin, top_h);
+        let below_y = header_h + top_h + s.margin;
+        return (
+            top,
+            Rect::new(s.margin, below_y, w - 2.0 * s.margin, h - below_y - s.margin),
+        );
+    }
     let panel_w = (w * 0.42).min(panel_h * 1.05);
     let left = Rect::new(s.margin, header_h, panel_w, panel_h);
     let right_x = left.x + left.w + s.margin;

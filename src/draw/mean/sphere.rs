@@ -17,31 +17,44 @@ use crate::scene::mean::{MeanFrame, MeanScene, Stage};
 use crate::so3::average::MeanMethod;
 use nalgebra::{Point3, Rotation3};
 
-/// What the 3D panel's top strip says at this frame.
-fn stage_caption(scene: &MeanScene, frame: &MeanFrame) -> (String, Option<MeanMethod>) {
+/// What the 3D panel's top strip says at this frame, in wordings from the fullest to the
+/// shortest, and the method under way.
+fn stage_caption(scene: &MeanScene, frame: &MeanFrame) -> (Vec<String>, Option<MeanMethod>) {
     let iterations = frame
         .stage
         .method()
         .and_then(|m| Some((m, scene.mean_of(m)?.iterations.as_ref()?, frame.iteration?)));
     match (frame.stage, iterations) {
-        (Stage::Direct, _) => ("Closed-form means of the estimates".into(), None),
+        (Stage::Direct, _) => (
+            vec![
+                "Closed-form means of the estimates".into(),
+                "Closed-form means".into(),
+            ],
+            None,
+        ),
         (_, Some((method, it, k))) => {
             let name = if method == MeanMethod::Karcher {
                 "Karcher"
             } else {
                 "Weiszfeld median"
             };
-            let step = it.step_norms.get(k).copied().unwrap_or(0.0);
+            let step = format_step(it.step_norms.get(k).copied().unwrap_or(0.0));
+            let n = it.iterations();
+            let short = if method == MeanMethod::Karcher {
+                "Karcher"
+            } else {
+                "Weiszfeld"
+            };
             (
-                format!(
-                    "{name} iteration {k}/{}, ‖r‖ = {}",
-                    it.iterations(),
-                    format_step(step)
-                ),
+                vec![
+                    format!("{name} iteration {k}/{n}, ‖r‖ = {step}"),
+                    format!("{short} k = {k}/{n}, ‖r‖ = {step}"),
+                    format!("{short} k = {k}/{n}"),
+                ],
                 Some(method),
             )
         }
-        _ => ("Every mean, converged".into(), None),
+        _ => (vec!["Every mean, converged".into()], None),
     }
 }
 
@@ -67,12 +80,13 @@ pub(super) fn sphere_panel(
     // Three lines: what the frames and dots are, and the step of the iteration under way.
     let info_h = 3.0 * t.small + 18.0 * s.scale;
     let viewport = style::panel_strips(list, rect, title_h, info_h);
-    let (caption, active) = stage_caption(scene, frame);
+    let (captions, active) = stage_caption(scene, frame);
     let caption_color = active.map_or(style::INK, |m| m.identity().ink());
+    let (caption, caption_px) = fit_variant(&captions, t.heading, Weight::Bold, rect.w - 8.0, MIN_TEXT_PX);
     list.overlay.text(
         caption,
         [rect.x + rect.w * 0.5, rect.y + title_h * 0.5],
-        TextStyle::bold(t.heading, caption_color).anchored(Anchor::Center),
+        TextStyle::bold(caption_px, caption_color).anchored(Anchor::Center),
     );
     let camera = camera_for(&scene.params.truth, viewport.w / viewport.h);
     let mut scene3d = Scene3d::new(viewport, camera);

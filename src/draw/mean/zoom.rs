@@ -67,7 +67,8 @@ pub(super) fn error_zoom(
         [rect.x + rect.w * 0.5, rect.y + pad],
         TextStyle::bold(title_px, style::INK).anchored(Anchor::TopCenter),
     );
-    let top = rect.y + pad + t.body + 8.0;
+    // Under the title, with room for half of the top e_z label, which is centred on the top line.
+    let top = rect.y + pad + t.body + 8.0 + 0.5 * t.small;
     // Below the square: tick labels, the axis label, the roll strip and its label.
     let strip_h = (2.2 * t.small).max(14.0);
     let below = t.small + 3.0 + t.small + 8.0 + strip_h + t.small + 6.0;
@@ -91,8 +92,12 @@ pub(super) fn error_zoom(
         |d: [f64; 2]| -> [f32; 2] { [px_x(d[0]), area.y + ((1.0 - d[1] / half) * 0.5) as f32 * side] };
     let strip_y = strip.y + strip.h * 0.5;
     let inside = |d: f64| d.abs() <= half;
-    // Grid, frames, ticks.
-    let step = nice_step(half, 2);
+    // Grid, frames, ticks: two steps a side, or one where labels would be closer than 1.6 lines.
+    let step = if side / 4.0 >= 1.6 * t.small {
+        nice_step(half, 2)
+    } else {
+        nice_step(half, 1)
+    };
     for k in ticks_in(-half, half, step) {
         let [x, y] = to_px([k, k]);
         let grid = if k == 0.0 {
@@ -109,10 +114,16 @@ pub(super) fn error_zoom(
             [x, area.y + side + 3.0],
             TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::TopCenter),
         );
+        // The lowest e_z label sits above its line, clear of the e_y labels' row under the square.
+        let anchor = if (k + half).abs() < 1e-9 * half {
+            Anchor::BottomRight
+        } else {
+            Anchor::CenterRight
+        };
         o.text(
             label,
             [area.x - 4.0, y],
-            TextStyle::regular(t.small, style::MUTED_INK).anchored(Anchor::CenterRight),
+            TextStyle::regular(t.small, style::MUTED_INK).anchored(anchor),
         );
     }
     for r in [area, strip] {
@@ -123,32 +134,32 @@ pub(super) fn error_zoom(
             style::MUTED_INK,
         );
     }
-    let (u_label, u_px) = fit_variant(
+    // The two axis captions: the fullest wording that fits the panel, centred under the square
+    // and under the strip.
+    let mut caption = |variants: &[&str], y: f32| {
+        let (text, px) = fit_variant(
+            variants,
+            t.small,
+            Weight::Regular,
+            rect.w - 2.0 * pad,
+            MIN_TEXT_PX,
+        );
+        o.text(
+            text,
+            [area.x + side * 0.5, y],
+            TextStyle::regular(px, style::INK).anchored(Anchor::TopCenter),
+        );
+    };
+    caption(
         &[
             "e_y: about the truth's y axis →   (↑ e_z: about its z)",
             "e_y →   (↑ e_z)",
         ],
-        t.small,
-        Weight::Regular,
-        rect.w - 2.0 * pad,
-        MIN_TEXT_PX,
+        area.y + side + t.small + 6.0,
     );
-    o.text(
-        u_label,
-        [area.x + side * 0.5, area.y + side + t.small + 6.0],
-        TextStyle::regular(u_px, style::INK).anchored(Anchor::TopCenter),
-    );
-    let (x_label, x_px) = fit_variant(
+    caption(
         &["e_x: the roll about the truth's x axis", "e_x: roll about x"],
-        t.small,
-        Weight::Regular,
-        rect.w - 2.0 * pad,
-        MIN_TEXT_PX,
-    );
-    o.text(
-        x_label,
-        [area.x + side * 0.5, strip.y + strip.h + 3.0],
-        TextStyle::regular(x_px, style::INK).anchored(Anchor::TopCenter),
+        strip.y + strip.h + 3.0,
     );
     let dot = |o: &mut Overlay, p: [f32; 2], d: f32, c: Color| {
         o.line(vec![[p[0] - 0.25, p[1]], [p[0] + 0.25, p[1]]], d, c);

@@ -7,16 +7,18 @@ use super::clip::{curve_runs, dash_runs, segment_hits};
 use super::sizes::PlotSizes;
 use super::ticks::{Axis, check_range, linear_axis, log_axis, mapped_extent};
 use super::{Corner, LegendPlacement, Plot, Series};
-use crate::draw::text::{MIN_TEXT_PX, fit_variant, measure};
+use crate::draw::text::{MIN_TEXT_PX, fit_text, fit_variant, measure};
 use crate::draw::{Rect, Weight};
 use crate::{Error, Result};
 
-/// A tick: its data value, its pixel coordinate along the axis, and its label.
+/// A tick: its data value, its pixel coordinate along the axis, and its label, whose anchor
+/// point is `label_pos` (top centre for x ticks, centre right for y ticks).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tick {
     pub value: f64,
     pub px: f32,
     pub label: String,
+    pub label_pos: [f32; 2],
 }
 
 /// A line of text the layout placed: its text, its anchor point and its size in pixels.
@@ -336,18 +338,37 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
             area.y + area.h - f * area.h
         }
     };
-    let x_ticks = (x_axis.ticks.iter())
-        .map(|(v, label)| Tick {
-            value: *v,
-            px: px(&x_axis, *v, true),
-            label: label.clone(),
+    // x tick labels hang under their ticks; y tick labels are centred on theirs, except that
+    // one whose box would reach into the x labels' row where an x label reaches left of the y
+    // labels' right edge (the "0.0" and "0" at a plot's origin) moves up just clear of that row.
+    let x_row_top = area.y + area.h + sz.tick_len + u;
+    let x_ticks: Vec<Tick> = (x_axis.ticks.iter())
+        .map(|(v, label)| {
+            let x = px(&x_axis, *v, true);
+            Tick {
+                value: *v,
+                px: x,
+                label: label.clone(),
+                label_pos: [x, x_row_top],
+            }
         })
         .collect();
+    let y_label_right = area.x - sz.tick_len - 3.0 * u;
+    let x_labels_reach = x_ticks
+        .iter()
+        .map(|t| t.px - measure(&t.label, sz.tick, Weight::Regular)[0] / 2.0)
+        .fold(f32::INFINITY, f32::min);
+    let tick_h = measure("Ag", sz.tick, Weight::Regular)[1];
     let y_ticks = (y_axis.ticks.iter())
-        .map(|(c, label)| Tick {
-            value: if y_axis.log { 10f64.powf(*c) } else { *c },
-            px: px(&y_axis, *c, false),
-            label: label.clone(),
+        .map(|(c, label)| {
+            let y = px(&y_axis, *c, false);
+            let clash = x_labels_reach < y_label_right && y + tick_h / 2.0 > x_row_top;
+            Tick {
+                value: if y_axis.log { 10f64.powf(*c) } else { *c },
+                px: y,
+                label: label.clone(),
+                label_pos: [y_label_right, if clash { x_row_top - tick_h / 2.0 } else { y }],
+            }
         })
         .collect();
     let y_minor_px = y_axis.minor.iter().map(|c| px(&y_axis, *c, false)).collect();
@@ -367,10 +388,16 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
         },
         size_px: sz.axis_label,
     });
-    let x_label = (!plot.x_label.is_empty()).then(|| PlacedText {
-        text: plot.x_label.clone(),
-        pos: [area.x + area.w / 2.0, r.y + r.h - sz.pad],
-        size_px: sz.axis_label,
+    // Centred under the area, within the panel: shrunk, then cut, where it is wider.
+    let x_label = (!plot.x_label.is_empty()).then(|| {
+        let max_w = (2.0 * (area.x + area.w / 2.0 - r.x - sz.pad))
+            .min(2.0 * (r.x + r.w - sz.pad - area.x - area.w / 2.0));
+        let (text, size_px) = fit_text(&plot.x_label, sz.axis_label, Weight::Regular, max_w, MIN_TEXT_PX);
+        PlacedText {
+            text,
+            pos: [area.x + area.w / 2.0, r.y + r.h - sz.pad],
+            size_px,
+        }
     });
 
     // Curves, clipped so that even their round caps stay inside the area.

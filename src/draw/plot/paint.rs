@@ -42,7 +42,8 @@ pub(super) fn paint(plot: &Plot, layout: &PlotLayout, overlay: &mut Overlay) {
     let u = sz.unit;
     let tick_text = TextStyle::regular(sz.tick, MUTED_TEXT);
 
-    // Panel, grid, frame.
+    // Panel, grid, frame. Its labels belong to the panel (crate::draw::check).
+    let opened = overlay.open(format!("plot {:?}", plot.title), r);
     let thin = sz.thin_line;
     overlay.rects.push((r, PANEL_BG));
     outline(overlay, &r, thin, PANEL_BORDER);
@@ -54,15 +55,21 @@ pub(super) fn paint(plot: &Plot, layout: &PlotLayout, overlay: &mut Overlay) {
             thin,
             FRAME,
         );
-        let pos = [x, area.y + area.h + sz.tick_len + u];
-        overlay.text(tick.label.clone(), pos, tick_text.anchored(Anchor::TopCenter));
+        overlay.text(
+            tick.label.clone(),
+            tick.label_pos,
+            tick_text.anchored(Anchor::TopCenter),
+        );
     }
     for tick in &layout.y_ticks {
         let y = tick.px;
         overlay.line(vec![[area.x, y], [area.x + area.w, y]], thin, GRID);
         overlay.line(vec![[area.x - sz.tick_len, y], [area.x, y]], thin, FRAME);
-        let pos = [area.x - sz.tick_len - 3.0 * u, y];
-        overlay.text(tick.label.clone(), pos, tick_text.anchored(Anchor::CenterRight));
+        overlay.text(
+            tick.label.clone(),
+            tick.label_pos,
+            tick_text.anchored(Anchor::CenterRight),
+        );
     }
     for &y in &layout.y_minor_px {
         overlay.line(vec![[area.x - sz.tick_len * 0.6, y], [area.x, y]], thin, FRAME);
@@ -116,6 +123,7 @@ pub(super) fn paint(plot: &Plot, layout: &PlotLayout, overlay: &mut Overlay) {
 
     // Legend.
     if let Some((b, _)) = layout.legend {
+        let legend = overlay.open("legend", b);
         overlay.rects.push((b, LEGEND_BG));
         outline(overlay, &b, thin, PANEL_BORDER);
         let row = legend_row(sz);
@@ -135,5 +143,7 @@ pub(super) fn paint(plot: &Plot, layout: &PlotLayout, overlay: &mut Overlay) {
             let style = TextStyle::regular(sz.tick, TEXT).anchored(Anchor::CenterLeft);
             overlay.text(series.name.clone(), pos, style);
         }
+        overlay.close(legend);
     }
+    overlay.close(opened);
 }
