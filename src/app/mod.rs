@@ -9,12 +9,14 @@
 //! | [`gimbal`](mod@gimbal) | `gimbal` and its gallery example |
 //! | [`ik`] | `ik` and its gallery examples (the lecture's chain, the iiwa arm) |
 //! | [`se3`](mod@se3) | `se3` (and `se3 --compose`) and their gallery examples |
+//! | [`jacobian`](mod@jacobian) | `jacobian` and its gallery example |
 //! | [`mean`](mod@mean) | `mean` (and `mean --sweep`), `metrics`, and their gallery examples |
 //! | [`still`](mod@still) | `--still`: the still comparison figure of interp, winding, ik and mean |
 
 pub mod compare;
 pub mod gimbal;
 pub mod ik;
+pub mod jacobian;
 pub mod mean;
 pub mod se3;
 pub mod still;
@@ -122,6 +124,7 @@ pub fn run(job: Job) -> Result<()> {
         }
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
         Job::Se3(job) => animate(&mut session, se3::animation(&job).as_ref(), &job.output),
+        Job::Jacobian(job) => animate(&mut session, &jacobian::animation(&job)?, &job.output),
     }
 }
 
@@ -158,7 +161,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
 /// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
-/// `se3_compose`.
+/// `se3_compose`, `jacobian`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -196,5 +199,6 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     animations.push(Box::new(gimbal::gallery_example(out)));
     animations.push(Box::new(se3::gallery_example(out)?));
     animations.push(Box::new(se3::gallery_compose_example(out)?));
+    animations.push(Box::new(jacobian::gallery_example(out)?));
     Ok(animations)
 }

@@ -92,9 +92,25 @@ Examples:
   so3anim se3 --from euler:0,30,0@0,0,1 --to axis-angle:1,1,0,120@1.5,-0.5,0.4 --size 1080x1080
   so3anim se3 --compose 0,0,1.5708,1,0,0 1.5708,0,0,0.6,0,0 --point 0.6,0.3,0.2";
 
+/// `so3anim jacobian --help`.
+pub const JACOBIAN: &str = "\
+Joint K's angle-axis vector grows from 0 to 0.95 pi along --axis while the other joints keep \
+their --start rotations. Three views side by side: the lecture's Jacobian (d e^w / d theta = \
+(d w^) e^w, which drops the SO(3) left Jacobian), the exact one and central differences of \
+forward kinematics; each draws 0.4 x every column dp/d theta as an arrow from the end effector, \
+in its joint's colour, and the manipulability ellipsoid {J u : |u| <= 0.4} from the singular \
+values. The plot: the lecture's relative error ||J_lecture - J_exact||_F / ||J_exact||_F (joint \
+K's columns and the whole Jacobian), 0 at w = 0. The manifest has every Jacobian (3 x n, \
+row-major, columns as its `columns` list).
+
+Examples:
+  so3anim jacobian
+  so3anim jacobian --bones 1.0,0.8,0.6 --joint 1 --axis 0,0.6,0.8
+  so3anim jacobian --bones 1,1,0.5,0.5 --start euler:0,0,30/euler:0,0,0/euler:0,40,0/euler:0,0,0 --joint 2 --axis 1,1,0 --size 1080x1080";
+
 /// `so3anim gallery --help`.
 pub const GALLERY: &str = "\
-Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3, se3_compose.
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3, se3_compose, jacobian.
 
 Examples:
   so3anim gallery

@@ -188,25 +188,33 @@ pub fn parse_start(s: &str, chain: &Chain, default: &Configuration) -> Result<Co
     Ok(start)
 }
 
+/// The chain and its default start of `--chain FILE` (the file's start) or `--bones L1,L2,...`
+/// (ball joints, the rest pose; [`DEFAULT_BONES`] when neither is given): `ik` and `jacobian`.
+pub fn chain_and_start(bones: Option<&str>, chain: Option<&PathBuf>) -> Result<(Chain, Configuration)> {
+    match (chain, bones) {
+        (Some(path), _) => {
+            let file = read_chain_file(path)?;
+            Ok((file.chain, file.start))
+        }
+        (None, bones) => {
+            let lengths = match bones {
+                Some(b) => parse_numbers("--bones", b, None, "--bones 1.0,0.8,0.6")?,
+                None => DEFAULT_BONES.to_vec(),
+            };
+            let chain = Chain::new(&lengths).map_err(|e| Error::input(format!("--bones: {e}")))?;
+            let rest = chain.rest_configuration();
+            Ok((chain, rest))
+        }
+    }
+}
+
 impl IkArgs {
     /// Checks every value; `frames` is `--frames` if given.
     pub fn into_job(self, output: OutputOptions, frames: Option<usize>) -> Result<IkJob> {
         let arm = self.arm.arm()?;
-        let (chain, default_start) = match (&arm, &self.chain, &self.bones) {
-            (Some(arm), _, _) => (arm.chain.clone(), arm.start.clone()),
-            (None, Some(path), _) => {
-                let file = read_chain_file(path)?;
-                (file.chain, file.start)
-            }
-            (None, None, bones) => {
-                let lengths = match bones {
-                    Some(b) => parse_numbers("--bones", b, None, "--bones 1.0,0.8,0.6")?,
-                    None => DEFAULT_BONES.to_vec(),
-                };
-                let chain = Chain::new(&lengths).map_err(|e| Error::input(format!("--bones: {e}")))?;
-                let rest = chain.rest_configuration();
-                (chain, rest)
-            }
+        let (chain, default_start) = match &arm {
+            Some(arm) => (arm.chain.clone(), arm.start.clone()),
+            None => chain_and_start(self.bones.as_deref(), self.chain.as_ref())?,
         };
         let start = match (&self.start, &arm) {
             (Some(s), Some(arm)) => parse_arm_start(s, arm)?,

@@ -12,6 +12,7 @@
 //! | [`ik`] | `so3anim ik` arguments -> [`ik::IkJob`] |
 //! | [`ik_arm`] | `so3anim ik`'s URDF arm and pose-target arguments |
 //! | [`se3`] | `so3anim se3` arguments -> [`se3::Se3Job`] |
+//! | [`jacobian`] | `so3anim jacobian` arguments -> [`jacobian::JacobianJob`] |
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 //! | [`still`] | `--still V1,V2,...` and `--still-size`: the still figure's request |
 //! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
@@ -21,6 +22,7 @@ pub mod gimbal;
 pub mod help;
 pub mod ik;
 pub mod ik_arm;
+pub mod jacobian;
 pub mod mean;
 pub mod media;
 pub mod se3;
@@ -181,6 +183,16 @@ pub enum Command {
         #[command(flatten)]
         common: CommonArgs,
     },
+    /// The FK Jacobian's columns as velocity arrows at the end effector, with the manipulability
+    /// ellipsoid: the lecture's, the exact and a numeric Jacobian side by side as joint K's
+    /// angle-axis vector grows from 0 towards pi, and the lecture's relative error.
+    #[command(after_help = help::JACOBIAN)]
+    Jacobian {
+        #[command(flatten)]
+        args: jacobian::JacobianArgs,
+        #[command(flatten)]
+        common: CommonArgs,
+    },
     /// Render the default gallery (the same as no command).
     #[command(after_help = help::GALLERY)]
     Gallery {
@@ -311,6 +323,7 @@ pub enum Job {
     Ik(Box<ik::IkJob>),
     Gimbal(gimbal::GimbalJob),
     Se3(se3::Se3Job),
+    Jacobian(jacobian::JacobianJob),
 }
 
 /// Default frame count of an animation when `--frames` is not given.
@@ -449,6 +462,12 @@ impl Cli {
             Some(Command::Se3 { args, common }) => {
                 common.still.refuse("se3")?;
                 Ok(Job::Se3(args.into_job(output_options(&common, "out/se3")?)?))
+            }
+            Some(Command::Jacobian { args, common }) => {
+                common.still.refuse("jacobian")?;
+                Ok(Job::Jacobian(
+                    args.into_job(output_options(&common, "out/jacobian")?)?,
+                ))
             }
             Some(Command::Metrics { args, common }) => {
                 common.still.refuse("metrics")?;

@@ -14,9 +14,11 @@
 //! | [`GimbalAnimation`] | `gimbal` |
 //! | [`Se3Animation`] (the drawing itself) | `se3` |
 //! | [`ComposeAnimation`] (the drawing itself) | `se3 --compose` (`se3_compose`) |
+//! | [`JacobianAnimation`] (the drawing itself) | `jacobian` |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
 
+pub use super::jacobian::JacobianDrawing as JacobianAnimation;
 pub use super::se3::Se3Drawing as Se3Animation;
 pub use super::se3::compose::ComposeDrawing as ComposeAnimation;
 
@@ -41,7 +43,7 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
     /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
-    /// `se3_compose`.
+    /// `se3_compose`, `jacobian`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.

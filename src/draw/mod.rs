@@ -32,6 +32,7 @@ pub mod header;
 pub mod identity;
 pub mod ik;
 pub mod interp;
+pub mod jacobian;
 pub mod labels;
 pub mod mean;
 pub mod metrics;

@@ -10,11 +10,13 @@
 //! | [`metrics`] | the distances between two rotations, ball slices and an angle sweep per metric |
 //! | [`se3`] | a rigid motion along the lecture's twist path and along the SE(3) screw |
 //! | [`se3_compose`] | the lecture's twists composed in both orders, e^xi1 e^xi2 p and e^xi2 e^xi1 p |
+//! | [`jacobian`] | the FK Jacobian three ways (lecture, exact, numeric) as one joint's angle-axis vector grows |
 //! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
 pub mod gimbal;
 pub mod ik;
 pub mod interp;
+pub mod jacobian;
 pub mod mean;
 pub mod metrics;
 pub mod se3;

@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its ten animations in order.
+//! gallery is its eleven animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
@@ -29,6 +29,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("gimbal", "gimbal"),
         ("se3", "se3"),
         ("se3_compose", "se3-compose"),
+        ("jacobian", "jacobian"),
     ];
     for (example, mode) in modes {
         assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
@@ -45,7 +46,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
 const IK_URDF_FRAMES: usize = 1 + 31 * 3 + 12;
 
 #[test]
-fn the_gallery_is_its_ten_animations_in_order() {
+fn the_gallery_is_its_eleven_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -75,6 +76,7 @@ fn the_gallery_is_its_ten_animations_in_order() {
             ("gimbal", 4),
             ("se3", 4),
             ("se3_compose", 4),
+            ("jacobian", 4),
         ]
     );
 }

@@ -222,6 +222,24 @@ fn se3_compose_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::se3::compose::ComposeDrawing::new(scene, width, height).frame(6)
 }
 
+/// The gallery's Jacobian sweep (the chain 1.0, 0.8, 0.6 from rest, joint 1 along (0, 0.6, 0.8))
+/// in `frames` frames.
+fn jacobian_drawing(width: u32, height: u32) -> Result<so3anim::draw::jacobian::JacobianDrawing> {
+    let out = so3anim::cli::OutputOptions {
+        frames: 9,
+        width,
+        height,
+        ..Default::default()
+    };
+    so3anim::app::jacobian::gallery_example(&out)
+}
+
+/// Frame 6 of 9 (|omega_1| = 0.71 pi): the lecture's arrows and ellipsoid visibly off the exact
+/// ones, the numeric ones on them, the error plot's cursor two thirds along.
+fn jacobian_frame(width: u32, height: u32) -> Result<DrawList> {
+    jacobian_drawing(width, height)?.frame(6)
+}
+
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
@@ -234,6 +252,23 @@ golden_modes! {
     gimbal: gimbal_frame, (640, 360), MODE_TOLERANCE;
     se3: se3_frame, (640, 360), MODE_TOLERANCE;
     se3_compose: se3_compose_frame, (640, 360), MODE_TOLERANCE;
+    jacobian: jacobian_frame, (640, 360), MODE_TOLERANCE;
+}
+
+/// Proof that the jacobian's golden check can fail: the next frame (|omega_1| 0.12 pi further:
+/// arrows, ellipsoids, cursor and numbers moved) is far outside the tolerance.
+#[test]
+fn the_next_frame_fails_the_jacobian_tolerance() {
+    let mut r = renderer();
+    let base = render(&mut r, &jacobian_frame(640, 360).unwrap());
+    let next = render(&mut r, &jacobian_drawing(640, 360).unwrap().frame(7).unwrap());
+    let c = compare(&base, &next, &MODE_TOLERANCE);
+    report("jacobian frame 6 vs 7", &c);
+    let d = c.differences.as_ref().expect("same size");
+    assert!(
+        d.differing_fraction() > 5.0 * MODE_TOLERANCE.max_differing_fraction,
+        "the next frame should be far outside the tolerance:\n{c}"
+    );
 }
 
 /// Proof that the gimbal's golden check can fail: the frame one step before the lock (beta 88

@@ -8,6 +8,7 @@ mod ik_captions;
 mod ik_urdf;
 mod interp;
 mod interp_views;
+mod jacobian;
 mod mean;
 mod mean_captions;
 mod metrics;

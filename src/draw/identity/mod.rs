@@ -19,7 +19,7 @@
 mod perceptual;
 
 use super::Color;
-use crate::chain::SolverKind;
+use crate::chain::{JacobianKind, SolverKind};
 use crate::scene::se3::Se3Path;
 use crate::scene::se3_compose::Order;
 use crate::so3::average::MeanMethod;
@@ -219,6 +219,33 @@ impl Identified for Order {
     }
 }
 
+impl Identified for JacobianKind {
+    /// The lecture's Jacobian drops the left Jacobian, as angle-axis interpolation treats the
+    /// angle-axis vector as flat: it takes angle-axis's azure; the exact one the geodesic's purple;
+    /// central differences the olive; the on-manifold one the cyan.
+    fn identity(&self) -> Identity {
+        let (label, entry) = match self {
+            JacobianKind::Lecture => ("lecture", 2),
+            JacobianKind::Exact => ("exact", 0),
+            JacobianKind::CentralDifference => ("numeric", 5),
+            JacobianKind::Manifold => ("on the manifold", 7),
+        };
+        Identity {
+            label,
+            color: PALETTE[entry],
+        }
+    }
+}
+
+/// The palette entries joints take (`jacobian`'s arrows and joints), none of them a Jacobian
+/// kind's colour: tan, mauve, dark teal, plum.
+const JOINT_ENTRIES: [usize; 4] = [1, 4, 3, 6];
+
+/// The colour of joint `i` of a chain (cyclic): distinct from the Jacobian kinds' colours.
+pub fn joint_color(i: usize) -> Color {
+    PALETTE[JOINT_ENTRIES[i % JOINT_ENTRIES.len()]]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -250,6 +277,9 @@ mod tests {
         assert!(distinct(&colours(&Metric::all())), "metrics");
         assert!(distinct(&colours(&Se3Path::BOTH)), "se3");
         assert!(distinct(&colours(&Order::BOTH)), "se3 --compose");
+        let mut jacobian = colours(&crate::scene::jacobian::KINDS);
+        jacobian.extend((0..4).map(|i| joint_color(i).map(f32::to_bits)));
+        assert!(distinct(&jacobian), "jacobian: kinds and joints");
         // Labels too, within each kind.
         let labels: HashSet<&str> = MeanMethod::all().iter().map(|m| m.identity().label).collect();
         assert_eq!(labels.len(), MeanMethod::all().len());

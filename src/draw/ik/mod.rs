@@ -63,6 +63,18 @@ pub const TARGET_COLOR: Color = [0.80, 0.12, 0.55, 1.0];
 /// Bones of the current pose.
 pub const BONE_COLOR: Color = style::BODY;
 
+/// The bones of `pose` as the IK views draw them (octahedra in [`BONE_COLOR`], rolled with their
+/// joint frames), for another mode's chain; `unit` is that drawing's world unit.
+pub(super) fn draw_bones(view: &mut crate::draw::Scene3d, pose: &crate::chain::Pose, unit: f32) {
+    let ws = WorldSizes {
+        unit,
+        floor_z: 0.0,
+        lo: Vector3::zeros(),
+        hi: Vector3::zeros(),
+    };
+    world::bones(view, pose, ws, BONE_COLOR);
+}
+
 /// The colour of a solver: its registry colour ([`Identified::identity`]).
 pub fn solver_color(solver: SolverKind) -> Color {
     solver.identity().color

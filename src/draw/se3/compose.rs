@@ -16,7 +16,7 @@ use crate::draw::labels::{PointLabel, place_labels};
 use crate::draw::primitives::{sphere, triad};
 use crate::draw::style::{self, MUTED_INK, Sizes, with_alpha};
 use crate::draw::text::TextStyle;
-use crate::draw::{Camera, DrawList, Rect, Scene3d, Tube, fit};
+use crate::draw::{Camera, DrawList, Rect, Scene3d, Tube};
 use crate::scene::se3_compose::{ComposeScene, Order};
 use crate::{Error, Result};
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -145,23 +145,6 @@ impl ComposeDrawing {
 
     pub fn scene(&self) -> &ComposeScene {
         &self.scene
-    }
-
-    /// Everything frame `index` shows; a size too small names the smallest that fits.
-    pub fn frame(&self, index: usize) -> Result<DrawList> {
-        self.lay_out_frame(index).map_err(|cause| {
-            fit::too_small(
-                "the se3 composition layout",
-                self.width,
-                self.height,
-                &cause,
-                |w, h| {
-                    ComposeDrawing::new(self.scene.clone(), w, h)
-                        .lay_out_frame(index)
-                        .is_ok()
-                },
-            )
-        })
     }
 
     fn lay_out_frame(&self, index: usize) -> Result<DrawList> {
@@ -340,4 +323,4 @@ fn info_lines(scene: &ComposeScene) -> Vec<InfoLine> {
     ]
 }
 
-super::drawing_is_the_animation!(ComposeDrawing, "se3_compose");
+super::drawing_is_the_animation!(ComposeDrawing, "se3_compose", "the se3 composition layout");

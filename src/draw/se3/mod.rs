@@ -23,7 +23,7 @@ use super::plot::{Plot, Series};
 use super::primitives::{arrow, ground_grid, oriented_body, sphere, triad};
 use super::style::{self, MUTED_INK, Sizes, lighten, with_alpha};
 use super::text::{MIN_TEXT_PX, TextStyle, fit_text};
-use super::{Anchor, Camera, Color, DrawList, Rect, Scene3d, Tube, fit};
+use super::{Anchor, Camera, Color, DrawList, Rect, Scene3d, Tube};
 use crate::scene::se3::{Se3Path, Se3Sample, Se3Scene};
 
 pub mod compose;
@@ -94,22 +94,41 @@ impl Se3Layout {
     /// An error naming the first part too small: the view under [`MIN_VIEW_PX`] on a side, or
     /// info lines that do not fit their width even at the text floor.
     pub fn check(&self) -> Result<()> {
-        let v = self.view;
-        if v.w < MIN_VIEW_PX || v.h < MIN_VIEW_PX {
-            return Err(Error::input(format!(
-                "the se3 view {:.0}x{:.0} is under {MIN_VIEW_PX} px on a side",
-                v.w, v.h
-            )));
-        }
-        let s = &self.sizes;
-        if self.widest_info * MIN_TEXT_PX / s.small > self.info.w - 8.0 * s.scale {
-            return Err(Error::input(format!(
-                "the se3 info lines do not fit their {:.0} px even at the text floor",
-                self.info.w
-            )));
-        }
-        Ok(())
+        check_view_and_info(
+            "se3",
+            self.view,
+            MIN_VIEW_PX,
+            self.info,
+            self.widest_info,
+            &self.sizes,
+        )
     }
+}
+
+/// An error naming the first part of the `mode` layout too small: the 3D `view` under `min_view`
+/// px on a side, or info lines whose widest shorter wording (`widest_info` px at the house small
+/// size of `s`) does not fit the `info` strip even at the text floor.
+pub(super) fn check_view_and_info(
+    mode: &str,
+    view: Rect,
+    min_view: f32,
+    info: Rect,
+    widest_info: f32,
+    s: &Sizes,
+) -> Result<()> {
+    if view.w < min_view || view.h < min_view {
+        return Err(Error::input(format!(
+            "the {mode} view {:.0}x{:.0} is under {min_view} px on a side",
+            view.w, view.h
+        )));
+    }
+    if widest_info * MIN_TEXT_PX / s.small > info.w - 8.0 * s.scale {
+        return Err(Error::input(format!(
+            "the {mode} info lines do not fit their {:.0} px even at the text floor",
+            info.w
+        )));
+    }
+    Ok(())
 }
 
 fn status_style(s: &Sizes) -> TextStyle {
@@ -446,18 +465,6 @@ impl Se3Drawing {
         &self.layout
     }
 
-    /// Everything frame `index` shows; errors ([`crate::Error::Input`]) when the image is too
-    /// small, naming the smallest `--size` that fits ([`fit::too_small`]).
-    pub fn frame(&self, index: usize) -> Result<DrawList> {
-        self.lay_out_frame(index).map_err(|cause| {
-            fit::too_small("the se3 layout", self.width, self.height, &cause, |w, h| {
-                Se3Drawing::new(self.scene.clone(), w, h)
-                    .lay_out_frame(index)
-                    .is_ok()
-            })
-        })
-    }
-
     fn lay_out_frame(&self, index: usize) -> Result<DrawList> {
         let l = &self.layout;
         l.check()?;
@@ -610,10 +617,27 @@ impl Se3Drawing {
 }
 
 /// `impl Animation` for a drawing of this module that holds its `scene` (with `frame_count`
-/// and `manifest(size)`), its `width` and `height` and draws with `frame(index)`: the animation is
-/// the drawing, its layout and camera made once.
+/// and `manifest(size)`), its `width` and `height`, is made by `new(scene, width, height)` and
+/// draws a frame with `lay_out_frame(index)`: the animation is the drawing, its layout and camera
+/// made once. Also writes the drawing's `frame(index)`: `lay_out_frame`, or for an image too small
+/// an error ([`crate::Error::Input`]) naming `$layout` and the smallest `--size` that fits
+/// ([`fit::too_small`](crate::draw::fit::too_small)).
 macro_rules! drawing_is_the_animation {
-    ($drawing:ty, $name:literal) => {
+    ($drawing:ty, $name:literal, $layout:literal) => {
+        impl $drawing {
+            /// Everything frame `index` shows; errors ([`crate::Error::Input`]) when the image
+            /// is too small, naming the smallest `--size` that fits.
+            pub fn frame(&self, index: usize) -> $crate::Result<$crate::draw::DrawList> {
+                self.lay_out_frame(index).map_err(|cause| {
+                    $crate::draw::fit::too_small($layout, self.width, self.height, &cause, |w, h| {
+                        <$drawing>::new(self.scene.clone(), w, h)
+                            .lay_out_frame(index)
+                            .is_ok()
+                    })
+                })
+            }
+        }
+
         impl $crate::draw::animation::Animation for $drawing {
             fn name(&self) -> &'static str {
                 $name
@@ -633,9 +657,9 @@ macro_rules! drawing_is_the_animation {
         }
     };
 }
-use drawing_is_the_animation;
+pub(super) use drawing_is_the_animation;
 
-drawing_is_the_animation!(Se3Drawing, "se3");
+drawing_is_the_animation!(Se3Drawing, "se3", "the se3 layout");
 
 /// The room a line's swatch takes before its text.
 fn swatch_room(size: f32, line: &InfoLine) -> f32 {
