@@ -28,9 +28,9 @@ use super::se3::{
 use super::style::{self, Sizes, lighten, panel_strips, with_alpha};
 use super::text::{MIN_TEXT_PX, TextStyle, fit_text};
 use super::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, Weight};
+use crate::Result;
 use crate::chain::JacobianKind;
 use crate::scene::jacobian::{JacobianSample, JacobianScene, KINDS};
-use crate::Result;
 use nalgebra::{DMatrix, Matrix3, Matrix4, Point3, Vector3};
 
 /// The header's title.
