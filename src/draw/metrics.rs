@@ -182,7 +182,7 @@ pub struct HeatMapLayout {
 }
 
 /// The smallest image (width, height) the metrics layout fits in.
-pub const MIN_SIZE: (u32, u32) = (600, 340);
+pub const MIN_SIZE: (u32, u32) = (616, 350);
 
 /// Frame `index` of the metrics picture at `width` x `height`. Errors when the image is
 /// smaller than [`MIN_SIZE`] or the scene was computed without its images.

@@ -153,7 +153,7 @@ fn images_too_small_for_the_layouts_are_refused_before_any_gpu_work() {
                 "--size",
                 "480x270",
             ],
-            "at least 600x340",
+            "at least 616x350",
         ),
     ] {
         let dir = scratch(name);
