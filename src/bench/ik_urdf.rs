@@ -8,7 +8,10 @@
 //! returned joint values holds: forward kinematics puts the tip within [`TOLERANCE`] m and
 //! [`TOLERANCE`] rad (geodesic angle) of the target pose, and every joint is within its limits.
 //! A solve that stalls restarts from random joint values within the limits, up to [`RESTARTS`]
-//! times, all counted in its time. The time per solve is the median over repeated passes over all
+//! times, all counted in its time. The solves run without a trace ([`SolverOptions::record_trace`]
+//! off), which is what a library caller gets from [`solve`] (for a serial arm its fast path, the
+//! same algorithm as the traced solver); the independent check of each solution runs after the
+//! clock stops. The time per solve is the median over repeated passes over all
 //! targets (at least 3, until [`MIN_BENCH_SECONDS`] have elapsed, at most 100). CCD and FABRIK
 //! cannot follow an orientation target: their lines say so instead of a time.
 
@@ -93,7 +96,8 @@ impl fmt::Display for UrdfBenchReport {
             f,
             "ik --urdf {} ({}, {} movable joints): {} target poses from random joint values within the limits \
              (seed {}), each from all joints at 0, to {TOLERANCE:e} m and {TOLERANCE:e} rad, up to {RESTARTS} \
-             restarts, cap {MAX_ITERATIONS}",
+             restarts, cap {MAX_ITERATIONS}; timed without a trace (record_trace off: solve's fast path for \
+             serial arms), the check of each solution after the clock",
             self.urdf, self.robot, self.joints, self.targets, self.seed
         )?;
         for row in &self.rows {
@@ -174,20 +178,25 @@ pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> 
             continue;
         }
         let mut pass_times = Vec::new();
+        let mut solutions = Vec::with_capacity(poses.len());
         let (mut solved, mut iterations, mut restarted) = (0, 0, 0);
         let started = Instant::now();
         while pass_times.len() < 3
             || (started.elapsed() < Duration::from_secs_f64(MIN_BENCH_SECONDS) && pass_times.len() < 100)
         {
             (solved, iterations, restarted) = (0, 0, 0);
+            solutions.clear();
             let pass = Instant::now();
             for target in &poses {
-                let solution = solve(&arm.chain, target, solver, &options)?;
-                iterations += solution.iterations;
-                restarted += usize::from(solution.restarts > 0);
-                solved += usize::from(checked(&arm.chain, target, &solution));
+                solutions.push(solve(&arm.chain, target, solver, &options)?);
             }
             pass_times.push(pass.elapsed().as_secs_f64());
+            // The check runs after the clock stops: the time is what a caller's solves cost.
+            for (target, solution) in poses.iter().zip(&solutions) {
+                iterations += solution.iterations;
+                restarted += usize::from(solution.restarts > 0);
+                solved += usize::from(checked(&arm.chain, target, solution));
+            }
         }
         pass_times.sort_by(f64::total_cmp);
         rows.push(UrdfBenchRow::Ran {

@@ -274,6 +274,13 @@ fn check_finite_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
     }
 }
 
+/// `check(what)`, with `what` formatted only when the check fails: a solve checks its start
+/// configuration joint by joint, and formatting every joint's name up front cost more than the
+/// checks.
+fn named_check(check: impl Fn(&str) -> Result<()>, what: impl FnOnce() -> String) -> Result<()> {
+    if check("").is_ok() { Ok(()) } else { check(&what()) }
+}
+
 /// [`check_finite_vector`] for a position or bone vector, whose components are also at most
 /// [`MAX_LENGTH`].
 fn check_length_vector(v: &Vector3<f64>, what: &str) -> Result<()> {
@@ -594,21 +601,14 @@ impl Chain {
     ) -> Configuration {
         let mut out = config.clone();
         for (i, (kind, limits)) in self.joints.iter().zip(&self.limits).enumerate() {
-            let mut draw = |default_span: f64| {
-                let (lo, hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
-                let (lo, hi) = if lo.is_finite() && hi.is_finite() {
-                    (lo, hi)
-                } else {
-                    (lo.max(-default_span).min(hi), hi.min(default_span).max(lo))
-                };
-                if lo < hi { rng.random_range(lo..=hi) } else { lo }
-            };
             match kind {
                 JointKind::Ball => out.joint_rotations[i] = log(&uniform_rotation(rng)),
                 JointKind::Hinge { axis } => {
-                    out.joint_rotations[i] = axis.into_inner() * draw(std::f64::consts::PI);
+                    out.joint_rotations[i] = axis.into_inner() * random_joint_value(kind, *limits, rng);
                 }
-                JointKind::Prismatic { .. } => out.joint_displacements[i] = draw(1.0),
+                JointKind::Prismatic { .. } => {
+                    out.joint_displacements[i] = random_joint_value(kind, *limits, rng)
+                }
                 JointKind::Fixed => {}
             }
         }
@@ -665,7 +665,10 @@ impl Chain {
                     quote_number(l)
                 )));
             }
-            check_length_bound(l, &format!("configuration bone lengths: bone {i}"))?;
+            named_check(
+                |what| check_length_bound(l, what),
+                || format!("configuration bone lengths: bone {i}"),
+            )?;
         }
         for (i, ((w, &d), kind)) in config
             .joint_rotations
@@ -674,15 +677,20 @@ impl Chain {
             .zip(&self.joints)
             .enumerate()
         {
-            check_finite_vector(w, &format!("rotation of joint {i}"))?;
-            checked_exp(w, &format!("rotation of joint {i}"))?;
+            named_check(
+                |what| check_finite_vector(w, what).and_then(|()| checked_exp(w, what).map(|_| ())),
+                || format!("rotation of joint {i}"),
+            )?;
             if !d.is_finite() {
                 return Err(Error::input(format!(
                     "displacement {} of joint {i} is not finite",
                     quote_number(d)
                 )));
             }
-            check_length_bound(d, &format!("displacement of joint {i}"))?;
+            named_check(
+                |what| check_length_bound(d, what),
+                || format!("displacement of joint {i}"),
+            )?;
             match kind {
                 JointKind::Hinge { axis } => {
                     let off_axis = (w - axis.into_inner() * axis.dot(w)).norm();
@@ -731,6 +739,28 @@ impl Chain {
         let longest = config.bone_lengths.iter().copied().fold(0.0, f64::max);
         Some(((2.0 * longest - total).max(0.0), total))
     }
+}
+
+/// A random value of a hinge or prismatic joint `kind` with `limits`, as
+/// [`Chain::random_configuration`] draws it: uniform in [lower, upper] where both ends are finite,
+/// else in [-pi, pi] (hinge) or [-1, 1] m (prismatic) clipped into the limits. 0 for other kinds.
+pub(crate) fn random_joint_value<R: Rng + ?Sized>(
+    kind: &JointKind,
+    limits: Option<JointLimits>,
+    rng: &mut R,
+) -> f64 {
+    let default_span = match kind {
+        JointKind::Hinge { .. } => std::f64::consts::PI,
+        JointKind::Prismatic { .. } => 1.0,
+        JointKind::Ball | JointKind::Fixed => return 0.0,
+    };
+    let (lo, hi) = limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+        (lo, hi)
+    } else {
+        (lo.max(-default_span).min(hi), hi.min(default_span).max(lo))
+    };
+    if lo < hi { rng.random_range(lo..=hi) } else { lo }
 }
 
 impl Configuration {

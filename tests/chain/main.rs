@@ -3,6 +3,7 @@
 //! says where a new test goes.
 
 mod bench;
+mod fast_path;
 mod file;
 mod fk;
 mod fuzz;

@@ -23,19 +23,19 @@ use crate::so3::maps::right_jacobian_inverse;
 use super::linear::{DampedSolver, pseudo_inverse_solve, smallest_singular_value};
 
 /// A step shorter than this (in parameter units) counts as no step: the state is stationary.
-const NO_STEP: f64 = 1e-14;
+pub(super) const NO_STEP: f64 = 1e-14;
 
 /// Newton halves its step at most this many times looking for a decrease of ||e||.
-const LINE_SEARCH_HALVINGS: usize = 30;
+pub(super) const LINE_SEARCH_HALVINGS: usize = 30;
 
 /// Newton scales a longer step down to this length (radians / metres) before its line search.
-const MAX_NEWTON_STEP: f64 = 1.0;
+pub(super) const MAX_NEWTON_STEP: f64 = 1.0;
 
 /// Damped least squares multiplies lambda by 4 at most until it exceeds this.
-const MAX_DAMPING: f64 = 1e6;
+pub(super) const MAX_DAMPING: f64 = 1e6;
 
 /// The smallest lambda damped least squares goes down to.
-const MIN_DAMPING: f64 = 1e-12;
+pub(super) const MIN_DAMPING: f64 = 1e-12;
 
 /// A parameter this close to a limit (relative to max(1, |limit|)) is at it.
 pub(super) const AT_LIMIT: f64 = 1e-12;
@@ -81,7 +81,7 @@ fn residual_rows(state: &SolverState<'_>) -> DMatrix<f64> {
 
 /// Whether parameter value `x` sits at an end of `limits` that `direction` (a step or a descent
 /// direction) pushes against.
-fn pushes_out(x: f64, limits: &crate::chain::JointLimits, direction: f64) -> bool {
+pub(super) fn pushes_out(x: f64, limits: &crate::chain::JointLimits, direction: f64) -> bool {
     let near = |end: f64| (x - end).abs() <= AT_LIMIT * end.abs().max(1.0);
     (direction < 0.0 && near(limits.lower)) || (direction > 0.0 && near(limits.upper))
 }

@@ -35,14 +35,23 @@ struct Gram {
 impl Gram {
     /// `None` when d > 6 (a residual has at most 6 rows, so only a Jacobian of an unusual shape).
     fn of(jac: &DMatrix<f64>) -> Option<Gram> {
-        let (m, p) = jac.shape();
+        Gram::of_columns(jac.as_slice(), jac.nrows())
+    }
+
+    /// [`Gram::of`] for a Jacobian given by its columns of `m` entries one after another
+    /// (column-major, as a `DMatrix` stores it).
+    fn of_columns(cols: &[f64], m: usize) -> Option<Gram> {
+        if m == 0 {
+            return None;
+        }
+        let p = cols.len() / m;
         let by_rows = m <= p;
         let size = m.min(p);
         if size > 6 || size == 0 {
             return None;
         }
         let mut g = [[0.0; 6]; 6];
-        let columns = jac.as_slice().chunks_exact(m);
+        let columns = cols.chunks_exact(m);
         if m == 3 && by_rows {
             // The position Jacobian: the six sums of the lower triangle in registers.
             let [mut g00, mut g10, mut g11, mut g20, mut g21, mut g22] = [0.0; 6];
@@ -114,12 +123,27 @@ impl Gram {
 
     /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
     /// (dx = y); `None` if [`Gram::cholesky`] refuses.
+    #[cfg(test)]
     fn solve(&self, jac: &DMatrix<f64>, e: &DVector<f64>, lambda2: f64) -> Option<DVector<f64>> {
+        let mut dx = DVector::zeros(jac.ncols());
+        self.solve_into(
+            jac.as_slice(),
+            jac.nrows(),
+            e.as_slice(),
+            lambda2,
+            dx.as_mut_slice(),
+        )
+        .then_some(dx)
+    }
+
+    /// [`Gram::solve`] for the columns `cols` of `m` entries each, into `dx` (one entry per
+    /// column); false (and `dx` unspecified) if [`Gram::cholesky`] refuses or dx is not finite.
+    fn solve_into(&self, cols: &[f64], m: usize, e: &[f64], lambda2: f64, dx: &mut [f64]) -> bool {
         let d = self.size;
-        let l = self.cholesky(lambda2)?;
-        let m = jac.nrows();
-        let columns = jac.as_slice().chunks_exact(m);
-        let e = e.as_slice();
+        let Some(l) = self.cholesky(lambda2) else {
+            return false;
+        };
+        let columns = cols.chunks_exact(m);
         let mut y = [0.0; 6];
         if self.by_rows {
             y[..d].copy_from_slice(e);
@@ -143,12 +167,14 @@ impl Gram {
             }
             y[i] = v / l[i][i];
         }
-        let dx = if self.by_rows {
-            DVector::from_iterator(jac.ncols(), columns.map(|c| dot(c, &y[..m])))
+        if self.by_rows {
+            for (out, c) in dx.iter_mut().zip(columns) {
+                *out = dot(c, &y[..m]);
+            }
         } else {
-            DVector::from_column_slice(&y[..d])
-        };
-        dx.iter().all(|v| v.is_finite()).then_some(dx)
+            dx.copy_from_slice(&y[..d]);
+        }
+        dx.iter().all(|v| v.is_finite())
     }
 
     /// The smallest eigenvalue of G (sigma_min(J)^2) when G is well conditioned (as
@@ -186,48 +212,100 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// J^+ e, singular values below `cutoff * sigma_max` dropped (`cutoff` in [0, 1)).
 pub(super) fn pseudo_inverse_solve(jac: &DMatrix<f64>, e: &DVector<f64>, cutoff: f64) -> DVector<f64> {
-    if jac.ncols() == 0 {
-        return DVector::zeros(0);
-    }
-    if cutoff <= 1e-6
-        && let Some(dx) = Gram::of(jac).and_then(|g| g.solve(jac, e, 0.0))
-    {
-        return dx;
-    }
-    let svd = jacobian_svd(jac);
-    let (_, sigma_max) = extreme_singular_values(&svd.singular_values);
-    let cut = cutoff * sigma_max;
-    filtered_solve(&svd, e, |s| if s > cut && s > 0.0 { 1.0 / s } else { 0.0 })
+    let mut dx = DVector::zeros(jac.ncols());
+    ColumnSolver::new(jac.as_slice(), jac.nrows()).pseudo_inverse_into(
+        e.as_slice(),
+        cutoff,
+        dx.as_mut_slice(),
+    );
+    dx
 }
 
 /// The damped solutions J^T (J J^T + lambda^2 I)^-1 e for the lambdas a DLS step tries, sharing
 /// one Gram matrix (and one SVD if a Cholesky factorisation fails).
 pub(super) struct DampedSolver<'a> {
-    jac: &'a DMatrix<f64>,
-    gram: Option<Gram>,
-    svd: Option<SVD<f64, Dyn, Dyn>>,
+    inner: ColumnSolver<'a>,
 }
 
 impl<'a> DampedSolver<'a> {
     pub(super) fn new(jac: &'a DMatrix<f64>) -> Self {
         DampedSolver {
-            jac,
-            gram: Gram::of(jac),
-            svd: None,
+            inner: ColumnSolver::new(jac.as_slice(), jac.nrows()),
         }
     }
 
     /// dx = J^T (J J^T + lambda^2 I)^-1 e.
     pub(super) fn solve(&mut self, e: &DVector<f64>, lambda: f64) -> DVector<f64> {
-        if self.jac.ncols() == 0 {
-            return DVector::zeros(0);
+        let mut dx = DVector::zeros(self.inner.columns());
+        self.inner.damped_into(e.as_slice(), lambda, dx.as_mut_slice());
+        dx
+    }
+}
+
+/// Both linear solves for an m x P Jacobian given by its columns of m entries one after another
+/// (column-major, as a `DMatrix` stores it, or a solver's buffer on the stack), writing dx into a
+/// slice: the Gram matrix is formed once, and the SVD only if a Cholesky factorisation refuses.
+pub(super) struct ColumnSolver<'a> {
+    cols: &'a [f64],
+    m: usize,
+    gram: Option<Gram>,
+    svd: Option<SVD<f64, Dyn, Dyn>>,
+}
+
+impl<'a> ColumnSolver<'a> {
+    pub(super) fn new(cols: &'a [f64], m: usize) -> Self {
+        ColumnSolver {
+            cols,
+            m,
+            gram: Gram::of_columns(cols, m),
+            svd: None,
+        }
+    }
+
+    /// P, the number of columns.
+    pub(super) fn columns(&self) -> usize {
+        self.cols.len().checked_div(self.m).unwrap_or(0)
+    }
+
+    fn svd(&mut self) -> &SVD<f64, Dyn, Dyn> {
+        let (cols, m) = (self.cols, self.m);
+        self.svd
+            .get_or_insert_with(|| jacobian_svd(&DMatrix::from_column_slice(m, cols.len() / m, cols)))
+    }
+
+    /// dx = J^T (J J^T + lambda^2 I)^-1 e.
+    pub(super) fn damped_into(&mut self, e: &[f64], lambda: f64, dx: &mut [f64]) {
+        dx.fill(0.0);
+        if self.columns() == 0 {
+            return;
         }
         let l2 = lambda * lambda;
-        if let Some(dx) = self.gram.as_ref().and_then(|g| g.solve(self.jac, e, l2)) {
-            return dx;
+        if let Some(g) = &self.gram
+            && g.solve_into(self.cols, self.m, e, l2, dx)
+        {
+            return;
         }
-        let svd = self.svd.get_or_insert_with(|| jacobian_svd(self.jac));
-        filtered_solve(svd, e, |s| s / (s * s + l2))
+        dx.fill(0.0);
+        filtered_solve(self.svd(), e, |s| s / (s * s + l2), dx);
+    }
+
+    /// dx = J^+ e, singular values below `cutoff * sigma_max` dropped (`cutoff` in [0, 1)).
+    pub(super) fn pseudo_inverse_into(&mut self, e: &[f64], cutoff: f64, dx: &mut [f64]) {
+        dx.fill(0.0);
+        if self.columns() == 0 {
+            return;
+        }
+        if cutoff <= 1e-6
+            && let Some(g) = &self.gram
+            && g.solve_into(self.cols, self.m, e, 0.0, dx)
+        {
+            return;
+        }
+        dx.fill(0.0);
+        let svd = self.svd();
+        let (_, sigma_max) = extreme_singular_values(&svd.singular_values);
+        let cut = cutoff * sigma_max;
+        filtered_solve(svd, e, |s| if s > cut && s > 0.0 { 1.0 / s } else { 0.0 }, dx);
     }
 }
 
@@ -326,26 +404,26 @@ fn lq_of_rows(jac: &DMatrix<f64>) -> (Matrix3<f64>, DMatrix<f64>) {
     (l, q)
 }
 
-/// sum_i f(sigma_i) (u_i . e) v_i over the singular triplets of J: with f(s) = 1/s the pseudo-inverse
-/// J^+ e, with f(s) = s / (s^2 + lambda^2) the damped solution J^T (J J^T + lambda^2 I)^-1 e.
+/// sum_i f(sigma_i) (u_i . e) v_i over the singular triplets of J, added to `dx`: with f(s) = 1/s
+/// the pseudo-inverse J^+ e, with f(s) = s / (s^2 + lambda^2) the damped solution
+/// J^T (J J^T + lambda^2 I)^-1 e.
 fn filtered_solve(
     svd: &SVD<f64, nalgebra::Dyn, nalgebra::Dyn>,
-    e: &DVector<f64>,
+    e: &[f64],
     f: impl Fn(f64) -> f64,
-) -> DVector<f64> {
+    dx: &mut [f64],
+) {
     let (Some(u), Some(v_t)) = (&svd.u, &svd.v_t) else {
-        return DVector::zeros(0);
+        return;
     };
-    let mut dx = DVector::zeros(v_t.ncols());
     for (i, &sigma) in svd.singular_values.iter().enumerate() {
-        let weight = f(sigma) * u.column(i).dot(e);
+        let weight = f(sigma) * u.column(i).iter().zip(e).map(|(a, b)| a * b).sum::<f64>();
         if weight != 0.0 {
             for (d, v) in dx.iter_mut().zip(v_t.row(i).iter()) {
                 *d += weight * v;
             }
         }
     }
-    dx
 }
 
 /// The smallest and largest singular values.
@@ -451,14 +529,21 @@ mod gram_tests {
         let svd = jacobian_svd(&jac);
         for lambda in [0.0, 1e-3, 0.5] {
             let l2: f64 = lambda * lambda;
-            let expected = filtered_solve(&svd, &e, |s| s / (s * s + l2));
+            let mut expected = DVector::zeros(9);
+            filtered_solve(&svd, e.as_slice(), |s| s / (s * s + l2), expected.as_mut_slice());
             let got = Gram::of(&jac).unwrap().solve(&jac, &e, l2).unwrap();
             assert!((got - expected).amax() < 1e-13, "lambda {lambda}");
         }
         // A tall Jacobian (6 rows, 4 parameters) goes through J^T J.
         let tall = DMatrix::from_fn(6, 4, |i, j| entry(200, i, j));
         let e6 = DVector::from_fn(6, |i, _| (i as f64 * 0.7).cos());
-        let expected = filtered_solve(&tall.clone().svd_unordered(true, true), &e6, |s| 1.0 / s);
+        let mut expected = DVector::zeros(4);
+        filtered_solve(
+            &tall.clone().svd_unordered(true, true),
+            e6.as_slice(),
+            |s| 1.0 / s,
+            expected.as_mut_slice(),
+        );
         let got = Gram::of(&tall).unwrap().solve(&tall, &e6, 0.0).unwrap();
         assert!((got - expected).amax() < 1e-12);
     }

@@ -33,6 +33,7 @@
 //! | [`SolverOptions`] (options.rs) | tolerances, the iteration cap, the start, each solver's step parameters |
 //! | [`SolverState`], [`solve`] (state.rs) | step control: accept a step, kick off a stationary point, decide the end, record the trace |
 //! | least_squares.rs | the Newton, transpose and DLS steps, joints held at their limits |
+//! | serial.rs | the fast path of [`solve`] for serial arms of hinge, prismatic and fixed joints without a trace: the same algorithm on the stack |
 //! | linear.rs | their linear solves: Cholesky of the small Gram matrix, or the SVD near a singularity |
 //! | geometric.rs | the CCD and FABRIK steps |
 //! | [`Iteration`], [`Outcome`], [`Solution`] (trace.rs) | what a solve reports |
@@ -42,12 +43,14 @@ mod kind;
 mod least_squares;
 mod linear;
 mod options;
+mod serial;
 mod state;
 mod target;
 mod trace;
 
 pub use kind::SolverKind;
 pub use options::{SolverOptions, TransposeStep};
+pub use serial::MAX_FAST_JOINTS;
 pub use state::{KICK_ANGLE, LIMIT_REPORT_TOLERANCE, MAX_KICKS, SolverState, solve};
 pub use target::{COMPONENT_NAMES, ComponentMask, Target};
 pub use trace::{Iteration, Outcome, Solution};

@@ -31,7 +31,9 @@ use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, Paramete
 use crate::error::{Error, Result};
 
 use super::target::Residual;
-use super::{Iteration, Outcome, Solution, SolverKind, SolverOptions, Target, geometric, least_squares};
+use super::{
+    Iteration, Outcome, Solution, SolverKind, SolverOptions, Target, geometric, least_squares, serial,
+};
 
 /// The fraction by which ||e|| must fall over [`SolverOptions::progress_window`] steps for the
 /// solve to count as making progress.
@@ -185,40 +187,7 @@ impl<'a> SolverState<'a> {
     /// the chain or lies outside its limits, and what a solver without a Jacobian (ccd, fabrik)
     /// cannot do ([`SolverKind::check_supports`]).
     pub fn new(chain: &'a Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Self> {
-        options.check()?;
-        if chain.parameter_count() == 0 {
-            // Nothing can move (a URDF path of fixed joints): the Jacobian would have no columns.
-            return Err(Error::input(format!(
-                "the chain has no free parameter (every joint is fixed, the bones and the base too): \
-                 there is nothing for {kind} to solve; choose a path with a movable joint"
-            )));
-        }
-        if !target.position.iter().all(|c| c.is_finite()) {
-            return Err(Error::input(format!(
-                "target {} has a non-finite coordinate",
-                crate::error::quote_vector(target.position.iter())
-            )));
-        }
-        if let Some(r) = &target.orientation
-            && !r.matrix().iter().all(|c| c.is_finite())
-        {
-            return Err(Error::input("target orientation has a non-finite entry"));
-        }
-        let target = target.clone().with_mask(target.mask)?;
-        kind.check_supports(chain, &target)?;
-        let config = match &options.start {
-            Some(start) => {
-                chain.check_configuration(start)?;
-                if let Some((joint, value, limits)) = chain.limit_violations(start).first() {
-                    return Err(Error::input(format!(
-                        "the start configuration puts joint {joint} at {value}, outside its limits [{}, {}]: start                          within the limits",
-                        limits.lower, limits.upper
-                    )));
-                }
-                start.clone()
-            }
-            None => chain.rest_configuration(),
-        };
+        let (target, config) = checked_inputs(chain, target, kind, options)?;
         let rotations = config.local_rotations();
         let pose = pose_from_rotations(chain, &config, &rotations);
         let residual = Residual::of(&target, &pose, options.orientation_weight);
@@ -508,7 +477,61 @@ impl<'a> SolverState<'a> {
     }
 }
 
-/// Solves `target` for `chain` with `kind`: [`SolverState::new`] then [`SolverState::run`].
+/// The checks of [`SolverState::new`], shared by every path of [`solve`]: the options, a chain with
+/// a free parameter, a finite target, its mask, what the solver supports, and a start that fits
+/// the chain within its limits. Returns the target (its mask checked) and the start.
+pub(super) fn checked_inputs(
+    chain: &Chain,
+    target: &Target,
+    kind: SolverKind,
+    options: &SolverOptions,
+) -> Result<(Target, Configuration)> {
+    options.check()?;
+    if chain.parameter_count() == 0 {
+        // Nothing can move (a URDF path of fixed joints): the Jacobian would have no columns.
+        return Err(Error::input(format!(
+            "the chain has no free parameter (every joint is fixed, the bones and the base too): \
+             there is nothing for {kind} to solve; choose a path with a movable joint"
+        )));
+    }
+    if !target.position.iter().all(|c| c.is_finite()) {
+        return Err(Error::input(format!(
+            "target {} has a non-finite coordinate",
+            crate::error::quote_vector(target.position.iter())
+        )));
+    }
+    if let Some(r) = &target.orientation
+        && !r.matrix().iter().all(|c| c.is_finite())
+    {
+        return Err(Error::input("target orientation has a non-finite entry"));
+    }
+    let target = target.clone().with_mask(target.mask)?;
+    kind.check_supports(chain, &target)?;
+    let start = match &options.start {
+        Some(start) => {
+            chain.check_configuration(start)?;
+            if let Some((joint, value, limits)) = chain.limit_violations(start).first() {
+                return Err(Error::input(format!(
+                    "the start configuration puts joint {joint} at {value}, outside its limits [{}, {}]: start \
+                     within the limits",
+                    limits.lower, limits.upper
+                )));
+            }
+            start.clone()
+        }
+        None => chain.rest_configuration(),
+    };
+    Ok((target, start))
+}
+
+/// Solves `target` for `chain` with `kind`: [`SolverState::new`] then [`SolverState::run`]. A
+/// serial arm of hinge, prismatic and fixed joints (every URDF arm) solved by newton, dls or
+/// transpose without a trace takes the fast path of serial.rs instead, which runs the same
+/// algorithm in arithmetic specialised to such arms (the same outcomes, up to rounding).
 pub fn solve(chain: &Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Solution> {
+    if serial::applies(chain, kind, options) {
+        let (target, start) = checked_inputs(chain, target, kind, options)?;
+        return Ok(serial::solve(chain, &target, kind, options, start));
+    }
     Ok(SolverState::new(chain, target, kind, options)?.run())
 }
