@@ -91,7 +91,16 @@ pub fn animate_with_still(
 }
 
 /// Runs a job to completion.
+///
+/// Everything is laid out at the job's `--font-scale` ([`crate::draw::text::with_font_scale`]
+/// around the whole job: some drawings lay their panels out when they are made).
 pub fn run(job: Job) -> Result<()> {
+    let font_scale = job.output().map_or(1.0, OutputOptions::font_scale);
+    crate::draw::text::with_font_scale(font_scale, || run_at_font_scale(job))
+}
+
+/// [`run`] inside its font scale.
+fn run_at_font_scale(job: Job) -> Result<()> {
     let mut session = Session::default();
     match job {
         Job::Gallery(out) => gallery(&mut session, &out),

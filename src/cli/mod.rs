@@ -82,6 +82,10 @@ pub struct CommonArgs {
     /// as lavapipe, where 4 costs about three times the frame time).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
+    /// Text size as a factor of the house size, from 0.5 to 3 (e.g. 1.5 for the back rows of a
+    /// lecture hall); the layout makes room for it.
+    #[arg(long, allow_negative_numbers = true, allow_hyphen_values = true)]
+    pub font_scale: Option<String>,
     #[command(flatten)]
     pub media: media::MediaArgs,
     #[command(flatten)]
@@ -276,10 +280,36 @@ pub struct OutputOptions {
     pub adapter: Option<String>,
     /// MSAA samples asked for; `None` lets the renderer choose.
     pub msaa: Option<u32>,
+    /// `--font-scale`: text size as a factor of the house size; `None` is 1 ([`OutputOptions::font_scale`]).
+    pub font_scale: Option<f32>,
     /// `--video`, `--fps`, `--no-frames`.
     pub media: media::MediaOptions,
     /// `--still V1,V2,...` and `--still-size`.
     pub still: Option<still::StillRequest>,
+}
+
+impl Job {
+    /// The job's output options; `None` for `compare`, which draws nothing.
+    pub fn output(&self) -> Option<&OutputOptions> {
+        match self {
+            Job::Gallery(out) => Some(out),
+            Job::Interp(job) | Job::Winding { job, .. } => Some(&job.output),
+            Job::Mean(job) => Some(&job.output),
+            Job::Metrics(job) => Some(&job.output),
+            Job::Compare(_) => None,
+            Job::Ik(job) => Some(&job.output),
+            Job::Gimbal(job) => Some(&job.output),
+            Job::Se3(job) => Some(&job.output),
+            Job::Jacobian(job) => Some(&job.output),
+        }
+    }
+}
+
+impl OutputOptions {
+    /// The text size factor (`--font-scale`, 1 when not given).
+    pub fn font_scale(&self) -> f32 {
+        self.font_scale.unwrap_or(1.0)
+    }
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -541,9 +571,24 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
+        font_scale: parse_font_scale(common.font_scale.as_deref())?,
         media: media::media_options(&common.media, common.data_only)?,
         still: common.still.request()?,
     })
+}
+
+/// `--font-scale K`: a finite factor in [`FONT_SCALE_RANGE`](crate::draw::text::FONT_SCALE_RANGE),
+/// or `None` when not given.
+fn parse_font_scale(value: Option<&str>) -> Result<Option<f32>> {
+    let Some(text) = value else { return Ok(None) };
+    let (lo, hi) = crate::draw::text::FONT_SCALE_RANGE;
+    match text.trim().parse::<f32>() {
+        Ok(k) if k.is_finite() && (lo..=hi).contains(&k) => Ok(Some(k)),
+        _ => Err(Error::input(format!(
+            "--font-scale {text}: give a factor from {lo} to {hi} (1 is the house size; 1.5 reads \
+             from the back of a lecture hall)"
+        ))),
+    }
 }
 
 /// `--msaa N`: 1 or 4 samples, or `None` when not given.

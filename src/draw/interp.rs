@@ -237,7 +237,7 @@ fn lay_out_frame(
     height: u32,
 ) -> Result<DrawList> {
     let frame = scene.frame(index);
-    let s = Sizes::for_height(height);
+    let s = Sizes::for_image(width, height);
     let (w, h) = (width as f32, height as f32);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
 

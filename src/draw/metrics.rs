@@ -212,7 +212,7 @@ fn check_frame(scene: &MetricsScene, width: u32, height: u32) -> Result<()> {
 
 /// [`draw_frame`] past its checks, without the size search.
 fn lay_out_frame(scene: &MetricsScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
-    let s = Sizes::for_height(height);
+    let s = Sizes::for_image(width, height);
     let (w, h) = (width as f32, height as f32);
     let small = s.small.max(10.0);
     let mut list = DrawList::new(width, height, style::BACKGROUND);
@@ -282,7 +282,7 @@ impl MapGrid {
 
 /// The heat maps' grid on a `w` x `h` image under a `header_h` header. At least 1.5 times as wide
 /// as tall: all `n` in one row, at most 52 % of the height and no taller than its square map
-/// needs, leaving the sweep plot 170 px. Narrower (4:3, square, portrait): the number of columns that gives the largest map,
+/// needs, leaving the sweep plot 170 px at 1280x720 (130 px at least). Narrower (4:3, square, portrait): the number of columns that gives the largest map,
 /// the maps taking at most 62 % of the height below the header.
 fn map_grid(n: usize, w: f32, h: f32, header_h: f32, s: &Sizes) -> MapGrid {
     // What a panel needs besides its square map: titles, tick labels, axis label, colour bar.
@@ -299,7 +299,11 @@ fn map_grid(n: usize, w: f32, h: f32, header_h: f32, s: &Sizes) -> MapGrid {
         }
     };
     if w >= 1.5 * h {
-        return one_row(n, 1, (h * 0.52).min(h - header_h - 2.0 * s.margin - 170.0));
+        return one_row(
+            n,
+            1,
+            (h * 0.52).min(h - header_h - 2.0 * s.margin - (170.0 * s.scale).max(130.0)),
+        );
     }
     let budget = (h - header_h - s.margin) * 0.62;
     (1..=n)
@@ -419,24 +423,28 @@ struct HeatMapMetrics {
     beside: f32,
     y_tick_w: f32,
     bar_h: f32,
+    /// How far the unit beside the colour bar (a tick label's height) rises above the bar.
+    unit_rise: f32,
 }
 
 impl HeatMapMetrics {
     fn new(s: &Sizes) -> Self {
         let (heading, small) = (s.heading.max(11.5), s.small.max(10.0));
-        let tick = (12.0 * s.scale).max(MIN_TEXT_PX);
+        let tick = (12.0 * s.text_scale).max(MIN_TEXT_PX);
         let pad = 6.0 * s.scale.max(0.6);
         let y_tick_w = measure("−π", tick, Weight::Regular)[0] + 7.0;
         let bar_h = (8.0 * s.scale).max(5.0);
         // The v label sits under the formula; the map's top under it, with room for half of the
         // top tick label, which is centred on the map's top edge.
         let v_label = pad + heading + small + 6.0 * s.scale.max(0.6);
+        let unit_rise = ((tick - bar_h) * 0.5).max(0.0);
         HeatMapMetrics {
             above: v_label + tick + 4.0 + 0.5 * tick,
-            below: tick + small + 11.0 + bar_h + tick + 4.0 + tick + 2.0 + pad,
+            below: tick + small + 11.0 + unit_rise + bar_h + tick + 4.0 + tick + 2.0 + pad,
             beside: 2.0 * pad + y_tick_w,
             y_tick_w,
             bar_h,
+            unit_rise,
         }
     }
 }
@@ -452,7 +460,7 @@ fn heat_map_panel(
 ) -> Result<HeatMapLayout> {
     let heading = s.heading.max(11.5);
     let small = s.small.max(10.0);
-    let tick = (12.0 * s.scale).max(MIN_TEXT_PX);
+    let tick = (12.0 * s.text_scale).max(MIN_TEXT_PX);
     o.rects.push((rect, style::PANEL_BACKGROUND));
     let (name, formula) = metric_title(slice.metric);
     let pad = 6.0 * s.scale.max(0.6);
@@ -477,9 +485,18 @@ fn heat_map_panel(
     let avail_w = rect.w - m.beside;
     let avail_h = rect.h - m.above - m.below;
     let side = avail_w.min(avail_h).floor();
-    if side < 24.0 {
+    // Half the map holds half of "−π" and half of "0" side by side (their x ticks at -pi and
+    // 0) with 4 px between, and one and a half tick labels' heights (the v ticks: −π above the
+    // corner, 0 centred on the middle).
+    let width_of = |t: &str| measure(t, tick, Weight::Regular)[0];
+    // And room for the R₁ and R₂ labels one above the other with space to move apart.
+    let least = (24.0_f32)
+        .max(width_of("−π") + width_of("0") + 4.0)
+        .max(3.0 * tick + 2.0)
+        .max(3.5 * small);
+    if side < least {
         return Err(Error::input(format!(
-            "the metrics heat maps would be {side:.0} px wide; give a larger --size"
+            "the metrics heat maps would be {side:.0} px wide, under {least:.0}; give a larger --size"
         )));
     }
     let x0 = (rect.x + pad + y_tick_w + (avail_w - side) * 0.5).round();
@@ -616,7 +633,7 @@ fn heat_map_panel(
     let centre = [area.x + side * 0.5, area.y + side * 0.5];
     place_labels(o, &area, centre, labels.into_iter().flatten().collect(), small);
     // Colour bar under the axis label, its unit right of it.
-    let bar_y = y0 + side + tick + small + 11.0;
+    let bar_y = y0 + side + tick + small + 11.0 + m.unit_rise;
     let unit = bar_unit(slice.metric);
     let unit_w = measure(unit, tick, Weight::Regular)[0];
     // The last tick label is centred on the bar's end: the unit starts past its right half.

@@ -21,6 +21,9 @@ pub const BODY: Color = [0.93, 0.74, 0.30, 1.0];
 #[derive(Clone, Copy, Debug)]
 pub struct Sizes {
     pub scale: f32,
+    /// The scale of text: `scale` times the font scale ([`super::text::font_scale`]); strips
+    /// and line heights that hold text grow with it.
+    pub text_scale: f32,
     pub title: f32,
     pub heading: f32,
     pub body: f32,
@@ -30,18 +33,37 @@ pub struct Sizes {
 
 impl Sizes {
     /// Text sizes (line heights) never fall below [`MIN_TEXT_PX`], so small frames stay legible;
-    /// everything else scales with the height.
+    /// everything else scales with the height. Text is also multiplied by the font scale
+    /// ([`super::text::font_scale`], `--font-scale`).
     pub fn for_height(h: u32) -> Self {
         let scale = (h as f32 / 720.0).max(0.25);
-        let text = |px: f32| (px * scale).max(MIN_TEXT_PX);
+        let text_scale = scale * super::text::font_scale();
+        let text = |px: f32| (px * text_scale).max(MIN_TEXT_PX);
         Sizes {
             scale,
+            text_scale,
             title: text(24.0),
             heading: text(19.0),
             body: text(16.0),
             small: text(13.5),
             margin: 12.0 * scale,
         }
+    }
+}
+
+/// The height whose [`Sizes::for_height`] suits a `width` x `height` image: the height of the
+/// 16:9 image of the same area, sqrt(width height / (1280 x 720)) x 720, so that text is sized
+/// from the whole output (a portrait 720x1280 gets the sizes of 1280x720, not of a 1280-high
+/// image; 16:9 images get their own height).
+pub fn design_height(width: u32, height: u32) -> u32 {
+    let area = width as f64 * height as f64;
+    ((area / (1280.0 * 720.0)).sqrt() * 720.0).round() as u32
+}
+
+impl Sizes {
+    /// [`Sizes::for_height`] of the [`design_height`] of a `width` x `height` image.
+    pub fn for_image(width: u32, height: u32) -> Self {
+        Sizes::for_height(design_height(width, height))
     }
 }
 

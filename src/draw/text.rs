@@ -24,6 +24,36 @@ pub fn font(weight: Weight) -> &'static FontRef<'static> {
 /// ([`fit_text`]) rather than shrunk further.
 pub const MIN_TEXT_PX: f32 = 9.5;
 
+/// The least and the greatest `--font-scale`.
+pub const FONT_SCALE_RANGE: (f32, f32) = (0.5, 3.0);
+
+thread_local! {
+    static FONT_SCALE: std::cell::Cell<f32> = const { std::cell::Cell::new(1.0) };
+}
+
+/// The factor every layout's text sizes are multiplied by (`--font-scale`, for the back rows of
+/// a lecture hall): 1 unless inside [`with_font_scale`]. Text sizes are [`super::style::Sizes`]'
+/// and [`super::plot::PlotSizes`]', each the design size times the image's scale times this,
+/// floored at [`MIN_TEXT_PX`]; the gaps and strips around text follow them.
+pub fn font_scale() -> f32 {
+    FONT_SCALE.with(|k| k.get())
+}
+
+/// `f()` with text sizes multiplied by `k` ([`font_scale`]) on this thread, the factor before
+/// restored afterwards (also when `f` panics). `so3anim` runs a whole job inside it
+/// (`app::run`), since some drawings lay their panels out when they are made: the layout stays a
+/// pure function of the size and `k`.
+pub fn with_font_scale<T>(k: f32, f: impl FnOnce() -> T) -> T {
+    struct Restore(f32);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            FONT_SCALE.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(FONT_SCALE.with(|c| c.replace(k)));
+    f()
+}
+
 /// How a line of text looks and which point of its box its position names: size (line height
 /// in pixels, see [`Label`]), weight, colour and anchor. Every label of every layout is given one
 /// ([`super::Overlay::text`]).
@@ -134,22 +164,30 @@ pub fn fit_size(text: &str, size_px: f32, weight: Weight, max_width: f32) -> f32
     }
 }
 
+/// How far, relative to it, a text may exceed the width it is fitted to ([`fit_text`]): f32
+/// rounding, a hundred-thousandth of a pixel per pixel of width.
+pub const FIT_TOLERANCE: f32 = 1e-5;
+
 /// `text` at `size`, shrunk (not below `floor`, or `size` if that is smaller; layouts pass
 /// [`MIN_TEXT_PX`]) to fit `max_width`, then cut with an ellipsis if it still does not fit.
 /// Returns the text and its size.
+///
+/// Widths within [`FIT_TOLERANCE`] (relative) of `max_width` fit: the shrunk size is computed
+/// as size * max_width / width, and measuring at it can come out a rounding above max_width.
 pub fn fit_text(text: &str, size: f32, weight: Weight, max_width: f32, floor: f32) -> (String, f32) {
+    let fits = |w: f32| w <= max_width * (1.0 + FIT_TOLERANCE);
     let width = measure(text, size, weight)[0];
-    if width <= max_width || text.is_empty() {
+    if fits(width) || text.is_empty() {
         return (text.to_owned(), size);
     }
     let shrunk = (size * max_width / width).max(floor.min(size));
-    if measure(text, shrunk, weight)[0] <= max_width {
+    if fits(measure(text, shrunk, weight)[0]) {
         return (text.to_owned(), shrunk);
     }
     let chars: Vec<char> = text.chars().collect();
     for keep in (0..chars.len()).rev() {
         let cut: String = chars[..keep].iter().collect::<String>().trim_end().to_owned() + "…";
-        if measure(&cut, shrunk, weight)[0] <= max_width {
+        if fits(measure(&cut, shrunk, weight)[0]) {
             return (cut, shrunk);
         }
     }
@@ -236,6 +274,29 @@ mod tests {
         assert!(size < 19.0);
         assert!((measure("Linear matrix + projection", size, Weight::Bold)[0] - 100.0).abs() < 0.5);
         assert_eq!(fit_size("ok", 19.0, Weight::Bold, 100.0), 19.0);
+    }
+
+    /// A line that fits once shrunk keeps every character at every width down to the floor:
+    /// measuring at the shrunk size may come out a rounding above the width.
+    #[test]
+    fn a_line_that_fits_after_shrinking_is_never_cut() {
+        let text = "Geodesic error to the truth, d(R̄, R_truth)";
+        let full = measure(text, 19.0, Weight::Bold)[0];
+        let mut cut = Vec::new();
+        for k in 0..4000 {
+            let max_width = full * (0.5 + 0.5 * k as f32 / 4000.0);
+            let (fitted, size) = fit_text(text, 19.0, Weight::Bold, max_width, 9.5);
+            if fitted != text {
+                cut.push(max_width);
+            }
+            assert!(measure(&fitted, size, Weight::Bold)[0] <= max_width * (1.0 + FIT_TOLERANCE));
+        }
+        assert!(
+            cut.is_empty(),
+            "cut at {} widths, e.g. {:?}",
+            cut.len(),
+            &cut[..cut.len().min(3)]
+        );
     }
 
     #[test]

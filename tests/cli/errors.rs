@@ -346,6 +346,22 @@ fn negative_numbers_after_a_space_get_the_programs_range_message() {
             "--msaa -4: give 1 or 4",
         ),
         (
+            [QUARTER_TURN.as_slice(), &["--font-scale", "0"]].concat(),
+            "--font-scale 0: give a factor from 0.5 to 3",
+        ),
+        (
+            [QUARTER_TURN.as_slice(), &["--font-scale", "-1.5"]].concat(),
+            "--font-scale -1.5: give a factor from 0.5 to 3",
+        ),
+        (
+            [QUARTER_TURN.as_slice(), &["--font-scale", "NaN"]].concat(),
+            "--font-scale NaN: give a factor from 0.5 to 3",
+        ),
+        (
+            vec!["--font-scale", "3.5"],
+            "--font-scale 3.5: give a factor from 0.5 to 3",
+        ),
+        (
             [QUARTER_TURN.as_slice(), &["--size", "-64x64"]].concat(),
             "--size -64x64: each side must be from 64",
         ),

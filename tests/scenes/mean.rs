@@ -2,6 +2,7 @@
 //! and satisfy their optimality conditions, the samples are reproducible from the seed, the
 //! timeline walks through every iterate, and the DrawList shows what it should.
 
+use crate::support::mean_params as params;
 use crate::support::{assert_labels_inside, rotation_from_rows};
 use so3anim::draw::text::label_box;
 
@@ -9,23 +10,12 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use so3anim::draw::Shape;
 use so3anim::draw::mean::{OUTLIER_COLOR, SAMPLE_ALPHA, TRUTH_LABEL, draw_frame, method_label};
 use so3anim::scene::mean::{
-    DEFAULT_METHODS, MeanParams, MeanScene, NoiseSweep, Stage, Timeline, iterate_at, iterative_options,
+    DEFAULT_METHODS, MeanScene, NoiseSweep, Stage, Timeline, iterate_at, iterative_options,
 };
 use so3anim::so3::average::MeanMethod;
 use so3anim::so3::euler::from_euler_xyz_degrees;
 use so3anim::so3::log;
 use so3anim::so3::metrics::geodesic;
-
-fn params(samples: usize, noise_deg: f64, outliers: usize, seed: u64) -> MeanParams {
-    MeanParams {
-        truth: from_euler_xyz_degrees(30.0, -20.0, 45.0),
-        samples,
-        noise_deg,
-        outliers,
-        seed,
-        methods: DEFAULT_METHODS.to_vec(),
-    }
-}
 
 #[test]
 fn manifest_means_are_the_averaging_librarys_from_the_manifests_own_samples() {

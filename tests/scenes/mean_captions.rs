@@ -2,24 +2,14 @@
 //! rotation (roll about x included), a layout without the zoom says so, the Karcher and
 //! Weiszfeld steps are written as computed, and the 3D labels never overlap.
 
+use crate::support::mean_params as params;
 use nalgebra::Vector3;
 use so3anim::draw::DrawList;
 use so3anim::draw::mean::{draw_frame, draw_sweep_frame, error_vector_deg, method_label, step_formula};
 use so3anim::draw::text::{anchor_fraction, measure};
-use so3anim::scene::mean::{DEFAULT_METHODS, MeanParams, MeanScene, NoiseSweep, Stage};
+use so3anim::scene::mean::{DEFAULT_METHODS, MeanScene, NoiseSweep, Stage};
 use so3anim::so3::average::MeanMethod;
 use so3anim::so3::euler::from_euler_xyz_degrees;
-
-fn params(samples: usize, noise_deg: f64, outliers: usize, seed: u64) -> MeanParams {
-    MeanParams {
-        truth: from_euler_xyz_degrees(30.0, -20.0, 45.0),
-        samples,
-        noise_deg,
-        outliers,
-        seed,
-        methods: DEFAULT_METHODS.to_vec(),
-    }
-}
 
 fn texts(list: &DrawList) -> Vec<&str> {
     list.overlay.labels.iter().map(|l| l.text.as_str()).collect()

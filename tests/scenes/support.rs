@@ -1,9 +1,12 @@
-//! Helpers shared by the scene tests (interp, mean, metrics): reading the manifest's rotations
-//! and checking where a DrawList's labels are.
+//! Helpers shared by the scene tests (interp, mean, metrics): reading the manifest's rotations,
+//! checking where a DrawList's labels are, the averaging tests' parameters.
 
 use nalgebra::{Matrix3, Rotation3};
 use so3anim::draw::DrawList;
 use so3anim::draw::text::label_box;
+use so3anim::scene::mean::DEFAULT_METHODS;
+use so3anim::scene::mean::MeanParams;
+use so3anim::so3::euler::from_euler_xyz_degrees;
 
 /// The slide sizes every layout must fit (the team's rules): 16:9 small to large, 4:3, square,
 /// portrait 9:16 and a small 16:9.
@@ -40,5 +43,18 @@ pub fn assert_labels_inside(list: &DrawList) {
             list.width,
             list.height
         );
+    }
+}
+
+/// The averaging tests' parameters: the truth euler:30,-20,45 and every default method, with
+/// `samples` estimates of `noise_deg` noise, `outliers` of them outliers, from `seed`.
+pub fn mean_params(samples: usize, noise_deg: f64, outliers: usize, seed: u64) -> MeanParams {
+    MeanParams {
+        truth: from_euler_xyz_degrees(30.0, -20.0, 45.0),
+        samples,
+        noise_deg,
+        outliers,
+        seed,
+        methods: DEFAULT_METHODS.to_vec(),
     }
 }

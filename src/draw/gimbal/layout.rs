@@ -69,14 +69,11 @@ pub struct GimbalLayout {
 /// The height of the 1280 x 720 design with the same area as `width` x `height`: the house
 /// sizes follow the image's area, so that a portrait 720 x 1280 frame has the text of a
 /// 1280 x 720 one rather than 1.8 times it (which would not fit its width).
-pub fn design_height(width: u32, height: u32) -> u32 {
-    let area = width as f64 * height as f64;
-    ((area / (1280.0 * 720.0)).sqrt() * 720.0).round() as u32
-}
+pub use crate::draw::style::design_height;
 
 /// The heights of a panel's title strip and of one line of its info text.
 pub fn strip_heights(s: &Sizes) -> (f32, f32) {
-    let title = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
+    let title = (30.0 * s.text_scale).max(MIN_TEXT_PX * 1.7);
     let line = (s.small * 1.25).max(MIN_TEXT_PX * 1.25);
     (title, line)
 }

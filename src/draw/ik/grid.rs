@@ -22,23 +22,52 @@ pub(super) struct Grid {
     pub(super) panels: usize,
     /// One run: the width of the 3D view left of the info column. Several: unused.
     pub(super) view_w: f32,
-    /// Several runs: columns of the two rows of cells, and a cell's size.
+    /// Several runs: columns of the rows of cells, and a cell's size.
     pub(super) cols: usize,
     pub(super) cell_w: f32,
     pub(super) cell_h: f32,
+    /// Several runs: where the residual plot goes.
+    pub(super) plot: Rect,
 }
+
+/// The share of the height below the header that a portrait layout of several runs gives its
+/// residual plot (the full width, under the panels).
+pub const PORTRAIT_PLOT_SHARE: f32 = 0.3;
 
 impl Grid {
     pub(super) fn new(scene: &IkScene, width: u32, height: u32) -> Grid {
         let panels = scene.runs.len();
-        let sizes = Sizes::for_height(height);
+        let sizes = Sizes::for_image(width, height);
         let (w, h) = (width as f32, height as f32);
         let widest = widest_progress(scene);
         let header = header::layout(w, &title(scene), &widest, &progress_style(&sizes), &sizes);
         let header_h = header.height;
         let margin = sizes.margin.max(6.0);
-        // Two rows of cells, panels first; the plot takes the cells left in the second row.
-        let cols = (panels + 1).div_ceil(2).max(2);
+        // Landscape and square: two rows of cells, panels first; the plot takes the cells left in
+        // the second row. Portrait: two columns of panels (an odd last one centred) and the plot
+        // under them across the width, where its legend has room.
+        let portrait = w < h;
+        let cols = if portrait {
+            2
+        } else {
+            (panels + 1).div_ceil(2).max(2)
+        };
+        let cell_w = (w - margin) / cols as f32 - margin;
+        let (cell_h, plot) = if portrait {
+            let rows = panels.div_ceil(cols).max(1);
+            let plot_h = ((h - header_h) * PORTRAIT_PLOT_SHARE).round();
+            let cell_h = (h - header_h - plot_h - margin) / rows as f32 - margin;
+            let plot_y = header_h + rows as f32 * (cell_h + margin);
+            (
+                cell_h,
+                Rect::new(margin, plot_y, w - 2.0 * margin, h - plot_y - margin),
+            )
+        } else {
+            let cell_h = (h - header_h - margin) / 2.0 - margin;
+            let x = margin + (panels % cols) as f32 * (cell_w + margin);
+            let y = header_h + (panels / cols) as f32 * (cell_h + margin);
+            (cell_h, Rect::new(x, y, w - margin - x, cell_h))
+        };
         Grid {
             sizes,
             header,
@@ -50,8 +79,9 @@ impl Grid {
             // The column is 36 % of the width, widened on small images for the plot's fixed-size text.
             view_w: (w - (w * 0.36).max((w * 0.5).min(180.0))).round(),
             cols,
-            cell_w: (w - margin) / cols as f32 - margin,
-            cell_h: (h - header_h - margin) / 2.0 - margin,
+            cell_w,
+            cell_h,
+            plot,
         }
     }
 
@@ -60,11 +90,19 @@ impl Grid {
         self.panels != 1
     }
 
-    /// Cell `k` of the two-row layout.
+    /// Cell `k` of the rows of panels; a last row with fewer panels than columns is centred in
+    /// portrait.
     pub(super) fn cell(&self, k: usize) -> Rect {
+        let (row, col) = (k / self.cols, k % self.cols);
+        let in_row = self.panels.saturating_sub(row * self.cols).clamp(1, self.cols);
+        let indent = if self.width < self.height {
+            (self.cols - in_row) as f32 * (self.cell_w + self.margin) * 0.5
+        } else {
+            0.0
+        };
         Rect::new(
-            self.margin + (k % self.cols) as f32 * (self.cell_w + self.margin),
-            self.header_h + (k / self.cols) as f32 * (self.cell_h + self.margin),
+            self.margin + indent + col as f32 * (self.cell_w + self.margin),
+            self.header_h + row as f32 * (self.cell_h + self.margin),
             self.cell_w,
             self.cell_h,
         )
@@ -87,8 +125,8 @@ impl Grid {
     /// Heights of a labelled panel's title strip, of a status line and of the status strip.
     pub(super) fn strips(&self) -> (f32, f32, f32) {
         let s = &self.sizes;
-        let title_h = (30.0 * s.scale).max(MIN_TEXT_PX * 1.7);
-        let line_h = (19.0 * s.scale).max(MIN_TEXT_PX * 1.25);
+        let title_h = (30.0 * s.text_scale).max(MIN_TEXT_PX * 1.7);
+        let line_h = (19.0 * s.text_scale).max(MIN_TEXT_PX * 1.25);
         (title_h, line_h, 2.0 * line_h + 6.0 * s.scale)
     }
 

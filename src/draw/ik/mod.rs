@@ -246,9 +246,7 @@ impl<'a> IkDrawing<'a> {
             let plot = Rect::new(col_x, plot_top, col_w, h - plot_top - margin);
             residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
         } else {
-            let first = g.cell(g.panels);
-            let plot = Rect::new(first.x, first.y, w - margin - first.x, g.cell_h);
-            residual_plot(scene, frame, plot, s.scale).draw(&mut list.overlay)?;
+            residual_plot(scene, frame, g.plot, s.scale).draw(&mut list.overlay)?;
         }
         Ok(list)
     }

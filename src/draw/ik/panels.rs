@@ -29,7 +29,7 @@ pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, 
     let identity = run.solver.identity();
     let color = identity.color;
     let pad = 10.0 * s.scale;
-    let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
+    let line_h = (22.0 * s.text_scale).max(MIN_TEXT_PX * 1.3);
     let body = s.body.max(MIN_TEXT_PX);
     let mut lines: Vec<(String, Weight, Color, f32)> = Vec::new();
     lines.push((

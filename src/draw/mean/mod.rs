@@ -124,7 +124,7 @@ pub fn draw_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> R
 /// [`draw_frame`] past the size check, without the size search.
 fn lay_out_frame(scene: &MeanScene, index: usize, width: u32, height: u32) -> Result<DrawList> {
     let frame = scene.frame(index);
-    let s = Sizes::for_height(height);
+    let s = Sizes::for_image(width, height);
     let t = Text::new(&s);
     let (mut list, right) = sphere_page(
         scene,
@@ -341,7 +341,7 @@ fn lay_out_sweep_frame(
     params.noise_deg = noise;
     let scene = MeanScene::new(params, 1)?;
     let frame = scene.frame(0);
-    let s = Sizes::for_height(height);
+    let s = Sizes::for_image(width, height);
     let t = Text::new(&s);
     let (mut list, right) = sphere_page(
         &scene,

@@ -353,6 +353,18 @@ pub(super) fn layout(plot: &Plot) -> Result<PlotLayout> {
             }
         })
         .collect();
+    // Where neighbouring x labels would come closer than 4 design pixels (a narrow area gets
+    // at least two steps), every other one keeps its label, the first included.
+    let mut x_ticks = x_ticks;
+    let crowded = x_ticks.windows(2).any(|p| {
+        let half = |t: &Tick| measure(&t.label, sz.tick, Weight::Regular)[0] / 2.0;
+        p[1].px - half(&p[1]) - (p[0].px + half(&p[0])) < 4.0 * u
+    });
+    if crowded {
+        for t in x_ticks.iter_mut().skip(1).step_by(2) {
+            t.label.clear();
+        }
+    }
     let y_label_right = area.x - sz.tick_len - 3.0 * u;
     let x_labels_reach = x_ticks
         .iter()

@@ -56,9 +56,11 @@ pub const MIN_CURVE_PX: f32 = 1.5;
 
 impl PlotSizes {
     /// The sizes at `scale` (1 = the 1280x720 design; `Sizes::for_height(h).scale` for an image
-    /// `h` pixels high). At scale 1 every size equals its design constant.
+    /// `h` pixels high). At scale 1 every size equals its design constant. Text is also
+    /// multiplied by the font scale ([`crate::draw::text::font_scale`]), and the gaps with it.
     pub fn for_scale(scale: f32) -> PlotSizes {
-        let text = |design: f32| (design * scale).max(MIN_TEXT_PX);
+        let text_scale = scale * crate::draw::text::font_scale();
+        let text = |design: f32| (design * text_scale).max(MIN_TEXT_PX);
         let line = |design: f32| (design * scale).max(MIN_LINE_PX);
         let tick = text(TICK_PX);
         let unit = tick / TICK_PX;

@@ -204,7 +204,13 @@ pub(super) fn paint_info_lines(list: &mut DrawList, rect: Rect, lines: &[InfoLin
                 .rects
                 .push((Rect::new(rect.x + pad, y + (s.small - side) * 0.5, side, side), c));
         }
-        let long = fit_text(&info.texts[0], s.small, weight, max_w - room, s.small * 0.85);
+        let long = fit_text(
+            &info.texts[0],
+            s.small,
+            weight,
+            max_w - room,
+            (s.small * 0.85).max(MIN_TEXT_PX),
+        );
         let (text, px) = if long.0 == info.texts[0] {
             long
         } else {
