@@ -78,8 +78,9 @@ pub struct CommonArgs {
     /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.
     #[arg(long)]
     pub adapter: Option<String>,
-    /// Multisample antialiasing samples, 1 or 4 (default: 4 on a GPU, 1 on a CPU adapter such
-    /// as lavapipe, where 4 costs about three times the frame time).
+    /// Multisample antialiasing of the whole frame: 1 = none, 4 = every pixel 4x (default: the
+    /// whole frame 4x on a GPU; on a CPU adapter such as lavapipe the 3D views alone 4x with the
+    /// overlay, self-antialiased, at 1x: manifest `render.antialiasing` says which).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
     #[command(flatten)]
@@ -227,7 +228,8 @@ pub enum Command {
         /// `bench render` only: the image size as WIDTHxHEIGHT (default 1280x720, the peer's).
         #[arg(long, allow_hyphen_values = true)]
         size: Option<String>,
-        /// `bench render` only: MSAA samples, 1 or 4 (default: the renderer's choice for the adapter).
+        /// `bench render` only: MSAA of the whole frame, 1 (none) or 4 (default: the renderer's
+        /// choice for the adapter, on a CPU adapter the 3D views alone 4x).
         #[arg(long, allow_negative_numbers = true)]
         msaa: Option<i64>,
         /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.

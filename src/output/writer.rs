@@ -6,8 +6,8 @@
 //! that fails or is interrupted anywhere leaves the folder as it was.
 //!
 //! The manifest is the animation's own ([`Animation::manifest`]) with, after its keys, `render`
-//! (which adapter drew the frames: `adapter`, `backend`, `driver`, `msaa`; absent with
-//! `--data-only`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
+//! (which adapter drew the frames: `adapter`, `backend`, `driver`, `msaa`, `antialiasing`; absent
+//! with `--data-only`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
 
 use super::contact_sheet::ContactSheetSink;
 use super::folder::Staging;
@@ -55,8 +55,11 @@ pub struct RenderRecord {
     /// `Vulkan`, `Gl`, ...
     pub backend: String,
     pub driver: String,
-    /// MSAA samples (1 = none).
+    /// MSAA samples of the 3D views (1 = none).
     pub msaa: u32,
+    /// Which parts were multisampled ([`crate::render::Antialiasing::label`]): `none (1x)`,
+    /// `3d-views 4x, overlay 1x` (the default on CPU rasterisers) or `whole frame 4x`.
+    pub antialiasing: String,
 }
 
 /// The manifest as written: the animation's keys, then `render` and the sinks' entries.
@@ -225,6 +228,7 @@ impl AnimationWriter {
                 .trim()
                 .to_owned(),
             msaa: renderer.msaa(),
+            antialiasing: renderer.antialiasing_mode().label(),
         });
         let sequence = Sequence {
             dir: folder,

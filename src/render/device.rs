@@ -137,11 +137,59 @@ fn gl_fallback_warning(adapter: &str) -> String {
     )
 }
 
-/// The MSAA sample count: the requested one if colour and depth formats support it; by default
-/// 4 on a GPU that supports it, else 1. CPU rasterisers (lavapipe, llvmpipe) default to 1: they
-/// shade every sample, so 4x MSAA costs them about 3x the frame time (measured 10 vs 26-41 fps
-/// for the five-panel 1280x720 frame); ask for `Some(4)` to get it anyway.
-pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<u32> {
+/// How a frame is antialiased: which parts are rendered multisampled.
+///
+/// The overlay (2D rects, plot strokes, text) antialiases itself in every mode: strokes by
+/// analytic coverage `clamp(half width + 1/2 - |distance|, 0, 1)`, text by the glyph atlas'
+/// coverage. What MSAA adds is the coverage of 3D edges (silhouettes of meshes and tubes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Antialiasing {
+    /// One sample per pixel everywhere (`--msaa 1`): jagged 3D silhouettes.
+    None,
+    /// The 3D views (their backgrounds, meshes and tubes) with `n`-fold MSAA in a target the size
+    /// of the views' bounding box, resolved and copied into the frame; the overlay drawn over them
+    /// with one sample. The default on CPU rasterisers (lavapipe, llvmpipe), which shade every
+    /// sample: it pays for the samples only where the 3D views are.
+    Views(u32),
+    /// The whole frame with `n`-fold MSAA (`--msaa 4`); the default on GPUs.
+    Frame(u32),
+}
+
+impl Antialiasing {
+    /// The samples per pixel of the 3D views (what `render.msaa` in a manifest records).
+    pub fn view_samples(self) -> u32 {
+        match self {
+            Antialiasing::None => 1,
+            Antialiasing::Views(n) | Antialiasing::Frame(n) => n,
+        }
+    }
+
+    /// The samples per pixel of the frame's own target, where the overlay is drawn.
+    pub fn frame_samples(self) -> u32 {
+        match self {
+            Antialiasing::Frame(n) => n,
+            Antialiasing::None | Antialiasing::Views(_) => 1,
+        }
+    }
+
+    /// A short name, as manifests and golden-image records write it: `none (1x)`,
+    /// `3d-views 4x, overlay 1x` or `whole frame 4x`.
+    pub fn label(self) -> String {
+        match self {
+            Antialiasing::None => "none (1x)".to_string(),
+            Antialiasing::Views(n) => format!("3d-views {n}x, overlay 1x"),
+            Antialiasing::Frame(n) => format!("whole frame {n}x"),
+        }
+    }
+}
+
+/// The antialiasing: `--msaa 1` none, `--msaa N` the whole frame at N samples, if colour and
+/// depth formats support it; by default the whole frame at 4 samples on a GPU, and the 3D views
+/// alone at 4 samples on a CPU rasteriser ([`Antialiasing::Views`]), 1 where 4 is unsupported.
+/// CPU rasterisers shade every sample, so whole-frame 4x MSAA costs them about 3x the frame time
+/// (measured 10 vs 26-41 fps for the five-panel 1280x720 frame); the 3D views of that frame
+/// cover about a third of it.
+pub fn antialiasing(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<Antialiasing> {
     let ok = |n: u32| {
         let color = adapter.get_texture_format_features(COLOR_FORMAT);
         let depth = adapter.get_texture_format_features(DEPTH_FORMAT);
@@ -153,7 +201,8 @@ pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
                     .contains(wgpu::TextureFormatFeatureFlags::MULTISAMPLE_RESOLVE))
     };
     match requested {
-        Some(n) if ok(n) => Ok(n),
+        Some(1) => Ok(Antialiasing::None),
+        Some(n) if ok(n) => Ok(Antialiasing::Frame(n)),
         Some(n) => Err(Error::input(format!(
             "the adapter {:?} cannot render with {n}x MSAA; use one of {:?}",
             adapter.get_info().name,
@@ -162,10 +211,9 @@ pub fn sample_count(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
                 .filter(|&k| ok(k))
                 .collect::<Vec<_>>()
         ))),
-        None => {
-            let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
-            Ok(if ok(4) && !cpu { 4 } else { 1 })
-        }
+        None if !ok(4) => Ok(Antialiasing::None),
+        None if adapter.get_info().device_type == wgpu::DeviceType::Cpu => Ok(Antialiasing::Views(4)),
+        None => Ok(Antialiasing::Frame(4)),
     }
 }
 

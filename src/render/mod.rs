@@ -9,6 +9,13 @@
 //! calls for a five-panel frame. The multisampled colour target (sRGB) is resolved and copied into a staging
 //! buffer with rows padded to 256 bytes, then read back.
 //!
+//! With [`Antialiasing::Views`] (the default on CPU rasterisers) the backgrounds and 3D views are
+//! drawn instead into multisampled targets the size of the views' bounding box
+//! ([`prepare::FramePlan::views_box`]), resolved there, and copied into the cleared one-sample
+//! frame, over which the overlay is drawn: three passes (views, clear, overlay) and a copy. The
+//! overlay's depths all lie in front of every scene's, so a fresh depth buffer orders it as the
+//! scenes' one would.
+//!
 //! | file | content |
 //! |------|---------|
 //! | [`device`] | adapter choice, MSAA support, device creation |
@@ -33,11 +40,12 @@ pub mod tubes;
 
 use crate::Error;
 use crate::draw::DrawList;
+pub use device::Antialiasing;
 use gpu::SCENE_UNIFORM_STRIDE;
 use meshes::MeshPool;
 use pipelines::Pipelines;
 use prepare::FramePlan;
-use readback::Targets;
+use readback::{Targets, ViewTargets};
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -49,8 +57,9 @@ pub struct RendererOptions {
     /// A case-insensitive substring of the adapter's name; when `None` the environment variable
     /// `SO3ANIM_ADAPTER` is read, and when that is unset the preferred adapter is used.
     pub adapter: Option<String>,
-    /// MSAA samples; `None` = 4 on a GPU that supports it, else 1 (CPU rasterisers default to
-    /// 1 for speed, see [`device::sample_count`]).
+    /// MSAA samples of the whole frame: `Some(1)` none, `Some(4)` the whole frame 4x; `None` = the
+    /// adapter's default: the whole frame 4x on a GPU, the 3D views alone 4x with the overlay at
+    /// 1x on a CPU rasteriser ([`Antialiasing`], [`device::antialiasing`]).
     pub msaa: Option<u32>,
 }
 
@@ -136,7 +145,7 @@ pub struct Renderer {
     device: wgpu::Device,
     queue: wgpu::Queue,
     summary: AdapterSummary,
-    samples: u32,
+    aa: Antialiasing,
     max_size: u32,
     errors: Arc<Mutex<Vec<String>>>,
     pipelines: Pipelines,
@@ -151,7 +160,12 @@ pub struct Renderer {
     atlas: GlyphAtlas,
     atlas_texture: wgpu::Texture,
     overlay_bind_group: wgpu::BindGroup,
+    /// The overlay uniform of the 3D views' box (its size and origin) and its bind group, for
+    /// the scene backgrounds drawn into [`ViewTargets`].
+    views_uniform: wgpu::Buffer,
+    views_bind_group: wgpu::BindGroup,
     targets: Option<Targets>,
+    views: Option<ViewTargets>,
     plan: FramePlan,
 }
 
@@ -210,13 +224,51 @@ fn overlay_bind_group(
     })
 }
 
+/// Begins a render pass into `view` (resolved into `resolve` with MSAA, the samples then
+/// discarded), loading or clearing the colour, with a cleared depth buffer that is not kept.
+fn begin_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    resolve: Option<&wgpu::TextureView>,
+    load: wgpu::LoadOp<wgpu::Color>,
+    depth: &wgpu::TextureView,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("frame"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: resolve,
+            ops: wgpu::Operations {
+                load,
+                store: if resolve.is_some() {
+                    wgpu::StoreOp::Discard
+                } else {
+                    wgpu::StoreOp::Store
+                },
+            },
+        })],
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
+            depth_ops: Some(wgpu::Operations {
+                load: wgpu::LoadOp::Clear(1.0),
+                store: wgpu::StoreOp::Discard,
+            }),
+            stencil_ops: None,
+        }),
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 impl Renderer {
     /// Opens the adapter chosen by `opts` (see [`device::choose_adapter`]), its device, and builds
     /// every pipeline and unit mesh. No adapter -> [`Error::Environment`] naming what to install.
     pub fn new(opts: &RendererOptions) -> crate::Result<Renderer> {
         let filter = device::adapter_filter(opts.adapter.as_deref());
         let adapter = device::choose_adapter(filter.as_deref())?;
-        let samples = device::sample_count(&adapter, opts.msaa)?;
+        let aa = device::antialiasing(&adapter, opts.msaa)?;
         let summary = device::summary(&adapter.get_info());
         let (device, queue) = device::open_device(&adapter)?;
         let errors = Arc::new(Mutex::new(Vec::new()));
@@ -227,7 +279,7 @@ impl Renderer {
             }
         }));
         let max_size = device.limits().max_texture_dimension_2d;
-        let pipelines = Pipelines::new(&device, samples);
+        let pipelines = Pipelines::new(&device, aa);
         let pool = MeshPool::build();
         let vertex = wgpu::BufferUsages::VERTEX;
         let scene_uniforms = GrowBuffer::new(
@@ -237,14 +289,19 @@ impl Renderer {
             8 * SCENE_UNIFORM_STRIDE,
         );
         let scene_bind_group = scene_bind_group(&device, &pipelines, &scene_uniforms.buffer);
-        let overlay_uniform = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("overlay uniform"),
-            size: std::mem::size_of::<gpu::OverlayUniform>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        let uniform = |label| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: std::mem::size_of::<gpu::OverlayUniform>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let overlay_uniform = uniform("overlay uniform");
+        let views_uniform = uniform("3d views box uniform");
         let atlas = GlyphAtlas::new(max_size.min(8192));
         let atlas_tex = atlas_texture(&device, atlas.size());
+        let views_bind_group = overlay_bind_group(&device, &pipelines, &views_uniform, &atlas_tex);
         let overlay_bind_group = overlay_bind_group(&device, &pipelines, &overlay_uniform, &atlas_tex);
         Ok(Renderer {
             lit_vertices: GrowBuffer::new(&device, "lit vertices", vertex, 1 << 22),
@@ -254,7 +311,7 @@ impl Renderer {
             device,
             queue,
             summary,
-            samples,
+            aa,
             max_size,
             errors,
             pipelines,
@@ -265,7 +322,10 @@ impl Renderer {
             atlas,
             atlas_texture: atlas_tex,
             overlay_bind_group,
+            views_uniform,
+            views_bind_group,
             targets: None,
+            views: None,
             plan: FramePlan::default(),
         })
     }
@@ -275,9 +335,15 @@ impl Renderer {
         &self.summary
     }
 
-    /// The MSAA sample count in use (1 = none).
+    /// The MSAA samples of the 3D views (1 = none); the overlay may have fewer, see
+    /// [`Renderer::antialiasing_mode`].
     pub fn msaa(&self) -> u32 {
-        self.samples
+        self.aa.view_samples()
+    }
+
+    /// The antialiasing in use.
+    pub fn antialiasing_mode(&self) -> Antialiasing {
+        self.aa
     }
 
     /// The largest image width or height the adapter renders.
@@ -285,11 +351,13 @@ impl Renderer {
         self.max_size
     }
 
-    /// The antialiasing in use, in words ("MSAA x4", or "none (MSAA x1)").
+    /// The antialiasing in use, in words: "none (MSAA x1)", "3D views MSAA x4, overlay x1" or
+    /// "MSAA x4, whole frame".
     pub fn antialiasing(&self) -> String {
-        match self.samples {
-            1 => "none (MSAA x1)".to_string(),
-            n => format!("MSAA x{n}"),
+        match self.aa {
+            Antialiasing::None => "none (MSAA x1)".to_string(),
+            Antialiasing::Views(n) => format!("3D views MSAA x{n}, overlay x1"),
+            Antialiasing::Frame(n) => format!("MSAA x{n}, whole frame"),
         }
     }
 
@@ -415,7 +483,8 @@ impl Renderer {
             )));
         }
         if self.targets.as_ref().is_none_or(|t| t.size() != [w, h]) {
-            self.targets = Some(Targets::new(&self.device, w, h, self.samples, STAGING_RING));
+            let samples = self.aa.frame_samples();
+            self.targets = Some(Targets::new(&self.device, w, h, samples, STAGING_RING));
         }
         let mut plan = std::mem::take(&mut self.plan);
         let start = Instant::now();
@@ -431,12 +500,10 @@ impl Renderer {
         let tex_size = [self.atlas_texture.width(), self.atlas_texture.height()];
         let rows = if size != tex_size {
             self.atlas_texture = atlas_texture(&self.device, size);
-            self.overlay_bind_group = overlay_bind_group(
-                &self.device,
-                &self.pipelines,
-                &self.overlay_uniform,
-                &self.atlas_texture,
-            );
+            let group =
+                |uniform| overlay_bind_group(&self.device, &self.pipelines, uniform, &self.atlas_texture);
+            self.overlay_bind_group = group(&self.overlay_uniform);
+            self.views_bind_group = group(&self.views_uniform);
             self.atlas.take_dirty_rows();
             Some((0, size[1]))
         } else {
@@ -488,46 +555,74 @@ impl Renderer {
             bytemuck::bytes_of(&plan.overlay_uniform),
         );
 
+        // The 3D views' own targets, when they are multisampled apart from the frame.
+        let views_box = match self.aa {
+            Antialiasing::Views(n) => plan.views_box().map(|b| (b, n)),
+            _ => None,
+        };
+        if let Some(([x, y, w, h], n)) = views_box {
+            if self.views.as_ref().is_none_or(|v| v.size() != [w, h]) {
+                self.views = Some(ViewTargets::new(device, w, h, n));
+            }
+            let uniform = gpu::OverlayUniform {
+                target_size: [w as f32, h as f32],
+                origin: [x as f32, y as f32],
+            };
+            queue.write_buffer(&self.views_uniform, 0, bytemuck::bytes_of(&uniform));
+        }
+
         let targets = self
             .targets
             .as_ref()
             .ok_or_else(|| Error::env("render targets missing"))?;
         let mut encoder =
             device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        {
-            let (view, resolve) = match &targets.msaa_view {
-                Some(m) => (m, Some(&targets.resolve_view)),
-                None => (&targets.resolve_view, None),
-            };
-            let [r, g, b, a] = plan.clear;
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("frame"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: resolve,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: if resolve.is_some() {
-                            wgpu::StoreOp::Discard
-                        } else {
-                            wgpu::StoreOp::Store
-                        },
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &targets.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.draw_frame(&mut pass, plan);
+        let [r, g, b, a] = plan.clear;
+        let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
+        match (views_box, &self.views) {
+            (Some(([x, y, ..], _)), Some(views)) => {
+                {
+                    let mut pass = begin_pass(
+                        &mut encoder,
+                        &views.msaa_view,
+                        Some(&views.resolve_view),
+                        clear,
+                        &views.depth_view,
+                    );
+                    self.draw_scenes(&mut pass, plan, [x, y], &self.views_bind_group);
+                    // wgpu's GL backend resolves with glBlitFramebuffer, which obeys the scissor
+                    // still set: the whole box must resolve, not the last view alone.
+                    let [w, h] = views.size();
+                    pass.set_scissor_rect(0, 0, w, h);
+                }
+                // Clear the frame, copy the resolved views in, draw the overlay over them.
+                drop(begin_pass(
+                    &mut encoder,
+                    &targets.resolve_view,
+                    None,
+                    clear,
+                    &targets.depth_view,
+                ));
+                targets.copy_views_in(&mut encoder, views, [x, y]);
+                let load = wgpu::LoadOp::Load;
+                let mut pass = begin_pass(
+                    &mut encoder,
+                    &targets.resolve_view,
+                    None,
+                    load,
+                    &targets.depth_view,
+                );
+                self.draw_overlay(&mut pass, plan);
+            }
+            _ => {
+                let (view, resolve) = match &targets.msaa_view {
+                    Some(m) => (m, Some(&targets.resolve_view)),
+                    None => (&targets.resolve_view, None),
+                };
+                let mut pass = begin_pass(&mut encoder, view, resolve, clear, &targets.depth_view);
+                self.draw_scenes(&mut pass, plan, [0, 0], &self.overlay_bind_group);
+                self.draw_overlay(&mut pass, plan);
+            }
         }
         targets.copy_to_staging(&mut encoder, slot);
         let index = queue.submit([encoder.finish()]);
@@ -538,21 +633,31 @@ impl Renderer {
         Ok(index)
     }
 
-    fn draw_frame(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan) {
+    /// The scene backgrounds (drawn with `backgrounds`, the overlay bind group of the target) and
+    /// every 3D view, each in its viewport, scissor and depth slice, into a target whose top-left
+    /// corner lies at `origin` in the frame.
+    fn draw_scenes(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        plan: &FramePlan,
+        origin: [u32; 2],
+        backgrounds: &wgpu::BindGroup,
+    ) {
         let p = &self.pipelines;
-        let (w, h) = (plan.width as f32, plan.height as f32);
         // Scene backgrounds at the far end of each scene's depth slice.
-        pass.set_bind_group(0, &self.overlay_bind_group, &[]);
+        pass.set_bind_group(0, backgrounds, &[]);
         pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
         if plan.background_vertices > 0 {
-            pass.set_pipeline(&p.overlay_solid);
+            pass.set_pipeline(&p.background);
             pass.draw(0..plan.background_vertices, 0..1);
         }
+        let [ox, oy] = origin;
         for scene in &plan.scenes {
             let [x, y, vw, vh] = scene.viewport;
+            let (x, y) = (x - ox as f32, y - oy as f32);
             pass.set_viewport(x, y, vw, vh, scene.depth_range[0], scene.depth_range[1]);
             let [sx, sy, sw, sh] = scene.scissor;
-            pass.set_scissor_rect(sx, sy, sw, sh);
+            pass.set_scissor_rect(sx - ox, sy - oy, sw, sh);
             let offset = scene.uniform_index * SCENE_UNIFORM_STRIDE as u32;
             pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
             pass.set_vertex_buffer(0, self.lit_vertices.buffer.slice(..));
@@ -562,7 +667,12 @@ impl Renderer {
                 pass.draw_indexed(d.first..d.first + d.count, 0, 0..1);
             }
         }
-        // The overlay over the whole image.
+    }
+
+    /// The 2D overlay over the whole image: rects, strokes, then text.
+    fn draw_overlay(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan) {
+        let p = &self.pipelines;
+        let (w, h) = (plan.width as f32, plan.height as f32);
         pass.set_viewport(0.0, 0.0, w, h, 0.0, 1.0);
         pass.set_scissor_rect(0, 0, plan.width, plan.height);
         pass.set_bind_group(0, &self.overlay_bind_group, &[]);

@@ -1,6 +1,6 @@
 //! Shader modules, bind group layouts and the render pipelines, created once per renderer.
 
-use super::device::{COLOR_FORMAT, DEPTH_FORMAT};
+use super::device::{Antialiasing, COLOR_FORMAT, DEPTH_FORMAT};
 use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SCENE_UNIFORM_STRIDE};
 use std::num::NonZeroU64;
 
@@ -13,8 +13,11 @@ pub const OVERLAY_WGSL: &str = include_str!("../../shaders/overlay.wgsl");
 pub struct Pipelines {
     pub scene_layout: wgpu::BindGroupLayout,
     pub overlay_layout: wgpu::BindGroupLayout,
-    /// The lit 3D geometry, indexed by `translucent`.
+    /// The lit 3D geometry, indexed by `translucent`, at the 3D views' samples.
     pub lit: [wgpu::RenderPipeline; 2],
+    /// The scene backgrounds (solid quads, depth written), at the 3D views' samples.
+    pub background: wgpu::RenderPipeline,
+    /// The overlay, at the frame's samples.
     pub overlay_solid: wgpu::RenderPipeline,
     pub overlay_stroke: wgpu::RenderPipeline,
     pub overlay_text: wgpu::RenderPipeline,
@@ -95,8 +98,10 @@ fn pipeline(device: &wgpu::Device, v: Variant, samples: u32) -> wgpu::RenderPipe
 }
 
 impl Pipelines {
-    /// Compiles the shaders and builds every pipeline for `samples`-fold MSAA.
-    pub fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
+    /// Compiles the shaders and builds every pipeline for the antialiasing `aa`: the 3D views'
+    /// pipelines at [`Antialiasing::view_samples`], the overlay's at [`Antialiasing::frame_samples`].
+    pub fn new(device: &wgpu::Device, aa: Antialiasing) -> Pipelines {
+        let (view_samples, frame_samples) = (aa.view_samples(), aa.frame_samples());
         let scene_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene.wgsl"),
             source: wgpu::ShaderSource::Wgsl(SCENE_WGSL.into()),
@@ -172,9 +177,9 @@ impl Pipelines {
                 cull: Some(wgpu::Face::Back),
                 front_face: wgpu::FrontFace::Ccw,
             };
-            pipeline(device, v, samples)
+            pipeline(device, v, view_samples)
         };
-        let flat = |label, fragment_entry: &str, text: bool| {
+        let flat = |label, fragment_entry: &str, text: bool, samples: u32| {
             let v = Variant {
                 label,
                 module: &overlay_module,
@@ -196,9 +201,10 @@ impl Pipelines {
         };
         Pipelines {
             lit: [lit("lit opaque", false), lit("lit translucent", true)],
-            overlay_solid: flat("overlay solid", "fs_solid", false),
-            overlay_stroke: flat("overlay stroke", "fs_stroke", false),
-            overlay_text: flat("overlay text", "fs_text", true),
+            background: flat("scene background", "fs_solid", false, view_samples),
+            overlay_solid: flat("overlay solid", "fs_solid", false, frame_samples),
+            overlay_stroke: flat("overlay stroke", "fs_stroke", false, frame_samples),
+            overlay_text: flat("overlay text", "fs_text", true, frame_samples),
             scene_layout,
             overlay_layout,
         }

@@ -217,6 +217,28 @@ enum Translucent {
 }
 
 impl FramePlan {
+    /// The bounding box `[x, y, w, h]` in whole pixels of every 3D view's viewport (and so of
+    /// their scissors and backgrounds), rounded outwards and clamped to the image; `None` without
+    /// 3D views.
+    pub fn views_box(&self) -> Option<[u32; 4]> {
+        let (mut x0, mut y0) = (f32::INFINITY, f32::INFINITY);
+        let (mut x1, mut y1) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
+        for s in &self.scenes {
+            let [x, y, w, h] = s.viewport;
+            (x0, y0) = (x0.min(x), y0.min(y));
+            (x1, y1) = (x1.max(x + w), y1.max(y + h));
+        }
+        let union = Rect {
+            x: x0,
+            y: y0,
+            w: x1 - x0,
+            h: y1 - y0,
+        };
+        (!self.scenes.is_empty())
+            .then(|| scissor(&union, self.width, self.height))
+            .flatten()
+    }
+
     /// Fills the plan from `list`, rasterising new glyphs into `atlas`.
     pub fn build(&mut self, list: &DrawList, pool: &MeshPool, atlas: &mut GlyphAtlas) -> crate::Result<()> {
         self.width = list.width;
@@ -231,7 +253,7 @@ impl FramePlan {
         self.spare_draws.extend(self.scenes.drain(..).map(|s| s.draws));
         self.overlay_uniform = OverlayUniform {
             target_size: [list.width as f32, list.height as f32],
-            pad: [0.0; 2],
+            origin: [0.0; 2],
         };
 
         let n = list.scenes.len().max(1) as f32;
@@ -520,6 +542,30 @@ mod tests {
         assert!(b[1] < a[0] && a[0] < a[1] && b[0] > OVERLAY_DEPTH);
         assert_eq!(plan.background_vertices, 12, "two background quads");
         assert!(!plan.text.is_empty() && plan.solid.len() > 6);
+    }
+
+    #[test]
+    fn the_views_box_holds_every_viewport_rounded_outwards_and_clamped() {
+        let pool = MeshPool::build();
+        let mut atlas = GlyphAtlas::new(2048);
+        let mut l = list();
+        l.scenes[0].viewport = Rect::new(10.4, 20.6, 100.0, 50.2);
+        l.scenes[1].viewport = Rect::new(200.5, 5.0, 119.5, 40.0);
+        let mut plan = FramePlan::default();
+        plan.build(&l, &pool, &mut atlas).unwrap();
+        // x from floor(10.4) to ceil(320.0), y from floor(5.0) to ceil(70.8).
+        assert_eq!(plan.views_box(), Some([10, 5, 310, 66]));
+        for s in &plan.scenes {
+            let [x, y, w, h] = s.scissor;
+            assert!(
+                x >= 10 && y >= 5 && x + w <= 320 && y + h <= 71,
+                "{:?}",
+                s.scissor
+            );
+        }
+        l.scenes.clear();
+        plan.build(&l, &pool, &mut atlas).unwrap();
+        assert_eq!(plan.views_box(), None);
     }
 
     #[test]

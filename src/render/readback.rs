@@ -35,7 +35,8 @@ struct Staging {
     pending: Option<Receiver<Result<(), wgpu::BufferAsyncError>>>,
 }
 
-/// The multisampled colour and depth targets, the resolve texture and the staging ring.
+/// The frame's colour (multisampled when the whole frame is) and depth targets, the resolve
+/// texture and the staging ring.
 pub struct Targets {
     width: u32,
     height: u32,
@@ -73,6 +74,48 @@ fn texture(
     })
 }
 
+/// The targets of [`super::device::Antialiasing::Views`]: multisampled colour and depth the size
+/// of the 3D views' bounding box, and the one-sample texture they resolve into, which is then
+/// copied into the frame.
+pub struct ViewTargets {
+    width: u32,
+    height: u32,
+    pub msaa_view: wgpu::TextureView,
+    pub depth_view: wgpu::TextureView,
+    pub resolve: wgpu::Texture,
+    pub resolve_view: wgpu::TextureView,
+}
+
+impl ViewTargets {
+    /// Targets for a `width` x `height` box of 3D views at `samples` samples.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> ViewTargets {
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let msaa = |label, format| texture(device, label, width, height, samples, format, attach);
+        let resolve = texture(
+            device,
+            "3d views resolved",
+            width,
+            height,
+            1,
+            COLOR_FORMAT,
+            attach | wgpu::TextureUsages::COPY_SRC,
+        );
+        ViewTargets {
+            width,
+            height,
+            msaa_view: msaa("3d views msaa colour", COLOR_FORMAT).create_view(&Default::default()),
+            depth_view: msaa("3d views msaa depth", DEPTH_FORMAT).create_view(&Default::default()),
+            resolve_view: resolve.create_view(&Default::default()),
+            resolve,
+        }
+    }
+
+    /// Width and height in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        [self.width, self.height]
+    }
+}
+
 impl Targets {
     /// Targets for `width` x `height` with `samples`-fold MSAA and `ring` staging buffers.
     pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, ring: usize) -> Targets {
@@ -96,7 +139,7 @@ impl Targets {
             height,
             1,
             COLOR_FORMAT,
-            attach | wgpu::TextureUsages::COPY_SRC,
+            attach | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
         );
         let resolve_view = resolve.create_view(&Default::default());
         let depth_view = texture(device, "depth", width, height, samples, DEPTH_FORMAT, attach)
@@ -128,6 +171,29 @@ impl Targets {
     /// Width and height in pixels.
     pub fn size(&self) -> [u32; 2] {
         [self.width, self.height]
+    }
+
+    /// Records the copy of the resolved 3D views `views` into the frame, its top-left corner at
+    /// `origin`.
+    pub fn copy_views_in(&self, encoder: &mut wgpu::CommandEncoder, views: &ViewTargets, origin: [u32; 2]) {
+        encoder.copy_texture_to_texture(
+            views.resolve.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: origin[0],
+                    y: origin[1],
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width: views.width,
+                height: views.height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 
     /// Records the copy of the resolved image into staging buffer `slot`.

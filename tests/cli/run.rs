@@ -513,12 +513,24 @@ fn bench_render_honours_frames_size_and_msaa_and_breaks_a_frame_into_stages() {
     let dir = scratch("bench-render");
     let d = dir.to_string_lossy().into_owned();
     for (msaa, said) in [
-        ("4", "antialiasing: MSAA x4 (asked for with --msaa 4)"),
-        ("1", "antialiasing: none (MSAA x1) (asked for with --msaa 1)"),
+        (
+            Some("4"),
+            "antialiasing: MSAA x4, whole frame (asked for with --msaa 4)",
+        ),
+        (
+            Some("1"),
+            "antialiasing: none (MSAA x1) (asked for with --msaa 1)",
+        ),
+        // lavapipe's default: the 3D views alone multisampled.
+        (
+            None,
+            "antialiasing: 3D views MSAA x4, overlay x1 (the default for this adapter",
+        ),
     ] {
-        let args = [
-            "bench", "render", "--frames", "3", "--size", "320x180", "--msaa", msaa, "--out", &d,
+        let mut args = vec![
+            "bench", "render", "--frames", "3", "--size", "320x180", "--out", &d,
         ];
+        args.extend(msaa.map(|m| ["--msaa", m]).into_iter().flatten());
         let out = text(&run_ok(&args).stdout);
         assert!(
             out.starts_with("bench render: 3 frames of the 5-method interp comparison at 320x180 on "),

@@ -345,7 +345,8 @@ fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
 
 /// What the coarse cross-adapter policy still catches and what it lets through, measured here:
 /// the same frame from two other rasterisers one machine offers, llvmpipe's GL backend (when it
-/// is installed) and lavapipe with 4x MSAA, passes it while failing the tight tolerance; the next
+/// is installed) and lavapipe without MSAA (`--msaa 1`, jagged 3D edges where the references have
+/// 4x MSAA in the 3D views), passes it while failing the tight tolerance; the next
 /// frame of the animation and a frame with a missing 3D panel fail it (the sphere view alone, whose
 /// method panels are as large as the image allows).
 #[test]
@@ -354,14 +355,18 @@ fn coarse_policy_still_catches_a_wrong_picture() {
     let (w, h) = (640, 360);
     let mut r = renderer();
     let base = render(&mut r, &interp_spheres_frame(INTERP_FRAME, w, h));
-    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(4))];
+    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(1))];
     for (filter, msaa) in others {
         let options = so3anim::render::RendererOptions {
             adapter: Some(filter.into()),
             msaa,
         };
         let mut other = match so3anim::render::Renderer::new(&options) {
-            Ok(other) if other.adapter() != r.adapter() || other.msaa() != r.msaa() => other,
+            Ok(other)
+                if other.adapter() != r.adapter() || other.antialiasing_mode() != r.antialiasing_mode() =>
+            {
+                other
+            }
             Ok(_) => {
                 eprintln!("golden: {filter:?} with MSAA {msaa:?} is what this run renders with; skipped");
                 continue;
@@ -373,9 +378,9 @@ fn coarse_policy_still_catches_a_wrong_picture() {
         };
         let description = support::adapter_description(&other);
         let what = format!(
-            "{} (MSAA {})",
+            "{} ({})",
             description.lines().next().unwrap_or(""),
-            other.msaa()
+            other.antialiasing()
         );
         let image = render(&mut other, &interp_spheres_frame(INTERP_FRAME, w, h));
         let c = compare(&base, &image, &coarse);

@@ -4,8 +4,8 @@
 //! ## Adapter policy
 //!
 //! The references under `tests/golden/` were rendered on lavapipe (Mesa's Vulkan CPU rasteriser,
-//! adapter name "llvmpipe ..."), with the renderer's default MSAA there (1x on CPU adapters); CI
-//! installs lavapipe too. So:
+//! adapter name "llvmpipe ..."), with the renderer's default antialiasing there (on CPU adapters
+//! the 3D views 4x MSAA, the overlay 1x); CI installs lavapipe too. So:
 //!
 //! 1. The tests render on lavapipe whenever it is installed, even on a machine with a GPU, unless
 //!    `SO3ANIM_ADAPTER` names another adapter.
@@ -52,9 +52,10 @@ pub enum Policy {
 /// antialiasing and rasterisation differences of a pixel or two; an object that moved by a few
 /// pixels or vanished still changes whole blocks. Measured on the interp frame
 /// (`coarse_policy_still_catches_a_wrong_picture` in tests/golden_images/modes.rs): the same frame from
-/// llvmpipe's GL backend (3.3 % of its pixels differ by more than 8; largest block difference 36)
-/// and from lavapipe with 4x MSAA (5.1 %; largest block difference 15) pass it; the next frame of
-/// the animation (9 blocks over 48) and the frame with a 3D panel missing (15 blocks) fail it.
+/// llvmpipe's GL backend (7.4 % of its pixels differ by more than 8; largest block difference 26)
+/// and from lavapipe without MSAA (`--msaa 1`, 5.0 %; largest block difference 15) pass it; the
+/// next frame of the animation (6 blocks over 48) and the frame with a 3D panel missing (13
+/// blocks) fail it.
 /// A 0.5 degree change passes it (largest block difference 12): that precision needs the
 /// reference adapter.
 pub fn cross_adapter(tight: &Tolerance) -> Tolerance {
@@ -67,16 +68,17 @@ pub fn cross_adapter(tight: &Tolerance) -> Tolerance {
 }
 
 /// The record of the adapter that rendered, as written next to a reference: first line
-/// `BACKEND: NAME` (what the harness compares), then driver and MSAA.
+/// `BACKEND: NAME` (what the harness compares), then driver and antialiasing
+/// ([`so3anim::render::Antialiasing::label`]).
 pub fn adapter_description(renderer: &Renderer) -> String {
     let a = renderer.adapter();
     format!(
-        "{}: {}\ndriver: {} ({})\nmsaa: {}\n",
+        "{}: {}\ndriver: {} ({})\nantialiasing: {}\n",
         a.backend,
         a.name,
         a.driver,
         a.driver_info,
-        renderer.msaa()
+        renderer.antialiasing_mode().label()
     )
 }
 

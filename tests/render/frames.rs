@@ -433,11 +433,12 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     let adapter = renderer.adapter();
     let render = format!(
         "  \"render\": {{\n    \"adapter\": {:?},\n    \"backend\": {:?},\n    \"driver\": {:?},\n    \
-         \"msaa\": {}\n  }},\n",
+         \"msaa\": {},\n    \"antialiasing\": {:?}\n  }},\n",
         adapter.name,
         adapter.backend,
         format!("{} {}", adapter.driver, adapter.driver_info).trim(),
-        renderer.msaa()
+        renderer.msaa(),
+        renderer.antialiasing_mode().label()
     );
     assert_eq!(
         manifest,

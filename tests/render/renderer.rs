@@ -8,7 +8,7 @@
 use nalgebra::{Matrix3, Point3, Rotation3, Vector3};
 use so3anim::draw::primitives::{arrow, cylinder, sphere, triad, wire_sphere};
 use so3anim::draw::{Anchor, Camera, DrawList, MeshInstance, Rect, Scene3d, Shape, TextStyle, Tube};
-use so3anim::render::{Renderer, RendererOptions};
+use so3anim::render::{Antialiasing, Renderer, RendererOptions};
 
 fn renderer() -> Renderer {
     match Renderer::new(&RendererOptions::default()) {
@@ -331,19 +331,9 @@ fn translucent_and_overlay_layers_compose_in_order() {
 
 #[test]
 fn four_times_msaa_draws_the_same_figure_with_smoother_edges() {
-    let one = renderer();
-    let mut four = match Renderer::new(&RendererOptions {
-        adapter: None,
-        msaa: Some(4),
-    }) {
-        Ok(r) => r,
-        Err(e) => {
-            // The adapter says which counts it supports; 1x is then the only path.
-            assert!(e.to_string().contains("MSAA"), "{e}");
-            return;
-        }
+    let (Some(mut one), Some(mut four)) = (with_msaa(Some(1)), with_msaa(Some(4))) else {
+        return;
     };
-    let mut one = one;
     let list = interp_frame(0.4, 320, 180);
     let (a, b) = (one.render(&list).unwrap(), four.render(&list).unwrap());
     assert_eq!(four.msaa(), 4);
@@ -366,6 +356,75 @@ fn four_times_msaa_draws_the_same_figure_with_smoother_edges() {
             .len()
     };
     assert!(colours(&b) > colours(&a), "{} vs {}", colours(&b), colours(&a));
+}
+
+/// The mean absolute difference of two images' RGB channels (0-255), as
+/// scripts/antialiasing_mad.py computes it.
+fn mad_rgb(a: &image::RgbaImage, b: &image::RgbaImage) -> f64 {
+    let sum: f64 = a
+        .pixels()
+        .zip(b.pixels())
+        .map(|(p, q)| (0..3).map(|c| (p.0[c] as f64 - q.0[c] as f64).abs()).sum::<f64>())
+        .sum();
+    sum / (3.0 * a.width() as f64 * a.height() as f64)
+}
+
+fn with_msaa(msaa: Option<u32>) -> Option<Renderer> {
+    match Renderer::new(&RendererOptions { adapter: None, msaa }) {
+        Ok(r) => Some(r),
+        // The adapter says which counts it supports; 1x is then the only path.
+        Err(e) if e.to_string().contains("MSAA") => None,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+#[test]
+fn the_default_antialiasing_is_at_least_twice_as_close_to_4x_msaa_as_1x_is() {
+    let (Some(mut one), Some(mut four)) = (with_msaa(Some(1)), with_msaa(Some(4))) else {
+        return;
+    };
+    let mut default = renderer();
+    let list = interp_frame(0.45, 640, 360);
+    let [a, d, f] = [&mut one, &mut default, &mut four].map(|r| r.render(&list).unwrap());
+    let (one_off, default_off) = (mad_rgb(&a, &f), mad_rgb(&d, &f));
+    eprintln!(
+        "{}: mean |default - 4x| {default_off:.4}, |1x - 4x| {one_off:.4}",
+        default.antialiasing()
+    );
+    assert!(
+        one_off > 0.1,
+        "1x and 4x barely differ ({one_off}): the measure would prove nothing"
+    );
+    assert!(
+        default_off <= 0.5 * one_off,
+        "the default ({}) is {default_off:.4} from 4x MSAA, 1x is {one_off:.4}: not twice as close",
+        default.antialiasing()
+    );
+    assert_ne!(default.msaa(), 1, "the default antialiases the 3D views");
+    if let Antialiasing::Views(_) = default.antialiasing_mode() {
+        // Only the 3D views are multisampled: around them the frame is the 1x frame, byte for
+        // byte (the overlay at one sample, composited the same way).
+        let mut plan_box = [u32::MAX, u32::MAX, 0, 0];
+        for s in &list.scenes {
+            let v = s.viewport;
+            plan_box[0] = plan_box[0].min(v.x.floor() as u32);
+            plan_box[1] = plan_box[1].min(v.y.floor() as u32);
+            plan_box[2] = plan_box[2].max((v.x + v.w).ceil() as u32);
+            plan_box[3] = plan_box[3].max((v.y + v.h).ceil() as u32);
+        }
+        let [x0, y0, x1, y1] = plan_box;
+        let outside = |x: u32, y: u32| x < x0 || x >= x1 || y < y0 || y >= y1;
+        let mut compared = 0;
+        for (x, y, p) in d.enumerate_pixels() {
+            if outside(x, y) {
+                assert_eq!(p, a.get_pixel(x, y), "pixel ({x}, {y}) outside the 3D views");
+                compared += 1;
+            }
+        }
+        assert!(compared > 640 * 100, "only {compared} pixels outside the views");
+        // And inside them the default frame is not the 1x one.
+        assert!(mad_rgb(&d, &a) > 0.5 * one_off);
+    }
 }
 
 /// Encodes PNGs on `threads` worker threads (image crate, fast compression, Sub filter) and
