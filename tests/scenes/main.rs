@@ -9,6 +9,7 @@ mod ik_urdf;
 mod interp;
 mod interp_views;
 mod jacobian;
+mod layout;
 mod mean;
 mod mean_captions;
 mod metrics;
