@@ -124,7 +124,7 @@ pub fn run(job: Job) -> Result<()> {
         }
         Job::Gimbal(job) => animate(&mut session, &gimbal::animation(&job), &job.output),
         Job::Se3(job) => animate(&mut session, se3::animation(&job).as_ref(), &job.output),
-        Job::Jacobian(job) => animate(&mut session, &jacobian::animation(&job)?, &job.output),
+        Job::Jacobian(job) => animate(&mut session, jacobian::animation(&job)?.as_ref(), &job.output),
     }
 }
 
@@ -161,7 +161,7 @@ pub fn gallery(session: &mut Session, out: &OutputOptions) -> Result<()> {
 
 /// The default gallery's examples at `out`'s size and frame count, in the order they are
 /// written: `interp`, `winding`, `ik`, `ik_urdf`, `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
-/// `se3_compose`, `jacobian`.
+/// `se3_compose`, `jacobian`, `jacobian_null_space`.
 pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>> {
     let e = crate::so3::euler::from_euler_xyz_degrees;
     let comparison = InterpJob {
@@ -200,5 +200,6 @@ pub fn gallery_animations(out: &OutputOptions) -> Result<Vec<Box<dyn Animation>>
     animations.push(Box::new(se3::gallery_example(out)?));
     animations.push(Box::new(se3::gallery_compose_example(out)?));
     animations.push(Box::new(jacobian::gallery_example(out)?));
+    animations.push(Box::new(jacobian::gallery_null_space_example(out)?));
     Ok(animations)
 }

@@ -101,16 +101,19 @@ forward kinematics; each draws 0.4 x every column dp/d theta as an arrow from th
 in its joint's colour, and the manipulability ellipsoid {J u : |u| <= 0.4} from the singular \
 values. The plot: the lecture's relative error ||J_lecture - J_exact||_F / ||J_exact||_F (joint \
 K's columns and the whole Jacobian), 0 at w = 0. The manifest has every Jacobian (3 x n, \
-row-major, columns as its `columns` list).
+row-major, columns as its `columns` list). With --null-space: a self-motion from --start: each \
+step moves the parameters along (I - J+ J) v (v: joint K turning about --axis), then corrects \
+back onto the tip's start with Gauss-Newton steps; the plot shows the drift before and the \
+residual after the corrections.
 
 Examples:
-  so3anim jacobian
   so3anim jacobian --bones 1.0,0.8,0.6 --joint 1 --axis 0,0.6,0.8
+  so3anim jacobian --null-space --start euler:0,0,0/euler:0,0,60/euler:0,-40,0 --joint 1
   so3anim jacobian --bones 1,1,0.5,0.5 --start euler:0,0,30/euler:0,0,0/euler:0,40,0/euler:0,0,0 --joint 2 --axis 1,1,0 --size 1080x1080";
 
 /// `so3anim gallery --help`.
 pub const GALLERY: &str = "\
-Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3, se3_compose, jacobian.
+Writes one folder per example under --out: interp, winding, ik, mean, mean_sweep, metrics, gimbal, se3, se3_compose, jacobian, jacobian_null_space.
 
 Examples:
   so3anim gallery

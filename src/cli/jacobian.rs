@@ -29,7 +29,7 @@ pub struct JacobianArgs {
     pub bones: Option<String>,
     /// The joints' rotations: `rest` (straight along +x, the default) or one ROT per joint
     /// separated by `/`, e.g. euler:0,0,30/euler:0,0,0/euler:0,40,0; joint K's is replaced by the
-    /// growing vector.
+    /// growing vector (with --null-space, the self-motion starts from all of them).
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
     /// A chain TOML file (as `ik --chain`): hinge, prismatic and fixed joints, extensible bones
@@ -42,12 +42,18 @@ pub struct JacobianArgs {
     /// The direction X,Y,Z of joint K's angle-axis vector (normalised; default 0,0.6,0.8).
     #[arg(long, allow_hyphen_values = true)]
     pub axis: Option<String>,
+    /// A self-motion instead: the joints move along the null space of the Jacobian (joint K
+    /// turning about --axis, projected, then corrected back) while the end effector stays.
+    #[arg(long)]
+    pub null_space: bool,
 }
 
 /// A validated `jacobian` command.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JacobianJob {
     pub params: JacobianParams,
+    /// `--null-space`: the self-motion instead of the sweep.
+    pub null_space: bool,
     pub output: OutputOptions,
 }
 
@@ -102,6 +108,7 @@ impl JacobianArgs {
                 joint,
                 axis,
             },
+            null_space: self.null_space,
             output,
         })
     }

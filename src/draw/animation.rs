@@ -15,10 +15,12 @@
 //! | [`Se3Animation`] (the drawing itself) | `se3` |
 //! | [`ComposeAnimation`] (the drawing itself) | `se3 --compose` (`se3_compose`) |
 //! | [`JacobianAnimation`] (the drawing itself) | `jacobian` |
+//! | [`NullSpaceAnimation`] (the drawing itself) | `jacobian --null-space` (`jacobian_null_space`) |
 //!
 //! A new mode implements [`Animation`] next to its drawing.
 
 pub use super::jacobian::JacobianDrawing as JacobianAnimation;
+pub use super::null_space::NullSpaceDrawing as NullSpaceAnimation;
 pub use super::se3::Se3Drawing as Se3Animation;
 pub use super::se3::compose::ComposeDrawing as ComposeAnimation;
 
@@ -43,7 +45,7 @@ pub type Manifest<'a> = Box<dyn erased_serde::Serialize + 'a>;
 pub trait Animation {
     /// The command that makes it, and its folder in the default gallery: `interp`, `winding`,
     /// `ik`, `ik_urdf` (an `ik --urdf` run), `mean`, `mean_sweep`, `metrics`, `gimbal`, `se3`,
-    /// `se3_compose`, `jacobian`.
+    /// `se3_compose`, `jacobian`, `jacobian_null_space`.
     fn name(&self) -> &'static str;
 
     /// The number of frames, at least 1.

@@ -24,6 +24,7 @@ use super::plot::{Plot, Series};
 use super::primitives::{arrow, sphere};
 use super::se3::{
     InfoLine, add_ground, check_view_and_info, info_lines_height, number, paint_info_lines, point, vector,
+    widest_short_wording,
 };
 use super::style::{self, Sizes, lighten, panel_strips, with_alpha};
 use super::text::{MIN_TEXT_PX, TextStyle, fit_text};
@@ -158,7 +159,7 @@ fn subscript(k: usize) -> String {
 }
 
 /// A number in scientific notation with one decimal, e.g. 3.2e-10 (0 as "0").
-fn sci(v: f64) -> String {
+pub(super) fn sci(v: f64) -> String {
     if v == 0.0 { "0".into() } else { format!("{v:.1e}") }
 }
 
@@ -252,13 +253,56 @@ fn info_lines(scene: &JacobianScene, sample: &JacobianSample) -> Vec<InfoLine> {
 pub struct JacobianDrawing {
     scene: JacobianScene,
     layout: JacobianLayout,
-    camera: Camera,
-    /// The drawing's world unit: the chain's length / 2.4.
-    unit: f32,
-    floor_z: f32,
-    reach: f32,
+    world: ChainWorld,
     width: u32,
     height: u32,
+}
+
+/// The fixed camera and world sizes of a chain's view: made once for every frame.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct ChainWorld {
+    pub(super) camera: Camera,
+    /// The world unit: the chain's length / 2.4 (1 for the chain 1.0, 0.8, 0.6).
+    pub(super) unit: f32,
+    floor_z: f32,
+    /// The framed points' radius about the camera's target: the ground grid's half-width.
+    reach: f32,
+}
+
+impl ChainWorld {
+    /// The camera at [`VIEW_ANGLES`] that frames `framed` inside `fill` of `viewport`, for a
+    /// chain whose bones are those of `start`.
+    pub(super) fn new(
+        framed: &[Point3<f32>],
+        start: &crate::chain::Configuration,
+        viewport: Rect,
+        fill: f32,
+    ) -> Self {
+        let total: f64 = start.bone_lengths.iter().sum();
+        let unit = (total / 2.4).max(1e-3) as f32;
+        let aspect = viewport.w / viewport.h.max(1.0);
+        let camera = Camera::framing(framed, VIEW_ANGLES.0, VIEW_ANGLES.1, 30.0, aspect, fill);
+        let low = framed.iter().map(|p| p.z).fold(f32::MAX, f32::min);
+        let reach = framed
+            .iter()
+            .map(|p| (p - camera.target).norm())
+            .fold(0.0, f32::max);
+        ChainWorld {
+            camera,
+            unit,
+            floor_z: low - 0.15 * unit,
+            reach,
+        }
+    }
+
+    /// An empty view into `viewport` on the panel background with the ground grid, its lines
+    /// sized for the world unit `grid_unit`.
+    pub(super) fn view(&self, viewport: Rect, grid_unit: f32) -> Scene3d {
+        let mut view = Scene3d::new(viewport, self.camera);
+        view.background = Some(style::PANEL_BACKGROUND);
+        add_ground(&mut view, self.camera.target, self.reach, self.floor_z, grid_unit);
+        view
+    }
 }
 
 /// The tip plus [`ARROW_STEP`] times each column of `j`.
@@ -272,20 +316,9 @@ impl JacobianDrawing {
     /// `scene` at `width` x `height`.
     pub fn new(scene: JacobianScene, width: u32, height: u32) -> Self {
         let sizes = Sizes::for_height(design_height(width, height));
-        let small = TextStyle::regular(sizes.small, style::INK);
         let last = scene.frame(scene.frame_count - 1);
         let lines = info_lines(&scene, &last);
-        let widest_info = lines
-            .iter()
-            .map(|l| {
-                small.measure(&l.texts[1])[0]
-                    + if l.swatch.is_some() {
-                        small.size_px * 1.05
-                    } else {
-                        0.0
-                    }
-            })
-            .fold(0.0, f32::max);
+        let widest_info = widest_short_wording(&lines, &sizes);
         let widest_status = status_text(&scene, &last).replace(|c: char| c.is_ascii_digit(), "8");
         let layout = JacobianLayout::new(width, height, &widest_status, lines.len(), widest_info);
         let mut points: Vec<Point3<f64>> = Vec::new();
@@ -301,28 +334,12 @@ impl JacobianDrawing {
                 }
             }
         }
-        let total: f64 = scene.params.start.bone_lengths.iter().sum();
-        let unit = (total / 2.4).max(1e-3) as f32;
         let framed: Vec<Point3<f32>> = points.iter().map(point).collect();
-        let vp = layout.viewport(0);
-        let camera = Camera::framing(
-            &framed,
-            VIEW_ANGLES.0,
-            VIEW_ANGLES.1,
-            30.0,
-            vp.w / vp.h.max(1.0),
-            0.95,
-        );
-        let low = framed.iter().map(|p| p.z).fold(f32::MAX, f32::min);
-        let centre = camera.target;
-        let reach = framed.iter().map(|p| (p - centre).norm()).fold(0.0, f32::max);
+        let world = ChainWorld::new(&framed, &scene.params.start, layout.viewport(0), 0.95);
         JacobianDrawing {
             scene,
             layout,
-            camera,
-            unit,
-            floor_z: low - 0.15 * unit,
-            reach,
+            world,
             width,
             height,
         }
@@ -362,7 +379,7 @@ impl JacobianDrawing {
     fn draw_view(&self, list: &mut DrawList, i: usize, kind: JacobianKind, sample: &JacobianSample) {
         let l = &self.layout;
         let s = &l.sizes;
-        let u = self.unit;
+        let u = self.world.unit;
         let viewport = panel_strips(list, l.views[i], l.title_h, 0.0);
         let id = kind.identity();
         let title = match kind {
@@ -382,9 +399,7 @@ impl JacobianDrawing {
             [l.views[i].x + 4.0 * s.scale, l.views[i].y + l.title_h * 0.5],
             TextStyle::bold(px, id.ink()).anchored(Anchor::CenterLeft),
         );
-        let mut view = Scene3d::new(viewport, self.camera);
-        view.background = Some(style::PANEL_BACKGROUND);
-        add_ground(&mut view, self.camera.target, self.reach, self.floor_z, u);
+        let mut view = self.world.view(viewport, u);
         let pose = &sample.pose;
         super::ik::draw_bones(&mut view, pose, u);
         for (k, p) in pose.joint_positions[..pose.joint_positions.len() - 1]

@@ -36,6 +36,7 @@ pub mod jacobian;
 pub mod labels;
 pub mod mean;
 pub mod metrics;
+pub mod null_space;
 pub mod plot;
 pub mod primitives;
 pub mod se3;

@@ -11,6 +11,7 @@
 //! | [`se3`] | a rigid motion along the lecture's twist path and along the SE(3) screw |
 //! | [`se3_compose`] | the lecture's twists composed in both orders, e^xi1 e^xi2 p and e^xi2 e^xi1 p |
 //! | [`jacobian`] | the FK Jacobian three ways (lecture, exact, numeric) as one joint's angle-axis vector grows |
+//! | [`null_space`] | a self-motion: the joints move in the Jacobian's null space, the tip stays |
 //! | [`ik`] | inverse-kinematics descents (every solver, iteration by iteration) and target tracking |
 
 pub mod gimbal;
@@ -19,6 +20,7 @@ pub mod interp;
 pub mod jacobian;
 pub mod mean;
 pub mod metrics;
+pub mod null_space;
 pub mod se3;
 pub mod se3_compose;
 

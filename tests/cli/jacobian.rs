@@ -96,6 +96,49 @@ fn bad_values_are_refused_with_an_example() {
 }
 
 #[test]
+fn a_null_space_run_keeps_the_tip_and_records_the_residual() {
+    let dir = scratch("jacobian-null-run");
+    let d = dir.to_string_lossy().into_owned();
+    run_ok(&[
+        "jacobian",
+        "--null-space",
+        "--start",
+        "euler:0,0,0/euler:0,0,60/euler:0,-40,0",
+        "--frames",
+        "5",
+        "--data-only",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    let m = manifest(&dir);
+    assert_eq!(m["mode"], "jacobian-null-space");
+    let frames = m["frames"].as_array().unwrap();
+    assert_eq!(frames.len(), 5);
+    let p0 = &m["target"];
+    for f in frames {
+        assert!(f["residual"].as_f64().unwrap() < 1e-12);
+        for c in 0..3 {
+            let d = f["end_effector"][c].as_f64().unwrap() - p0[c].as_f64().unwrap();
+            assert!(d.abs() < 1e-12);
+        }
+    }
+    assert_ne!(frames[0]["joint_rotations"], frames[4]["joint_rotations"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_wanted_motion_outside_the_null_space_is_refused() {
+    // One bone along x: the tip stays only while the joint turns about x; about z it cannot.
+    let message = refused(
+        "jacobian-null-none",
+        &["jacobian", "--null-space", "--bones", "1", "--axis", "0,0,1"],
+        "has no part in the null space",
+    );
+    assert!(message.contains("--axis"), "{message}");
+}
+
+#[test]
 fn a_hinge_joint_is_refused_as_the_growing_joint() {
     let dir = fresh_dir("jacobian-hinge");
     let file = dir.join("chain.toml");

@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its eleven animations in order.
+//! gallery is its twelve animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
@@ -30,6 +30,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("se3", "se3"),
         ("se3_compose", "se3-compose"),
         ("jacobian", "jacobian"),
+        ("jacobian_null_space", "jacobian-null-space"),
     ];
     for (example, mode) in modes {
         assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
@@ -46,7 +47,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
 const IK_URDF_FRAMES: usize = 1 + 31 * 3 + 12;
 
 #[test]
-fn the_gallery_is_its_eleven_animations_in_order() {
+fn the_gallery_is_its_twelve_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -77,6 +78,7 @@ fn the_gallery_is_its_eleven_animations_in_order() {
             ("se3", 4),
             ("se3_compose", 4),
             ("jacobian", 4),
+            ("jacobian_null_space", 4),
         ]
     );
 }

@@ -240,6 +240,18 @@ fn jacobian_frame(width: u32, height: u32) -> Result<DrawList> {
     jacobian_drawing(width, height)?.frame(6)
 }
 
+/// The gallery's self-motion in 9 frames, frame 5: the joints' trails and ghosts part-way, the
+/// tip on p_0, the drift and residual curves with the cursor.
+fn jacobian_null_space_frame(width: u32, height: u32) -> Result<DrawList> {
+    let out = so3anim::cli::OutputOptions {
+        frames: 9,
+        width,
+        height,
+        ..Default::default()
+    };
+    so3anim::app::jacobian::gallery_null_space_example(&out)?.frame(5)
+}
+
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
@@ -253,6 +265,7 @@ golden_modes! {
     se3: se3_frame, (640, 360), MODE_TOLERANCE;
     se3_compose: se3_compose_frame, (640, 360), MODE_TOLERANCE;
     jacobian: jacobian_frame, (640, 360), MODE_TOLERANCE;
+    jacobian_null_space: jacobian_null_space_frame, (640, 360), MODE_TOLERANCE;
 }
 
 /// Proof that the jacobian's golden check can fail: the next frame (|omega_1| 0.12 pi further:

@@ -13,6 +13,7 @@ mod mean;
 mod mean_captions;
 mod metrics;
 mod metrics_captions;
+mod null_space;
 mod se3;
 mod sizes;
 mod support;

@@ -55,9 +55,22 @@ impl Se3Layout {
     /// The layout of `width` x `height` with the header's widest status, `lines` info lines of
     /// which the widest is `widest_info` px wide at the house small size.
     pub fn new(width: u32, height: u32, widest_status: &str, lines: usize, widest_info: f32) -> Self {
+        Se3Layout::titled(TITLE, width, height, widest_status, lines, widest_info)
+    }
+
+    /// [`Se3Layout::new`] under another header title (`jacobian --null-space` lays its one view,
+    /// its lines and its plot out this way).
+    pub fn titled(
+        title: &str,
+        width: u32,
+        height: u32,
+        widest_status: &str,
+        lines: usize,
+        widest_info: f32,
+    ) -> Self {
         let sizes = Sizes::for_height(design_height(width, height));
         let (w, h) = (width as f32, height as f32);
-        let header = header::layout(w, TITLE, widest_status, &status_style(&sizes), &sizes);
+        let header = header::layout(w, title, widest_status, &status_style(&sizes), &sizes);
         let m = sizes.margin.max(4.0);
         let top = header.height;
         let (cw, ch) = (w - 2.0 * m, h - top - m);
@@ -437,12 +450,7 @@ impl Se3Drawing {
     pub fn new(scene: Se3Scene, width: u32, height: u32) -> Self {
         let sizes = Sizes::for_height(design_height(width, height));
         let lines = info_lines(&scene);
-        let small = TextStyle::regular(sizes.small, style::INK);
-        // The shorter wordings: the layout must fit those at the text floor.
-        let widest_info = lines
-            .iter()
-            .map(|l| small.measure(&l.texts[1])[0] + swatch_room(small.size_px, l))
-            .fold(0.0, f32::max);
+        let widest_info = widest_short_wording(&lines, &sizes);
         let widest_status = status_text(0.0, scene.largest_distance().0.max(10.0));
         let layout = Se3Layout::new(width, height, &widest_status, lines.len(), widest_info);
         let world = World::new(&scene, layout.view.w / layout.view.h.max(1.0));
@@ -660,6 +668,16 @@ macro_rules! drawing_is_the_animation {
 pub(super) use drawing_is_the_animation;
 
 drawing_is_the_animation!(Se3Drawing, "se3", "the se3 layout");
+
+/// The width of the widest shorter wording of `lines` (with its swatch) at the house small size
+/// of `sizes`: what a layout must fit at the text floor.
+pub(super) fn widest_short_wording(lines: &[InfoLine], sizes: &Sizes) -> f32 {
+    let small = TextStyle::regular(sizes.small, style::INK);
+    lines
+        .iter()
+        .map(|l| small.measure(&l.texts[1])[0] + swatch_room(small.size_px, l))
+        .fold(0.0, f32::max)
+}
 
 /// The room a line's swatch takes before its text.
 fn swatch_room(size: f32, line: &InfoLine) -> f32 {
