@@ -1,6 +1,6 @@
 //! The binary end to end: the default gallery and a rendered animation write what DESIGN.md
 //! promises (frames, contact sheet, manifest), and a shorter rerun leaves no stale frames; the
-//! gallery is its eleven animations in order.
+//! gallery is its twelve animations in order.
 
 use crate::cli_support::{manifest, run_ok as so3anim, run_ok, scratch, text};
 
@@ -30,6 +30,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
         ("se3", "se3"),
         ("se3_compose", "se3-compose"),
         ("jacobian", "jacobian"),
+        ("jacobian_null_space", "jacobian-null-space"),
     ];
     for (example, mode) in modes {
         assert_eq!(manifest(&dir.join(example))["mode"], mode, "{example}");
@@ -46,7 +47,7 @@ fn the_gallery_in_data_only_mode_writes_a_manifest_per_example() {
 const IK_URDF_FRAMES: usize = 1 + 31 * 3 + 12;
 
 #[test]
-fn the_gallery_is_its_eleven_animations_in_order() {
+fn the_gallery_is_its_twelve_animations_in_order() {
     let out = so3anim::cli::OutputOptions {
         dir: "unused".into(),
         frames: 4,
@@ -77,6 +78,7 @@ fn the_gallery_is_its_eleven_animations_in_order() {
             ("se3", 4),
             ("se3_compose", 4),
             ("jacobian", 4),
+            ("jacobian_null_space", 4),
         ]
     );
 }
@@ -513,12 +515,24 @@ fn bench_render_honours_frames_size_and_msaa_and_breaks_a_frame_into_stages() {
     let dir = scratch("bench-render");
     let d = dir.to_string_lossy().into_owned();
     for (msaa, said) in [
-        ("4", "antialiasing: MSAA x4 (asked for with --msaa 4)"),
-        ("1", "antialiasing: none (MSAA x1) (asked for with --msaa 1)"),
+        (
+            Some("4"),
+            "antialiasing: MSAA x4, whole frame (asked for with --msaa 4)",
+        ),
+        (
+            Some("1"),
+            "antialiasing: none (MSAA x1) (asked for with --msaa 1)",
+        ),
+        // lavapipe's default: the 3D views alone multisampled.
+        (
+            None,
+            "antialiasing: 3D views MSAA x4, overlay x1 (the default for this adapter",
+        ),
     ] {
-        let args = [
-            "bench", "render", "--frames", "3", "--size", "320x180", "--msaa", msaa, "--out", &d,
+        let mut args = vec![
+            "bench", "render", "--frames", "3", "--size", "320x180", "--out", &d,
         ];
+        args.extend(msaa.map(|m| ["--msaa", m]).into_iter().flatten());
         let out = text(&run_ok(&args).stdout);
         assert!(
             out.starts_with("bench render: 3 frames of the 5-method interp comparison at 320x180 on "),

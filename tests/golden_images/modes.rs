@@ -240,6 +240,18 @@ fn jacobian_frame(width: u32, height: u32) -> Result<DrawList> {
     jacobian_drawing(width, height)?.frame(6)
 }
 
+/// The gallery's self-motion in 9 frames, frame 5: the joints' trails and ghosts part-way, the
+/// tip on p_0, the drift and residual curves with the cursor.
+fn jacobian_null_space_frame(width: u32, height: u32) -> Result<DrawList> {
+    let out = so3anim::cli::OutputOptions {
+        frames: 9,
+        width,
+        height,
+        ..Default::default()
+    };
+    so3anim::app::jacobian::gallery_null_space_example(&out)?.frame(5)
+}
+
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
@@ -253,6 +265,7 @@ golden_modes! {
     se3: se3_frame, (640, 360), MODE_TOLERANCE;
     se3_compose: se3_compose_frame, (640, 360), MODE_TOLERANCE;
     jacobian: jacobian_frame, (640, 360), MODE_TOLERANCE;
+    jacobian_null_space: jacobian_null_space_frame, (640, 360), MODE_TOLERANCE;
 }
 
 /// Proof that the jacobian's golden check can fail: the next frame (|omega_1| 0.12 pi further:
@@ -345,7 +358,8 @@ fn half_a_degree_on_one_rotation_fails_the_interp_tolerance() {
 
 /// What the coarse cross-adapter policy still catches and what it lets through, measured here:
 /// the same frame from two other rasterisers one machine offers, llvmpipe's GL backend (when it
-/// is installed) and lavapipe with 4x MSAA, passes it while failing the tight tolerance; the next
+/// is installed) and lavapipe without MSAA (`--msaa 1`, jagged 3D edges where the references have
+/// 4x MSAA in the 3D views), passes it while failing the tight tolerance; the next
 /// frame of the animation and a frame with a missing 3D panel fail it (the sphere view alone, whose
 /// method panels are as large as the image allows).
 #[test]
@@ -354,14 +368,18 @@ fn coarse_policy_still_catches_a_wrong_picture() {
     let (w, h) = (640, 360);
     let mut r = renderer();
     let base = render(&mut r, &interp_spheres_frame(INTERP_FRAME, w, h));
-    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(4))];
+    let others = [("gl", None), (support::REFERENCE_ADAPTER, Some(1))];
     for (filter, msaa) in others {
         let options = so3anim::render::RendererOptions {
             adapter: Some(filter.into()),
             msaa,
         };
         let mut other = match so3anim::render::Renderer::new(&options) {
-            Ok(other) if other.adapter() != r.adapter() || other.msaa() != r.msaa() => other,
+            Ok(other)
+                if other.adapter() != r.adapter() || other.antialiasing_mode() != r.antialiasing_mode() =>
+            {
+                other
+            }
             Ok(_) => {
                 eprintln!("golden: {filter:?} with MSAA {msaa:?} is what this run renders with; skipped");
                 continue;
@@ -373,9 +391,9 @@ fn coarse_policy_still_catches_a_wrong_picture() {
         };
         let description = support::adapter_description(&other);
         let what = format!(
-            "{} (MSAA {})",
+            "{} ({})",
             description.lines().next().unwrap_or(""),
-            other.msaa()
+            other.antialiasing()
         );
         let image = render(&mut other, &interp_spheres_frame(INTERP_FRAME, w, h));
         let c = compare(&base, &image, &coarse);
