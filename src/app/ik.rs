@@ -16,7 +16,7 @@ use nalgebra::Vector3;
 /// the job's warnings; every warning (solvers left out, a solver's limitation on this chain) is
 /// printed on stderr and kept in the manifest.
 pub fn animation(job: &IkJob) -> Result<IkAnimation> {
-    let mut scene = IkScene::new(job.setup.clone())?;
+    let mut scene = IkScene::compared(job.setup.clone(), &job.jacobians)?;
     scene.arm = job.arm.clone();
     let caveats = std::mem::take(&mut scene.warnings);
     scene.warnings = job.warnings.iter().cloned().chain(caveats).collect();
@@ -40,7 +40,7 @@ pub fn gallery_example(out: &OutputOptions) -> Result<IkAnimation> {
         max_iterations: 40,
         substeps: 3,
         frames: None,
-        jacobian: crate::chain::JacobianKind::Manifold,
+        jacobian: crate::chain::JacobianKind::Exact,
     };
     Ok(IkAnimation::new(IkScene::new(setup)?, out.width, out.height))
 }
@@ -75,7 +75,7 @@ pub fn urdf_example_scene(solvers: &[SolverKind]) -> Result<IkScene> {
         max_iterations: 100,
         substeps: 2,
         frames: None,
-        jacobian: crate::chain::JacobianKind::Manifold,
+        jacobian: crate::chain::JacobianKind::Exact,
     };
     let mut scene = IkScene::new(setup)?;
     scene.arm = Some(ArmLabels {

@@ -60,8 +60,8 @@ pub const CENTRAL_DIFFERENCE_STEP: f64 = 1e-6;
 impl JacobianKind {
     /// The Jacobians `ik --jacobian` offers, with their names: the default first.
     pub const NAMED: [(&'static str, JacobianKind); 4] = [
-        ("manifold", JacobianKind::Manifold),
         ("exact", JacobianKind::Exact),
+        ("manifold", JacobianKind::Manifold),
         ("lecture", JacobianKind::Lecture),
         ("numeric", JacobianKind::CentralDifference),
     ];

@@ -63,7 +63,7 @@ pub const IK: &str = "\
 Examples:
   so3anim ik --target 1.2,0.9,0.7 --solver all --substeps 3
   so3anim ik --target-path circle:1.0,0.0,0.8,0.6,48 --solver dls --substeps 2
-  so3anim ik --target 1.2,0.9,0.7 --start euler:0,0,150/euler:0,120,0/euler:90,0,60 --solver newton,dls --jacobian lecture";
+  so3anim ik --target 1.2,0.9,0.7 --start euler:0,0,150/euler:0,120,0/euler:90,0,60 --solver newton --jacobian exact,lecture --max-iters 60";
 
 /// `so3anim gimbal --help`.
 pub const GIMBAL: &str = "\

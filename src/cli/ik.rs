@@ -51,10 +51,11 @@ pub struct IkArgs {
     /// newton, transpose, dls, ccd, fabrik, a comma-separated list of them, or all.
     #[arg(long, default_value = "newton")]
     pub solver: String,
-    /// The Jacobian of newton, transpose and dls: manifold (R exp(d^) steps), or in the angle-axis
-    /// parameters exact (through the SO(3) right Jacobian), lecture (d e^w / d theta = (d w^) e^w,
-    /// exact only at w = 0 or along w) or numeric (central differences).
-    #[arg(long, default_value = "manifold")]
+    /// The Jacobian of newton, transpose and dls: in the angle-axis parameters exact (through the
+    /// SO(3) right Jacobian), lecture (d e^w / d theta = (d w^) e^w, exact only at w = 0 or along
+    /// w) or numeric (central differences), or manifold (R exp(d^) steps). A comma-separated list
+    /// (e.g. exact,lecture) runs one solver with each, side by side.
+    #[arg(long, default_value = "exact")]
     pub jacobian: String,
     /// The start configuration: `rest` (straight along +x) or one ROT per joint separated by `/`,
     /// each the joint's rotation relative to its parent, e.g. euler:0,0,30/euler:0,0,-45/euler:0,20,0.
@@ -92,6 +93,9 @@ pub struct IkJob {
     pub arm: Option<ArmLabels>,
     /// What the run should say on stderr and in the manifest (solvers left out of `all`).
     pub warnings: Vec<String>,
+    /// `--jacobian`: the Jacobians (the first is `setup.jacobian`); two or more compare them side
+    /// by side ([`IkScene::compared`](crate::scene::ik::IkScene::compared)).
+    pub jacobians: Vec<JacobianKind>,
 }
 
 /// Parses `--solver`: one name, a comma-separated list (no repeats), or `all`.
@@ -110,7 +114,7 @@ pub fn parse_solvers(s: &str) -> Result<Vec<SolverKind>> {
     )
 }
 
-/// Parses `--jacobian`: manifold, exact, lecture or numeric.
+/// Parses one `--jacobian` name: exact, lecture, numeric or manifold.
 pub fn parse_jacobian(s: &str) -> Result<JacobianKind> {
     JacobianKind::NAMED
         .iter()
@@ -118,9 +122,20 @@ pub fn parse_jacobian(s: &str) -> Result<JacobianKind> {
         .map(|(_, kind)| *kind)
         .ok_or_else(|| {
             Error::input(format!(
-                "--jacobian {s:?}: give manifold, exact, lecture or numeric, e.g. --jacobian lecture"
+                "--jacobian {s:?}: give exact, lecture, numeric or manifold, or a list to compare, e.g. \
+                 --jacobian exact,lecture"
             ))
         })
+}
+
+/// Parses `--jacobian`: one name ([`parse_jacobian`]) or a comma-separated list of them, no repeats.
+pub fn parse_jacobians(s: &str) -> Result<Vec<JacobianKind>> {
+    parse_name_list(
+        "--jacobian",
+        s,
+        parse_jacobian,
+        "--jacobian: give a Jacobian, e.g. --jacobian exact or --jacobian exact,lecture",
+    )
 }
 
 /// Parses `--target-path circle:CX,CY,CZ,R[,N]`.
@@ -264,6 +279,7 @@ impl IkArgs {
             MAX_SUBSTEPS,
             "a number of in-between frames per iteration",
         )?;
+        let jacobians = parse_jacobians(&self.jacobian)?;
         Ok(IkJob {
             setup: IkSetup {
                 chain,
@@ -274,8 +290,9 @@ impl IkArgs {
                 max_iterations,
                 substeps,
                 frames,
-                jacobian: parse_jacobian(&self.jacobian)?,
+                jacobian: jacobians[0],
             },
+            jacobians,
             output,
             arm: arm.map(|a| a.labels),
             warnings,

@@ -178,7 +178,7 @@ impl Animation for IkAnimation {
     fn summary(&self) -> Vec<String> {
         let runs = &self.scene().runs;
         runs.iter()
-            .map(|run| format!("ik {}: {}", run.solver, run.status.label()))
+            .map(|run| format!("ik {}: {}", self.scene().run_key(run), run.status.label()))
             .collect()
     }
 }

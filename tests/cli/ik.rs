@@ -277,6 +277,86 @@ fn the_lecture_jacobian_changes_the_descent_from_a_far_start() {
     refused_data_only(
         "ik-jacobian-bad",
         &["ik", "--target", "1,1,1", "--jacobian", "approx"],
-        "give manifold, exact, lecture or numeric",
+        "give exact, lecture, numeric or manifold",
+    );
+}
+
+/// `--jacobian exact,lecture`: one animation, one panel and one residual curve per Jacobian of
+/// the one solver, keyed `solver/jacobian` in the manifest; the default Jacobian is the exact one.
+#[test]
+fn a_list_of_jacobians_compares_them_in_one_animation() {
+    let dir = scratch("ik-jacobian-compared");
+    let d = dir.to_string_lossy().into_owned();
+    let far = [
+        "ik",
+        "--target",
+        "1.2,0.9,0.7",
+        "--start",
+        "euler:0,0,150/euler:0,120,0/euler:90,0,60",
+        "--max-iters",
+        "60",
+        "--data-only",
+        "--quiet",
+    ];
+    let args: Vec<&str> = far
+        .iter()
+        .copied()
+        .chain(["--solver", "newton", "--jacobian", "exact,lecture", "--out", &d])
+        .collect();
+    run_ok(&args);
+    let m = manifest(&dir);
+    assert_eq!(m["jacobian"], "exact,lecture");
+    let solvers = m["solvers"].as_object().unwrap();
+    assert_eq!(
+        solvers.keys().collect::<Vec<_>>(),
+        ["newton/exact", "newton/lecture"]
+    );
+    assert_eq!(m["solvers"]["newton/exact"]["iteration_count"], 7);
+    assert_eq!(m["solvers"]["newton/lecture"]["iteration_count"], 60);
+    assert!(
+        m["solvers"]["newton/lecture"]["final"]["residual"]
+            .as_f64()
+            .unwrap()
+            > 0.05
+    );
+    let shown = m["frames"][10]["shown"].as_object().unwrap();
+    assert_eq!(shown.len(), 2);
+    // Without --jacobian: the exact one, the same descent as its run above.
+    let plain: Vec<&str> = far.iter().copied().chain(["--out", &d]).collect();
+    run_ok(&plain);
+    let m = manifest(&dir);
+    assert_eq!(m["jacobian"], "exact");
+    assert_eq!(m["solvers"]["newton"]["iteration_count"], 7);
+    let _ = std::fs::remove_dir_all(&dir);
+    for (k, (solver, jacobians)) in [
+        ("all", "exact,lecture"),
+        ("ccd", "exact,lecture"),
+        ("newton,dls", "exact,numeric"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let message = refused_data_only(
+            &format!("ik-jacobian-compared-bad-{k}"),
+            &[
+                "ik",
+                "--target",
+                "1,1,1",
+                "--solver",
+                solver,
+                "--jacobian",
+                jacobians,
+            ],
+            "comparing Jacobians runs one solver that uses one",
+        );
+        assert!(
+            message.contains("--solver newton --jacobian exact,lecture"),
+            "{message}"
+        );
+    }
+    refused_data_only(
+        "ik-jacobian-twice",
+        &["ik", "--target", "1,1,1", "--jacobian", "exact,exact"],
+        "--jacobian: exact is listed twice",
     );
 }

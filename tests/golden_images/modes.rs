@@ -122,7 +122,7 @@ fn ik_scene(solvers: &[SolverKind], substeps: usize) -> IkScene {
         max_iterations: 40,
         substeps,
         frames: None,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     })
     .expect("a valid IK setup")
 }

@@ -21,7 +21,7 @@ fn setup(solvers: &[SolverKind], goal: Goal, substeps: usize, frames: Option<usi
         max_iterations: 60,
         substeps,
         frames,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     }
 }
 
@@ -245,6 +245,8 @@ fn the_manifest_holds_the_numbers_of_an_independent_solve() {
         let options = SolverOptions {
             tolerance: 1e-9,
             max_iterations: 60,
+            // The scene's setup: the exact Jacobian of the angle-axis parameters.
+            jacobian: so3anim::chain::JacobianKind::Exact,
             ..SolverOptions::default()
         };
         let solution = solve(&chain, &Target::position(q()), kind, &options).unwrap();

@@ -20,7 +20,7 @@ fn scene(solvers: &[SolverKind], substeps: usize) -> IkScene {
         max_iterations: 60,
         substeps,
         frames: None,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     })
     .unwrap()
 }
@@ -205,7 +205,7 @@ fn an_unreachable_target_plots_its_plateau_against_the_closest_reachable_distanc
         max_iterations: 25,
         substeps: 0,
         frames: None,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     })
     .unwrap();
     // The closest reachable point of a 2.4 m chain of ball joints at the origin: |q| - 2.4.
@@ -243,7 +243,7 @@ fn a_moving_target_plots_the_iterations_per_sample_and_counts_samples_alike() {
         max_iterations: 200,
         substeps: 0,
         frames: None,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     })
     .unwrap();
     let list = draw_frame(&scene, 12, 1280, 720).unwrap();

@@ -40,7 +40,7 @@ fn scene(arm: &UrdfArm, start: &[f64], goal: &[f64], orientation: bool) -> IkSce
         max_iterations: 60,
         substeps: 1,
         frames: None,
-        jacobian: so3anim::chain::JacobianKind::Manifold,
+        jacobian: so3anim::chain::JacobianKind::Exact,
     })
     .unwrap()
 }

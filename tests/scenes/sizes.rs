@@ -40,7 +40,7 @@ impl Scenes {
                 max_iterations: 12,
                 substeps: 0,
                 frames: None,
-                jacobian: so3anim::chain::JacobianKind::Manifold,
+                jacobian: so3anim::chain::JacobianKind::Exact,
             })
             .unwrap()
         };

@@ -80,6 +80,43 @@ pub fn solver_color(solver: SolverKind) -> Color {
     solver.identity().color
 }
 
+/// The colour of `run` in `scene`: its solver's, or with Jacobians compared its Jacobian's
+/// ([`Identified::identity`] of [`crate::chain::JacobianKind`]), since one solver runs them all.
+pub fn run_color(scene: &IkScene, run: &crate::scene::ik::SolverRun) -> Color {
+    run_identity(scene, run).color
+}
+
+/// The identity (label and colour) of `run` in `scene`: its solver's, or with Jacobians compared
+/// "SOLVER, KIND Jacobian" in the Jacobian's colour.
+pub fn run_identity(scene: &IkScene, run: &crate::scene::ik::SolverRun) -> crate::draw::identity::Identity {
+    if scene.compares_jacobians() {
+        let label = match run.jacobian {
+            crate::chain::JacobianKind::Exact => "exact Jacobian",
+            crate::chain::JacobianKind::Lecture => "lecture's Jacobian",
+            crate::chain::JacobianKind::CentralDifference => "numeric Jacobian",
+            crate::chain::JacobianKind::Manifold => "on-manifold Jacobian",
+        };
+        crate::draw::identity::Identity {
+            label,
+            color: run.jacobian.identity().color,
+        }
+    } else {
+        run.solver.identity()
+    }
+}
+
+/// The short name of `run` for legends: the solver's ([`short_solver_label`]), or with Jacobians
+/// compared the Jacobian's (`exact`, `lecture`, ...).
+///
+/// [`short_solver_label`]: crate::draw::identity::short_solver_label
+pub fn run_short_label(scene: &IkScene, run: &crate::scene::ik::SolverRun) -> &'static str {
+    if scene.compares_jacobians() {
+        run.jacobian.name()
+    } else {
+        crate::draw::identity::short_solver_label(run.solver)
+    }
+}
+
 /// The name a panel shows for a solver: its registry label.
 pub fn solver_label(solver: SolverKind) -> &'static str {
     solver.identity().label
@@ -263,6 +300,14 @@ fn title(scene: &IkScene) -> String {
         ),
         (true, _) => "Reaching for a moving target, warm-started".to_string(),
         (false, 1) => format!("Inverse kinematics: {}", solver_label(scene.runs[0].solver)),
+        (false, _) if scene.compares_jacobians() => {
+            let names: Vec<&str> = scene.jacobians.iter().map(|j| j.name()).collect();
+            format!(
+                "Inverse kinematics: {}, the {} Jacobians",
+                crate::draw::identity::short_solver_label(scene.runs[0].solver),
+                names.join(" and ")
+            )
+        }
         (false, n) => format!("Inverse kinematics: {n} solvers from the same start"),
     }
 }
@@ -280,7 +325,8 @@ fn progress(scene: &IkScene, step: usize, between: bool) -> String {
         (false, true) => format!("between iterations {step} and {} of {steps}", step + 1),
     };
     match scene.setup.jacobian {
-        crate::chain::JacobianKind::Manifold => at,
+        _ if scene.compares_jacobians() => at,
+        crate::chain::JacobianKind::Exact => at,
         other => format!("{at}, {} Jacobian", other.name()),
     }
 }

@@ -6,12 +6,8 @@ use super::world::{
     backdrop, bones, chain_meshes, ghost_keyframes, target_marker, world_triad, world_triad_length,
     world_triad_origin,
 };
-use super::{
-    IkDrawing, TARGET_COLOR, fitted, metres, point, radians, significant, solver_color, solver_label,
-    status_color,
-};
+use super::{IkDrawing, TARGET_COLOR, fitted, metres, point, radians, significant, status_color};
 use crate::draw::TextStyle;
-use crate::draw::identity::Identified;
 use crate::draw::labels::push_clear;
 use crate::draw::primitives::sphere;
 use crate::draw::style::{self, Sizes, lighten, with_alpha};
@@ -26,7 +22,7 @@ use nalgebra::Point3;
 pub(super) fn info_block(list: &mut DrawList, scene: &IkScene, frame: &IkFrame, col: Rect, s: &Sizes) -> f32 {
     let run = &scene.runs[0];
     let state = &frame.solvers[0];
-    let identity = run.solver.identity();
+    let identity = super::run_identity(scene, run);
     let color = identity.color;
     let pad = 10.0 * s.scale;
     let line_h = (22.0 * s.scale).max(MIN_TEXT_PX * 1.3);
@@ -185,18 +181,19 @@ impl IkDrawing<'_> {
         let run = &scene.runs[run_index];
         let frame = &scene.frames[frame_index];
         let state = &frame.solvers[run_index];
-        let color = solver_color(run.solver);
+        let color = super::run_color(scene, run);
         let viewport = if self.grid.labelled() {
             let (title_h, line_h, info_h) = self.grid.strips();
             let viewport = style::panel_strips(list, rect, title_h, info_h);
             list.overlay
                 .rects
                 .push((Rect::new(rect.x, rect.y, rect.w, 3.0 * s.scale.max(0.67)), color));
-            let (name, name_px) = fitted(solver_label(run.solver), s.heading, rect.w - 8.0, Weight::Bold);
+            let identity = super::run_identity(scene, run);
+            let (name, name_px) = fitted(identity.label, s.heading, rect.w - 8.0, Weight::Bold);
             list.overlay.text(
                 name,
                 [rect.x + rect.w * 0.5, rect.y + 2.0 + title_h * 0.5],
-                TextStyle::bold(name_px, run.solver.identity().ink()).anchored(Anchor::Center),
+                TextStyle::bold(name_px, identity.ink()).anchored(Anchor::Center),
             );
             // Each line as wordings from the most explicit to the shortest, for narrow panels.
             let (status, status_c, weight) = if state.finished {
@@ -310,8 +307,8 @@ impl IkDrawing<'_> {
             );
         }
         if let Some([x, y]) = camera.project(&tip, &viewport) {
-            let style =
-                TextStyle::bold(label_px * 1.1, run.solver.identity().ink()).anchored(Anchor::TopRight);
+            let style = TextStyle::bold(label_px * 1.1, super::run_identity(scene, run).ink())
+                .anchored(Anchor::TopRight);
             push_clear(
                 &mut list.overlay,
                 style.label("p", [x - offset, y + offset]),

@@ -5,8 +5,7 @@
 //! residual after a converged solve is below the tolerance, noise on a log axis). A cursor marks
 //! the iterate (or sample) the frame shows or last passed.
 
-use super::{RESIDUAL_FLOOR, solver_color};
-use crate::draw::identity::short_solver_label;
+use super::RESIDUAL_FLOOR;
 use crate::draw::plot::{LegendPlacement, Plot, Series};
 use crate::draw::style;
 use crate::draw::text::measure;
@@ -56,15 +55,15 @@ pub(super) fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale:
         .into();
     }
     for run in &scene.runs {
-        let name = short_solver_label(run.solver);
+        let name = super::run_short_label(scene, run);
+        let color = super::run_color(scene, run);
         let points = run
             .keyframes
             .iter()
             .enumerate()
             .map(|(k, kf)| [k as f64, floor(kf.residual)])
             .collect();
-        plot.series
-            .push(Series::new(name, solver_color(run.solver), points));
+        plot.series.push(Series::new(name, color, points));
         if oriented {
             let rotation = run
                 .keyframes
@@ -72,14 +71,8 @@ pub(super) fn residual_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale:
                 .enumerate()
                 .filter_map(|(k, kf)| kf.rotation_residual.map(|r| [k as f64, floor(r)]))
                 .collect();
-            plot.series.push(
-                Series::new(
-                    format!("{name} rotation (rad)"),
-                    solver_color(run.solver),
-                    rotation,
-                )
-                .dashed(),
-            );
+            plot.series
+                .push(Series::new(format!("{name} rotation (rad)"), color, rotation).dashed());
         }
     }
     let steps = scene.steps().max(1) as f64;
@@ -183,8 +176,8 @@ fn tracking_plot(scene: &IkScene, frame: &IkFrame, rect: Rect, scale: f32) -> Pl
         most = points.iter().fold(most, |m, p| m.max(p[1]));
         let total: usize = run.keyframes.iter().filter_map(|kf| kf.iterations_used).sum();
         plot.series.push(Series::new(
-            format!("{}: {total} in total", short_solver_label(run.solver)),
-            solver_color(run.solver),
+            format!("{}: {total} in total", super::run_short_label(scene, run)),
+            super::run_color(scene, run),
             points,
         ));
     }

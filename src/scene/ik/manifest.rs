@@ -124,7 +124,7 @@ impl IkScene {
                     iterations,
                     samples,
                 };
-                (run.solver.name().to_string(), entry)
+                (self.run_key(run), entry)
             })
             .collect();
         let (target, target_path) = match &setup.goal {
@@ -145,7 +145,12 @@ impl IkScene {
             mode: "ik",
             width: size.0,
             height: size.1,
-            jacobian: setup.jacobian.name(),
+            jacobian: self
+                .jacobians
+                .iter()
+                .map(|j| j.name())
+                .collect::<Vec<_>>()
+                .join(","),
             bones: setup.chain.bone_lengths().to_vec(),
             joints: setup
                 .chain
@@ -197,13 +202,13 @@ impl IkScene {
                         .runs
                         .iter()
                         .zip(&f.solvers)
-                        .map(|(r, s)| (r.solver.name().to_string(), s.keyframe))
+                        .map(|(r, s)| (self.run_key(r), s.keyframe))
                         .collect(),
                     residuals: self
                         .runs
                         .iter()
                         .zip(&f.solvers)
-                        .map(|(r, s)| (r.solver.name().to_string(), s.residual))
+                        .map(|(r, s)| (self.run_key(r), s.residual))
                         .collect(),
                 })
                 .collect(),
@@ -219,7 +224,7 @@ pub struct IkManifest {
     pub width: u32,
     pub height: u32,
     /// The Jacobian of Newton, transpose and DLS: manifold, exact, lecture or numeric.
-    pub jacobian: &'static str,
+    pub jacobian: String,
     /// Bone lengths (metres), base to tip.
     pub bones: Vec<f64>,
     /// Joint kinds: "ball" or "hinge [x, y, z]".

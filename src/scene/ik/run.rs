@@ -91,6 +91,8 @@ impl RunStatus {
 #[derive(Clone, Debug)]
 pub struct SolverRun {
     pub solver: SolverKind,
+    /// The Jacobian the solver used (`IkSetup::jacobian`; irrelevant for CCD and FABRIK).
+    pub jacobian: crate::chain::JacobianKind,
     pub keyframes: Vec<Keyframe>,
     pub status: RunStatus,
     /// One solution (fixed target) or one per path sample, with full traces.
@@ -169,6 +171,7 @@ pub(super) fn point_run(setup: &IkSetup, solver: SolverKind, target: &Target) ->
         .collect();
     Ok(SolverRun {
         solver,
+        jacobian: setup.jacobian,
         keyframes,
         status: status_of(&solution),
         solutions: vec![solution],
@@ -204,6 +207,7 @@ pub(super) fn path_run(setup: &IkSetup, solver: SolverKind, circle: &TargetCircl
     let converged = solutions.iter().filter(|s| s.converged()).count();
     Ok(SolverRun {
         solver,
+        jacobian: setup.jacobian,
         keyframes,
         status: RunStatus::Tracked {
             converged,

@@ -13,7 +13,7 @@
 //! [`MAX_FRAMES`] in all.
 
 use crate::Result;
-use crate::chain::{Configuration, Pose, Target};
+use crate::chain::{Configuration, JacobianKind, Pose, Target};
 use crate::error::Error;
 use nalgebra::Vector3;
 
@@ -89,23 +89,76 @@ pub struct IkScene {
     ///
     /// [`SolverKind::caveat`]: crate::chain::SolverKind::caveat
     pub warnings: Vec<String>,
+    /// The Jacobians compared (`ik --jacobian exact,lecture`): one run of the solver for each,
+    /// in this order; just `setup.jacobian` otherwise.
+    pub jacobians: Vec<JacobianKind>,
 }
 
 impl IkScene {
+    /// [`IkScene::new`] with one run of the setup's single solver per Jacobian of `jacobians`
+    /// (two to four, each once), side by side: how the Jacobian changes the descent. Errors
+    /// ([`Error::Input`]) when the setup has several solvers, or one that uses no Jacobian.
+    pub fn compared(setup: IkSetup, jacobians: &[JacobianKind]) -> Result<Self> {
+        if jacobians.len() < 2 {
+            let jacobian = jacobians.first().copied().unwrap_or(setup.jacobian);
+            return IkScene::new(IkSetup { jacobian, ..setup });
+        }
+        match setup.solvers[..] {
+            [solver] if solver.uses_jacobian() => {}
+            _ => {
+                return Err(Error::input(format!(
+                    "--jacobian {}: comparing Jacobians runs one solver that uses one; give --solver \
+                     newton, transpose or dls (e.g. --solver newton --jacobian exact,lecture)",
+                    jacobians.iter().map(|j| j.name()).collect::<Vec<_>>().join(",")
+                )));
+            }
+        }
+        let mut scene = IkScene::with_runs(setup, jacobians)?;
+        scene.jacobians = jacobians.to_vec();
+        Ok(scene)
+    }
+
+    /// The key of `run` in the manifest's maps: the solver's name, and with Jacobians compared
+    /// `solver/jacobian` (e.g. `newton/lecture`).
+    pub fn run_key(&self, run: &SolverRun) -> String {
+        if self.compares_jacobians() {
+            format!("{}/{}", run.solver.name(), run.jacobian.name())
+        } else {
+            run.solver.name().to_string()
+        }
+    }
+
+    /// Whether the runs are one solver with several Jacobians ([`IkScene::compared`]).
+    pub fn compares_jacobians(&self) -> bool {
+        self.jacobians.len() > 1
+    }
+
     /// Runs every solver and lays out the timeline. Errors ([`Error::Input`]): a length beyond
     /// [`MAX_LENGTH`], a solver refusing its input, an explicit frame count below the natural
     /// length, a timeline over [`MAX_FRAMES`].
     pub fn new(setup: IkSetup) -> Result<Self> {
+        let jacobian = setup.jacobian;
+        IkScene::with_runs(setup, &[jacobian])
+    }
+
+    /// Every solver of `setup` run with each Jacobian of `jacobians` (solvers outer), and the
+    /// timeline.
+    fn with_runs(setup: IkSetup, jacobians: &[JacobianKind]) -> Result<Self> {
         setup.check()?;
-        let runs = setup
-            .solvers
-            .iter()
-            .map(|&solver| match &setup.goal {
-                Goal::Point(q) => point_run(&setup, solver, &Target::position(*q)),
-                Goal::Pose(p) => point_run(&setup, solver, &p.target),
-                Goal::Circle(c) => path_run(&setup, solver, c),
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let mut runs = Vec::new();
+        for &solver in &setup.solvers {
+            for &jacobian in jacobians {
+                let setup = IkSetup {
+                    jacobian,
+                    ..setup.clone()
+                };
+                runs.push(match &setup.goal {
+                    Goal::Point(q) => point_run(&setup, solver, &Target::position(*q)),
+                    Goal::Pose(p) => point_run(&setup, solver, &p.target),
+                    Goal::Circle(c) => path_run(&setup, solver, c),
+                }?);
+            }
+        }
         let last = runs.iter().map(|r| r.keyframes.len() - 1).max().unwrap_or(0);
         let per_step = setup.substeps + 1;
         let natural_frames = 1 + last * per_step;
@@ -143,10 +196,12 @@ impl IkScene {
                 solvers,
             });
         }
-        let warnings = runs
+        let mut warnings: Vec<String> = runs
             .iter()
             .filter_map(|run| run.solver.caveat(&setup.chain))
             .collect();
+        warnings.dedup();
+        let setup_jacobian = setup.jacobian;
         Ok(IkScene {
             setup,
             runs,
@@ -154,6 +209,7 @@ impl IkScene {
             frames,
             arm: None,
             warnings,
+            jacobians: vec![setup_jacobian],
         })
     }
 
