@@ -21,6 +21,21 @@ use nalgebra::{DMatrix, DVector, Dyn, Matrix3, SVD};
 /// singularity the SVD decides which singular values to drop.
 const WELL_CONDITIONED: f64 = 1e-8;
 
+/// `f::<D>(args)` with the runtime size in 1..=6 as the constant D, so that the loops over the
+/// small Gram matrix unroll (sizes above 6 never reach here: [`Gram::of_columns`] refuses them).
+macro_rules! with_size {
+    ($d:expr, $f:ident($($arg:expr),*)) => {
+        match $d {
+            1 => $f::<1>($($arg),*),
+            2 => $f::<2>($($arg),*),
+            3 => $f::<3>($($arg),*),
+            4 => $f::<4>($($arg),*),
+            5 => $f::<5>($($arg),*),
+            _ => $f::<6>($($arg),*),
+        }
+    };
+}
+
 /// The Gram matrix G of the m x P Jacobian J: J J^T (by rows) when m <= P, else J^T J, of size
 /// d = min(m, P) <= 6, its lower triangle in the top-left corner of a 6 x 6 array on the stack, so
 /// that one Cholesky factorisation written for d <= 6 serves every size (3 x 3 for a position
@@ -40,6 +55,8 @@ impl Gram {
 
     /// [`Gram::of`] for a Jacobian given by its columns of `m` entries one after another
     /// (column-major, as a `DMatrix` stores it).
+    // Indices as in the formulas; with the size a constant the loops unroll.
+    #[allow(clippy::needless_range_loop)]
     fn of_columns(cols: &[f64], m: usize) -> Option<Gram> {
         if m == 0 {
             return None;
@@ -50,43 +67,18 @@ impl Gram {
         if size > 6 || size == 0 {
             return None;
         }
-        let mut g = [[0.0; 6]; 6];
-        let columns = cols.chunks_exact(m);
-        if m == 3 && by_rows {
-            // The position Jacobian: the six sums of the lower triangle in registers.
-            let [mut g00, mut g10, mut g11, mut g20, mut g21, mut g22] = [0.0; 6];
-            for c in columns {
-                let (x, y, z) = (c[0], c[1], c[2]);
-                g00 += x * x;
-                g10 += y * x;
-                g11 += y * y;
-                g20 += z * x;
-                g21 += z * y;
-                g22 += z * z;
-            }
-            g[0][0] = g00;
-            g[1][0] = g10;
-            g[1][1] = g11;
-            g[2][0] = g20;
-            g[2][1] = g21;
-            g[2][2] = g22;
-        } else if by_rows {
-            // G = sum over columns c of J of c c^T.
-            for c in columns {
-                for i in 0..m {
-                    for j in 0..=i {
-                        g[i][j] += c[i] * c[j];
-                    }
-                }
-            }
+        let g = if by_rows {
+            with_size!(m, rows_gram(cols))
         } else {
-            let columns: Vec<&[f64]> = columns.collect();
+            let mut g = [[0.0; 6]; 6];
+            let column = |i: usize| &cols[i * m..(i + 1) * m];
             for i in 0..p {
                 for j in 0..=i {
-                    g[i][j] = dot(columns[i], columns[j]);
+                    g[i][j] = dot(column(i), column(j));
                 }
             }
-        }
+            g
+        };
         let largest_diagonal = (0..size).map(|i| g[i][i]).fold(0.0, f64::max);
         Some(Gram {
             g,
@@ -100,25 +92,7 @@ impl Gram {
     /// not positive or its square is below [`WELL_CONDITIONED`] times the largest diagonal entry of
     /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
     fn cholesky(&self, lambda2: f64) -> Option<[[f64; 6]; 6]> {
-        let d = self.size;
-        if self.largest_diagonal.is_nan() || self.largest_diagonal <= 0.0 {
-            return None;
-        }
-        let floor = WELL_CONDITIONED * self.largest_diagonal;
-        let mut l = [[0.0; 6]; 6];
-        for j in 0..d {
-            let pivot = self.g[j][j] + lambda2 - l[j][..j].iter().map(|x| x * x).sum::<f64>();
-            if pivot.is_nan() || pivot < floor {
-                return None;
-            }
-            let root = pivot.sqrt();
-            l[j][j] = root;
-            for i in j + 1..d {
-                let known: f64 = l[i][..j].iter().zip(&l[j][..j]).map(|(a, b)| a * b).sum();
-                l[i][j] = (self.g[i][j] - known) / root;
-            }
-        }
-        Some(l)
+        with_size!(self.size, cholesky_of(self, lambda2))
     }
 
     /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
@@ -139,42 +113,7 @@ impl Gram {
     /// [`Gram::solve`] for the columns `cols` of `m` entries each, into `dx` (one entry per
     /// column); false (and `dx` unspecified) if [`Gram::cholesky`] refuses or dx is not finite.
     fn solve_into(&self, cols: &[f64], m: usize, e: &[f64], lambda2: f64, dx: &mut [f64]) -> bool {
-        let d = self.size;
-        let Some(l) = self.cholesky(lambda2) else {
-            return false;
-        };
-        let columns = cols.chunks_exact(m);
-        let mut y = [0.0; 6];
-        if self.by_rows {
-            y[..d].copy_from_slice(e);
-        } else {
-            for (r, c) in y.iter_mut().zip(columns.clone()) {
-                *r = dot(c, e);
-            }
-        }
-        // L z = rhs, then L^T y = z, in place.
-        for i in 0..d {
-            let mut v = y[i];
-            for k in 0..i {
-                v -= l[i][k] * y[k];
-            }
-            y[i] = v / l[i][i];
-        }
-        for i in (0..d).rev() {
-            let mut v = y[i];
-            for k in i + 1..d {
-                v -= l[k][i] * y[k];
-            }
-            y[i] = v / l[i][i];
-        }
-        if self.by_rows {
-            for (out, c) in dx.iter_mut().zip(columns) {
-                *out = dot(c, &y[..m]);
-            }
-        } else {
-            dx.copy_from_slice(&y[..d]);
-        }
-        dx.iter().all(|v| v.is_finite())
+        with_size!(self.size, solve_with(self, cols, m, e, lambda2, dx))
     }
 
     /// The smallest eigenvalue of G (sigma_min(J)^2) when G is well conditioned (as
@@ -205,6 +144,106 @@ impl Gram {
     }
 }
 
+/// G = J J^T = sum over the columns c of J of c c^T (lower triangle), J with M rows.
+// Indices as in the formulas; with the size a constant the loops unroll.
+#[allow(clippy::needless_range_loop)]
+fn rows_gram<const M: usize>(cols: &[f64]) -> [[f64; 6]; 6] {
+    let mut g = [[0.0; 6]; 6];
+    for c in cols.chunks_exact(M) {
+        let c: &[f64; M] = c.try_into().unwrap_or(&[0.0; M]);
+        for i in 0..M {
+            for j in 0..=i {
+                g[i][j] += c[i] * c[j];
+            }
+        }
+    }
+    g
+}
+
+/// [`Gram::cholesky`] for size D.
+// Indices as in the formulas; with the size a constant the loops unroll.
+#[allow(clippy::needless_range_loop)]
+fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64) -> Option<[[f64; 6]; 6]> {
+    if gram.largest_diagonal.is_nan() || gram.largest_diagonal <= 0.0 {
+        return None;
+    }
+    let floor = WELL_CONDITIONED * gram.largest_diagonal;
+    let mut l = [[0.0; 6]; 6];
+    for j in 0..D {
+        let mut known = 0.0;
+        for k in 0..j {
+            known += l[j][k] * l[j][k];
+        }
+        let pivot = gram.g[j][j] + lambda2 - known;
+        if pivot.is_nan() || pivot < floor {
+            return None;
+        }
+        let root = pivot.sqrt();
+        l[j][j] = root;
+        for i in j + 1..D {
+            let mut known = 0.0;
+            for k in 0..j {
+                known += l[i][k] * l[j][k];
+            }
+            l[i][j] = (gram.g[i][j] - known) / root;
+        }
+    }
+    Some(l)
+}
+
+/// [`Gram::solve_into`] for size D.
+// Indices as in the formulas; with the size a constant the loops unroll.
+#[allow(clippy::needless_range_loop)]
+fn solve_with<const D: usize>(
+    gram: &Gram,
+    cols: &[f64],
+    m: usize,
+    e: &[f64],
+    lambda2: f64,
+    dx: &mut [f64],
+) -> bool {
+    let Some(l) = cholesky_of::<D>(gram, lambda2) else {
+        return false;
+    };
+    let columns = cols.chunks_exact(m);
+    let mut y = [0.0; 6];
+    if gram.by_rows {
+        y[..D].copy_from_slice(&e[..D]);
+    } else {
+        for (r, c) in y.iter_mut().zip(columns.clone()) {
+            *r = dot(c, e);
+        }
+    }
+    // L z = rhs, then L^T y = z, in place.
+    for i in 0..D {
+        let mut v = y[i];
+        for k in 0..i {
+            v -= l[i][k] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    for i in (0..D).rev() {
+        let mut v = y[i];
+        for k in i + 1..D {
+            v -= l[k][i] * y[k];
+        }
+        y[i] = v / l[i][i];
+    }
+    if gram.by_rows {
+        for (out, c) in dx.iter_mut().zip(cols.chunks_exact(D)) {
+            let c: &[f64; D] = c.try_into().unwrap_or(&[0.0; D]);
+            let mut v = 0.0;
+            for k in 0..D {
+                v += c[k] * y[k];
+            }
+            *out = v;
+        }
+    } else {
+        dx[..D].copy_from_slice(&y[..D]);
+    }
+    dx.iter().all(|v| v.is_finite())
+}
+
 /// a . b for slices of one length.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -213,31 +252,31 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// J^+ e, singular values below `cutoff * sigma_max` dropped (`cutoff` in [0, 1)).
 pub(super) fn pseudo_inverse_solve(jac: &DMatrix<f64>, e: &DVector<f64>, cutoff: f64) -> DVector<f64> {
     let mut dx = DVector::zeros(jac.ncols());
-    ColumnSolver::new(jac.as_slice(), jac.nrows()).pseudo_inverse_into(
-        e.as_slice(),
-        cutoff,
-        dx.as_mut_slice(),
-    );
+    let cols = jac.as_slice();
+    ColumnSolver::new(cols, jac.nrows()).pseudo_inverse_into(cols, e.as_slice(), cutoff, dx.as_mut_slice());
     dx
 }
 
 /// The damped solutions J^T (J J^T + lambda^2 I)^-1 e for the lambdas a DLS step tries, sharing
 /// one Gram matrix (and one SVD if a Cholesky factorisation fails).
 pub(super) struct DampedSolver<'a> {
-    inner: ColumnSolver<'a>,
+    jac: &'a DMatrix<f64>,
+    inner: ColumnSolver,
 }
 
 impl<'a> DampedSolver<'a> {
     pub(super) fn new(jac: &'a DMatrix<f64>) -> Self {
         DampedSolver {
+            jac,
             inner: ColumnSolver::new(jac.as_slice(), jac.nrows()),
         }
     }
 
     /// dx = J^T (J J^T + lambda^2 I)^-1 e.
     pub(super) fn solve(&mut self, e: &DVector<f64>, lambda: f64) -> DVector<f64> {
-        let mut dx = DVector::zeros(self.inner.columns());
-        self.inner.damped_into(e.as_slice(), lambda, dx.as_mut_slice());
+        let mut dx = DVector::zeros(self.jac.ncols());
+        self.inner
+            .damped_into(self.jac.as_slice(), e.as_slice(), lambda, dx.as_mut_slice());
         dx
     }
 }
@@ -245,64 +284,59 @@ impl<'a> DampedSolver<'a> {
 /// Both linear solves for an m x P Jacobian given by its columns of m entries one after another
 /// (column-major, as a `DMatrix` stores it, or a solver's buffer on the stack), writing dx into a
 /// slice: the Gram matrix is formed once, and the SVD only if a Cholesky factorisation refuses.
-pub(super) struct ColumnSolver<'a> {
-    cols: &'a [f64],
+/// Every call passes the same columns as [`ColumnSolver::new`] (the solver keeps no borrow, so
+/// that its owner may change other state between the trials of one step).
+pub(super) struct ColumnSolver {
     m: usize,
     gram: Option<Gram>,
     svd: Option<SVD<f64, Dyn, Dyn>>,
 }
 
-impl<'a> ColumnSolver<'a> {
-    pub(super) fn new(cols: &'a [f64], m: usize) -> Self {
+impl ColumnSolver {
+    pub(super) fn new(cols: &[f64], m: usize) -> Self {
         ColumnSolver {
-            cols,
             m,
             gram: Gram::of_columns(cols, m),
             svd: None,
         }
     }
 
-    /// P, the number of columns.
-    pub(super) fn columns(&self) -> usize {
-        self.cols.len().checked_div(self.m).unwrap_or(0)
-    }
-
-    fn svd(&mut self) -> &SVD<f64, Dyn, Dyn> {
-        let (cols, m) = (self.cols, self.m);
+    fn svd(&mut self, cols: &[f64]) -> &SVD<f64, Dyn, Dyn> {
+        let m = self.m;
         self.svd
             .get_or_insert_with(|| jacobian_svd(&DMatrix::from_column_slice(m, cols.len() / m, cols)))
     }
 
     /// dx = J^T (J J^T + lambda^2 I)^-1 e.
-    pub(super) fn damped_into(&mut self, e: &[f64], lambda: f64, dx: &mut [f64]) {
+    pub(super) fn damped_into(&mut self, cols: &[f64], e: &[f64], lambda: f64, dx: &mut [f64]) {
         dx.fill(0.0);
-        if self.columns() == 0 {
+        if self.m == 0 || cols.is_empty() {
             return;
         }
         let l2 = lambda * lambda;
         if let Some(g) = &self.gram
-            && g.solve_into(self.cols, self.m, e, l2, dx)
+            && g.solve_into(cols, self.m, e, l2, dx)
         {
             return;
         }
         dx.fill(0.0);
-        filtered_solve(self.svd(), e, |s| s / (s * s + l2), dx);
+        filtered_solve(self.svd(cols), e, |s| s / (s * s + l2), dx);
     }
 
     /// dx = J^+ e, singular values below `cutoff * sigma_max` dropped (`cutoff` in [0, 1)).
-    pub(super) fn pseudo_inverse_into(&mut self, e: &[f64], cutoff: f64, dx: &mut [f64]) {
+    pub(super) fn pseudo_inverse_into(&mut self, cols: &[f64], e: &[f64], cutoff: f64, dx: &mut [f64]) {
         dx.fill(0.0);
-        if self.columns() == 0 {
+        if self.m == 0 || cols.is_empty() {
             return;
         }
         if cutoff <= 1e-6
             && let Some(g) = &self.gram
-            && g.solve_into(self.cols, self.m, e, 0.0, dx)
+            && g.solve_into(cols, self.m, e, 0.0, dx)
         {
             return;
         }
         dx.fill(0.0);
-        let svd = self.svd();
+        let svd = self.svd(cols);
         let (_, sigma_max) = extreme_singular_values(&svd.singular_values);
         let cut = cutoff * sigma_max;
         filtered_solve(svd, e, |s| if s > cut && s > 0.0 { 1.0 / s } else { 0.0 }, dx);

@@ -77,13 +77,25 @@ impl Rigid {
 #[derive(Clone, Copy, Debug)]
 struct Movable {
     /// F_j: from the previous movable joint's moved frame (the world for the first) to this
-    /// joint's mounted frame.
-    before: Rigid,
+    /// joint's mounted frame; its rotation `None` when it is exactly the identity (URDF origins
+    /// often have no rpy) and its translation `None` when it is zero, so that forward kinematics
+    /// skips them.
+    before_r: Option<Matrix3<f64>>,
+    before_t: Option<Vector3<f64>>,
     axis: Unit<Vector3<f64>>,
+    /// (k, s) when the axis is exactly s e_k (s = +-1), as URDF axes usually are: the joint's
+    /// rotation then changes only two columns of the frame, and z_j is a column of it.
+    coordinate: Option<(usize, f64)>,
     prismatic: bool,
     limits: Option<JointLimits>,
     /// Its index among the chain's joints.
     joint: usize,
+}
+
+/// (k, s) if `axis` is exactly s e_k, s = +-1.
+fn coordinate_axis(axis: &Vector3<f64>) -> Option<(usize, f64)> {
+    let k = (0..3).find(|&k| axis[k].abs() == 1.0)?;
+    ((0..3).all(|i| i == k || axis[i] == 0.0)).then_some((k, axis[k]))
 }
 
 /// A chain compiled for the fast path: the movable joints and F_tip.
@@ -114,8 +126,10 @@ impl SerialArm {
             acc.r *= chain.mounts()[i].matrix();
             if let Some(axis) = kind.axis() {
                 joints.push(Movable {
-                    before: acc,
+                    before_r: (acc.r != Matrix3::identity()).then_some(acc.r),
+                    before_t: (acc.t != Vector3::zeros()).then_some(acc.t),
                     axis,
+                    coordinate: coordinate_axis(&axis),
                     prismatic: matches!(kind, JointKind::Prismatic { .. }),
                     limits: chain.joint_limits()[i],
                     joint: i,
@@ -155,26 +169,93 @@ impl SerialArm {
     }
 
     /// Forward kinematics of `point.q` into `point`: each joint's world axis and origin, the tip's
-    /// position and orientation.
+    /// position and orientation. A joint about s e_k turns the frame W by
+    ///
+    /// ```text
+    /// W Rot(s e_k, q):   w_a <- c w_a + s' w_b,   w_b <- c w_b - s' w_a,   (a, b) = (k + 1, k + 2) mod 3
+    /// ```
+    ///
+    /// with (s', c) = (sin sq, cos sq): 12 products instead of a 3 x 3 product.
     fn forward_kinematics(&self, point: &mut Point) {
         let mut r = Matrix3::identity();
         let mut t = Vector3::zeros();
         for (j, joint) in self.joints.iter().enumerate() {
-            t += r * joint.before.t;
-            r *= joint.before.r;
-            let z = r * joint.axis.into_inner();
+            if let Some(before_t) = &joint.before_t {
+                t += r * before_t;
+            }
+            if let Some(before_r) = &joint.before_r {
+                r *= before_r;
+            }
+            let q = point.q[j];
+            let z = match joint.coordinate {
+                Some((k, sign)) => r.column(k) * sign,
+                None => r * joint.axis.into_inner(),
+            };
             point.axes[j] = z;
             point.origins[j] = t;
             if joint.prismatic {
-                t += z * point.q[j];
+                t += z * q;
+            } else if let Some((k, sign)) = joint.coordinate {
+                let (s, c) = sin_cos(sign * q);
+                let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                let (wa, wb) = (r.column(a).into_owned(), r.column(b).into_owned());
+                r.set_column(a, &(wa * c + wb * s));
+                r.set_column(b, &(wb * c - wa * s));
             } else {
-                r *= Rotation3::from_axis_angle(&joint.axis, point.q[j]).matrix();
+                r *= Rotation3::from_axis_angle(&joint.axis, q).matrix();
             }
         }
         point.tip = t + r * self.tip.t;
         point.frame = r * self.tip.r;
     }
 }
+
+/// (sin x, cos x) to within about 2e-16 (absolute) of the correctly rounded values for
+/// |x| <= [`FAST_SIN_COS_RANGE`] (libm's otherwise): x = k pi/2 + r with the Cody-Waite two-part
+/// pi/2 (its high part has 33 bits, so k pi/2_hi is exact for |k| < 2^20), |r| <= pi/4, then
+/// fdlibm's kernel polynomials (__kernel_sin, __kernel_cos: error below 2^-58 on [-pi/4, pi/4]),
+/// rotated into k's quadrant. A forward kinematics pass takes one per hinge, and libm's sincos
+/// cost about three times as much.
+fn sin_cos(x: f64) -> (f64, f64) {
+    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // the first 33 bits of pi/2
+    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_2e-1,
+        8.333_333_333_322_49e-3,
+        -1.984_126_982_985_795e-4,
+        2.755_731_370_707_007e-6,
+        -2.505_076_025_340_686_3e-8,
+        1.589_690_995_211_55e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_66e-2,
+        -1.388_888_888_887_411e-3,
+        2.480_158_728_947_673e-5,
+        -2.755_731_435_139_066_3e-7,
+        2.087_572_321_298_175e-9,
+        -1.135_964_755_778_819_5e-11,
+    ];
+    if x.is_nan() || x.abs() > FAST_SIN_COS_RANGE {
+        return x.sin_cos();
+    }
+    // Round to the nearest integer by adding and removing 1.5 * 2^52 (exact for |x 2/pi| < 2^51;
+    // f64::round is a libm call on the baseline x86-64 target).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let z = r * r;
+    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
+    let cos = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    match (k as i64).rem_euclid(4) {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
+/// The largest |x| (radians) [`sin_cos`] reduces itself; beyond it, libm's.
+const FAST_SIN_COS_RANGE: f64 = 1e5;
 
 /// A configuration of the compiled arm with what the solver needs of it.
 #[derive(Clone, Copy, Debug)]
@@ -213,9 +294,6 @@ impl Point {
     }
 }
 
-/// Which of the solve's three points a step uses.
-const CURRENT: usize = 0;
-
 /// A solve on the fast path (the fields of [`SolverState`](super::SolverState) it needs).
 struct FastSolve<'a> {
     arm: &'a SerialArm,
@@ -225,8 +303,9 @@ struct FastSolve<'a> {
     /// The mask's rows, m of them.
     rows: [usize; 6],
     m: usize,
-    /// The current point and two trials.
+    /// The current point (`points[cur]`) and two trials.
     points: [Point; 3],
+    cur: usize,
     /// The Jacobian of the residual at the current point, column-major, m rows.
     jac: [f64; 6 * MAX_FAST_JOINTS],
     damping: f64,
@@ -266,6 +345,7 @@ impl<'a> FastSolve<'a> {
             rows,
             m,
             points: [Point::new(); 3],
+            cur: 0,
             jac: [0.0; 6 * MAX_FAST_JOINTS],
             damping: options.initial_damping,
             kicks_used: 0,
@@ -284,7 +364,12 @@ impl FastSolve<'_> {
     }
 
     fn current(&self) -> &Point {
-        &self.points[CURRENT]
+        &self.points[self.cur]
+    }
+
+    /// The two points other than the current one.
+    fn spare(&self) -> (usize, usize) {
+        ((self.cur + 1) % 3, (self.cur + 2) % 3)
     }
 
     /// Forward kinematics and the residual of `self.points[i].q`.
@@ -310,7 +395,7 @@ impl FastSolve<'_> {
 
     /// Point `into` = the current point moved by `dx`, each value clamped into its limits.
     fn trial(&mut self, dx: &[f64], into: usize) {
-        let q = self.points[CURRENT].q;
+        let q = self.points[self.cur].q;
         let point = &mut self.points[into];
         for (j, joint) in self.arm.joints.iter().enumerate() {
             let v = q[j] + dx[j];
@@ -322,7 +407,7 @@ impl FastSolve<'_> {
     /// The Jacobian of the residual at the current point into `self.jac`.
     fn jacobian(&mut self) {
         let (n, m) = (self.n(), self.m);
-        let point = &self.points[CURRENT];
+        let point = &self.points[self.cur];
         let weighted = point.rotation.map(|r| {
             let inverse = right_jacobian_inverse(&r);
             // At exactly pi the closed form of J_r^-1 is 0/0; the identity keeps the direction usable.
@@ -359,7 +444,7 @@ impl FastSolve<'_> {
         if self.arm.joints.iter().all(|j| j.limits.is_none()) {
             return;
         }
-        let x = &self.points[CURRENT].q;
+        let x = &self.points[self.cur].q;
         let mut held = [false; MAX_FAST_JOINTS];
         loop {
             let mut caught = false;
@@ -398,7 +483,7 @@ impl FastSolve<'_> {
     /// -beta J^T e for the columns `cols`, beta fixed or optimal (0 where J J^T e = 0).
     fn transpose_direction(&self, cols: &[f64], step: TransposeStep, dx: &mut [f64]) {
         let m = self.m;
-        let e = &self.points[CURRENT].e[..m];
+        let e = &self.points[self.cur].e[..m];
         for (g, c) in dx.iter_mut().zip(cols.chunks_exact(m)) {
             *g = c.iter().zip(e).map(|(a, b)| a * b).sum();
         }
@@ -453,27 +538,28 @@ impl FastSolve<'_> {
         let e = self.current().e;
         let mut dx = [0.0; MAX_FAST_JOINTS];
         self.limited_step(&mut dx, |cols, out| {
-            ColumnSolver::new(cols, m).pseudo_inverse_into(&e[..m], cutoff, out);
+            ColumnSolver::new(cols, m).pseudo_inverse_into(cols, &e[..m], cutoff, out);
             out.iter_mut().for_each(|v| *v = -*v);
         });
-        let newton = self.line_search(&mut dx[..n], 1);
+        let (a, b) = self.spare();
+        let newton = self.line_search(&mut dx[..n], a);
         let current = self.current().norm;
-        let next = if newton && self.points[1].norm <= 0.5 * current {
-            Some(1)
+        let next = if newton && self.points[a].norm <= 0.5 * current {
+            Some(a)
         } else {
             let mut direction = [0.0; MAX_FAST_JOINTS];
             self.limited_step(&mut direction, |cols, out| {
                 self.transpose_direction(cols, TransposeStep::Optimal, out);
             });
-            let gradient = self.line_search(&mut direction[..n], 2);
+            let gradient = self.line_search(&mut direction[..n], b);
             match (newton, gradient) {
-                (true, true) => Some(if self.points[2].norm < self.points[1].norm {
-                    2
+                (true, true) => Some(if self.points[b].norm < self.points[a].norm {
+                    b
                 } else {
-                    1
+                    a
                 }),
-                (true, false) => Some(1),
-                (false, true) => Some(2),
+                (true, false) => Some(a),
+                (false, true) => Some(b),
                 (false, false) => None,
             }
         };
@@ -487,9 +573,10 @@ impl FastSolve<'_> {
         let step = self.options.transpose_step;
         let mut dx = [0.0; MAX_FAST_JOINTS];
         self.limited_step(&mut dx, |cols, out| self.transpose_direction(cols, step, out));
+        let into = self.spare().0;
         let next = (norm(&dx[..n]) >= NO_STEP).then(|| {
-            self.trial(&dx, 1);
-            1
+            self.trial(&dx, into);
+            into
         });
         FastProposal { next, damping: None }
     }
@@ -501,26 +588,26 @@ impl FastSolve<'_> {
         let current = self.current().norm;
         let e = self.current().e;
         let mut lambda = self.damping;
-        let jac = self.jac;
-        let mut full = ColumnSolver::new(&jac[..n * m], m);
+        let into = self.spare().0;
+        let mut full = ColumnSolver::new(&self.jac[..n * m], m);
         while lambda <= MAX_DAMPING {
             let mut dx = [0.0; MAX_FAST_JOINTS];
             self.limited_step(&mut dx, |cols, out| {
                 if cols.len() == n * m {
-                    full.damped_into(&e[..m], lambda, out);
+                    full.damped_into(cols, &e[..m], lambda, out);
                 } else {
-                    ColumnSolver::new(cols, m).damped_into(&e[..m], lambda, out);
+                    ColumnSolver::new(cols, m).damped_into(cols, &e[..m], lambda, out);
                 }
                 out.iter_mut().for_each(|v| *v = -*v);
             });
             if norm(&dx[..n]) < NO_STEP {
                 break;
             }
-            self.trial(&dx, 1);
-            if self.points[1].norm < current {
+            self.trial(&dx, into);
+            if self.points[into].norm < current {
                 self.damping = (lambda / 3.0).max(MIN_DAMPING);
                 return FastProposal {
-                    next: Some(1),
+                    next: Some(into),
                     damping: Some(lambda),
                 };
             }
@@ -570,9 +657,9 @@ impl FastSolve<'_> {
             })
     }
 
-    /// Point 1 = the current one bent by [`KICK_ANGLE`] at every hinge, alternating in sign by the
+    /// A spare point = the current one bent by [`KICK_ANGLE`] at every hinge, alternating in sign by the
     /// chain's joint index (state.rs's `kicked_configuration`).
-    fn kick(&mut self) {
+    fn kick(&mut self) -> usize {
         let mut dx = [0.0; MAX_FAST_JOINTS];
         for (d, joint) in dx.iter_mut().zip(&self.arm.joints) {
             if !joint.prismatic {
@@ -583,35 +670,39 @@ impl FastSolve<'_> {
                 };
             }
         }
-        self.trial(&dx, 1);
+        let into = self.spare().0;
+        self.trial(&dx, into);
+        into
     }
 
-    /// Point 1 = the closest (lowest ||e||) of [`RESTART_CANDIDATES`] random configurations within
-    /// the limits, drawn as [`Chain::random_configuration`] draws them (state.rs's
-    /// `restart_configuration`).
-    fn restart(&mut self, chain: &Chain) {
+    /// A spare point = the closest (lowest ||e||) of [`RESTART_CANDIDATES`] random
+    /// configurations within the limits, drawn as [`Chain::random_configuration`] draws them
+    /// (state.rs's `restart_configuration`); returns its index.
+    fn restart(&mut self, chain: &Chain) -> usize {
         let seed = self.options.restart_seed;
         let mut rng = self
             .restart_rng
             .take()
             .unwrap_or_else(|| StdRng::seed_from_u64(seed));
-        let mut best: Option<f64> = None;
+        let (mut best, mut scratch) = self.spare();
+        let mut lowest: Option<f64> = None;
         for _ in 0..RESTART_CANDIDATES {
             for (j, joint) in self.arm.joints.iter().enumerate() {
                 let kind = &chain.joints()[joint.joint];
-                self.points[2].q[j] = random_joint_value(kind, joint.limits, &mut rng);
+                self.points[scratch].q[j] = random_joint_value(kind, joint.limits, &mut rng);
             }
-            self.evaluate(2);
-            let error = self.points[2].norm;
-            if best.is_none_or(|lowest| error < lowest) {
-                best = Some(error);
-                self.points[1] = self.points[2];
+            self.evaluate(scratch);
+            let error = self.points[scratch].norm;
+            if lowest.is_none_or(|l| error < l) {
+                lowest = Some(error);
+                std::mem::swap(&mut best, &mut scratch);
             }
         }
-        if best.is_none() {
-            self.points[1] = self.points[CURRENT];
+        if lowest.is_none() {
+            self.points[best] = self.points[self.cur];
         }
         self.restart_rng = Some(rng);
+        best
     }
 
     /// Steps until the solve ends (state.rs's `step` and `run`).
@@ -631,14 +722,12 @@ impl FastSolve<'_> {
                 None => {
                     if self.kicks_used < MAX_KICKS && self.options.restarts == 0 {
                         self.kicks_used += 1;
-                        self.kick();
-                        (1, true, false)
+                        (self.kick(), true, false)
                     } else if self.restarts_used < self.options.restarts {
                         self.restarts_used += 1;
                         self.kicks_used = 0;
                         self.damping = self.options.initial_damping;
-                        self.restart(chain);
-                        (1, false, true)
+                        (self.restart(chain), false, true)
                     } else {
                         let closest_distance = self.current().position;
                         return if self.held_at_limits() {
@@ -653,11 +742,11 @@ impl FastSolve<'_> {
             let n = self.n();
             let step_length = self.points[next].q[..n]
                 .iter()
-                .zip(&self.points[CURRENT].q[..n])
+                .zip(&self.points[self.cur].q[..n])
                 .map(|(b, a)| (b - a) * (b - a))
                 .sum::<f64>()
                 .sqrt();
-            self.points.swap(CURRENT, next);
+            self.cur = next;
             if kicked || restarted {
                 self.history.clear();
             }
@@ -685,12 +774,12 @@ pub(super) fn solve(
     let arm = SerialArm::of(chain, &start);
     let n = arm.n();
     let mut fast = FastSolve::new(&arm, kind, target, options);
-    fast.points[CURRENT].q = arm.values(chain, &start);
-    fast.evaluate(CURRENT);
-    let first = fast.points[CURRENT];
+    fast.points[fast.cur].q = arm.values(chain, &start);
+    fast.evaluate(fast.cur);
+    let first = *fast.current();
     fast.history.push(first.norm);
     let outcome = fast.run(chain);
-    let last = fast.points[CURRENT];
+    let last = *fast.current();
     let configuration = arm.configuration(&start, &last.q[..n]);
     let pose = pose_of(chain, &configuration);
     let mut trace = Vec::with_capacity(2);
@@ -754,6 +843,37 @@ mod tests {
         .collect()
     }
 
+    /// [`sin_cos`] against libm's sin and cos: random angles within the joint-limit range and far
+    /// beyond it, quadrant boundaries, signed zeros, and the handover to libm.
+    #[test]
+    fn the_fast_sine_and_cosine_match_libm() {
+        use rand::Rng;
+        let mut rng = StdRng::seed_from_u64(2);
+        let mut angles: Vec<f64> = (0..100_000).map(|_| rng.random_range(-20.0..20.0)).collect();
+        angles.extend((0..20_000).map(|_| rng.random_range(-FAST_SIN_COS_RANGE..FAST_SIN_COS_RANGE)));
+        for k in -64..=64 {
+            let edge = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            angles.extend([edge, edge.next_up(), edge.next_down()]);
+        }
+        angles.extend([
+            0.0,
+            -0.0,
+            1e-300,
+            FAST_SIN_COS_RANGE,
+            2.0 * FAST_SIN_COS_RANGE,
+            f64::NAN,
+        ]);
+        for x in angles {
+            let (s, c) = sin_cos(x);
+            if x.is_nan() {
+                assert!(s.is_nan() && c.is_nan());
+                continue;
+            }
+            assert!((s - x.sin()).abs() <= 2.5e-16, "sin({x}) = {s} vs {}", x.sin());
+            assert!((c - x.cos()).abs() <= 2.5e-16, "cos({x}) = {c} vs {}", x.cos());
+        }
+    }
+
     /// The compiled arm's forward kinematics is the chain's: the tip, its orientation, and every
     /// movable joint's world axis and origin, at random joint values.
     #[test]
@@ -808,13 +928,13 @@ mod tests {
                 };
                 let mut solve = FastSolve::new(&arm, SolverKind::Dls, &target, &options);
                 let at = urdf.chain.random_configuration(&urdf.start, &mut rng);
-                solve.points[CURRENT].q = arm.values(&urdf.chain, &at);
-                solve.evaluate(CURRENT);
+                solve.points[0].q = arm.values(&urdf.chain, &at);
+                solve.evaluate(0);
                 solve.jacobian();
                 let m = solve.m;
                 for j in 0..n {
                     let mut residual = |delta: f64| {
-                        solve.points[1].q = solve.points[CURRENT].q;
+                        solve.points[1].q = solve.points[0].q;
                         solve.points[1].q[j] += delta;
                         solve.evaluate(1);
                         solve.points[1].e
