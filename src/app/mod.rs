@@ -81,6 +81,7 @@ pub fn animate_with_still(
     )
     .player(true)
     .player_fps(media.fps)
+    .look(out.look)
     .still(still)
     .data_only(out.data_only)
     .quiet(out.quiet)

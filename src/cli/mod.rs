@@ -15,12 +15,14 @@
 //! | [`mean`] | the `mean` and `metrics` subcommands' arguments and jobs |
 //! | [`still`] | `--still V1,V2,...` and `--still-size`: the still figure's request |
 //! | [`media`] | the media options of every animation: `--video`, `--fps`, `--no-frames` |
+//! | [`look`] | `--theme light|dark` and `--background opaque|transparent` |
 
 pub mod compare;
 pub mod gimbal;
 pub mod help;
 pub mod ik;
 pub mod ik_arm;
+pub mod look;
 pub mod mean;
 pub mod media;
 pub mod se3;
@@ -84,6 +86,8 @@ pub struct CommonArgs {
     pub media: media::MediaArgs,
     #[command(flatten)]
     pub still: still::StillArgs,
+    #[command(flatten)]
+    pub look: look::LookArgs,
 }
 
 // One value per process, parsed once: the size of its largest variant (ik's arguments) does not
@@ -268,6 +272,8 @@ pub struct OutputOptions {
     pub media: media::MediaOptions,
     /// `--still V1,V2,...` and `--still-size`.
     pub still: Option<still::StillRequest>,
+    /// `--theme` and `--background`.
+    pub look: crate::draw::theme::Look,
 }
 
 /// An interpolation comparison (also the winding animation: methods slerp and
@@ -510,6 +516,7 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
         Some(n) => count_in_range("--frames", n, 1, MAX_FRAMES, "a frame count")?,
     };
     let (width, height) = parse_size(&common.size)?;
+    let media = media::media_options(&common.media, common.data_only)?;
     Ok(OutputOptions {
         dir: common.out.clone().unwrap_or_else(|| PathBuf::from(default_dir)),
         frames,
@@ -522,7 +529,8 @@ fn output_options(common: &CommonArgs, default_dir: &str) -> Result<OutputOption
             .clone()
             .or_else(|| std::env::var("SO3ANIM_ADAPTER").ok()),
         msaa: parse_msaa(common.msaa)?,
-        media: media::media_options(&common.media, common.data_only)?,
+        look: common.look.look(&media)?,
+        media,
         still: common.still.request()?,
     })
 }

@@ -24,6 +24,7 @@
 //! | [`labels`] | labels beside points, placed without overlaps (leader lines where moved) |
 //! | [`plot`] | 2D plot panels (axes, nice ticks, curves, legend, cursor) as overlay data |
 //! | [`text`] | the shipped font (DejaVu Sans), text measurement and glyph layout |
+//! | [`theme`] | `--theme light|dark` and `--background opaque|transparent`: every colour of a finished frame |
 
 pub mod animation;
 pub mod fit;
@@ -42,6 +43,7 @@ pub mod sphere_view;
 pub mod still;
 pub mod style;
 pub mod text;
+pub mod theme;
 
 pub use text::TextStyle;
 

@@ -7,7 +7,7 @@
 //!
 //! The manifest is the animation's own ([`Animation::manifest`]) with, after its keys, `render`
 //! (which adapter drew the frames: `adapter`, `backend`, `driver`, `msaa`; absent with
-//! `--data-only`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
+//! `--data-only`), `theme` (`light`, `dark`) and `background` (`opaque`, `transparent`), each sink's [`FrameSink::manifest_entry`] (`video`) and `files`.
 
 use super::contact_sheet::ContactSheetSink;
 use super::folder::Staging;
@@ -16,6 +16,7 @@ use super::sink::{FrameSink, Sequence};
 use super::video::{VideoOptions, VideoSink};
 use crate::draw::DrawList;
 use crate::draw::animation::{Animation, Manifest};
+use crate::draw::theme::Look;
 use crate::render::Renderer;
 use crate::{Error, Result};
 use serde::Serialize;
@@ -46,6 +47,8 @@ pub struct AnimationWriter {
     still: Option<DrawList>,
     /// The manifest's `render` entry, once the renderer opened.
     render: Option<RenderRecord>,
+    /// `--theme` and `--background`, applied to every frame and the still.
+    look: Look,
 }
 
 /// The manifest's `render` entry: the adapter that drew the frames and how.
@@ -66,6 +69,10 @@ struct RunManifest<'a> {
     animation: &'a Manifest<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
     render: Option<&'a RenderRecord>,
+    /// `light` or `dark`.
+    theme: &'static str,
+    /// `opaque` or `transparent`.
+    background: &'static str,
     #[serde(flatten)]
     entries: BTreeMap<&'static str, serde_json::Value>,
 }
@@ -89,7 +96,15 @@ impl AnimationWriter {
             player_fps: super::player::DEFAULT_FPS,
             still: None,
             render: None,
+            look: Look::default(),
         }
+    }
+
+    /// `--theme` and `--background`: every frame and the still in `look`
+    /// ([`Look::apply`]); the manifest records both (`theme`, `background`).
+    pub fn look(mut self, look: Look) -> Self {
+        self.look = look;
+        self
     }
 
     /// Whether the folder gets `index.html`, the HTML player of its PNG frames
@@ -179,6 +194,8 @@ impl AnimationWriter {
         let manifest = RunManifest {
             animation: &animation.manifest(),
             render: self.render.as_ref(),
+            theme: self.look.theme.name(),
+            background: self.look.background.name(),
             entries,
         };
         let written = staging.commit(&files, &manifest)?;
@@ -213,7 +230,14 @@ impl AnimationWriter {
         }
         // Lay out the first frame before opening the GPU: a layout that cannot fit fails fast.
         // That layout is the one rendered.
-        let first = animation.draw(0)?;
+        let look = self.look;
+        let draw = |i: usize| {
+            animation.draw(i).map(|mut list| {
+                look.apply(&mut list);
+                list
+            })
+        };
+        let first = draw(0)?;
         let (width, height) = (first.width, first.height);
         let mut first = Some(first);
         let renderer = renderer()?;
@@ -240,7 +264,7 @@ impl AnimationWriter {
         let sinks = &mut self.sinks;
         let layout = |i: usize| match first.take() {
             Some(list) if i == 0 => Ok(list),
-            _ => animation.draw(i),
+            _ => draw(i),
         };
         renderer.render_sequence(frame_count, layout, |i, image| {
             if image.dimensions() != (width, height) {
@@ -263,7 +287,8 @@ impl AnimationWriter {
         for sink in &mut self.sinks {
             files.extend(sink.finish(folder)?);
         }
-        if let Some(list) = self.still.take() {
+        if let Some(mut list) = self.still.take() {
+            look.apply(&mut list);
             files.push(render_still(renderer, list, folder)?);
         }
         if self.player {

@@ -222,7 +222,10 @@ impl FramePlan {
         self.width = list.width;
         self.height = list.height;
         let bg = linear_color(list.background);
-        self.clear = [bg[0] as f64, bg[1] as f64, bg[2] as f64, 1.0];
+        // Premultiplied (the target blends premultiplied, readback::unpremultiply): a transparent
+        // background clears to (0, 0, 0, 0).
+        let a = bg[3] as f64;
+        self.clear = [bg[0] as f64 * a, bg[1] as f64 * a, bg[2] as f64 * a, a];
         self.uniforms.clear();
         self.lit_vertices.clear();
         self.lit_indices.clear();

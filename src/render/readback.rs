@@ -29,6 +29,28 @@ pub fn unpad_rows(padded_bytes: &[u8], width: u32, height: u32, padded: u32, out
     }
 }
 
+/// Straight alpha from the target's premultiplied pixels, in place. Blending (colour
+/// `src a + dst (1 - a)`, alpha `a + dst_a (1 - a)`) over a clear of alpha 0 leaves linear colour
+/// premultiplied by alpha, stored sRGB-encoded; a pixel of alpha 0 < a < 1 becomes
+/// sRGB(linear / a). Opaque pixels (every pixel of an opaque background) are left as they are;
+/// pixels of alpha 0 become (0, 0, 0, 0).
+pub fn unpremultiply(rgba: &mut [u8]) {
+    use crate::draw::identity::{linear_to_srgb, srgb_to_linear};
+    for px in rgba.chunks_exact_mut(4) {
+        match px[3] {
+            255 => {}
+            0 => px.copy_from_slice(&[0; 4]),
+            a => {
+                let a = f32::from(a) / 255.0;
+                for v in &mut px[..3] {
+                    let linear = (srgb_to_linear(f32::from(*v) / 255.0) / a).min(1.0);
+                    *v = (linear_to_srgb(linear) * 255.0).round() as u8;
+                }
+            }
+        }
+    }
+}
+
 struct Staging {
     buffer: wgpu::Buffer,
     /// Receives the map_async outcome while a map is pending.
@@ -191,6 +213,7 @@ impl Targets {
             unpad_rows(&view, self.width, self.height, self.padded, &mut pixels);
         }
         s.buffer.unmap();
+        unpremultiply(&mut pixels);
         image::RgbaImage::from_raw(self.width, self.height, pixels)
             .ok_or_else(|| Error::env("the read-back frame has the wrong size"))
     }
@@ -198,6 +221,19 @@ impl Targets {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn premultiplied_pixels_get_straight_alpha_and_opaque_ones_stay() {
+        use crate::draw::identity::{linear_to_srgb, srgb_to_linear};
+        // An sRGB 200 ink at half coverage over nothing: linear 0.578 * 0.5 stored as sRGB.
+        let stored = (linear_to_srgb(srgb_to_linear(200.0 / 255.0) * 128.0 / 255.0) * 255.0).round() as u8;
+        let mut px = vec![10, 20, 30, 255, stored, stored, stored, 128, 9, 9, 9, 0];
+        super::unpremultiply(&mut px);
+        assert_eq!(&px[..4], &[10, 20, 30, 255]);
+        assert!((i32::from(px[4]) - 200).abs() <= 1, "{px:?}");
+        assert_eq!(px[7], 128);
+        assert_eq!(&px[8..], &[0, 0, 0, 0]);
+    }
+
     use super::*;
 
     #[test]

@@ -11,6 +11,7 @@ mod fuzz;
 mod gimbal;
 mod ik;
 mod ik_urdf;
+mod look;
 mod mean_and_metrics;
 mod player;
 mod run;

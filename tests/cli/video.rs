@@ -8,7 +8,7 @@ use image::RgbaImage;
 use std::path::{Path, PathBuf};
 
 /// The interp comparison at 320x180, `frames` frames, into `dir/interp`, with `extra` options.
-fn interp_args(dir: &Path, frames: &str, extra: &[&str]) -> Vec<String> {
+pub(crate) fn interp_args(dir: &Path, frames: &str, extra: &[&str]) -> Vec<String> {
     // The method panels alone: the default views' ball needs more than 320x180.
     let mut args: Vec<String> = [
         "interp",
@@ -33,12 +33,12 @@ fn interp_args(dir: &Path, frames: &str, extra: &[&str]) -> Vec<String> {
     args
 }
 
-fn run(args: &[String]) -> std::process::Output {
+pub(crate) fn run(args: &[String]) -> std::process::Output {
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     run_ok(&refs)
 }
 
-fn frame_png(dir: &Path, i: usize) -> RgbaImage {
+pub(crate) fn frame_png(dir: &Path, i: usize) -> RgbaImage {
     image::open(dir.join(format!("frame_{i:04}.png")))
         .expect("frame written")
         .into_rgba8()
@@ -71,7 +71,7 @@ fn differences(a: &RgbaImage, b: &RgbaImage) -> (f64, u8, u8) {
 }
 
 /// Every frame of a GIF as RGBA and its delay in hundredths, and the loop count.
-fn decode_gif(path: &Path) -> (Frames<u16>, gif::Repeat) {
+pub(crate) fn decode_gif(path: &Path) -> (Frames<u16>, gif::Repeat) {
     let mut options = gif::DecodeOptions::new();
     options.set_color_output(gif::ColorOutput::RGBA);
     let mut decoder = options
@@ -138,11 +138,11 @@ fn a_gif_has_every_frame_the_delays_of_its_fps_and_pixels_close_to_the_frames() 
 }
 
 /// An animation's frames, each with its delay (a GIF's hundredths, an APNG's fraction).
-type Frames<D> = Vec<(RgbaImage, D)>;
+pub(crate) type Frames<D> = Vec<(RgbaImage, D)>;
 
 /// Every frame of an APNG (each must be whole, blended over nothing) and its delay as a fraction,
 /// with the loop count.
-fn decode_apng(path: &Path) -> (Frames<(u16, u16)>, u32) {
+pub(crate) fn decode_apng(path: &Path) -> (Frames<(u16, u16)>, u32) {
     let file = std::io::BufReader::new(std::fs::File::open(path).expect("APNG written"));
     let mut decoder = png::Decoder::new(file);
     decoder.set_transformations(png::Transformations::ALPHA);

@@ -85,6 +85,18 @@ fn interp_frame(width: u32, height: u32) -> Result<DrawList> {
     so3anim::draw::interp::draw_frame(&interp_scene(interp_to()), INTERP_FRAME, width, height)
 }
 
+/// [`interp_frame`] in the dark theme (`--theme dark`): every colour through the theme.
+fn interp_dark_frame(width: u32, height: u32) -> Result<DrawList> {
+    use so3anim::draw::theme::{Look, Theme};
+    let mut list = interp_frame(width, height)?;
+    let look = Look {
+        theme: Theme::Dark,
+        ..Look::default()
+    };
+    look.apply(&mut list);
+    Ok(list)
+}
+
 /// The winding animation of the gallery (identity to Rz(120 deg), one extra turn), frame 15 of 24:
 /// past the first pass through R2, so the pass counters and the long trail show.
 fn winding_scene() -> InterpScene {
@@ -224,6 +236,7 @@ fn se3_compose_frame(width: u32, height: u32) -> Result<DrawList> {
 
 golden_modes! {
     interp: interp_frame, (640, 360), MODE_TOLERANCE;
+    interp_dark: interp_dark_frame, (640, 360), MODE_TOLERANCE;
     winding: winding_frame, (640, 360), MODE_TOLERANCE;
     winding_views: winding_views_frame, (640, 360), MODE_TOLERANCE;
     ik_newton: ik_newton_frame, (320, 180), Tolerance::default();

@@ -16,7 +16,7 @@
 //! over the enum, and [`palette`] indexes cyclically, so no entry can be missing or out of range.
 
 #[cfg(test)]
-mod perceptual;
+pub(crate) mod perceptual;
 
 use super::Color;
 use crate::chain::SolverKind;

@@ -138,11 +138,17 @@ pub fn min_pairwise(palette: &[Color]) -> f64 {
 
 /// The smallest distance of an entry of `palette` from an axis colour in `views`.
 pub fn min_from_axes(palette: &[Color], views: &[View]) -> f64 {
+    min_from_axes_in(palette, &AXIS_COLORS, views)
+}
+
+/// The smallest distance of an entry of `palette` from one of `axes` (the axis colours as a theme
+/// shows them) in `views`.
+pub fn min_from_axes_in(palette: &[Color], axes: &[Color; 3], views: &[View]) -> f64 {
     let mut min = f64::INFINITY;
     for c in palette {
-        for axis in AXIS_COLORS {
+        for axis in axes {
             for view in views {
-                min = min.min(distance(*c, axis, *view));
+                min = min.min(distance(*c, *axis, *view));
             }
         }
     }

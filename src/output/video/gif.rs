@@ -1,7 +1,14 @@
 //! GIF: every frame whole, with its own palette: exact when the frame has at most 256 colours
 //! (flat drawings without antialiasing), else NeuQuant's 256 (the `gif` crate's
-//! `Frame::from_rgba_speed`, at [`NEUQUANT_SPEED`]); no dithering. Pixels with alpha 0 become the
-//! frame's transparent colour, every other pixel is opaque. The file loops forever.
+//! `Frame::from_rgba_speed`, at [`NEUQUANT_SPEED`]); no dithering. The file loops forever.
+//!
+//! A frame with see-through pixels (`--background transparent`) gets a transparent colour: GIF
+//! transparency is on or off, so a pixel of alpha below [`ALPHA_CUT`] (half) is transparent and
+//! every other pixel is opaque in its own colour; antialiased edges against the transparent
+//! background become hard steps (an `.apng` keeps them soft). The palette is then the opaque
+//! pixels' colours (at most 255, else NeuQuant's 255) and one transparent entry after them, so no
+//! opaque colour can share the transparent index. Every frame is disposed to the background, so
+//! a transparent pixel never shows the frame before.
 //!
 //! Delays are whole hundredths of a second. Frame i is shown for
 //! `round(100 (i + 1) / fps) - round(100 i / fps)` hundredths, so that frame i starts within
@@ -21,6 +28,9 @@ pub const MAX_FPS: u32 = 50;
 /// NeuQuant's sampling: 1 learns from every pixel (slowest), 30 from every 30th. 10 keeps the
 /// colours of a 1280x720 frame within a few levels of the original at a fraction of the time of 1.
 pub const NEUQUANT_SPEED: i32 = 10;
+
+/// The least alpha (of 255) a pixel of a frame with a transparent background keeps opaque.
+pub const ALPHA_CUT: u8 = 128;
 
 /// GIF's largest side, 65535 pixels (16-bit fields).
 pub const MAX_SIDE: u32 = u16::MAX as u32;
@@ -109,13 +119,7 @@ impl GifEncoder {
 
 impl Encoder for GifEncoder {
     fn frame(&mut self, image: &RgbaImage) -> Result<()> {
-        let mut pixels = image.as_raw().clone();
-        let mut frame = gif::Frame::from_rgba_speed(
-            image.width() as u16,
-            image.height() as u16,
-            &mut pixels,
-            NEUQUANT_SPEED,
-        );
+        let mut frame = gif_frame(image);
         frame.delay = delay_cs(self.index, self.fps);
         // Each frame is whole: a transparent pixel shows the background, not the frame before.
         frame.dispose = gif::DisposalMethod::Background;
@@ -137,6 +141,84 @@ impl Encoder for GifEncoder {
         std::io::Write::flush(&mut file).map_err(|e| Error::io(&record.file, e))?;
         record.frames = index;
         Ok(record)
+    }
+}
+
+/// `image` as one GIF frame (module docs): the gif crate's quantization when every pixel is
+/// opaque, else [`transparent_frame`].
+pub fn gif_frame(image: &RgbaImage) -> gif::Frame<'static> {
+    let (w, h) = (image.width() as u16, image.height() as u16);
+    if image.pixels().all(|p| p[3] == 255) {
+        let mut pixels = image.as_raw().clone();
+        return gif::Frame::from_rgba_speed(w, h, &mut pixels, NEUQUANT_SPEED);
+    }
+    transparent_frame(image)
+}
+
+/// A frame with a transparent colour: alpha below [`ALPHA_CUT`] transparent, the rest opaque;
+/// the opaque colours exact when at most 255, else NeuQuant's 255 of them; the transparent
+/// entry last.
+fn transparent_frame(image: &RgbaImage) -> gif::Frame<'static> {
+    use std::collections::BTreeMap;
+    let opaque = |p: &image::Rgba<u8>| p[3] >= ALPHA_CUT;
+    let mut colours: BTreeMap<[u8; 3], u8> = BTreeMap::new();
+    let mut exact = true;
+    for p in image.pixels().filter(|p| opaque(p)) {
+        let rgb = [p[0], p[1], p[2]];
+        if !colours.contains_key(&rgb) {
+            if colours.len() == 255 {
+                exact = false;
+                break;
+            }
+            colours.insert(rgb, 0);
+        }
+    }
+    let (palette, buffer): (Vec<u8>, Vec<u8>) = if exact {
+        for (i, index) in colours.values_mut().enumerate() {
+            *index = i as u8;
+        }
+        let n = colours.len() as u8;
+        let palette = colours.keys().flatten().copied().collect();
+        let buffer = image
+            .pixels()
+            .map(|p| {
+                if opaque(p) {
+                    colours[&[p[0], p[1], p[2]]]
+                } else {
+                    n
+                }
+            })
+            .collect();
+        (palette, buffer)
+    } else {
+        let learn: Vec<u8> = image
+            .pixels()
+            .filter(|p| opaque(p))
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect();
+        let nq = color_quant::NeuQuant::new(NEUQUANT_SPEED, 255, &learn);
+        let buffer = image
+            .pixels()
+            .map(|p| {
+                if opaque(p) {
+                    nq.index_of(&[p[0], p[1], p[2], 255]) as u8
+                } else {
+                    255
+                }
+            })
+            .collect();
+        (nq.color_map_rgb(), buffer)
+    };
+    let transparent = (palette.len() / 3) as u8;
+    let mut palette = palette;
+    palette.extend([0, 0, 0]);
+    gif::Frame {
+        width: image.width() as u16,
+        height: image.height() as u16,
+        buffer: buffer.into(),
+        palette: Some(palette),
+        transparent: Some(transparent),
+        ..gif::Frame::default()
     }
 }
 
@@ -164,6 +246,55 @@ mod tests {
                 let d = delay_cs(i, fps);
                 assert!(d >= 2, "fps {fps} frame {i}: delay {d}");
                 start += u64::from(d);
+            }
+        }
+    }
+
+    /// Encodes `image` as a one-frame GIF and decodes it again (RGBA).
+    fn round_trip(image: &RgbaImage) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        {
+            let (w, h) = (image.width() as u16, image.height() as u16);
+            let mut encoder = gif::Encoder::new(&mut bytes, w, h, &[]).unwrap();
+            encoder.write_frame(&gif_frame(image)).unwrap();
+        }
+        let mut options = gif::DecodeOptions::new();
+        options.set_color_output(gif::ColorOutput::RGBA);
+        let mut decoder = options.read_info(bytes.as_slice()).unwrap();
+        decoder.read_next_frame().unwrap().unwrap().buffer.to_vec()
+    }
+
+    #[test]
+    fn see_through_pixels_become_the_transparent_colour_and_no_opaque_one_does() {
+        // Few colours (exact palette) and many (NeuQuant): a transparent left half, an opaque
+        // right half with black among its colours, and half-covered pixels on the seam.
+        for many in [false, true] {
+            let image = RgbaImage::from_fn(64, 32, |x, y| {
+                let v = if many {
+                    (x * 4 + y * 3) as u8
+                } else {
+                    (x / 16 * 60) as u8
+                };
+                match x {
+                    0..=29 => image::Rgba([0, 0, 0, 0]),
+                    30 => image::Rgba([200, 10, 10, 100]),
+                    31 => image::Rgba([200, 10, 10, 160]),
+                    _ if y == 0 => image::Rgba([0, 0, 0, 255]),
+                    _ => image::Rgba([v, 255 - v, 40, 255]),
+                }
+            });
+            let decoded = round_trip(&image);
+            for (p, q) in image.pixels().zip(decoded.chunks_exact(4)) {
+                if p[3] < ALPHA_CUT {
+                    assert_eq!(q[3], 0, "many {many}: {p:?} -> {q:?}");
+                } else {
+                    assert_eq!(q[3], 255, "many {many}: {p:?} -> {q:?}");
+                    let err = (0..3)
+                        .map(|i| (i32::from(p[i]) - i32::from(q[i])).abs())
+                        .max()
+                        .unwrap();
+                    assert!(err <= if many { 24 } else { 0 }, "many {many}: {p:?} -> {q:?}");
+                }
             }
         }
     }
