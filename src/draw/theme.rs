@@ -179,8 +179,9 @@ impl Look {
         *self == Look::default()
     }
 
-    /// `list` in this look: its background the theme's (alpha 0 when transparent), every other
-    /// colour through [`Theme::color`].
+    /// `list` in this look: the house background ([`LIGHT_BACKGROUND`]) the theme's, any other
+    /// through [`Theme::color`], alpha 0 when transparent; every other colour through
+    /// [`Theme::color`] (text through [`Theme::text_color`]).
     pub fn apply(&self, list: &mut DrawList) {
         // Every field named: a new kind of content must decide how it is themed.
         let DrawList {
@@ -190,11 +191,15 @@ impl Look {
             scenes,
             overlay,
         } = list;
-        let mut bg = self.theme.background();
+        // The house background becomes the theme's; a drawing's own goes through the theme.
+        *background = if same_rgb(*background, LIGHT_BACKGROUND) {
+            self.theme.background()
+        } else {
+            self.theme.color(*background)
+        };
         if self.background == Background::Transparent {
-            bg[3] = 0.0;
+            background[3] = 0.0;
         }
-        *background = bg;
         if self.theme == Theme::Light {
             return;
         }

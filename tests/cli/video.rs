@@ -463,11 +463,13 @@ fn an_mp4_is_fast_start_h264_yuv420p_with_every_frame_close_to_the_pngs() {
     use openh264::formats::YUVSource;
     let dir = scratch("video-mp4");
     let path = dir.join("clip.mp4");
-    run(&interp_args(
+    let out = run(&interp_args(
         &dir,
         "9",
         &["--video", path.to_str().unwrap(), "--fps", "24"],
     ));
+    // --quiet is quiet: OpenH264's warning at initialisation (no frame skipping) is silenced.
+    assert_eq!(crate::cli_support::text(&out.stderr), "", "stderr under --quiet");
     let data = std::fs::read(&path).unwrap();
     let mp4 = read_mp4(&data);
     let moov = mp4

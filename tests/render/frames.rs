@@ -429,7 +429,7 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     );
     assert_ne!(std::fs::read(frame_path(&dir, 3)).unwrap(), b"stale");
     let manifest = std::fs::read_to_string(dir.join(MANIFEST_FILE)).unwrap();
-    // The animation's keys, then what rendered it, then the files.
+    // The animation's keys, then what rendered it and in which look, then the files.
     let adapter = renderer.adapter();
     let render = format!(
         "  \"render\": {{\n    \"adapter\": {:?},\n    \"backend\": {:?},\n    \"driver\": {:?},\n    \
@@ -442,7 +442,7 @@ fn the_animation_writer_feeds_every_sink_every_frame_in_order_prunes_and_writes_
     assert_eq!(
         manifest,
         format!(
-            "{{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5,\n{render}  \"files\": [\n    \
+            "{{\n  \"mode\": \"flat\",\n  \"frames\": 5,\n  \"value\": 0.5,\n{render}  \"theme\": \"light\",\n  \"background\": \"opaque\",\n  \"files\": [\n    \
              \"frame_0000.png\",\n    \"frame_0001.png\",\n    \"frame_0002.png\",\n    \"frame_0003.png\",\n    \
              \"frame_0004.png\",\n    \"contact_sheet.png\",\n    \"recorded.txt\",\n    \"index.html\"\n  ]\n}}\n"
         )

@@ -194,7 +194,7 @@ pub(super) fn sphere_panel(
         } else {
             format!("faint frames: {inliers} estimates, dots: their axis tips")
         },
-        "long black frame: the truth   bold: the means, by method".to_string(),
+        "long frame: the truth   bold: the means, by method".to_string(),
     ];
     let formula: Vec<String> = step_formula(active).iter().map(|v| v.to_string()).collect();
     let lines: Vec<Vec<String>> = lines

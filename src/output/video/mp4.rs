@@ -111,6 +111,23 @@ pub struct Mp4Encoder {
     record: VideoRecord,
 }
 
+/// Sets OpenH264's trace level to quiet before the encoder initialises on the first frame. The
+/// crate sets the configured level (`.debug(false)`: quiet) only after initialising, and
+/// initialising warns on stderr that "bitrate can't be controlled ... without enabling skip
+/// frame", which is this encoder's choice (no frame is ever skipped; module docs), even under
+/// `--quiet`. The trace level is one of the options the library takes before initialisation
+/// (`CWelsH264SVCEncoder::SetOption`); failures still come back as error codes.
+fn quiet_until_initialised(encoder: &mut openh264::encoder::Encoder) {
+    let mut level = openh264_sys2::WELS_LOG_QUIET;
+    // SAFETY: the trace level is no parameter the encoder relies on; the pointer is to a live
+    // c_int, which the library reads during the call.
+    unsafe {
+        encoder
+            .raw_api()
+            .set_option(openh264_sys2::ENCODER_OPTION_TRACE_LEVEL, (&raw mut level).cast());
+    }
+}
+
 fn h264_error(e: openh264::Error) -> Error {
     Error::env(format!("H.264 encoding failed (OpenH264): {e}"))
 }
@@ -141,8 +158,9 @@ impl Mp4Encoder {
             .num_threads(1)
             .vui(VuiConfig::bt709())
             .debug(false);
-        let encoder = openh264::encoder::Encoder::with_api_config(OpenH264API::from_source(), config)
+        let mut encoder = openh264::encoder::Encoder::with_api_config(OpenH264API::from_source(), config)
             .map_err(h264_error)?;
+        quiet_until_initialised(&mut encoder);
         let muxer = muxide::api::MuxerBuilder::new(file)
             .video(
                 muxide::api::VideoCodec::H264,
