@@ -12,6 +12,7 @@ mod gimbal;
 mod ik;
 mod ik_urdf;
 mod jacobian;
+mod look;
 mod mean_and_metrics;
 mod player;
 mod run;
