@@ -1,0 +1,242 @@
+//! The fast path's compiled arm: the fixed transforms between movable joints, forward
+//! kinematics of T = F_0 A_0(q_0) F_1 A_1(q_1) ... F_tip on the stack, and the sine and cosine
+//! it uses.
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use crate::chain::model::{Chain, Configuration, JointKind, JointLimits};
+
+use super::MAX_FAST_JOINTS;
+
+/// A rigid transform x -> r x + t.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Rigid {
+    pub(super) r: Matrix3<f64>,
+    pub(super) t: Vector3<f64>,
+}
+
+impl Rigid {
+    pub(super) fn translation(t: Vector3<f64>) -> Rigid {
+        Rigid {
+            r: Matrix3::identity(),
+            t,
+        }
+    }
+
+    /// self, then `other` in self's frame.
+    pub(super) fn then(&self, other: &Rigid) -> Rigid {
+        Rigid {
+            r: self.r * other.r,
+            t: self.t + self.r * other.t,
+        }
+    }
+}
+
+/// A movable joint of the compiled arm.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Movable {
+    /// F_j: from the previous movable joint's moved frame (the world for the first) to this
+    /// joint's mounted frame; its rotation `None` when it is exactly the identity (URDF origins
+    /// often have no rpy) and its translation `None` when it is zero, so that forward kinematics
+    /// skips them.
+    pub(super) before_r: Option<Matrix3<f64>>,
+    pub(super) before_t: Option<Vector3<f64>>,
+    pub(super) axis: Unit<Vector3<f64>>,
+    /// (k, s) when the axis is exactly s e_k (s = +-1), as URDF axes usually are: the joint's
+    /// rotation then changes only two columns of the frame, and z_j is a column of it.
+    pub(super) coordinate: Option<(usize, f64)>,
+    pub(super) prismatic: bool,
+    pub(super) limits: Option<JointLimits>,
+    /// Its index among the chain's joints.
+    pub(super) joint: usize,
+}
+
+/// (k, s) if `axis` is exactly s e_k, s = +-1.
+pub(super) fn coordinate_axis(axis: &Vector3<f64>) -> Option<(usize, f64)> {
+    let k = (0..3).find(|&k| axis[k].abs() == 1.0)?;
+    ((0..3).all(|i| i == k || axis[i] == 0.0)).then_some((k, axis[k]))
+}
+
+/// A chain compiled for the fast path: the movable joints and F_tip.
+#[derive(Clone, Debug)]
+pub(super) struct SerialArm {
+    pub(super) joints: Vec<Movable>,
+    pub(super) tip: Rigid,
+}
+
+impl SerialArm {
+    /// `chain` with the base position and bone lengths of `config`.
+    pub(super) fn of(chain: &Chain, config: &Configuration) -> SerialArm {
+        let mut joints = Vec::with_capacity(MAX_FAST_JOINTS);
+        let mut acc = Rigid::translation(config.base_translation);
+        for (i, kind) in chain.joints().iter().enumerate() {
+            acc.r *= chain.mounts()[i].matrix();
+            if let Some(axis) = kind.axis() {
+                joints.push(Movable {
+                    before_r: (acc.r != Matrix3::identity()).then_some(acc.r),
+                    before_t: (acc.t != Vector3::zeros()).then_some(acc.t),
+                    axis,
+                    coordinate: coordinate_axis(&axis),
+                    prismatic: matches!(kind, JointKind::Prismatic { .. }),
+                    limits: chain.joint_limits()[i],
+                    joint: i,
+                });
+                acc = Rigid::translation(Vector3::zeros());
+            }
+            let bone = chain.bone_directions()[i].into_inner() * config.bone_lengths[i];
+            acc = acc.then(&Rigid::translation(bone));
+        }
+        SerialArm { joints, tip: acc }
+    }
+
+    pub(super) fn n(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joint values q of `config` (theta or d per movable joint, base to tip).
+    pub(super) fn values(&self, chain: &Chain, config: &Configuration) -> [f64; MAX_FAST_JOINTS] {
+        let mut q = [0.0; MAX_FAST_JOINTS];
+        for (v, joint) in q.iter_mut().zip(&self.joints) {
+            *v = chain.joint_value(config, joint.joint).unwrap_or(0.0);
+        }
+        q
+    }
+
+    /// `start` with the joint values `q`.
+    pub(super) fn configuration(&self, start: &Configuration, q: &[f64]) -> Configuration {
+        let mut config = start.clone();
+        for (joint, &v) in self.joints.iter().zip(q) {
+            if joint.prismatic {
+                config.joint_displacements[joint.joint] = v;
+            } else {
+                config.joint_rotations[joint.joint] = joint.axis.into_inner() * v;
+            }
+        }
+        config
+    }
+
+    /// Forward kinematics of `point.q` into `point`: each joint's world axis and origin, the tip's
+    /// position and orientation. A joint about s e_k turns the frame W by
+    ///
+    /// ```text
+    /// W Rot(s e_k, q):   w_a <- c w_a + s' w_b,   w_b <- c w_b - s' w_a,   (a, b) = (k + 1, k + 2) mod 3
+    /// ```
+    ///
+    /// with (s', c) = (sin sq, cos sq): 12 products instead of a 3 x 3 product.
+    pub(super) fn forward_kinematics(&self, point: &mut Point) {
+        let mut r = Matrix3::identity();
+        let mut t = Vector3::zeros();
+        for (j, joint) in self.joints.iter().enumerate() {
+            if let Some(before_t) = &joint.before_t {
+                t += r * before_t;
+            }
+            if let Some(before_r) = &joint.before_r {
+                r *= before_r;
+            }
+            let q = point.q[j];
+            let z = match joint.coordinate {
+                Some((k, sign)) => r.column(k) * sign,
+                None => r * joint.axis.into_inner(),
+            };
+            point.axes[j] = z;
+            point.origins[j] = t;
+            if joint.prismatic {
+                t += z * q;
+            } else if let Some((k, sign)) = joint.coordinate {
+                let (s, c) = sin_cos(sign * q);
+                let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                let (wa, wb) = (r.column(a).into_owned(), r.column(b).into_owned());
+                r.set_column(a, &(wa * c + wb * s));
+                r.set_column(b, &(wb * c - wa * s));
+            } else {
+                r *= Rotation3::from_axis_angle(&joint.axis, q).matrix();
+            }
+        }
+        point.tip = t + r * self.tip.t;
+        point.frame = r * self.tip.r;
+    }
+}
+
+/// (sin x, cos x) to within about 2e-16 (absolute) of the correctly rounded values for
+/// |x| <= [`FAST_SIN_COS_RANGE`] (libm's otherwise): x = k pi/2 + r with the Cody-Waite two-part
+/// pi/2 (its high part has 33 bits, so k pi/2_hi is exact for |k| < 2^20), |r| <= pi/4, then
+/// fdlibm's kernel polynomials (__kernel_sin, __kernel_cos: error below 2^-58 on [-pi/4, pi/4]),
+/// rotated into k's quadrant. A forward kinematics pass takes one per hinge, and libm's sincos
+/// cost about three times as much.
+pub(super) fn sin_cos(x: f64) -> (f64, f64) {
+    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // the first 33 bits of pi/2
+    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_2e-1,
+        8.333_333_333_322_49e-3,
+        -1.984_126_982_985_795e-4,
+        2.755_731_370_707_007e-6,
+        -2.505_076_025_340_686_3e-8,
+        1.589_690_995_211_55e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_66e-2,
+        -1.388_888_888_887_411e-3,
+        2.480_158_728_947_673e-5,
+        -2.755_731_435_139_066_3e-7,
+        2.087_572_321_298_175e-9,
+        -1.135_964_755_778_819_5e-11,
+    ];
+    if x.is_nan() || x.abs() > FAST_SIN_COS_RANGE {
+        return x.sin_cos();
+    }
+    // Round to the nearest integer by adding and removing 1.5 * 2^52 (exact for |x 2/pi| < 2^51;
+    // f64::round is a libm call on the baseline x86-64 target).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let z = r * r;
+    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
+    let cos = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    match (k as i64).rem_euclid(4) {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
+/// The largest |x| (radians) [`sin_cos`] reduces itself; beyond it, libm's.
+pub(super) const FAST_SIN_COS_RANGE: f64 = 1e5;
+
+/// A configuration of the compiled arm with what the solver needs of it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Point {
+    pub(super) q: [f64; MAX_FAST_JOINTS],
+    pub(super) axes: [Vector3<f64>; MAX_FAST_JOINTS],
+    pub(super) origins: [Vector3<f64>; MAX_FAST_JOINTS],
+    pub(super) tip: Vector3<f64>,
+    pub(super) frame: Matrix3<f64>,
+    /// e: the masked rows of [p_n - q; w log(R_t^T R_e)].
+    pub(super) e: [f64; 6],
+    /// ||e||.
+    pub(super) norm: f64,
+    /// The masked position error's norm.
+    pub(super) position: f64,
+    /// log(R_t^T R_e), with an orientation target.
+    pub(super) rotation: Option<Vector3<f64>>,
+    /// Its masked norm.
+    pub(super) rotation_norm: Option<f64>,
+}
+
+impl Point {
+    pub(super) fn new() -> Point {
+        Point {
+            q: [0.0; MAX_FAST_JOINTS],
+            axes: [Vector3::zeros(); MAX_FAST_JOINTS],
+            origins: [Vector3::zeros(); MAX_FAST_JOINTS],
+            tip: Vector3::zeros(),
+            frame: Matrix3::identity(),
+            e: [0.0; 6],
+            norm: 0.0,
+            position: 0.0,
+            rotation: None,
+            rotation_norm: None,
+        }
+    }
+}
