@@ -419,22 +419,30 @@ fn axis_angle_interpolation_is_not_constant_speed() {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
-    /// The closed-form speeds agree with finite differences of the curves themselves (central
-    /// inside, O(h^2); one-sided at the ends, O(h)) for every method and random ends.
+    /// The closed-form speeds agree with finite differences of the curves themselves for every
+    /// method and random ends. The difference quotient over [l - h/2, l + h/2] is the mean speed
+    /// there, s(l) + s''(l) h^2 / 24 + O(h^4), so the tolerance adds that truncation term, with
+    /// s'' from second differences of the closed form (the matrix blend near a half turn turns
+    /// fast in a narrow window, where s'' reaches 1e6). At the ends the interval is one-sided:
+    /// O(h) there.
     #[test]
     fn closed_form_speeds_match_finite_differences(w1 in rotvec(), w2 in rotvec(), l in 0.0..1.0f64) {
         let (r1, r2) = (exp(&w1), exp(&w2));
+        let h = ANGULAR_SPEED_STEP;
         for method in all_methods() {
             let interpolation = Interpolation::new(method, r1, r2);
-            let exact = interpolation.angular_speed(l).unwrap();
+            let speed = |l: f64| interpolation.angular_speed(l).unwrap();
+            let exact = speed(l);
             let numeric = interpolation.angular_speed_finite_difference(l);
-            // The matrix blend near a half turn turns fast in a narrow window: skip where its
-            // speed changes on the scale h (|speed''| h^2 would exceed the tolerance).
-            prop_assume!(exact < 50.0 || method != Method::Matrix);
-            let inside = (ANGULAR_SPEED_STEP..=1.0 - ANGULAR_SPEED_STEP).contains(&l);
-            let tolerance = if inside { 1e-5 } else { 1e-2 };
-            prop_assert!((exact - numeric).abs() < tolerance * exact.max(1.0),
-                "{} at {}: {} vs {}", method, l, exact, numeric);
+            let inside = (h..=1.0 - h).contains(&l);
+            let tolerance = if inside {
+                let curvature = (speed(l + h) - 2.0 * exact + speed(l - h)) / (h * h);
+                1e-5 * exact.max(1.0) + 2.0 * curvature.abs() * h * h / 24.0
+            } else {
+                1e-2 * exact.max(1.0)
+            };
+            prop_assert!((exact - numeric).abs() < tolerance,
+                "{} at {}: {} vs {} (tolerance {})", method, l, exact, numeric, tolerance);
         }
     }
 
