@@ -3,6 +3,13 @@
 //! position targets uniform in the shell 0.3 < |q| < 2.2 (rejection from the cube [-2.2, 2.2]^3),
 //! each solved from the rest pose.
 //!
+//! The headline time is that of [`solve`] with the trace off ([`SolverOptions::record_trace`]
+//! false), which is what a library caller gets and what the peer computes (the answer alone): for
+//! this chain of ball joints newton, dls and transpose then take `solve`'s fast path for ball-joint
+//! chains (chain/solvers/ball.rs, the same algorithm step for step), as `bench ik --urdf` times the
+//! serial-arm fast path. The time with every iteration recorded, as the `ik` animation runs the
+//! solvers, is printed beside it.
+//!
 //! A target counts as solved when the solver reports convergence and forward kinematics of the
 //! returned configuration puts the end effector within [`TOLERANCE`] of it (the peer counts
 //! errors below 1e-3). The time per solve is the median over repeated passes over all targets
@@ -34,15 +41,15 @@ pub const MIN_BENCH_SECONDS: f64 = 0.3;
 pub struct IkBenchRow {
     /// The solver.
     pub solver: SolverKind,
-    /// Median over passes of the mean wall time per solve (microseconds), every iteration recorded
-    /// in the trace as the `ik` animation records it.
+    /// Median over passes of the mean wall time per solve (microseconds) without the trace (only
+    /// the first and last iteration kept): the answer alone, as a library caller of [`solve`]
+    /// gets it and the ikpy peer computes it.
     pub micros_per_solve: f64,
-    /// The same without the trace (only the first and last iteration kept): the answer alone, as
-    /// the ikpy peer computes it.
-    pub micros_without_trace: f64,
+    /// The same with every iteration recorded in the trace, as the `ik` animation records it.
+    pub micros_with_trace: f64,
     /// How many targets were solved (converged and checked by forward kinematics).
     pub solved: usize,
-    /// The mean number of iterations per solve.
+    /// The mean number of iterations per solve (the same with and without the trace).
     pub mean_iterations: f64,
     /// How many passes over all targets were timed.
     pub passes: usize,
@@ -71,20 +78,23 @@ impl fmt::Display for IkBenchReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "ik: bones 1.0,0.8,0.6 (ball joints), {} targets in 0.3 < r < 2.2 (seed {}), from the rest pose, tolerance {TOLERANCE:e} m, cap {MAX_ITERATIONS}",
+            "ik: bones 1.0,0.8,0.6 (ball joints), {} targets in 0.3 < r < 2.2 (seed {}), from the rest pose, tolerance \
+             {TOLERANCE:e} m, cap {MAX_ITERATIONS}; timed without a trace (record_trace off: what solve returns to a \
+             library caller, newton, dls and transpose on its fast path for ball-joint chains), with the trace beside it",
             self.targets, self.seed
         )?;
         for row in &self.rows {
             writeln!(
                 f,
-                "{}: {:.2} us/solve, {}/{} solved ({:.1} iterations on average, median of {} passes; {:.2} us without the trace)",
+                "{}: {:.2} us/solve, {}/{} solved ({:.1} iterations on average, median of {} passes; {:.2} us recording \
+                 every iteration, as the ik animation does)",
                 row.solver,
                 row.micros_per_solve,
                 row.solved,
                 self.targets,
                 row.mean_iterations,
                 row.passes,
-                row.micros_without_trace
+                row.micros_with_trace
             )?;
         }
         Ok(())
@@ -110,7 +120,8 @@ pub fn random_reachable_targets(n: usize, seed: u64) -> Vec<Vector3<f64>> {
     targets
 }
 
-/// Runs every solver on `targets` random targets drawn from `seed`, with and without the trace.
+/// Runs every solver on `targets` random targets drawn from `seed`, without the trace (the
+/// headline) and with it.
 pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
     if targets == 0 {
         return Err(Error::input("bench ik needs at least 1 target"));
@@ -128,15 +139,15 @@ pub fn run(targets: usize, seed: u64) -> Result<IkBenchReport> {
     };
     let mut rows = Vec::new();
     for solver in SolverKind::ALL {
-        let traced = time_passes(&chain, &points, solver, &options)?;
         let bare = time_passes(&chain, &points, solver, &untraced)?;
+        let traced = time_passes(&chain, &points, solver, &options)?;
         rows.push(IkBenchRow {
             solver,
-            micros_per_solve: traced.micros_per_solve,
-            micros_without_trace: bare.micros_per_solve,
+            micros_per_solve: bare.micros_per_solve,
+            micros_with_trace: traced.micros_per_solve,
             solved: traced.solved.min(bare.solved),
-            mean_iterations: traced.mean_iterations,
-            passes: traced.passes,
+            mean_iterations: bare.mean_iterations,
+            passes: bare.passes,
         });
     }
     Ok(IkBenchReport { targets, seed, rows })

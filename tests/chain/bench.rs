@@ -35,7 +35,7 @@ fn newton_and_dls_solve_every_target_and_the_report_has_a_line_per_solver() {
         report
             .rows
             .iter()
-            .all(|r| r.micros_per_solve.is_finite() && r.micros_per_solve > 0.0)
+            .all(|r| r.micros_per_solve.is_finite() && r.micros_per_solve > 0.0 && r.micros_with_trace > 0.0)
     );
     assert!(ik::run(0, 1).is_err());
 }

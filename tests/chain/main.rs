@@ -2,6 +2,7 @@
 //! solvers and their traces, chain files. One test binary, one module per topic; tests/README.md
 //! says where a new test goes.
 
+mod ball_fast_path;
 mod bench;
 mod fast_path;
 mod file;

@@ -562,3 +562,36 @@ fn bench_render_honours_frames_size_and_msaa_and_breaks_a_frame_into_stages() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `bench ik` times `solve` without the trace as its headline figure (what a library caller gets),
+/// says so, and prints the traced time beside it; Newton and DLS solve every target.
+#[test]
+fn bench_ik_times_solve_without_the_trace_and_says_so() {
+    let out = text(&run_ok(&["bench", "ik", "--frames", "6"]).stdout);
+    let mut lines = out.lines();
+    let header = lines.next().unwrap_or("");
+    assert!(
+        header.starts_with("ik: bones 1.0,0.8,0.6 (ball joints), 6 targets")
+            && header.contains("timed without a trace (record_trace off"),
+        "{out}"
+    );
+    for solver in ["newton", "transpose", "dls", "ccd", "fabrik"] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{solver}: ")))
+            .unwrap_or_else(|| panic!("no {solver} line: {out}"));
+        let figure = |before: &str| -> f64 {
+            let head = line.split(before).next().unwrap_or("");
+            head.rsplit([' ', ';', '('])
+                .find(|w| !w.is_empty())
+                .unwrap_or("")
+                .parse()
+                .unwrap_or(f64::NAN)
+        };
+        let (bare, traced) = (figure(" us/solve, "), figure(" us recording every iteration"));
+        assert!(bare > 0.0 && traced > 0.0, "{line}");
+        if ["newton", "dls"].contains(&solver) {
+            assert!(line.contains(" us/solve, 6/6 solved"), "{line}");
+        }
+    }
+}

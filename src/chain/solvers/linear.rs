@@ -6,7 +6,7 @@
 //! ```
 //!
 //! Both go through a Cholesky factorisation of the small Gram matrix (at most 6 x 6) when that is
-//! well conditioned, which is exact and several times cheaper than an SVD; otherwise, near a
+//! well conditioned (once the exactly zero rows of J are set aside, see [`Gram`]), which is exact and several times cheaper than an SVD; otherwise, near a
 //! singular configuration, through the thin SVD J = U S V^T, where the pseudo-inverse drops the
 //! singular values below the cutoff:
 //!
@@ -40,6 +40,19 @@ macro_rules! with_size {
 /// d = min(m, P) <= 6, its lower triangle in the top-left corner of a 6 x 6 array on the stack, so
 /// that one Cholesky factorisation written for d <= 6 serves every size (3 x 3 for a position
 /// target: 9 multiply-adds to factor instead of a padded 6 x 6's 56).
+///
+/// A zero diagonal entry G_ii is an exactly zero row i of J (by rows; a zero column by columns),
+/// as the straight rest pose of a lecture chain has (every lever along x, so no column moves the
+/// tip along x). Its singular value is exactly 0, which the pseudo-inverse drops and the damped
+/// solve multiplies by nothing, so both solve the system without row i and set y_i = 0:
+///
+/// ```text
+/// J = P^T [J_r; 0]   =>   J^+ e = J_r^+ e_r,   J^T (J J^T + lambda^2 I)^-1 e = J_r^T (J_r J_r^T + lambda^2 I)^-1 e_r
+/// ```
+///
+/// The solves do that by factoring G with such an entry replaced by the largest diagonal entry
+/// (its row and column are exactly zero, so the other rows' factor is unchanged) and a zero
+/// right-hand side there: a Cholesky solve of the reduced system instead of an SVD.
 struct Gram {
     g: [[f64; 6]; 6],
     size: usize,
@@ -92,7 +105,7 @@ impl Gram {
     /// not positive or its square is below [`WELL_CONDITIONED`] times the largest diagonal entry of
     /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
     fn cholesky(&self, lambda2: f64) -> Option<[[f64; 6]; 6]> {
-        with_size!(self.size, cholesky_of(self, lambda2))
+        with_size!(self.size, cholesky_of(self, lambda2, false))
     }
 
     /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
@@ -163,7 +176,12 @@ fn rows_gram<const M: usize>(cols: &[f64]) -> [[f64; 6]; 6] {
 /// [`Gram::cholesky`] for size D.
 // Indices as in the formulas; with the size a constant the loops unroll.
 #[allow(clippy::needless_range_loop)]
-fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64) -> Option<[[f64; 6]; 6]> {
+/// With `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
+fn cholesky_of<const D: usize>(
+    gram: &Gram,
+    lambda2: f64,
+    set_aside_zero_rows: bool,
+) -> Option<[[f64; 6]; 6]> {
     if gram.largest_diagonal.is_nan() || gram.largest_diagonal <= 0.0 {
         return None;
     }
@@ -174,7 +192,12 @@ fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64) -> Option<[[f64; 6]; 6
         for k in 0..j {
             known += l[j][k] * l[j][k];
         }
-        let pivot = gram.g[j][j] + lambda2 - known;
+        let diagonal = if set_aside_zero_rows && gram.g[j][j] == 0.0 {
+            gram.largest_diagonal
+        } else {
+            gram.g[j][j]
+        };
+        let pivot = diagonal + lambda2 - known;
         if pivot.is_nan() || pivot < floor {
             return None;
         }
@@ -202,7 +225,7 @@ fn solve_with<const D: usize>(
     lambda2: f64,
     dx: &mut [f64],
 ) -> bool {
-    let Some(l) = cholesky_of::<D>(gram, lambda2) else {
+    let Some(l) = cholesky_of::<D>(gram, lambda2, true) else {
         return false;
     };
     let columns = cols.chunks_exact(m);
@@ -212,6 +235,12 @@ fn solve_with<const D: usize>(
     } else {
         for (r, c) in y.iter_mut().zip(columns.clone()) {
             *r = dot(c, e);
+        }
+    }
+    // The rows set aside (exactly zero rows or columns of J) solve to 0.
+    for i in 0..D {
+        if gram.g[i][i] == 0.0 {
+            y[i] = 0.0;
         }
     }
     // L z = rhs, then L^T y = z, in place.
@@ -552,6 +581,54 @@ mod gram_tests {
             .copied()
             .fold(f64::INFINITY, f64::min);
         assert!((smallest_singular_value(&jac) - direct).abs() < 1e-14, "{direct}");
+    }
+
+    /// J with an exactly zero row (the straight rest pose: no column moves the tip along x): the
+    /// Cholesky solve of the other rows gives the SVD's pseudo-inverse (the zero singular value
+    /// dropped) and damped solutions, down to a damping far below the conditioning floor, while
+    /// the smallest singular value still comes from the SVD (it is 0, not a pivot).
+    #[test]
+    fn a_zero_row_is_set_aside_and_the_other_rows_solved_by_cholesky() {
+        let mut jac = DMatrix::from_fn(3, 9, |i, j| entry(300, i, j));
+        jac.row_mut(0).fill(0.0);
+        let e = DVector::from_column_slice(&[0.4, -0.3, 0.2]);
+        let svd = jacobian_svd(&jac);
+        let gram = Gram::of(&jac).unwrap();
+        let (_, sigma_max) = extreme_singular_values(&svd.singular_values);
+        let cut = 1e-9 * sigma_max;
+        let mut expected = DVector::zeros(9);
+        filtered_solve(
+            &svd,
+            e.as_slice(),
+            |s| if s > cut { 1.0 / s } else { 0.0 },
+            expected.as_mut_slice(),
+        );
+        let got = gram.solve(&jac, &e, 0.0).expect("the Cholesky path takes it");
+        assert!((&got - &expected).amax() < 1e-13, "{got} vs {expected}");
+        assert!((&jac * &got - DVector::from_column_slice(&[0.0, -0.3, 0.2])).amax() < 1e-13);
+        // Damped: the SVD of the two other rows (the SVD of J itself has a singular value of
+        // ~1e-17 for the zero row, which s / (s^2 + lambda^2) turns into noise at lambda = 1e-12).
+        let reduced = jac.rows(1, 2).into_owned().svd_unordered(true, true);
+        for lambda in [1e-12, 1e-3, 0.5] {
+            let l2: f64 = lambda * lambda;
+            let mut expected = DVector::zeros(9);
+            filtered_solve(
+                &reduced,
+                &e.as_slice()[1..],
+                |s| s / (s * s + l2),
+                expected.as_mut_slice(),
+            );
+            let got = gram.solve(&jac, &e, l2).unwrap();
+            assert!((got - expected).amax() < 1e-13, "lambda {lambda}");
+        }
+        assert!(gram.smallest_eigenvalue().is_none());
+        assert!(smallest_singular_value(&jac) < 1e-15);
+        // Two zero rows leave one to solve; a zero Jacobian has nothing to factor.
+        jac.row_mut(1).fill(0.0);
+        let got = Gram::of(&jac).unwrap().solve(&jac, &e, 0.0).unwrap();
+        assert!(((jac.row(2) * &got)[0] - 0.2).abs() < 1e-14 && got.norm() > 0.0);
+        jac.fill(0.0);
+        assert!(Gram::of(&jac).unwrap().solve(&jac, &e, 0.0).is_none());
     }
 
     #[test]

@@ -38,6 +38,7 @@
 //! | geometric.rs | the CCD and FABRIK steps |
 //! | [`Iteration`], [`Outcome`], [`Solution`] (trace.rs) | what a solve reports |
 
+mod ball;
 mod geometric;
 mod kind;
 mod least_squares;
@@ -48,6 +49,7 @@ mod state;
 mod target;
 mod trace;
 
+pub use ball::MAX_BALL_JOINTS;
 pub use kind::SolverKind;
 pub use options::{SolverOptions, TransposeStep};
 pub use serial::MAX_FAST_JOINTS;

@@ -32,7 +32,7 @@ use crate::error::{Error, Result};
 
 use super::target::Residual;
 use super::{
-    Iteration, Outcome, Solution, SolverKind, SolverOptions, Target, geometric, least_squares, serial,
+    Iteration, Outcome, Solution, SolverKind, SolverOptions, Target, ball, geometric, least_squares, serial,
 };
 
 /// The fraction by which ||e|| must fall over [`SolverOptions::progress_window`] steps for the
@@ -532,6 +532,10 @@ pub fn solve(chain: &Chain, target: &Target, kind: SolverKind, options: &SolverO
     if serial::applies(chain, kind, options) {
         let (target, start) = checked_inputs(chain, target, kind, options)?;
         return Ok(serial::solve(chain, &target, kind, options, start));
+    }
+    if ball::applies(chain, kind, options) {
+        let (target, start) = checked_inputs(chain, target, kind, options)?;
+        return Ok(ball::solve(chain, &target, kind, options, start));
     }
     Ok(SolverState::new(chain, target, kind, options)?.run())
 }
