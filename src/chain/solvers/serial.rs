@@ -4,9 +4,10 @@
 //! itself; [`SolverState`](super::SolverState), which an animation steps, always runs the general
 //! code.
 //!
-//! The algorithm is that of the general code step for step: the same steps (least_squares.rs),
-//! damping rule, line search, joints held at the limits they push against, kicks, restarts (the
-//! same random draws), progress window and outcomes. Only the arithmetic is specialised:
+//! The algorithm is that of the general code step for step (fast.rs's [`fast::run`], shared with
+//! the ball-joint fast path): the same steps (least_squares.rs), damping rule, line search, joints
+//! held at the limits they push against, kicks, restarts (the same random draws), progress window
+//! and outcomes. Only the arithmetic is specialised:
 //!
 //! - the chain is compiled once per solve into a fixed rigid transform F_j = (R_j, t_j) before
 //!   each movable joint j (its mount, with the bones and fixed joints since the previous movable
@@ -28,23 +29,17 @@
 //! - nothing is allocated per iteration; the [`Solution`] (its trace: the start and the end, as
 //!   without a trace) is built once at the end.
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
-use rand::SeedableRng;
+use nalgebra::{Rotation3, Vector3};
 use rand::rngs::StdRng;
 
 use crate::chain::fk::pose_of;
 use crate::chain::jacobian::JacobianKind;
 use crate::chain::model::{Chain, Configuration, JointKind, random_joint_value};
-use crate::so3::maps::{log, right_jacobian_inverse};
 
-use super::least_squares::{
-    LINE_SEARCH_HALVINGS, MAX_DAMPING, MAX_NEWTON_STEP, MIN_DAMPING, NO_STEP, pushes_out,
-};
-use super::linear::ColumnSolver;
-use super::state::{LIMIT_REPORT_TOLERANCE, PROGRESS_FRACTION, RESTART_CANDIDATES};
-use super::{
-    Iteration, KICK_ANGLE, MAX_KICKS, Outcome, Solution, SolverKind, SolverOptions, Target, TransposeStep,
-};
+use super::fast::{self, FastPath, PointResidual};
+use super::least_squares::pushes_out;
+use super::state::RESTART_CANDIDATES;
+use super::{KICK_ANGLE, Outcome, Solution, SolverKind, SolverOptions, Target};
 
 /// The most movable joints the fast path takes (its buffers live on the stack).
 pub const MAX_FAST_JOINTS: usize = 16;
@@ -65,10 +60,10 @@ pub(super) fn applies(chain: &Chain, kind: SolverKind, options: &SolverOptions) 
         && (1..=MAX_FAST_JOINTS).contains(&movable)
 }
 
-/// A solve on the fast path (the fields of [`SolverState`](super::SolverState) it needs).
+/// A solve on the fast path: the points and the Jacobian (the rest of the state is
+/// [`fast::run`]'s).
 struct FastSolve<'a> {
     arm: &'a SerialArm,
-    kind: SolverKind,
     target: &'a Target,
     options: &'a SolverOptions,
     /// The mask's rows, m of them.
@@ -79,38 +74,14 @@ struct FastSolve<'a> {
     cur: usize,
     /// The Jacobian of the residual at the current point, column-major, m rows.
     jac: [f64; 6 * MAX_FAST_JOINTS],
-    damping: f64,
-    kicks_used: usize,
-    restarts_used: usize,
-    restart_rng: Option<StdRng>,
-    iterations: usize,
-    history: Vec<f64>,
-    /// The last step taken: (step length, damping, kicked, restarted).
-    last_step: (f64, Option<f64>, bool, bool),
-}
-
-/// What a fast step proposes: the point it leads to (an index into `points`), and its damping.
-struct FastProposal {
-    next: Option<usize>,
-    damping: Option<f64>,
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 impl<'a> FastSolve<'a> {
     /// A solve of `target` on `arm` yet to start (its current point all zeros).
-    fn new(arm: &'a SerialArm, kind: SolverKind, target: &'a Target, options: &'a SolverOptions) -> Self {
-        let mut rows = [0; 6];
-        let mut m = 0;
-        for row in target.mask.rows() {
-            rows[m] = row;
-            m += 1;
-        }
+    fn new(arm: &'a SerialArm, target: &'a Target, options: &'a SolverOptions) -> Self {
+        let (rows, m) = fast::mask_rows(target);
         FastSolve {
             arm,
-            kind,
             target,
             options,
             rows,
@@ -118,13 +89,6 @@ impl<'a> FastSolve<'a> {
             points: [Point::new(); 3],
             cur: 0,
             jac: [0.0; 6 * MAX_FAST_JOINTS],
-            damping: options.initial_damping,
-            kicks_used: 0,
-            restarts_used: 0,
-            restart_rng: None,
-            iterations: 0,
-            history: Vec::with_capacity(32),
-            last_step: (0.0, None, false, false),
         }
     }
 }
@@ -145,23 +109,11 @@ impl FastSolve<'_> {
 
     /// Forward kinematics and the residual of `self.points[i].q`.
     fn evaluate(&mut self, i: usize) {
-        let (arm, target, w) = (self.arm, self.target, self.options.orientation_weight);
-        let (rows, m) = (self.rows, self.m);
+        let w = self.options.orientation_weight;
         let point = &mut self.points[i];
-        arm.forward_kinematics(point);
-        let dp = point.tip - target.position;
-        let rotation = target
-            .orientation
-            .as_ref()
-            .map(|goal| log(&(goal.transpose() * Rotation3::from_matrix_unchecked(point.frame))));
-        let dr = rotation.unwrap_or_else(Vector3::zeros) * w;
-        for (slot, &row) in point.e.iter_mut().zip(&rows[..m]) {
-            *slot = if row < 3 { dp[row] } else { dr[row - 3] };
-        }
-        point.norm = norm(&point.e[..m]);
-        point.position = target.mask.position_norm(&dp);
-        point.rotation = rotation;
-        point.rotation_norm = rotation.map(|r| target.mask.rotation_norm(&r));
+        self.arm.forward_kinematics(point);
+        let end = Rotation3::from_matrix_unchecked(point.frame);
+        point.residual = PointResidual::of(self.target, &self.rows[..self.m], w, &point.tip, &end);
     }
 
     /// Point `into` = the current point moved by `dx`, each value clamped into its limits.
@@ -179,16 +131,11 @@ impl FastSolve<'_> {
     fn jacobian(&mut self) {
         let (n, m) = (self.n(), self.m);
         let point = &self.points[self.cur];
-        let weighted = point.rotation.map(|r| {
-            let inverse = right_jacobian_inverse(&r);
-            // At exactly pi the closed form of J_r^-1 is 0/0; the identity keeps the direction usable.
-            let inverse = if inverse.iter().all(|c| c.is_finite()) {
-                inverse
-            } else {
-                Matrix3::identity()
-            };
-            inverse * self.options.orientation_weight * point.frame.transpose()
-        });
+        let weight = self.options.orientation_weight;
+        let weighted = point
+            .residual
+            .rotation
+            .map(|r| fast::weighted_inverse(&r, weight) * point.frame.transpose());
         for j in 0..n {
             let z = point.axes[j];
             let (linear, angular) = if self.arm.joints[j].prismatic {
@@ -199,10 +146,12 @@ impl FastSolve<'_> {
                     weighted.map_or_else(Vector3::zeros, |a| a * z),
                 )
             };
-            let column = &mut self.jac[j * m..(j + 1) * m];
-            for (slot, &row) in column.iter_mut().zip(&self.rows[..m]) {
-                *slot = if row < 3 { linear[row] } else { angular[row - 3] };
-            }
+            fast::write_column(
+                &mut self.jac[j * m..(j + 1) * m],
+                &self.rows[..m],
+                &linear,
+                &angular,
+            );
         }
     }
 
@@ -251,164 +200,6 @@ impl FastSolve<'_> {
         }
     }
 
-    /// -beta J^T e for the columns `cols`, beta fixed or optimal (0 where J J^T e = 0).
-    fn transpose_direction(&self, cols: &[f64], step: TransposeStep, dx: &mut [f64]) {
-        let m = self.m;
-        let e = &self.points[self.cur].e[..m];
-        for (g, c) in dx.iter_mut().zip(cols.chunks_exact(m)) {
-            *g = c.iter().zip(e).map(|(a, b)| a * b).sum();
-        }
-        let beta = match step {
-            TransposeStep::Fixed(beta) => beta,
-            TransposeStep::Optimal => {
-                let mut jjte = [0.0; 6];
-                for (g, c) in dx.iter().zip(cols.chunks_exact(m)) {
-                    for (s, v) in jjte.iter_mut().zip(c) {
-                        *s += g * v;
-                    }
-                }
-                let denominator: f64 = jjte[..m].iter().map(|v| v * v).sum();
-                if denominator > 0.0 {
-                    e.iter().zip(&jjte).map(|(a, b)| a * b).sum::<f64>() / denominator
-                } else {
-                    0.0
-                }
-            }
-        };
-        for v in dx.iter_mut() {
-            *v *= -beta;
-        }
-    }
-
-    /// The first of dx, dx/2, ... (dx scaled to at most [`MAX_NEWTON_STEP`]) that lowers ||e||,
-    /// into point `into`; false if none.
-    fn line_search(&mut self, dx: &mut [f64], into: usize) -> bool {
-        let length = norm(dx);
-        if length.is_nan() || length < NO_STEP {
-            return false;
-        }
-        if length > MAX_NEWTON_STEP {
-            dx.iter_mut().for_each(|v| *v *= MAX_NEWTON_STEP / length);
-        }
-        let current = self.current().norm;
-        for _ in 0..LINE_SEARCH_HALVINGS {
-            self.trial(dx, into);
-            if self.points[into].norm < current {
-                return true;
-            }
-            dx.iter_mut().for_each(|v| *v *= 0.5);
-        }
-        false
-    }
-
-    /// least_squares.rs's `newton_step`.
-    fn newton_step(&mut self) -> FastProposal {
-        self.jacobian();
-        let n = self.n();
-        let (m, cutoff) = (self.m, self.options.singular_value_cutoff);
-        let e = self.current().e;
-        let mut dx = [0.0; MAX_FAST_JOINTS];
-        self.limited_step(&mut dx, |cols, out| {
-            ColumnSolver::new(cols, m).pseudo_inverse_into(cols, &e[..m], cutoff, out);
-            out.iter_mut().for_each(|v| *v = -*v);
-        });
-        let (a, b) = self.spare();
-        let newton = self.line_search(&mut dx[..n], a);
-        let current = self.current().norm;
-        let next = if newton && self.points[a].norm <= 0.5 * current {
-            Some(a)
-        } else {
-            let mut direction = [0.0; MAX_FAST_JOINTS];
-            self.limited_step(&mut direction, |cols, out| {
-                self.transpose_direction(cols, TransposeStep::Optimal, out);
-            });
-            let gradient = self.line_search(&mut direction[..n], b);
-            match (newton, gradient) {
-                (true, true) => Some(if self.points[b].norm < self.points[a].norm {
-                    b
-                } else {
-                    a
-                }),
-                (true, false) => Some(a),
-                (false, true) => Some(b),
-                (false, false) => None,
-            }
-        };
-        FastProposal { next, damping: None }
-    }
-
-    /// least_squares.rs's `transpose_step`.
-    fn transpose_step(&mut self) -> FastProposal {
-        self.jacobian();
-        let n = self.n();
-        let step = self.options.transpose_step;
-        let mut dx = [0.0; MAX_FAST_JOINTS];
-        self.limited_step(&mut dx, |cols, out| self.transpose_direction(cols, step, out));
-        let into = self.spare().0;
-        let next = (norm(&dx[..n]) >= NO_STEP).then(|| {
-            self.trial(&dx, into);
-            into
-        });
-        FastProposal { next, damping: None }
-    }
-
-    /// least_squares.rs's `dls_step`.
-    fn dls_step(&mut self) -> FastProposal {
-        self.jacobian();
-        let (n, m) = (self.n(), self.m);
-        let current = self.current().norm;
-        let e = self.current().e;
-        let mut lambda = self.damping;
-        let into = self.spare().0;
-        let mut full = ColumnSolver::new(&self.jac[..n * m], m);
-        while lambda <= MAX_DAMPING {
-            let mut dx = [0.0; MAX_FAST_JOINTS];
-            self.limited_step(&mut dx, |cols, out| {
-                if cols.len() == n * m {
-                    full.damped_into(cols, &e[..m], lambda, out);
-                } else {
-                    ColumnSolver::new(cols, m).damped_into(cols, &e[..m], lambda, out);
-                }
-                out.iter_mut().for_each(|v| *v = -*v);
-            });
-            if norm(&dx[..n]) < NO_STEP {
-                break;
-            }
-            self.trial(&dx, into);
-            if self.points[into].norm < current {
-                self.damping = (lambda / 3.0).max(MIN_DAMPING);
-                return FastProposal {
-                    next: Some(into),
-                    damping: Some(lambda),
-                };
-            }
-            lambda *= 4.0;
-        }
-        self.damping = self.options.initial_damping;
-        FastProposal {
-            next: None,
-            damping: Some(lambda),
-        }
-    }
-
-    fn converged(&self) -> bool {
-        let point = self.current();
-        point.position <= self.options.tolerance
-            && point
-                .rotation_norm
-                .is_none_or(|r| r <= self.options.rotation_tolerance)
-    }
-
-    /// state.rs's `stagnating`.
-    fn stagnating(&self) -> bool {
-        let window = self.options.progress_window;
-        if window == 0 || self.history.len() <= window {
-            return false;
-        }
-        let before = self.history[self.history.len() - 1 - window];
-        self.current().norm > (1.0 - PROGRESS_FRACTION) * before
-    }
-
     /// state.rs's `held_at_limits`: some joint at a limit that -J^T e pushes against.
     fn held_at_limits(&mut self) -> bool {
         if self.arm.joints.iter().all(|j| j.limits.is_none()) {
@@ -423,7 +214,11 @@ impl FastSolve<'_> {
             .zip(self.jac.chunks_exact(m))
             .enumerate()
             .any(|(k, (joint, c))| {
-                let descent = -c.iter().zip(&point.e[..m]).map(|(a, b)| a * b).sum::<f64>();
+                let descent = -c
+                    .iter()
+                    .zip(&point.residual.e[..m])
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>();
                 joint.limits.is_some_and(|l| pushes_out(point.q[k], &l, descent))
             })
     }
@@ -449,21 +244,20 @@ impl FastSolve<'_> {
     /// A spare point = the closest (lowest ||e||) of [`RESTART_CANDIDATES`] random
     /// configurations within the limits, drawn as [`Chain::random_configuration`] draws them
     /// (state.rs's `restart_configuration`); returns its index.
-    fn restart(&mut self, chain: &Chain) -> usize {
-        let seed = self.options.restart_seed;
-        let mut rng = self
-            .restart_rng
-            .take()
-            .unwrap_or_else(|| StdRng::seed_from_u64(seed));
+    fn restart(&mut self, rng: &mut StdRng) -> usize {
         let (mut best, mut scratch) = self.spare();
         let mut lowest: Option<f64> = None;
         for _ in 0..RESTART_CANDIDATES {
             for (j, joint) in self.arm.joints.iter().enumerate() {
-                let kind = &chain.joints()[joint.joint];
-                self.points[scratch].q[j] = random_joint_value(kind, joint.limits, &mut rng);
+                let kind = if joint.prismatic {
+                    JointKind::Prismatic { axis: joint.axis }
+                } else {
+                    JointKind::Hinge { axis: joint.axis }
+                };
+                self.points[scratch].q[j] = random_joint_value(&kind, joint.limits, rng);
             }
             self.evaluate(scratch);
-            let error = self.points[scratch].norm;
+            let error = self.points[scratch].residual.norm;
             if lowest.is_none_or(|l| error < l) {
                 lowest = Some(error);
                 std::mem::swap(&mut best, &mut scratch);
@@ -472,64 +266,69 @@ impl FastSolve<'_> {
         if lowest.is_none() {
             self.points[best] = self.points[self.cur];
         }
-        self.restart_rng = Some(rng);
         best
     }
+}
 
-    /// Steps until the solve ends (state.rs's `step` and `run`).
-    fn run(&mut self, chain: &Chain) -> Outcome {
-        if self.converged() {
-            return Outcome::Converged;
+impl FastPath for FastSolve<'_> {
+    fn shape(&self) -> (usize, usize) {
+        (self.n(), self.m)
+    }
+
+    fast::point_accessors!();
+
+    fn jacobian(&mut self) {
+        FastSolve::jacobian(self);
+    }
+
+    fn columns(&self) -> &[f64] {
+        &self.jac[..self.n() * self.m]
+    }
+
+    fn trial(&mut self, dx: &[f64], into: usize) {
+        FastSolve::trial(self, dx, into);
+    }
+
+    fn limited_step(&self, dx: &mut [f64], solve: impl FnMut(&[f64], &mut [f64])) {
+        FastSolve::limited_step(self, dx, solve);
+    }
+
+    fn finished(&self) -> Option<Outcome> {
+        let converged = self.points[self.cur].residual.converged(self.options);
+        converged.then_some(Outcome::Converged)
+    }
+
+    /// A serial arm's reach is not known in closed form.
+    fn out_of_reach(&self) -> Option<Outcome> {
+        None
+    }
+
+    fn kick(&mut self) -> usize {
+        FastSolve::kick(self)
+    }
+
+    fn restart(&mut self, rng: &mut StdRng) -> usize {
+        FastSolve::restart(self, rng)
+    }
+
+    fn stalled(&mut self) -> Outcome {
+        let closest_distance = self.points[self.cur].residual.position;
+        if self.held_at_limits() {
+            Outcome::StalledAtLimit { closest_distance }
+        } else {
+            Outcome::Stalled { closest_distance }
         }
-        loop {
-            let proposal = match self.kind {
-                SolverKind::Newton => self.newton_step(),
-                SolverKind::Dls => self.dls_step(),
-                _ => self.transpose_step(),
-            };
-            let stagnating = self.stagnating();
-            let (next, kicked, restarted) = match proposal.next.filter(|_| !stagnating) {
-                Some(next) => (next, false, false),
-                None => {
-                    if self.kicks_used < MAX_KICKS && self.options.restarts == 0 {
-                        self.kicks_used += 1;
-                        (self.kick(), true, false)
-                    } else if self.restarts_used < self.options.restarts {
-                        self.restarts_used += 1;
-                        self.kicks_used = 0;
-                        self.damping = self.options.initial_damping;
-                        (self.restart(chain), false, true)
-                    } else {
-                        let closest_distance = self.current().position;
-                        return if self.held_at_limits() {
-                            Outcome::StalledAtLimit { closest_distance }
-                        } else {
-                            Outcome::Stalled { closest_distance }
-                        };
-                    }
-                }
-            };
-            self.iterations += 1;
-            let n = self.n();
-            let step_length = self.points[next].q[..n]
-                .iter()
-                .zip(&self.points[self.cur].q[..n])
-                .map(|(b, a)| (b - a) * (b - a))
-                .sum::<f64>()
-                .sqrt();
-            self.cur = next;
-            if kicked || restarted {
-                self.history.clear();
-            }
-            self.history.push(self.current().norm);
-            self.last_step = (step_length, proposal.damping, kicked, restarted);
-            if self.converged() {
-                return Outcome::Converged;
-            }
-            if self.iterations >= self.options.max_iterations {
-                return Outcome::IterationCap;
-            }
-        }
+    }
+
+    /// The joint values' difference (a hinge's angle or a slider's displacement is its tangent).
+    fn step_length(&self, next: usize) -> f64 {
+        let n = self.n();
+        self.points[next].q[..n]
+            .iter()
+            .zip(&self.points[self.cur].q[..n])
+            .map(|(b, a)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt()
     }
 }
 
@@ -544,55 +343,26 @@ pub(super) fn solve(
 ) -> Solution {
     let arm = SerialArm::of(chain, &start);
     let n = arm.n();
-    let mut fast = FastSolve::new(&arm, kind, target, options);
+    let mut fast = FastSolve::new(&arm, target, options);
     fast.points[fast.cur].q = arm.values(chain, &start);
     fast.evaluate(fast.cur);
     let first = *fast.current();
-    fast.history.push(first.norm);
-    let outcome = fast.run(chain);
+    let run = fast::run(&mut fast, kind, options);
     let last = *fast.current();
     let configuration = arm.configuration(&start, &last.q[..n]);
-    let pose = pose_of(chain, &configuration);
-    let mut trace = Vec::with_capacity(2);
-    trace.push(Iteration {
-        index: 0,
+    let end = fast::End {
+        pose: pose_of(chain, &configuration),
+        configuration,
+        position: last.residual.position,
+        rotation: last.residual.rotation_norm,
+    };
+    let start = fast::End {
         pose: pose_of(chain, &start),
         configuration: start,
-        position_residual: first.position,
-        rotation_residual: first.rotation_norm,
-        step_length: 0.0,
-        smallest_singular_value: None,
-        damping: None,
-        kicked: false,
-        restarted: false,
-    });
-    if fast.iterations > 0 {
-        let (step_length, damping, kicked, restarted) = fast.last_step;
-        trace.push(Iteration {
-            index: fast.iterations,
-            configuration: configuration.clone(),
-            pose: pose.clone(),
-            position_residual: last.position,
-            rotation_residual: last.rotation_norm,
-            step_length,
-            smallest_singular_value: None,
-            damping,
-            kicked,
-            restarted,
-        });
-    }
-    Solution {
-        solver: kind,
-        outcome,
-        iterations: fast.iterations,
-        position_residual: last.position,
-        rotation_residual: last.rotation_norm,
-        joints_at_limits: chain.joints_at_limits(&configuration, LIMIT_REPORT_TOLERANCE),
-        configuration,
-        pose,
-        trace,
-        restarts: fast.restarts_used,
-    }
+        position: first.residual.position,
+        rotation: first.residual.rotation_norm,
+    };
+    fast::solution(chain, run, start, end)
 }
 
 #[cfg(test)]
@@ -698,7 +468,7 @@ mod tests {
                     orientation_weight: 0.7,
                     ..SolverOptions::default()
                 };
-                let mut solve = FastSolve::new(&arm, SolverKind::Dls, &target, &options);
+                let mut solve = FastSolve::new(&arm, &target, &options);
                 let at = urdf.chain.random_configuration(&urdf.start, &mut rng);
                 solve.points[0].q = arm.values(&urdf.chain, &at);
                 solve.evaluate(0);
@@ -709,7 +479,7 @@ mod tests {
                         solve.points[1].q = solve.points[0].q;
                         solve.points[1].q[j] += delta;
                         solve.evaluate(1);
-                        solve.points[1].e
+                        solve.points[1].residual.e
                     };
                     let (plus, minus) = (residual(h), residual(-h));
                     for r in 0..m {

@@ -524,10 +524,11 @@ pub(super) fn checked_inputs(
     Ok((target, start))
 }
 
-/// Solves `target` for `chain` with `kind`: [`SolverState::new`] then [`SolverState::run`]. A
-/// serial arm of hinge, prismatic and fixed joints (every URDF arm) solved by newton, dls or
-/// transpose without a trace takes the fast path of serial.rs instead, which runs the same
-/// algorithm in arithmetic specialised to such arms (the same outcomes, up to rounding).
+/// Solves `target` for `chain` with `kind`: [`SolverState::new`] then [`SolverState::run`]. Solved
+/// by newton, dls or transpose without a trace, a serial arm of hinge, prismatic and fixed joints
+/// (every URDF arm) takes the fast path of serial.rs instead, and a chain of ball joints (the
+/// lecture's) with the default on-manifold Jacobian that of ball.rs: the same algorithm in
+/// arithmetic specialised to such chains (the same outcomes, up to rounding).
 pub fn solve(chain: &Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Solution> {
     if serial::applies(chain, kind, options) {
         let (target, start) = checked_inputs(chain, target, kind, options)?;
@@ -535,7 +536,7 @@ pub fn solve(chain: &Chain, target: &Target, kind: SolverKind, options: &SolverO
     }
     if ball::applies(chain, kind, options) {
         let (target, start) = checked_inputs(chain, target, kind, options)?;
-        return Ok(ball::solve(chain, &target, kind, options, start));
+        return Ok(ball::solve(chain, start, &target, kind, options));
     }
     Ok(SolverState::new(chain, target, kind, options)?.run())
 }

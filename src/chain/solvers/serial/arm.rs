@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use crate::chain::model::{Chain, Configuration, JointKind, JointLimits};
 
 use super::MAX_FAST_JOINTS;
+use crate::chain::solvers::fast::PointResidual;
 
 /// A rigid transform x -> r x + t.
 #[derive(Clone, Copy, Debug)]
@@ -212,16 +213,7 @@ pub(super) struct Point {
     pub(super) origins: [Vector3<f64>; MAX_FAST_JOINTS],
     pub(super) tip: Vector3<f64>,
     pub(super) frame: Matrix3<f64>,
-    /// e: the masked rows of [p_n - q; w log(R_t^T R_e)].
-    pub(super) e: [f64; 6],
-    /// ||e||.
-    pub(super) norm: f64,
-    /// The masked position error's norm.
-    pub(super) position: f64,
-    /// log(R_t^T R_e), with an orientation target.
-    pub(super) rotation: Option<Vector3<f64>>,
-    /// Its masked norm.
-    pub(super) rotation_norm: Option<f64>,
+    pub(super) residual: PointResidual,
 }
 
 impl Point {
@@ -232,11 +224,7 @@ impl Point {
             origins: [Vector3::zeros(); MAX_FAST_JOINTS],
             tip: Vector3::zeros(),
             frame: Matrix3::identity(),
-            e: [0.0; 6],
-            norm: 0.0,
-            position: 0.0,
-            rotation: None,
-            rotation_norm: None,
+            residual: PointResidual::NONE,
         }
     }
 }
