@@ -206,6 +206,8 @@ fn the_fast_path_follows_pose_targets_masks_restarts_mounts_and_a_moved_base() {
     ];
     let mounted = Chain::serial(Vector3::new(0.1, -0.2, 0.3), segments).unwrap();
     let lecture = Chain::new(&[1.0, 0.8, 0.6, 0.4]).unwrap();
+    // Six bones: the fast path's larger points.
+    let long = Chain::new(&[0.5, 0.4, 0.4, 0.3, 0.3, 0.2]).unwrap();
     let no_roll = ComponentMask([true, true, true, true, true, false]);
     let xy = ComponentMask([true, true, false, false, false, false]);
     let options = [
@@ -224,7 +226,7 @@ fn the_fast_path_follows_pose_targets_masks_restarts_mounts_and_a_moved_base() {
     ];
     let mut converged = 0;
     let mut cases = 0;
-    for chain in [&mounted, &lecture] {
+    for chain in [&mounted, &lecture, &long] {
         for (o, opts) in options.iter().enumerate() {
             for s in 0..6 {
                 let goal = Rotation3::from_euler_angles(0.4 * s as f64, -0.3, 1.1 - 0.2 * s as f64);

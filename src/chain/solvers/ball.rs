@@ -52,9 +52,12 @@ use super::{KICK_ANGLE, Outcome, Solution, SolverKind, SolverOptions, Target};
 /// The most ball joints the fast path takes (its buffers live on the stack): 24 parameters.
 pub const MAX_BALL_JOINTS: usize = 8;
 
-/// The most parameters: three per joint.
-const P: usize = 3 * MAX_BALL_JOINTS;
-const _: () = assert!(P <= MAX_PARAMETERS);
+const _: () = assert!(3 * MAX_BALL_JOINTS <= MAX_PARAMETERS);
+
+/// The points of chains of up to this many joints (the lecture's three or four bones) are held in
+/// arrays of this size, the longer ones in arrays of [`MAX_BALL_JOINTS`]: a solve moves its points
+/// about, and smaller ones cost less to set up.
+const SHORT_CHAIN: usize = 4;
 
 /// Whether [`solve`](super::solve) takes the ball-joint fast path for `chain`, `kind` and `options`.
 pub(super) fn applies(chain: &Chain, kind: SolverKind, options: &SolverOptions) -> bool {
@@ -68,19 +71,19 @@ pub(super) fn applies(chain: &Chain, kind: SolverKind, options: &SolverOptions) 
 }
 
 /// The chain's fixed geometry: T_0, the mounts M_i (`None` for the identity) and the bones l_i u_i.
-struct BallChain {
+struct BallChain<const N: usize> {
     n: usize,
     base: Vector3<f64>,
-    mounts: [Option<Rotation3<f64>>; MAX_BALL_JOINTS],
-    bones: [Vector3<f64>; MAX_BALL_JOINTS],
+    mounts: [Option<Rotation3<f64>>; N],
+    bones: [Vector3<f64>; N],
 }
 
-impl BallChain {
+impl<const N: usize> BallChain<N> {
     /// `chain` with the base position and bone lengths of `config`.
-    fn of(chain: &Chain, config: &Configuration) -> BallChain {
+    fn of(chain: &Chain, config: &Configuration) -> Self {
         let n = chain.bone_count();
-        let mut mounts = [None; MAX_BALL_JOINTS];
-        let mut bones = [Vector3::zeros(); MAX_BALL_JOINTS];
+        let mut mounts = [None; N];
+        let mut bones = [Vector3::zeros(); N];
         for i in 0..n {
             mounts[i] = chain.is_mounted(i).then(|| chain.mounts()[i]);
             bones[i] = chain.bone_directions()[i].into_inner() * config.bone_lengths[i];
@@ -96,16 +99,16 @@ impl BallChain {
 
 /// A configuration with what the solver needs of it.
 #[derive(Clone, Copy)]
-struct Point {
+struct Point<const N: usize> {
     /// R_i.
-    rotations: [Rotation3<f64>; MAX_BALL_JOINTS],
+    rotations: [Rotation3<f64>; N],
     /// omega_i as the general code holds them where they are not log(R_i) (the start, a kick, a
     /// restart); after a step they are log(R_i), taken when needed.
-    omegas: [Vector3<f64>; MAX_BALL_JOINTS],
+    omegas: [Vector3<f64>; N],
     omegas_known: bool,
     /// W_i and p_i.
-    frames: [Rotation3<f64>; MAX_BALL_JOINTS],
-    positions: [Vector3<f64>; MAX_BALL_JOINTS],
+    frames: [Rotation3<f64>; N],
+    positions: [Vector3<f64>; N],
     /// p_n.
     tip: Vector3<f64>,
     residual: PointResidual,
@@ -113,14 +116,14 @@ struct Point {
     step: Option<f64>,
 }
 
-impl Point {
-    fn new() -> Point {
+impl<const N: usize> Point<N> {
+    fn new() -> Self {
         Point {
-            rotations: [Rotation3::identity(); MAX_BALL_JOINTS],
-            omegas: [Vector3::zeros(); MAX_BALL_JOINTS],
+            rotations: [Rotation3::identity(); N],
+            omegas: [Vector3::zeros(); N],
             omegas_known: true,
-            frames: [Rotation3::identity(); MAX_BALL_JOINTS],
-            positions: [Vector3::zeros(); MAX_BALL_JOINTS],
+            frames: [Rotation3::identity(); N],
+            positions: [Vector3::zeros(); N],
             tip: Vector3::zeros(),
             residual: PointResidual::NONE,
             step: None,
@@ -150,23 +153,25 @@ impl Point {
 
 /// A solve on the fast path: the points and the Jacobian (the rest of the state is
 /// [`fast::run`]'s).
-struct BallSolve<'a> {
-    chain: BallChain,
+struct BallSolve<'a, const N: usize> {
+    chain: BallChain<N>,
     target: &'a Target,
     options: &'a SolverOptions,
     /// The mask's rows, m of them.
     rows: [usize; 6],
     m: usize,
+    /// Whether they are x, y, z of a position target (the Jacobian is then its position rows).
+    position_rows: bool,
     /// [r_min, r_max] of |p_n - p_0| for a position target ([`Chain::reach`]).
     reach: Option<(f64, f64)>,
     /// The current point (`points[cur]`) and two trials.
-    points: [Point; 3],
+    points: [Point<N>; 3],
     cur: usize,
     /// The Jacobian of the residual at the current point, column-major, m rows.
-    jac: [f64; 6 * P],
+    jac: [f64; 6 * MAX_PARAMETERS],
 }
 
-impl<'a> BallSolve<'a> {
+impl<'a, const N: usize> BallSolve<'a, N> {
     /// The solve of `target` from `start`, its current point evaluated.
     fn new(chain: &Chain, start: &Configuration, target: &'a Target, options: &'a SolverOptions) -> Self {
         let (rows, m) = fast::mask_rows(target);
@@ -180,7 +185,8 @@ impl<'a> BallSolve<'a> {
             reach,
             rows,
             m,
-            jac: [0.0; 6 * P],
+            position_rows: target.is_position_only(),
+            jac: [0.0; 6 * MAX_PARAMETERS],
             target,
             options,
             cur: 0,
@@ -191,7 +197,7 @@ impl<'a> BallSolve<'a> {
         solve
     }
 
-    fn current_point(&self) -> &Point {
+    fn current_point(&self) -> &Point<N> {
         &self.points[self.cur]
     }
 
@@ -244,7 +250,7 @@ impl<'a> BallSolve<'a> {
     /// log(R_a^T R_b) per joint with R = exp(hat(omega)) (`Chain::tangent_difference`).
     fn measured_length(&self, next: usize) -> f64 {
         let (a, b) = (self.current_point(), &self.points[next]);
-        let mut d = [0.0; P];
+        let mut d = [0.0; MAX_PARAMETERS];
         for i in 0..self.chain.n {
             let step = relative_rotation(&a.omega(i), &b.omega(i));
             d[3 * i..3 * i + 3].copy_from_slice(step.as_slice());
@@ -253,7 +259,7 @@ impl<'a> BallSolve<'a> {
     }
 }
 
-impl FastPath for BallSolve<'_> {
+impl<const N: usize> FastPath for BallSolve<'_, N> {
     fn shape(&self) -> (usize, usize) {
         (3 * self.chain.n, self.m)
     }
@@ -264,6 +270,18 @@ impl FastPath for BallSolve<'_> {
     fn jacobian(&mut self) {
         let (n, m) = (self.chain.n, self.m);
         let point = &self.points[self.cur];
+        if self.position_rows {
+            // A position target: the three position rows, column 3 i + c = W_i e_c x (p_n - p_i).
+            for i in 0..n {
+                let frame = point.frames[i].matrix();
+                let lever = point.tip - point.positions[i];
+                for c in 0..3 {
+                    let k = 9 * i + 3 * c;
+                    self.jac[k..k + 3].copy_from_slice(frame.column(c).cross(&lever).as_slice());
+                }
+            }
+            return;
+        }
         let end_t = point.frames[n - 1].transpose();
         let weight = self.options.orientation_weight;
         let weighted = point
@@ -361,7 +379,7 @@ impl FastPath for BallSolve<'_> {
         let (mut best, mut scratch) = ((self.cur + 1) % 3, (self.cur + 2) % 3);
         let mut lowest: Option<f64> = None;
         for _ in 0..RESTART_CANDIDATES {
-            let mut omegas = [Vector3::zeros(); MAX_BALL_JOINTS];
+            let mut omegas = [Vector3::zeros(); N];
             for omega in &mut omegas[..self.chain.n] {
                 *omega = log(&uniform_rotation(rng));
             }
@@ -400,7 +418,21 @@ pub(super) fn solve(
     kind: SolverKind,
     options: &SolverOptions,
 ) -> Solution {
-    let mut solve = BallSolve::new(chain, &start, target, options);
+    let job = (target, kind, options);
+    if chain.bone_count() <= SHORT_CHAIN {
+        solve_in::<SHORT_CHAIN>(chain, start, job)
+    } else {
+        solve_in::<MAX_BALL_JOINTS>(chain, start, job)
+    }
+}
+
+/// [`solve`] with points of N joints; `job` is (target, kind, options).
+fn solve_in<const N: usize>(
+    chain: &Chain,
+    start: Configuration,
+    (target, kind, options): (&Target, SolverKind, &SolverOptions),
+) -> Solution {
+    let mut solve = BallSolve::<N>::new(chain, &start, target, options);
     let start_pose = solve.pose(0);
     let first = solve.points[0].residual;
     let run = fast::run(&mut solve, kind, options);
@@ -422,4 +454,83 @@ pub(super) fn solve(
         rotation: first.rotation_norm,
     };
     fast::solution(chain, run, start, end)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chain::Target;
+
+    /// The fast path takes the lecture's chains solved untraced by newton, dls and transpose with
+    /// the on-manifold Jacobian, and nothing else: the general code solves the rest.
+    #[test]
+    fn the_fast_path_takes_untraced_ball_chains_and_leaves_the_rest_to_the_general_code() {
+        let lecture = Chain::new(&[1.0, 0.8, 0.6]).unwrap();
+        let untraced = SolverOptions {
+            record_trace: false,
+            ..SolverOptions::default()
+        };
+        for kind in [SolverKind::Newton, SolverKind::Dls, SolverKind::Transpose] {
+            assert!(applies(&lecture, kind, &untraced), "{kind}");
+            assert!(
+                !applies(&lecture, kind, &SolverOptions::default()),
+                "{kind} traced"
+            );
+        }
+        for kind in [SolverKind::Ccd, SolverKind::Fabrik] {
+            assert!(!applies(&lecture, kind, &untraced), "{kind}");
+        }
+        for jacobian in [
+            JacobianKind::Exact,
+            JacobianKind::Lecture,
+            JacobianKind::CentralDifference,
+        ] {
+            let options = SolverOptions {
+                jacobian,
+                ..untraced.clone()
+            };
+            assert!(!applies(&lecture, SolverKind::Newton, &options), "{jacobian:?}");
+        }
+        let newton = |chain: &Chain| applies(chain, SolverKind::Newton, &untraced);
+        assert!(!newton(&lecture.clone().with_movable_base(true)));
+        assert!(!newton(&lecture.clone().with_extensible_bones(true)));
+        let hinge = JointKind::hinge(Vector3::z()).unwrap();
+        let mixed = lecture
+            .clone()
+            .with_joints(vec![JointKind::Ball, hinge, JointKind::Ball])
+            .unwrap();
+        assert!(!newton(&mixed));
+        assert!(newton(&Chain::new(&[0.5; MAX_BALL_JOINTS]).unwrap()));
+        assert!(!newton(&Chain::new(&[0.5; MAX_BALL_JOINTS + 1]).unwrap()));
+    }
+
+    /// The compiled points' forward kinematics is the chain's (mounts, bones off the x axis, a
+    /// base away from the origin), in both sizes of points.
+    #[test]
+    fn the_points_forward_kinematics_is_the_chains() {
+        use crate::chain::Segment;
+        let segments = (0..6)
+            .map(|i| Segment {
+                kind: JointKind::Ball,
+                limits: None,
+                mount: Rotation3::from_euler_angles(0.1 * i as f64, -0.2, 0.3),
+                bone: Vector3::new(0.3, 0.1 * i as f64, -0.2),
+            })
+            .collect();
+        let chain = Chain::serial(Vector3::new(0.2, -0.1, 0.4), segments).unwrap();
+        let mut config = chain.rest_configuration();
+        for (i, w) in config.joint_rotations.iter_mut().enumerate() {
+            *w = Vector3::new(0.4 - 0.1 * i as f64, 0.2 * i as f64, -0.3);
+        }
+        let target = Target::position(Vector3::zeros());
+        let options = SolverOptions::default();
+        let expected = crate::chain::fk::pose_of(&chain, &config);
+        let solve = BallSolve::<MAX_BALL_JOINTS>::new(&chain, &config, &target, &options);
+        assert_eq!(solve.pose(0), expected);
+        let three = Chain::new(&[1.0, 0.8, 0.6]).unwrap();
+        let mut config = three.rest_configuration();
+        config.joint_rotations[1] = Vector3::new(0.3, -1.2, 2.0);
+        let solve = BallSolve::<SHORT_CHAIN>::new(&three, &config, &target, &options);
+        assert_eq!(solve.pose(0), crate::chain::fk::pose_of(&three, &config));
+    }
 }

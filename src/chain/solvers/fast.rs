@@ -62,6 +62,7 @@ impl PointResidual {
 
     /// The residual of a tip at `tip` with orientation `end` for `target`, whose mask's rows are
     /// `rows`, with orientation weight `weight`.
+    #[inline]
     pub fn of(
         target: &Target,
         rows: &[usize],
@@ -121,6 +122,7 @@ pub(super) fn weighted_inverse(r: &Vector3<f64>, weight: f64) -> Matrix3<f64> {
 }
 
 /// A Jacobian column of the residual: the rows `rows` of (linear; angular).
+#[inline]
 pub(super) fn write_column(
     column: &mut [f64],
     rows: &[usize],
@@ -299,8 +301,13 @@ fn dls_step(path: &mut impl FastPath, damping: &mut f64, initial_damping: f64) -
 /// Steps `path` until the solve ends (state.rs's `step` and `run`); newton, dls, or transpose
 /// for any other `kind`.
 pub(super) fn run(path: &mut impl FastPath, kind: SolverKind, options: &SolverOptions) -> Run {
-    let mut history = Vec::with_capacity(32);
-    history.push(path.residual(path.current()).norm);
+    // ||e|| after each step since the start, the last kick or restart (only a progress window
+    // reads it).
+    let keep_history = options.progress_window > 0;
+    let mut history = Vec::new();
+    if keep_history {
+        history.push(path.residual(path.current()).norm);
+    }
     let mut run = Run {
         kind,
         outcome: Outcome::IterationCap,
@@ -352,7 +359,9 @@ pub(super) fn run(path: &mut impl FastPath, kind: SolverKind, options: &SolverOp
         if kicked || restarted {
             history.clear();
         }
-        history.push(path.residual(next).norm);
+        if keep_history {
+            history.push(path.residual(next).norm);
+        }
         run.last_step = (step_length, proposal.damping, kicked, restarted);
         if let Some(outcome) = path.finished() {
             run.outcome = outcome;
@@ -371,6 +380,7 @@ pub(super) fn norm(v: &[f64]) -> f64 {
 
 /// -beta J^T e for the columns `cols` of `m` entries (one entry of `dx` per column), beta fixed or
 /// optimal (0 where J J^T e = 0).
+#[inline]
 pub(super) fn transpose_direction(cols: &[f64], m: usize, e: &[f64], step: TransposeStep, dx: &mut [f64]) {
     for (g, c) in dx.iter_mut().zip(cols.chunks_exact(m)) {
         *g = c.iter().zip(e).map(|(a, b)| a * b).sum();
