@@ -37,6 +37,12 @@ pub const RESTARTS: usize = 20;
 /// A solve that lowered its error by less than 1 % over this many steps restarts.
 pub const PROGRESS_WINDOW: usize = 4;
 
+/// The restarts draw their random joint values from the seed `seed + RESTART_SEED_OFFSET`, a stream
+/// other than the targets' (seed `seed`): from the same seed, every solve's first restart
+/// would draw the joint values of the first 16 targets themselves as its candidates, and those
+/// targets would be solved by the draw (seen: on the Puma 560, 7 of the first 16 targets).
+pub const RESTART_SEED_OFFSET: u64 = 1;
+
 /// Each solver is timed over passes until this much time has gone by.
 pub const MIN_BENCH_SECONDS: f64 = 0.5;
 
@@ -165,6 +171,7 @@ pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> 
         start: Some(arm.start.clone()),
         record_trace: false,
         restarts: RESTARTS,
+        restart_seed: seed.wrapping_add(RESTART_SEED_OFFSET),
         progress_window: PROGRESS_WINDOW,
         ..SolverOptions::default()
     };
