@@ -68,7 +68,7 @@ impl Gram {
             return None;
         }
         let g = if by_rows {
-            with_size!(m, rows_gram(cols))
+            rows_gram_of(cols, m)
         } else {
             let mut g = [[0.0; 6]; 6];
             let column = |i: usize| &cols[i * m..(i + 1) * m];
@@ -155,6 +155,55 @@ fn rows_gram<const M: usize>(cols: &[f64]) -> [[f64; 6]; 6] {
             for j in 0..=i {
                 g[i][j] += c[i] * c[j];
             }
+        }
+    }
+    g
+}
+
+/// [`rows_gram`] for `m` rows (1..=6): [`rows_gram_6`] for a full pose target.
+fn rows_gram_of(cols: &[f64], m: usize) -> [[f64; 6]; 6] {
+    if m == 6 {
+        return rows_gram_6(cols);
+    }
+    with_size!(m, rows_gram(cols))
+}
+
+/// The (row i, first column j) of the lower triangle's entries taken in pairs along a row,
+/// g[i][j] and g[i][j + 1] (the second dropped where j + 1 > i): twelve pairs hold the 21 entries of
+/// a 6 x 6 lower triangle.
+const GRAM_6_PAIRS: [(usize, usize); 12] = [
+    (0, 0),
+    (1, 0),
+    (2, 0),
+    (2, 2),
+    (3, 0),
+    (3, 2),
+    (4, 0),
+    (4, 2),
+    (4, 4),
+    (5, 0),
+    (5, 2),
+    (5, 4),
+];
+
+/// [`rows_gram`] for 6 rows with the sums in pairs: for each column c,
+/// (g_ij, g_i,j+1) += c_i (c_j, c_j+1) over [`GRAM_6_PAIRS`], twelve two-lane sums that the
+/// compiler keeps in (SIMD) registers across all the columns instead of 21 scalar sums in memory.
+/// Every entry is the same products added in the same order as in [`rows_gram`], so the result is
+/// the same to the bit.
+fn rows_gram_6(cols: &[f64]) -> [[f64; 6]; 6] {
+    let mut sums = [[0.0; 2]; 12];
+    for c in cols.chunks_exact(6) {
+        for (sum, &(i, j)) in sums.iter_mut().zip(&GRAM_6_PAIRS) {
+            sum[0] += c[i] * c[j];
+            sum[1] += c[i] * c[j + 1];
+        }
+    }
+    let mut g = [[0.0; 6]; 6];
+    for (sum, &(i, j)) in sums.iter().zip(&GRAM_6_PAIRS) {
+        g[i][j] = sum[0];
+        if j < i {
+            g[i][j + 1] = sum[1];
         }
     }
     g
@@ -552,6 +601,27 @@ mod gram_tests {
             .copied()
             .fold(f64::INFINITY, f64::min);
         assert!((smallest_singular_value(&jac) - direct).abs() < 1e-14, "{direct}");
+    }
+
+    /// The paired Gram matrix is the scalar one to the bit, for Jacobians of 1 to 16 columns
+    /// with entries of mixed sizes and signs.
+    #[test]
+    fn the_paired_gram_matrix_is_the_scalar_one_to_the_bit() {
+        for p in 1..=16 {
+            let cols: Vec<f64> = (0..6 * p)
+                .map(|k| entry(p, k % 6, k / 6) * 10f64.powi((k % 5) as i32 - 2))
+                .collect();
+            let (paired, scalar) = (rows_gram_6(&cols), rows_gram::<6>(&cols));
+            for i in 0..6 {
+                for j in 0..=i {
+                    assert_eq!(
+                        paired[i][j].to_bits(),
+                        scalar[i][j].to_bits(),
+                        "{p} columns, ({i}, {j})"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -200,6 +200,12 @@ impl FastSolve<'_> {
                 )
             };
             let column = &mut self.jac[j * m..(j + 1) * m];
+            if m == 6 {
+                // The full mask keeps every row in order.
+                column[..3].copy_from_slice(linear.as_slice());
+                column[3..].copy_from_slice(angular.as_slice());
+                continue;
+            }
             for (slot, &row) in column.iter_mut().zip(&self.rows[..m]) {
                 *slot = if row < 3 { linear[row] } else { angular[row - 3] };
             }
