@@ -34,8 +34,11 @@ pub const MAX_ITERATIONS: usize = 1000;
 /// Restarts from random joint values allowed per solve.
 pub const RESTARTS: usize = 20;
 
-/// A solve that lowered its error by less than 1 % over this many steps restarts.
-pub const PROGRESS_WINDOW: usize = 4;
+/// A solve that lowered its error by less than 1 % over this many steps restarts. Two steps
+/// tell a plateau against a limit from a converging solve on both arms: with 4 instead the DLS
+/// solves take 27.1 (Puma 560) and 12.7 (iiwa) iterations on average, with 2 23.8 and 12.1, the
+/// same 200/200 solved (and the same solved counts with the restarts drawn from seeds 3, 5 and 7).
+pub const PROGRESS_WINDOW: usize = 2;
 
 /// The restarts draw their random joint values from the seed `seed + RESTART_SEED_OFFSET`, a stream
 /// other than the targets' (seed `seed`): from the same seed, every solve's first restart
