@@ -582,14 +582,20 @@ impl Renderer {
         match (views_box, &self.views) {
             (Some(([x, y, ..], _)), Some(views)) => {
                 {
+                    // Cleared to the scenes' shared background, if they share one, instead of
+                    // drawing their background quads at every sample.
+                    let (views_clear, backgrounds) = match plan.shared_scene_background {
+                        Some([r, g, b, a]) => (wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), None),
+                        None => (clear, Some(&self.views_bind_group)),
+                    };
                     let mut pass = begin_pass(
                         &mut encoder,
                         &views.msaa_view,
                         Some(&views.resolve_view),
-                        clear,
+                        views_clear,
                         &views.depth_view,
                     );
-                    self.draw_scenes(&mut pass, plan, [x, y], &self.views_bind_group);
+                    self.draw_scenes(&mut pass, plan, [x, y], backgrounds);
                     // wgpu's GL backend resolves with glBlitFramebuffer, which obeys the scissor
                     // still set: the whole box must resolve, not the last view alone.
                     let [w, h] = views.size();
@@ -603,7 +609,9 @@ impl Renderer {
                     clear,
                     &targets.depth_view,
                 ));
-                targets.copy_views_in(&mut encoder, views, [x, y]);
+                for scene in &plan.scenes {
+                    targets.copy_views_in(&mut encoder, views, [x, y], scene.scissor);
+                }
                 let load = wgpu::LoadOp::Load;
                 let mut pass = begin_pass(
                     &mut encoder,
@@ -620,7 +628,7 @@ impl Renderer {
                     None => (&targets.resolve_view, None),
                 };
                 let mut pass = begin_pass(&mut encoder, view, resolve, clear, &targets.depth_view);
-                self.draw_scenes(&mut pass, plan, [0, 0], &self.overlay_bind_group);
+                self.draw_scenes(&mut pass, plan, [0, 0], Some(&self.overlay_bind_group));
                 self.draw_overlay(&mut pass, plan);
             }
         }
@@ -633,21 +641,22 @@ impl Renderer {
         Ok(index)
     }
 
-    /// The scene backgrounds (drawn with `backgrounds`, the overlay bind group of the target) and
-    /// every 3D view, each in its viewport, scissor and depth slice, into a target whose top-left
-    /// corner lies at `origin` in the frame.
+    /// The scene backgrounds (drawn with `backgrounds`, the overlay bind group of the target;
+    /// `None`: not drawn, the target was cleared to them) and every 3D view, each in its
+    /// viewport, scissor and depth slice, into a target whose top-left corner lies at `origin` in
+    /// the frame.
     fn draw_scenes(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
         plan: &FramePlan,
         origin: [u32; 2],
-        backgrounds: &wgpu::BindGroup,
+        backgrounds: Option<&wgpu::BindGroup>,
     ) {
         let p = &self.pipelines;
         // Scene backgrounds at the far end of each scene's depth slice.
-        pass.set_bind_group(0, backgrounds, &[]);
-        pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
-        if plan.background_vertices > 0 {
+        if let Some(group) = backgrounds.filter(|_| plan.background_vertices > 0) {
+            pass.set_bind_group(0, group, &[]);
+            pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
             pass.set_pipeline(&p.background);
             pass.draw(0..plan.background_vertices, 0..1);
         }

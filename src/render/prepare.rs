@@ -10,7 +10,7 @@ use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SceneUniform, linear_
 use super::meshes::{LODS, MeshKind, MeshPool, PlacedMesh, lod_for};
 use super::overlay::{push_glyph, push_polyline, push_quad};
 use super::text_atlas::GlyphAtlas;
-use super::tubes::{RIBBON_BELOW_PX, TubePointGpu, push_tube, sweep, sweep_ribbon};
+use super::tubes::{RIBBON_BELOW_PX, SIMPLIFY_TOLERANCE_PX, TubePointGpu, push_tube, sweep, sweep_ribbon};
 use crate::Error;
 use crate::draw::{Camera, DrawList, MeshInstance, Rect, Scene3d, Tube, perspective, text};
 use nalgebra::{Matrix4, Point3, Vector3};
@@ -68,10 +68,21 @@ pub struct FramePlan {
     /// strokes from [`FramePlan::stroke_first`] on.
     pub solid: Vec<OverlayVertex>,
     pub background_vertices: u32,
+    /// The linear colour of every scene's background, when all scenes have one, opaque and the
+    /// same: a target holding the scenes alone may be cleared to it instead of drawing the
+    /// background quads (which a multisampled target pays for per sample).
+    pub shared_scene_background: Option<[f64; 4]>,
     pub stroke_first: u32,
     /// Glyph quads, drawn last without depth test.
     pub text: Vec<OverlayVertex>,
     pub scenes: Vec<ScenePlan>,
+}
+
+/// See [`FramePlan::shared_scene_background`].
+fn shared_background(list: &DrawList) -> Option<[f64; 4]> {
+    let first = list.scenes.first()?.background?;
+    let shared = first[3] >= 1.0 && list.scenes.iter().all(|s| s.background == Some(first));
+    shared.then(|| linear_color(first).map(f64::from))
 }
 
 fn finite(values: &[f32]) -> bool {
@@ -311,6 +322,7 @@ impl FramePlan {
             });
         }
         self.background_vertices = self.solid.len() as u32;
+        self.shared_scene_background = shared_background(list);
 
         let o = &list.overlay;
         let items = (o.rects.len() + o.lines.len()) as f32;
@@ -416,13 +428,14 @@ impl FramePlan {
                 );
             }
         }
-        let thin = |t: &Tube| {
+        // A tube's on-screen scale at its nearest point: pixels per world unit there.
+        let nearest_px_per_unit = |t: &Tube| {
             let nearest = t
                 .points
                 .iter()
                 .map(|p| view_depth(&eye, &forward, p))
                 .fold(f32::INFINITY, f32::min);
-            t.radius * px_per_unit / nearest.max(1e-6) < RIBBON_BELOW_PX
+            px_per_unit / nearest.max(1e-6)
         };
         let view = RibbonView {
             eye,
@@ -443,7 +456,7 @@ impl FramePlan {
                 let c = t.points.iter().fold(Vector3::zeros(), |a, p| a + p.coords) / t.points.len() as f32;
                 translucent.push((view_depth(&eye, &forward, &Point3::from(c)), Translucent::Tube(k)));
             } else {
-                self.push_tube_geometry(t, thin(t), &view, pool);
+                self.push_tube_geometry(t, nearest_px_per_unit(t), &view, pool);
             }
         }
         push_draw(draws, opaque_first, self.lit_indices.len() as u32, false);
@@ -457,7 +470,7 @@ impl FramePlan {
                 }
                 Translucent::Tube(k) => {
                     let t = &scene.tubes[k];
-                    self.push_tube_geometry(t, thin(t), &view, pool)
+                    self.push_tube_geometry(t, nearest_px_per_unit(t), &view, pool)
                 }
             }
         }
@@ -466,13 +479,28 @@ impl FramePlan {
         Ok(())
     }
 
-    /// Appends a tube: a ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a
-    /// swept circle with hemispherical caps.
-    fn push_tube_geometry(&mut self, t: &Tube, thin: bool, view: &RibbonView, pool: &MeshPool) {
+    /// Appends a tube whose nearest point is drawn at `px_per_unit` pixels per world unit: a
+    /// ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a swept circle with
+    /// hemispherical caps, its polyline simplified to [`SIMPLIFY_TOLERANCE_PX`] on screen. (A
+    /// ribbon costs 2 triangles per segment, a swept circle 2 x [`TUBE_SIDES`](super::meshes::TUBE_SIDES); a ribbon is
+    /// thin enough that a tenth of a pixel shows in its coverage, so it keeps every point.)
+    fn push_tube_geometry(&mut self, t: &Tube, px_per_unit: f32, view: &RibbonView, pool: &MeshPool) {
         self.rings.clear();
         self.caps.clear();
-        push_tube(t, linear_color(t.color), &mut self.rings, &mut self.caps);
-        if thin {
+        let ribbon = t.radius * px_per_unit < RIBBON_BELOW_PX;
+        let tolerance = if ribbon {
+            0.0
+        } else {
+            SIMPLIFY_TOLERANCE_PX / px_per_unit
+        };
+        push_tube(
+            t,
+            linear_color(t.color),
+            tolerance,
+            &mut self.rings,
+            &mut self.caps,
+        );
+        if ribbon {
             sweep_ribbon(
                 &self.rings,
                 &view.eye,

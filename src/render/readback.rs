@@ -195,24 +195,37 @@ impl Targets {
         [self.width, self.height]
     }
 
-    /// Records the copy of the resolved 3D views `views` into the frame, its top-left corner at
-    /// `origin`.
-    pub fn copy_views_in(&self, encoder: &mut wgpu::CommandEncoder, views: &ViewTargets, origin: [u32; 2]) {
+    /// Records the copy of the frame rectangle `rect` (x, y, width, height in frame pixels) of
+    /// the resolved 3D views `views` into the frame; the views' top-left corner lies at `origin`
+    /// in the frame.
+    pub fn copy_views_in(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        views: &ViewTargets,
+        origin: [u32; 2],
+        rect: [u32; 4],
+    ) {
+        let [x, y, w, h] = rect;
         encoder.copy_texture_to_texture(
-            views.resolve.as_image_copy(),
             wgpu::TexelCopyTextureInfo {
-                texture: &self.resolve,
+                texture: &views.resolve,
                 mip_level: 0,
                 origin: wgpu::Origin3d {
-                    x: origin[0],
-                    y: origin[1],
+                    x: x - origin[0],
+                    y: y - origin[1],
                     z: 0,
                 },
                 aspect: wgpu::TextureAspect::All,
             },
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d { x, y, z: 0 },
+                aspect: wgpu::TextureAspect::All,
+            },
             wgpu::Extent3d {
-                width: views.width,
-                height: views.height,
+                width: w,
+                height: h,
                 depth_or_array_layers: 1,
             },
         );

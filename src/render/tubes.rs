@@ -16,6 +16,12 @@ use nalgebra::{Point3, Rotation3, Unit, Vector3};
 /// Corners turning by more than this (degrees) split a tube into runs joined by round caps.
 pub const SHARP_TURN_DEG: f32 = 25.0;
 
+/// How far (pixels on screen) the centre line of a swept tube may stray from its polyline: the
+/// points within this of the chord between their neighbours kept are dropped ([`simplify`]).
+/// Dense curves (trails sampled every pixel or two) need a tenth of the rings for the same
+/// picture, and a CPU rasteriser pays per triangle.
+pub const SIMPLIFY_TOLERANCE_PX: f32 = 0.1;
+
 /// One ring of a tube: centre and radius, tangent (w = 1 marks the last ring of a run), the
 /// ring's reference side vector, and the linear colour.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -145,10 +151,51 @@ pub fn cap_instance(p: &Point3<f32>, dir: &Vector3<f32>, radius: f32, color: [f3
     }
 }
 
+/// The distance from `q` to the segment from `a` to `b`.
+fn distance_to_segment(q: &Point3<f32>, a: &Point3<f32>, b: &Point3<f32>) -> f32 {
+    let ab = b - a;
+    let t = ((q - a).dot(&ab) / ab.norm_squared().max(f32::MIN_POSITIVE)).clamp(0.0, 1.0);
+    (q - (a + ab * t)).norm()
+}
+
+/// The polyline `p` with fewer points, none of the dropped ones further than `tolerance` from
+/// the result: from each kept point a, the next kept point is the furthest b such that every
+/// point between a and b lies within `tolerance` of the segment ab (a greedy reach-ahead, so
+/// the first and the last point are always kept). A tolerance of 0 keeps every point that is
+/// not exactly on its chord.
+pub fn simplify(p: &[Point3<f32>], tolerance: f32) -> Vec<Point3<f32>> {
+    let Some(&first) = p.first() else {
+        return Vec::new();
+    };
+    let mut kept = vec![first];
+    let mut anchor = 0;
+    while anchor + 1 < p.len() {
+        let mut end = anchor + 1;
+        while end + 1 < p.len()
+            && p[anchor + 1..=end]
+                .iter()
+                .all(|q| distance_to_segment(q, &p[anchor], &p[end + 1]) <= tolerance)
+        {
+            end += 1;
+        }
+        kept.push(p[end]);
+        anchor = end;
+    }
+    kept
+}
+
 /// Appends the ring records of `tube` (colour already linear) to `points` and its caps to
-/// `caps`. The last record of every run carries the run-end flag, so the segment instance that
-/// starts there is dropped by the vertex shader.
-pub fn push_tube(tube: &Tube, color: [f32; 4], points: &mut Vec<TubePointGpu>, caps: &mut Vec<PlacedMesh>) {
+/// `caps`, its polyline simplified to `tolerance` (world units; see [`simplify`]; a closed
+/// polyline keeps its points if fewer than 4 would be left). The last record of every run
+/// carries the run-end flag, so the segment instance that starts there is dropped by the vertex
+/// shader.
+pub fn push_tube(
+    tube: &Tube,
+    color: [f32; 4],
+    tolerance: f32,
+    points: &mut Vec<TubePointGpu>,
+    caps: &mut Vec<PlacedMesh>,
+) {
     let r = tube.radius;
     // Drop repeated points: a zero-length segment has no direction.
     let eps = 1e-4 * r;
@@ -157,6 +204,11 @@ pub fn push_tube(tube: &Tube, color: [f32; 4], points: &mut Vec<TubePointGpu>, c
         if p.last().is_none_or(|l| (q - l).norm() > eps) {
             p.push(*q);
         }
+    }
+    let simplified = simplify(&p, tolerance);
+    let was_closed = p.len() >= 4 && (p[0] - p[p.len() - 1]).norm() <= 1e-3 * r.max(1e-6);
+    if !was_closed || simplified.len() >= 4 {
+        p = simplified;
     }
     match p.len() {
         0 => return,
@@ -305,7 +357,7 @@ mod tests {
     fn a_smooth_circle_is_one_seamless_loop_without_caps() {
         let c = circle(Point3::new(0.0, 0.0, 0.3), &Vector3::z_axis(), 1.0, 96);
         let (mut pts, mut caps) = (Vec::new(), Vec::new());
-        push_tube(&tube(c), [1.0; 4], &mut pts, &mut caps);
+        push_tube(&tube(c), [1.0; 4], 0.0, &mut pts, &mut caps);
         assert_eq!(pts.len(), 97);
         assert!(caps.is_empty());
         assert_eq!(pts[0].pos_radius, pts[96].pos_radius);
@@ -328,7 +380,7 @@ mod tests {
             Point3::new(1.0, 1.0, 0.0),
         ];
         let (mut pts, mut caps) = (Vec::new(), Vec::new());
-        push_tube(&tube(l), [1.0; 4], &mut pts, &mut caps);
+        push_tube(&tube(l), [1.0; 4], 0.0, &mut pts, &mut caps);
         assert_eq!(pts.len(), 4); // two runs of two records
         assert_eq!(caps.len(), 4);
         assert_eq!([pts[1].tangent_end[3], pts[3].tangent_end[3]], [1.0, 1.0]);
@@ -346,7 +398,7 @@ mod tests {
             Point3::new(1.0, 1.0, 0.0),
         ];
         let (mut rings, mut caps) = (Vec::new(), Vec::new());
-        push_tube(&tube(l), [1.0; 4], &mut rings, &mut caps);
+        push_tube(&tube(l), [1.0; 4], 0.0, &mut rings, &mut caps);
         let (mut verts, mut idx) = (Vec::new(), Vec::new());
         sweep(&rings, &mut verts, &mut idx);
         assert_eq!(verts.len(), 4 * TUBE_SIDES);
@@ -363,14 +415,85 @@ mod tests {
         }
     }
 
+    /// The largest distance from a point of `dense` to the polyline `kept`.
+    fn largest_stray(dense: &[Point3<f32>], kept: &[Point3<f32>]) -> f32 {
+        dense
+            .iter()
+            .map(|q| {
+                kept.windows(2)
+                    .map(|w| distance_to_segment(q, &w[0], &w[1]))
+                    .fold(f32::INFINITY, f32::min)
+            })
+            .fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn simplify_keeps_the_ends_and_every_point_within_the_tolerance() {
+        // A half circle of radius 1 sampled 1,000 times: chords of sagitta s = L^2 / 8 need
+        // about pi / sqrt(8 s) of them.
+        let dense: Vec<Point3<f32>> = (0..=1000)
+            .map(|k| {
+                let t = std::f32::consts::PI * k as f32 / 1000.0;
+                Point3::new(t.cos(), t.sin(), 0.0)
+            })
+            .collect();
+        let tolerance = 1e-3;
+        let kept = simplify(&dense, tolerance);
+        assert_eq!((kept[0], kept[kept.len() - 1]), (dense[0], dense[1000]));
+        assert!(largest_stray(&dense, &kept) <= tolerance * 1.001);
+        let needed = std::f32::consts::PI / (8.0 * tolerance).sqrt();
+        assert!(
+            (kept.len() as f32) < 1.5 * needed + 2.0 && kept.len() as f32 > needed,
+            "{} points kept, about {needed} needed",
+            kept.len()
+        );
+        // Tolerance 0 keeps every point of a curve; collinear points go at any tolerance.
+        assert_eq!(simplify(&dense, 0.0).len(), dense.len());
+        let line: Vec<Point3<f32>> = (0..10).map(|k| Point3::new(k as f32, 0.0, 0.0)).collect();
+        assert_eq!(simplify(&line, 0.0).len(), 2);
+        assert!(simplify(&[], 1.0).is_empty());
+        assert_eq!(simplify(&dense[..1], 1.0).len(), 1);
+    }
+
+    #[test]
+    fn simplify_keeps_a_corner_beyond_the_tolerance() {
+        let l = [
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(0.5, 0.0, 0.0),
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(1.0, 0.5, 0.0),
+            Point3::new(1.0, 1.0, 0.0),
+        ];
+        assert_eq!(simplify(&l, 0.1), vec![l[0], l[2], l[4]]);
+        // Within the tolerance the corner may be cut, and nothing strays further than it.
+        let cut = simplify(&l, 0.8);
+        assert_eq!(cut, vec![l[0], l[4]]);
+        assert!(largest_stray(&l, &cut) <= 0.8);
+    }
+
+    #[test]
+    fn a_dense_loop_is_simplified_but_stays_a_seamless_loop() {
+        let c = circle(Point3::origin(), &Vector3::z_axis(), 1.0, 960);
+        let (mut pts, mut caps) = (Vec::new(), Vec::new());
+        push_tube(&tube(c), [1.0; 4], 1e-3, &mut pts, &mut caps);
+        assert!(caps.is_empty(), "still one closed loop");
+        assert!(pts.len() < 120 && pts.len() > 40, "{} rings", pts.len());
+        assert_eq!(pts[0].pos_radius, pts[pts.len() - 1].pos_radius);
+        // A loop that would fall below 4 points keeps them all.
+        let (mut pts, mut caps) = (Vec::new(), Vec::new());
+        let coarse = circle(Point3::origin(), &Vector3::z_axis(), 1.0, 24);
+        push_tube(&tube(coarse), [1.0; 4], 10.0, &mut pts, &mut caps);
+        assert_eq!((pts.len(), caps.len()), (25, 0));
+    }
+
     #[test]
     fn repeated_points_and_single_points_are_handled() {
         let p = Point3::new(0.5, 0.5, 0.5);
         let (mut pts, mut caps) = (Vec::new(), Vec::new());
-        push_tube(&tube(vec![p, p, p]), [1.0; 4], &mut pts, &mut caps);
+        push_tube(&tube(vec![p, p, p]), [1.0; 4], 0.0, &mut pts, &mut caps);
         assert!(pts.is_empty());
         assert_eq!(caps.len(), 2);
-        push_tube(&tube(Vec::new()), [1.0; 4], &mut pts, &mut caps);
+        push_tube(&tube(Vec::new()), [1.0; 4], 0.0, &mut pts, &mut caps);
         assert_eq!(caps.len(), 2);
     }
 }

@@ -533,3 +533,52 @@ fn render_only_throughput_of_the_five_panel_frame() {
         out.display()
     );
 }
+
+/// Two 3D views in a row with a gap between them, each with `backgrounds[k]` and a small
+/// sphere in its centre, on a frame of background `frame`.
+fn two_views(frame: [f32; 4], backgrounds: [[f32; 4]; 2]) -> DrawList {
+    let mut list = DrawList::new(200, 100, frame);
+    for (k, bg) in backgrounds.into_iter().enumerate() {
+        let camera = Camera::orbit(Point3::origin(), 4.0, 30.0, 20.0, 35.0);
+        let mut s = Scene3d::new(Rect::new(10.0 + 100.0 * k as f32, 10.0, 80.0, 80.0), camera);
+        s.background = Some(bg);
+        s.meshes.push(sphere(Point3::origin(), 0.3, [0.8, 0.2, 0.2, 1.0]));
+        list.scenes.push(s);
+    }
+    list
+}
+
+#[test]
+fn views_sharing_a_background_keep_the_frame_background_between_them() {
+    let Some(mut one) = with_msaa(Some(1)) else {
+        return;
+    };
+    let mut default = renderer();
+    let (frame, panel, other) = ([0.2, 0.3, 0.4, 1.0], [0.95, 0.95, 0.9, 1.0], [0.6, 0.9, 0.6, 1.0]);
+    // Shared: the views' target is cleared to the panel colour; different: quads drawn.
+    for backgrounds in [[panel, panel], [panel, other]] {
+        let list = two_views(frame, backgrounds);
+        let (a, d) = (one.render(&list).unwrap(), default.render(&list).unwrap());
+        for (x, y) in [(95, 50), (5, 5), (195, 95), (50, 95)] {
+            assert_eq!(
+                d.get_pixel(x, y),
+                a.get_pixel(x, y),
+                "frame background at ({x}, {y})"
+            );
+        }
+        for (x, y, k) in [(15, 15, 0), (85, 85, 0), (115, 15, 1), (185, 85, 1)] {
+            let p = d.get_pixel(x, y);
+            assert_eq!(p, a.get_pixel(x, y), "view {k}'s background at ({x}, {y})");
+            let expected = backgrounds[k].map(|c| (c * 255.0).round() as u8);
+            assert!(
+                (0..3).all(|i| p[i].abs_diff(expected[i]) <= 1),
+                "view {k}'s background at ({x}, {y}) is {p:?}, not {expected:?}"
+            );
+        }
+        // The spheres are drawn in both views.
+        for x in [50, 150] {
+            let p = d.get_pixel(x, 50);
+            assert!(p[0] > p[1] + 60, "sphere at ({x}, 50): {p:?}");
+        }
+    }
+}
