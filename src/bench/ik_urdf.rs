@@ -34,8 +34,17 @@ pub const MAX_ITERATIONS: usize = 1000;
 /// Restarts from random joint values allowed per solve.
 pub const RESTARTS: usize = 20;
 
-/// A solve that lowered its error by less than 1 % over this many steps restarts.
-pub const PROGRESS_WINDOW: usize = 4;
+/// A solve that lowered its error by less than 1 % over this many steps restarts. Two steps
+/// tell a plateau against a limit from a converging solve on both arms: with 4 instead the DLS
+/// solves take 27.1 (Puma 560) and 12.7 (iiwa) iterations on average, with 2 23.8 and 12.1, the
+/// same 200/200 solved (and the same solved counts with the restarts drawn from seeds 3, 5 and 7).
+pub const PROGRESS_WINDOW: usize = 2;
+
+/// The restarts draw their random joint values from the seed `seed + RESTART_SEED_OFFSET`, a stream
+/// other than the targets' (seed `seed`): from the same seed, every solve's first restart
+/// would draw the joint values of the first 16 targets themselves as its candidates, and those
+/// targets would be solved by the draw (seen: on the Puma 560, 7 of the first 16 targets).
+pub const RESTART_SEED_OFFSET: u64 = 1;
 
 /// Each solver is timed over passes until this much time has gone by.
 pub const MIN_BENCH_SECONDS: f64 = 0.5;
@@ -165,6 +174,7 @@ pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> 
         start: Some(arm.start.clone()),
         record_trace: false,
         restarts: RESTARTS,
+        restart_seed: seed.wrapping_add(RESTART_SEED_OFFSET),
         progress_window: PROGRESS_WINDOW,
         ..SolverOptions::default()
     };

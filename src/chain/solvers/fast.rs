@@ -127,6 +127,12 @@ pub(super) fn write_column(
     linear: &Vector3<f64>,
     angular: &Vector3<f64>,
 ) {
+    if rows.len() == 6 {
+        // The full mask keeps every row in order.
+        column[..3].copy_from_slice(linear.as_slice());
+        column[3..6].copy_from_slice(angular.as_slice());
+        return;
+    }
     for (slot, &row) in column.iter_mut().zip(rows) {
         *slot = if row < 3 { linear[row] } else { angular[row - 3] };
     }
