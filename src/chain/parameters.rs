@@ -272,7 +272,7 @@ pub(crate) fn relative_rotation(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector3<f
 
 /// An angle-axis vector of the same rotation with |omega| <= pi (log(exp(omega)), done only when
 /// |omega| > pi so that ordinary vectors pass through bit-for-bit).
-fn wrap_angle_axis(w: &Vector3<f64>) -> Vector3<f64> {
+pub(crate) fn wrap_angle_axis(w: &Vector3<f64>) -> Vector3<f64> {
     if w.norm() > std::f64::consts::PI {
         log(&exp(w))
     } else {

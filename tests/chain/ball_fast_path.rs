@@ -9,7 +9,8 @@
 use nalgebra::{Rotation3, Vector3};
 use so3anim::bench::ik::{BONES, random_reachable_targets};
 use so3anim::chain::{
-    Chain, ComponentMask, JointKind, Segment, Solution, SolverKind, SolverOptions, Target, solve,
+    Chain, ComponentMask, JacobianKind, JointKind, Segment, Solution, SolverKind, SolverOptions, Target,
+    solve,
 };
 use so3anim::so3::maps::{exp, log};
 
@@ -148,6 +149,57 @@ fn the_fast_path_takes_the_general_steps_on_the_bench_targets() {
             let target = Target::position(*q);
             let (general, fast) = both(&chain, &target, kind, &options);
             assert_same(&format!("{kind} target {t}"), &chain, &target, &general, &fast);
+        }
+    }
+}
+
+/// The angle-axis Jacobians (exact, through J_r(omega); the lecture's, exact only at omega = 0 or
+/// along omega) step omega itself, on the bench targets from a bent start (from the straight rest
+/// pose a position target is a planar problem, every omega along the plane's normal, where all
+/// the Jacobians agree) and on pose targets.
+#[test]
+fn the_fast_path_takes_the_general_steps_with_the_angle_axis_jacobians() {
+    let chain = Chain::new(&BONES).unwrap();
+    let mut start = chain.rest_configuration();
+    start.joint_rotations = vec![
+        Vector3::new(0.3, -0.5, 0.8),
+        Vector3::new(-0.6, 0.4, 0.2),
+        Vector3::new(0.1, 0.9, -0.4),
+    ];
+    for jacobian in [JacobianKind::Exact, JacobianKind::Lecture] {
+        for kind in KINDS {
+            let options = SolverOptions {
+                jacobian,
+                max_iterations: if kind == SolverKind::Transpose { 40 } else { 200 },
+                start: Some(start.clone()),
+                ..bench_options()
+            };
+            let mut converged = 0;
+            for (t, q) in random_reachable_targets(60, 2).iter().enumerate() {
+                let target = Target::position(*q);
+                let (general, fast) = both(&chain, &target, kind, &options);
+                assert_same(
+                    &format!("{jacobian:?} {kind} target {t}"),
+                    &chain,
+                    &target,
+                    &general,
+                    &fast,
+                );
+                converged += usize::from(fast.converged());
+            }
+            if kind != SolverKind::Transpose {
+                assert!(converged >= 50, "{jacobian:?} {kind}: {converged}/60 converged");
+            }
+            let goal = Rotation3::from_euler_angles(0.4, -0.3, 1.1);
+            let target = Target::pose(Vector3::new(0.6, 0.9, -0.4), goal);
+            let (general, fast) = both(&chain, &target, kind, &options);
+            assert_same(
+                &format!("{jacobian:?} {kind} pose"),
+                &chain,
+                &target,
+                &general,
+                &fast,
+            );
         }
     }
 }

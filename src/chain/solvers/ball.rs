@@ -1,9 +1,10 @@
 //! The fast path of [`solve`](super::solve) for the lecture's chains of ball joints: every joint
 //! a ball joint (omega_i in R^3, R_i = exp(hat(omega_i)), three parameters), the base and the
 //! bones fixed, solved by newton, dls or transpose without a trace ([`SolverOptions::record_trace`]
-//! off) with the default on-manifold Jacobian ([`JacobianKind::Manifold`]). `solve` takes it by
-//! itself; [`SolverState`](super::SolverState), which an animation steps, always runs the general
-//! code, and so does every other chain, solver and Jacobian.
+//! off) with an analytic Jacobian (the default on-manifold one, [`JacobianKind::Manifold`], or the
+//! exact and the lecture's angle-axis ones). `solve` takes it by itself;
+//! [`SolverState`](super::SolverState), which an animation steps, always runs the general code,
+//! and so does every other chain, solver and the numeric Jacobian.
 //!
 //! The algorithm is that of the general code step for step (fast.rs's [`fast::run`], shared with
 //! the serial-arm fast path): the same steps (least_squares.rs), damping rule, line search, kicks,
@@ -20,29 +21,31 @@
 //!
 //!   each joint's world frame W_i and position p_i, the tip p_n and its orientation R_e = W_{n-1},
 //!   all on the stack;
-//! - a step R_i <- R_i exp(hat(delta_i)) keeps the product; omega_i = log(R_i) (what the general
-//!   code stores after every trial) is taken only for the configuration the solve returns and
-//!   where a step's length must be measured, so a trial costs one exp per joint and no log;
+//! - a step on the manifold, R_i <- R_i exp(hat(delta_i)), keeps the product; omega_i = log(R_i)
+//!   (what the general code stores after every trial) is taken only for the configuration the
+//!   solve returns and where a step's length must be measured, so a trial costs one exp per joint
+//!   and no log; an angle-axis step is omega_i <- omega_i + delta_i, R_i = exp(hat(omega_i));
 //! - the Jacobian of the residual comes from the current point's pass, the three columns of
-//!   joint i (c = 0, 1, 2)
+//!   joint i (c = 0, 1, 2) on the manifold
 //!
 //! ```text
 //! ( W_i e_c x (p_n - p_i),   w J_r^-1(log(R_t^T R_e)) R_e^T W_i e_c )
 //! ```
 //!
-//!   with the mask's rows kept (as `least_squares::residual_jacobian`);
+//!   with the mask's rows kept (as `least_squares::residual_jacobian`), and for the angle-axis
+//!   Jacobians that 3 x 3 block times J_r(omega_i) (exact) or exp(hat(omega_i))^T (the lecture's);
 //! - nothing is allocated per iteration (only the SVD of a singular Jacobian allocates); the
 //!   [`Solution`] (its trace: the start and the end, as without a trace) is built once at the end,
 //!   with the poses of the rotations R_i, as the general code reports them.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::rngs::StdRng;
 
 use crate::chain::fk::Pose;
 use crate::chain::jacobian::JacobianKind;
-use crate::chain::model::{Chain, Configuration, JointKind};
-use crate::chain::parameters::relative_rotation;
-use crate::so3::maps::{exp, log};
+use crate::chain::model::{Chain, Configuration, JointKind, Parameterisation};
+use crate::chain::parameters::{relative_rotation, wrap_angle_axis};
+use crate::so3::maps::{exp, log, right_jacobian};
 use crate::so3::sampling::uniform_rotation;
 
 use super::fast::{self, FastPath, MAX_PARAMETERS, PointResidual, norm};
@@ -63,7 +66,7 @@ const SHORT_CHAIN: usize = 4;
 pub(super) fn applies(chain: &Chain, kind: SolverKind, options: &SolverOptions) -> bool {
     !options.record_trace
         && matches!(kind, SolverKind::Newton | SolverKind::Dls | SolverKind::Transpose)
-        && options.jacobian == JacobianKind::Manifold
+        && options.jacobian != JacobianKind::CentralDifference
         && !chain.movable_base()
         && !chain.extensible_bones()
         && chain.joints().iter().all(|j| *j == JointKind::Ball)
@@ -270,7 +273,14 @@ impl<const N: usize> FastPath for BallSolve<'_, N> {
     fn jacobian(&mut self) {
         let (n, m) = (self.chain.n, self.m);
         let point = &self.points[self.cur];
-        if self.position_rows {
+        // The angle-axis Jacobians map the tangent columns to d omega: J_r(omega_i) (exact) or
+        // exp(hat(omega_i))^T (the lecture's), as `Chain::jacobian_into`.
+        let to_tangent = |i: usize| match self.options.jacobian {
+            JacobianKind::Manifold => None,
+            JacobianKind::Exact => Some(right_jacobian(&point.omegas[i])),
+            _ => Some(exp(&point.omegas[i]).matrix().transpose()),
+        };
+        if self.position_rows && self.options.jacobian == JacobianKind::Manifold {
             // A position target: the three position rows, column 3 i + c = W_i e_c x (p_n - p_i).
             for i in 0..n {
                 let frame = point.frames[i].matrix();
@@ -291,9 +301,17 @@ impl<const N: usize> FastPath for BallSolve<'_, N> {
         for i in 0..n {
             let frame = point.frames[i].matrix();
             let lever = point.tip - point.positions[i];
-            let angular = weighted.map(|a| a * (end_t.matrix() * frame));
+            let position_block = Matrix3::from_columns(&[
+                frame.column(0).cross(&lever),
+                frame.column(1).cross(&lever),
+                frame.column(2).cross(&lever),
+            ]);
+            let t = to_tangent(i);
+            let along = |block: Matrix3<f64>| t.map_or(block, |t| block * t);
+            let linear = along(position_block);
+            let angular = weighted.map(|a| a * along(end_t.matrix() * frame));
             for c in 0..3 {
-                let linear = frame.column(c).cross(&lever);
+                let linear = linear.column(c).into_owned();
                 let angular = angular.map_or_else(Vector3::zeros, |a| a.column(c).into_owned());
                 let k = 3 * i + c;
                 fast::write_column(
@@ -310,7 +328,9 @@ impl<const N: usize> FastPath for BallSolve<'_, N> {
         &self.jac[..3 * self.chain.n * self.m]
     }
 
-    /// Point `into` = the current point moved by `dx` on the manifold, R_i <- R_i exp(hat(dx_i)).
+    /// Point `into` = the current point moved by `dx`: on the manifold R_i <- R_i exp(hat(dx_i)),
+    /// else omega_i <- omega_i + dx_i (wrapped to |omega_i| <= pi) and R_i = exp(hat(omega_i))
+    /// (`Chain::retract_into`).
     fn trial(&mut self, dx: &[f64], into: usize) {
         let n = self.chain.n;
         let (from, to) = if self.cur < into {
@@ -320,6 +340,13 @@ impl<const N: usize> FastPath for BallSolve<'_, N> {
             let (a, b) = self.points.split_at_mut(self.cur);
             (&b[0], &mut a[into])
         };
+        if self.options.jacobian.parameterisation() == Parameterisation::AngleAxis {
+            to.set_omegas(n, |i| {
+                wrap_angle_axis(&(from.omegas[i] + Vector3::new(dx[3 * i], dx[3 * i + 1], dx[3 * i + 2])))
+            });
+            self.evaluate(into);
+            return;
+        }
         for i in 0..n {
             let d = Vector3::new(dx[3 * i], dx[3 * i + 1], dx[3 * i + 2]);
             to.rotations[i] = from.rotations[i] * exp(&d);
@@ -480,16 +507,20 @@ mod tests {
         for kind in [SolverKind::Ccd, SolverKind::Fabrik] {
             assert!(!applies(&lecture, kind, &untraced), "{kind}");
         }
-        for jacobian in [
-            JacobianKind::Exact,
-            JacobianKind::Lecture,
-            JacobianKind::CentralDifference,
+        for (jacobian, fast) in [
+            (JacobianKind::Exact, true),
+            (JacobianKind::Lecture, true),
+            (JacobianKind::CentralDifference, false),
         ] {
             let options = SolverOptions {
                 jacobian,
                 ..untraced.clone()
             };
-            assert!(!applies(&lecture, SolverKind::Newton, &options), "{jacobian:?}");
+            assert_eq!(
+                applies(&lecture, SolverKind::Newton, &options),
+                fast,
+                "{jacobian:?}"
+            );
         }
         let newton = |chain: &Chain| applies(chain, SolverKind::Newton, &untraced);
         assert!(!newton(&lecture.clone().with_movable_base(true)));

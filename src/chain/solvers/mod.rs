@@ -34,7 +34,7 @@
 //! | [`SolverState`], [`solve`] (state.rs) | step control: accept a step, kick off a stationary point, decide the end, record the trace |
 //! | least_squares.rs | the Newton, transpose and DLS steps, joints held at their limits |
 //! | serial.rs | the fast path of [`solve`] for serial arms of hinge, prismatic and fixed joints without a trace: the same algorithm on the stack |
-//! | ball.rs | the fast path of [`solve`] for chains of ball joints (the lecture's) without a trace and with the on-manifold Jacobian: the same algorithm on the stack |
+//! | ball.rs | the fast path of [`solve`] for chains of ball joints (the lecture's) without a trace and with an analytic Jacobian: the same algorithm on the stack |
 //! | fast.rs | what both fast paths share: the general algorithm step for step over their points (steps, line search, kicks, restarts, ends) |
 //! | linear.rs | their linear solves: Cholesky of the small Gram matrix, or the SVD near a singularity |
 //! | geometric.rs | the CCD and FABRIK steps |

@@ -527,8 +527,8 @@ pub(super) fn checked_inputs(
 /// Solves `target` for `chain` with `kind`: [`SolverState::new`] then [`SolverState::run`]. Solved
 /// by newton, dls or transpose without a trace, a serial arm of hinge, prismatic and fixed joints
 /// (every URDF arm) takes the fast path of serial.rs instead, and a chain of ball joints (the
-/// lecture's) with the default on-manifold Jacobian that of ball.rs: the same algorithm in
-/// arithmetic specialised to such chains (the same outcomes, up to rounding).
+/// lecture's) with an analytic Jacobian that of ball.rs: the same algorithm in arithmetic
+/// specialised to such chains (the same outcomes, up to rounding).
 pub fn solve(chain: &Chain, target: &Target, kind: SolverKind, options: &SolverOptions) -> Result<Solution> {
     if serial::applies(chain, kind, options) {
         let (target, start) = checked_inputs(chain, target, kind, options)?;
