@@ -31,8 +31,18 @@ pub const TOLERANCE: f64 = 1e-9;
 /// The iteration cap of every solve, restarts included.
 pub const MAX_ITERATIONS: usize = 1000;
 
-/// Restarts from random joint values allowed per solve.
-pub const RESTARTS: usize = 20;
+/// Restarts from random joint values allowed per solve. A few Puma 560 targets need more than
+/// 20 (with restarts drawn from seed 11, 197/200 were solved with 20 and 198/200 with 40); a solve
+/// that needs none is not slowed by the allowance.
+pub const RESTARTS: usize = 40;
+
+/// The starting damping lambda of DLS (metres; then divided by 3 after each accepted step and
+/// multiplied by 4 after each rejected trial, as [`SolverOptions::initial_damping`] says). From
+/// all joints at 0 the first steps are long, and lambda = 0.3 keeps them shorter than the default
+/// 0.01, so that fewer solves stall and restart (iiwa: 16 solves restart instead of 32, 10.2
+/// iterations on average instead of 12.1; Puma 560: 23.3 instead of 23.8; both 200/200, and as
+/// many or more solved with the restarts drawn from seeds 3, 5, 7 and 11).
+pub const INITIAL_DAMPING: f64 = 0.3;
 
 /// A solve that lowered its error by less than 1 % over this many steps restarts. Two steps
 /// tell a plateau against a limit from a converging solve on both arms: with 4 instead the DLS
@@ -104,7 +114,8 @@ impl fmt::Display for UrdfBenchReport {
         writeln!(
             f,
             "ik --urdf {} ({}, {} movable joints): {} target poses from random joint values within the limits \
-             (seed {}), each from all joints at 0, to {TOLERANCE:e} m and {TOLERANCE:e} rad, up to {RESTARTS} \
+             (seed {}), each from all joints at 0, to {TOLERANCE:e} m and {TOLERANCE:e} rad, DLS damping from \
+             {INITIAL_DAMPING}, up to {RESTARTS} \
              restarts, cap {MAX_ITERATIONS}; timed without a trace (record_trace off: solve's fast path for \
              serial arms), the check of each solution after the clock",
             self.urdf, self.robot, self.joints, self.targets, self.seed
@@ -175,6 +186,7 @@ pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> 
         record_trace: false,
         restarts: RESTARTS,
         restart_seed: seed.wrapping_add(RESTART_SEED_OFFSET),
+        initial_damping: INITIAL_DAMPING,
         progress_window: PROGRESS_WINDOW,
         ..SolverOptions::default()
     };
