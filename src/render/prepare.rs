@@ -10,7 +10,10 @@ use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SceneUniform, linear_
 use super::meshes::{LODS, MeshKind, MeshPool, PlacedMesh, lod_for};
 use super::overlay::{push_glyph, push_polyline, push_quad};
 use super::text_atlas::GlyphAtlas;
-use super::tubes::{RIBBON_BELOW_PX, SIMPLIFY_TOLERANCE_PX, TubePointGpu, push_tube, sweep, sweep_ribbon};
+use super::tubes::{
+    RIBBON_BELOW_PX, RIBBON_SIMPLIFY_TOLERANCE_PX, SIMPLIFY_TOLERANCE_PX, TubePointGpu, push_tube, sweep,
+    sweep_ribbon,
+};
 use crate::Error;
 use crate::draw::{Camera, DrawList, MeshInstance, Rect, Scene3d, Tube, perspective, text};
 use nalgebra::{Matrix4, Point3, Vector3};
@@ -481,18 +484,19 @@ impl FramePlan {
 
     /// Appends a tube whose nearest point is drawn at `px_per_unit` pixels per world unit: a
     /// ribbon when it is thinner than [`RIBBON_BELOW_PX`] on screen, else a swept circle with
-    /// hemispherical caps, its polyline simplified to [`SIMPLIFY_TOLERANCE_PX`] on screen. (A
-    /// ribbon costs 2 triangles per segment, a swept circle 2 x [`TUBE_SIDES`](super::meshes::TUBE_SIDES); a ribbon is
-    /// thin enough that a tenth of a pixel shows in its coverage, so it keeps every point.)
+    /// hemispherical caps, its polyline simplified to [`RIBBON_SIMPLIFY_TOLERANCE_PX`] or
+    /// [`SIMPLIFY_TOLERANCE_PX`] on screen. (A ribbon costs 2 triangles per segment, a swept
+    /// circle 2 x [`TUBE_SIDES`](super::meshes::TUBE_SIDES).)
     fn push_tube_geometry(&mut self, t: &Tube, px_per_unit: f32, view: &RibbonView, pool: &MeshPool) {
         self.rings.clear();
         self.caps.clear();
         let ribbon = t.radius * px_per_unit < RIBBON_BELOW_PX;
-        let tolerance = if ribbon {
-            0.0
+        let tolerance_px = if ribbon {
+            RIBBON_SIMPLIFY_TOLERANCE_PX
         } else {
-            SIMPLIFY_TOLERANCE_PX / px_per_unit
+            SIMPLIFY_TOLERANCE_PX
         };
+        let tolerance = tolerance_px / px_per_unit;
         push_tube(
             t,
             linear_color(t.color),

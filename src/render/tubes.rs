@@ -22,6 +22,11 @@ pub const SHARP_TURN_DEG: f32 = 25.0;
 /// picture, and a CPU rasteriser pays per triangle.
 pub const SIMPLIFY_TOLERANCE_PX: f32 = 0.1;
 
+/// The same for a ribbon ([`sweep_ribbon`]), whose edges are a pixel apart: a shift of its
+/// centre line by s changes the coverage of its edge pixels by about s, so it may stray a
+/// fiftieth of a pixel (coverage 0.02: about 5 levels of 255 in linear light at full contrast).
+pub const RIBBON_SIMPLIFY_TOLERANCE_PX: f32 = 0.02;
+
 /// One ring of a tube: centre and radius, tangent (w = 1 marks the last ring of a run), the
 /// ring's reference side vector, and the linear colour.
 #[derive(Clone, Copy, Debug, PartialEq)]
