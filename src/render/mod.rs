@@ -11,8 +11,11 @@
 //!
 //! With [`Antialiasing::Views`] (the default on CPU rasterisers) the backgrounds and 3D views are
 //! drawn instead into multisampled targets the size of the views' bounding box
-//! ([`prepare::FramePlan::views_box`]), resolved there, and copied into the cleared one-sample
-//! frame, over which the overlay is drawn: three passes (views, clear, overlay) and a copy. The
+//! ([`prepare::FramePlan::views_box`]; cleared to the scenes' background when they share an
+//! opaque one, [`prepare::FramePlan::shared_scene_background`], instead of drawing its quads at
+//! every sample), resolved there, and each scene's rectangle copied into the cleared one-sample
+//! frame, over which the overlay is drawn: three passes (views, clear, overlay) and a copy per
+//! scene. The
 //! overlay's depths all lie in front of every scene's, so a fresh depth buffer orders it as the
 //! scenes' one would.
 //!
