@@ -210,11 +210,6 @@ pub fn push_tube(
             p.push(*q);
         }
     }
-    let simplified = simplify(&p, tolerance);
-    let was_closed = p.len() >= 4 && (p[0] - p[p.len() - 1]).norm() <= 1e-3 * r.max(1e-6);
-    if !was_closed || simplified.len() >= 4 {
-        p = simplified;
-    }
     match p.len() {
         0 => return,
         1 => {
@@ -226,6 +221,11 @@ pub fn push_tube(
     }
     let cos_sharp = SHARP_TURN_DEG.to_radians().cos();
     let closed = p.len() >= 4 && (p[0] - p[p.len() - 1]).norm() <= 1e-3 * r.max(1e-6);
+    // Simplifying keeps both ends, so a closed polyline stays closed (if 4 points are left).
+    let simplified = simplify(&p, tolerance);
+    if !closed || simplified.len() >= 4 {
+        p = simplified;
+    }
     if closed {
         p.pop();
         let n = p.len();
