@@ -165,6 +165,8 @@ struct BallSolve<'a, const N: usize> {
     m: usize,
     /// Whether they are x, y, z of a position target (the Jacobian is then its position rows).
     position_rows: bool,
+    /// Whether the target is that without an orientation ([`PointResidual::of_position`]).
+    plain_position: bool,
     /// [r_min, r_max] of |p_n - p_0| for a position target ([`Chain::reach`]).
     reach: Option<(f64, f64)>,
     /// The current point (`points[cur]`) and two trials.
@@ -189,6 +191,7 @@ impl<'a, const N: usize> BallSolve<'a, N> {
             rows,
             m,
             position_rows: target.is_position_only(),
+            plain_position: target.is_position_only() && target.orientation.is_none(),
             jac: [0.0; 6 * MAX_PARAMETERS],
             target,
             options,
@@ -220,8 +223,12 @@ impl<'a, const N: usize> BallSolve<'a, N> {
             position += frame * chain.bones[j];
         }
         point.tip = position;
-        let w = self.options.orientation_weight;
-        point.residual = PointResidual::of(self.target, &self.rows[..self.m], w, &position, &frame);
+        point.residual = if self.plain_position {
+            PointResidual::of_position(self.target, &position)
+        } else {
+            let w = self.options.orientation_weight;
+            PointResidual::of(self.target, &self.rows[..self.m], w, &position, &frame)
+        };
     }
 
     /// The distance from the target to the reachable shell r_min <= |p_n - p_0| <= r_max, when

@@ -89,6 +89,22 @@ impl PointResidual {
         }
     }
 
+    /// [`PointResidual::of`] of a position target with the rows x, y, z and no orientation: the
+    /// same values (the same sums), without the mask's branches.
+    #[inline]
+    pub fn of_position(target: &Target, tip: &Vector3<f64>) -> Self {
+        let dp = tip - target.position;
+        let mut e = [0.0; 6];
+        e[..3].copy_from_slice(dp.as_slice());
+        PointResidual {
+            e,
+            norm: norm(&e[..3]),
+            position: target.mask.position_norm(&dp),
+            rotation: None,
+            rotation_norm: None,
+        }
+    }
+
     /// Whether the position and (with an orientation target) the rotation errors are within the
     /// tolerances.
     pub fn converged(&self, options: &SolverOptions) -> bool {
@@ -386,8 +402,19 @@ pub(super) fn norm(v: &[f64]) -> f64 {
 
 /// -beta J^T e for the columns `cols` of `m` entries (one entry of `dx` per column), beta fixed or
 /// optimal (0 where J J^T e = 0).
-#[inline]
 pub(super) fn transpose_direction(cols: &[f64], m: usize, e: &[f64], step: TransposeStep, dx: &mut [f64]) {
+    // The three rows of a position target as a constant, so that the sums over a column unroll
+    // (the same sums in the same order).
+    if m == 3 {
+        transpose_direction_of(cols, 3, &e[..3], step, dx);
+    } else {
+        transpose_direction_of(cols, m, e, step, dx);
+    }
+}
+
+/// [`transpose_direction`] itself.
+#[inline(always)]
+fn transpose_direction_of(cols: &[f64], m: usize, e: &[f64], step: TransposeStep, dx: &mut [f64]) {
     for (g, c) in dx.iter_mut().zip(cols.chunks_exact(m)) {
         *g = c.iter().zip(e).map(|(a, b)| a * b).sum();
     }
