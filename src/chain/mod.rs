@@ -26,7 +26,7 @@ pub mod urdf;
 
 pub use fk::Pose;
 pub use jacobian::JacobianKind;
-pub use model::{Chain, Configuration, JointKind, JointLimits, Parameterisation, Segment};
+pub use model::{Chain, Configuration, FULL_TURN_GAP, JointKind, JointLimits, Parameterisation, Segment};
 pub use solvers::{
     ComponentMask, Iteration, Outcome, Solution, SolverKind, SolverOptions, SolverState, Target,
     TransposeStep, solve,

@@ -125,6 +125,10 @@ pub enum Parameterisation {
     Manifold,
 }
 
+/// The widest gap (radians) hinge limits may leave out of a full turn and still
+/// [span it](JointLimits::spans_full_turn): [-pi, pi] written to 8 digits leaves 7e-9.
+pub const FULL_TURN_GAP: f64 = 1e-6;
+
 /// The range [lower, upper] a hinge angle (radians) or prismatic displacement (metres) must stay
 /// in. An end may be infinite (no limit on that side); lower <= upper.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -149,6 +153,48 @@ impl JointLimits {
     /// `value` moved into [lower, upper].
     pub fn clamp(&self, value: f64) -> f64 {
         value.clamp(self.lower, self.upper)
+    }
+
+    /// Whether these limits, as a hinge's, span a full turn: upper - lower >= 2 pi -
+    /// [`FULL_TURN_GAP`]. Every rotation about the axis is then an angle within them (up to that
+    /// gap), so no end stops the hinge: an angle beyond one end is the same rotation as an angle
+    /// within, whole turns back. URDF arms write such limits as [-pi, pi] (the Puma 560's first
+    /// joint, to 8 digits) or [-2 pi, 2 pi].
+    #[inline]
+    pub fn spans_full_turn(&self) -> bool {
+        self.upper - self.lower >= std::f64::consts::TAU - FULL_TURN_GAP
+    }
+
+    /// A hinge angle moved into the limits: `angle` itself within them; beyond an end of limits
+    /// that [span a full turn](JointLimits::spans_full_turn), angle -+ 2 pi k with the fewest
+    /// whole turns k that bring it within (the same rotation), or, where that lands in the gap
+    /// of at most [`FULL_TURN_GAP`] the limits leave out, the end nearer round the circle;
+    /// beyond an end of narrower limits, that end ([`JointLimits::clamp`]).
+    #[inline]
+    pub fn project_angle(&self, angle: f64) -> f64 {
+        use std::f64::consts::TAU;
+        if self.contains(angle) || !angle.is_finite() || !self.spans_full_turn() {
+            return self.clamp(angle);
+        }
+        let wrapped = if angle > self.upper {
+            angle - TAU * ((angle - self.upper) / TAU).ceil()
+        } else {
+            angle + TAU * ((self.lower - angle) / TAU).ceil()
+        };
+        if self.contains(wrapped) {
+            wrapped
+        } else if wrapped < self.lower {
+            // In the gap (upper - 2 pi, lower), or just below lower by rounding.
+            if self.lower - wrapped <= wrapped + TAU - self.upper {
+                self.lower
+            } else {
+                self.upper
+            }
+        } else if wrapped - self.upper <= self.lower + TAU - wrapped {
+            self.upper
+        } else {
+            self.lower
+        }
     }
 
     /// Whether lower <= value <= upper.

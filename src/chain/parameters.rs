@@ -63,6 +63,28 @@ impl Chain {
         limits
     }
 
+    /// The limits that stop each free parameter: [`Chain::parameter_limits`], except none for a
+    /// hinge whose limits [span a full turn](JointLimits::spans_full_turn) (a step beyond one end
+    /// wraps round to the other, [`JointLimits::project_angle`]).
+    pub fn parameter_stops(&self) -> Vec<Option<JointLimits>> {
+        let mut stops = self.parameter_limits();
+        let mut k = 0;
+        for (kind, limit) in self.joints().iter().zip(self.joint_limits()) {
+            match kind {
+                JointKind::Ball => k += 3,
+                JointKind::Hinge { .. } => {
+                    if limit.is_some_and(|l| l.spans_full_turn()) {
+                        stops[k] = None;
+                    }
+                    k += 1;
+                }
+                JointKind::Prismatic { .. } => k += 1,
+                JointKind::Fixed => {}
+            }
+        }
+        stops
+    }
+
     /// The configuration with free parameters `x` (the inverse of [`Chain::parameters`]); the fixed
     /// values are taken from `fixed`. Fails if `x` does not have [`Chain::parameter_count`] entries or
     /// `fixed` does not fit the chain. Limits are not applied.
@@ -122,7 +144,8 @@ impl Chain {
     /// Applies the step `dx` to `config`, projected onto the joint limits. Ball joints follow
     /// `parameterisation` (additive on omega, or R_i exp(hat(delta_i)) on the manifold; either way
     /// omega is kept with |omega| <= pi by re-taking log, which leaves the rotation unchanged);
-    /// hinges add d theta and prismatic joints d d, each then clamped into its limits; lengths and
+    /// hinges add d theta and prismatic joints d d, each then moved into its limits (clamped; a
+    /// hinge whose limits span a full turn wrapped by whole turns, [`JointLimits::project_angle`]); lengths and
     /// T_0 add. Extensible lengths are projected to stay >= [`MIN_EXTENSIBLE_LENGTH`]. Fails if `dx`
     /// does not have [`Chain::parameter_count`] finite entries or `config` does not fit.
     pub fn retract(
@@ -198,7 +221,7 @@ impl Chain {
                 JointKind::Hinge { axis } => {
                     let theta = match limits[i] {
                         None => axis.dot(w) + dx[k],
-                        Some(limits) => limits.clamp(axis.dot(w) + dx[k]),
+                        Some(limits) => limits.project_angle(axis.dot(w) + dx[k]),
                     };
                     *w = axis.into_inner() * theta;
                     new_rotations.push(Rotation3::from_axis_angle(axis, theta));

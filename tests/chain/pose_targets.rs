@@ -57,6 +57,76 @@ fn newton_and_dls_reach_real_pose_targets_within_the_limits() {
     }
 }
 
+/// The Puma 560's first joint has limits [-pi, pi]: a full turn, so no stop. From 3.0 rad to a
+/// pose whose first joint is at -3.0 rad (0.28 rad on through pi) every Jacobian solver steps
+/// through pi, with the other joints' values unchanged, without a restart; every trace entry
+/// stays within the limits, and the untraced fast path takes the same steps.
+#[test]
+fn a_hinge_with_a_full_turn_of_limits_steps_through_its_ends() {
+    let arm = arm("puma560_robot.urdf");
+    let chain = &arm.chain;
+    let rest = [0.3, -0.4, 0.5, 0.6, -0.7];
+    let at = |first: f64| {
+        let values: Vec<f64> = std::iter::once(first).chain(rest).collect();
+        chain.with_joint_values(&arm.start, &values).unwrap()
+    };
+    let goal = chain.forward_kinematics(&at(-3.0)).unwrap();
+    let target = Target::pose(goal.end_effector(), goal.end_orientation());
+    for kind in [SolverKind::Newton, SolverKind::Dls, SolverKind::Transpose] {
+        let options = SolverOptions {
+            start: Some(at(3.0)),
+            record_trace: true,
+            max_iterations: 200,
+            ..options(&arm)
+        };
+        let traced = solve(chain, &target, kind, &options).unwrap();
+        assert_within_limits(chain, &traced);
+        assert_eq!(traced.restarts, 0, "{kind}: {traced}");
+        // The first joint crossed pi: some step starts above 2.9 rad and ends below -2.9 rad.
+        let first: Vec<f64> = traced
+            .trace
+            .iter()
+            .map(|t| chain.joint_values(&t.configuration)[0])
+            .collect();
+        assert!(
+            first.windows(2).any(|w| w[0] > 2.9 && w[1] < -2.9),
+            "{kind}: {first:?}"
+        );
+        let fast = solve(
+            chain,
+            &target,
+            kind,
+            &SolverOptions {
+                record_trace: false,
+                ..options.clone()
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            (fast.outcome.name(), fast.iterations),
+            (traced.outcome.name(), traced.iterations)
+        );
+        let (a, b) = (
+            chain.joint_values(&fast.configuration),
+            chain.joint_values(&traced.configuration),
+        );
+        assert!(
+            a.iter().zip(&b).all(|(x, y)| (x - y).abs() <= 1e-12),
+            "{kind}: {a:?} {b:?}"
+        );
+        if kind == SolverKind::Transpose {
+            continue;
+        }
+        assert!(traced.converged(), "{kind}: {traced}");
+        let values = chain.joint_values(&traced.configuration);
+        let expected: Vec<f64> = std::iter::once(-3.0).chain(rest).collect();
+        assert!(
+            values.iter().zip(&expected).all(|(v, e)| (v - e).abs() < 1e-6),
+            "{kind}: {values:?}"
+        );
+    }
+}
+
 #[test]
 fn the_transpose_solver_honours_the_limits_even_where_it_is_slow() {
     let arm = arm("lbr_iiwa_14_r820.urdf");

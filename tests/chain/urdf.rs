@@ -267,6 +267,87 @@ fn steps_are_clamped_into_the_limits_and_the_start_into_them_too() {
     assert!(matches!(chain.forward_kinematics(&slid), Err(Error::Input(m)) if m.contains("cannot slide")));
 }
 
+#[test]
+fn a_hinge_whose_limits_span_a_full_turn_wraps_and_a_narrower_one_or_a_slider_is_clamped() {
+    use so3anim::chain::{FULL_TURN_GAP, JointLimits};
+    use std::f64::consts::{PI, TAU};
+    // The Puma 560's first joint: [-pi, pi] to 8 digits, 7.2e-9 short of a full turn.
+    let puma = JointLimits::new(-3.14159265, 3.14159265).unwrap();
+    assert!(puma.spans_full_turn());
+    // Within the limits an angle is left exactly as it is.
+    for a in [-3.14159265, -1.0, 0.0, 0.7, 3.14159265] {
+        assert_eq!(puma.project_angle(a).to_bits(), a.to_bits());
+    }
+    // Beyond an end: the same rotation, whole turns back (one turn, or several for a long step).
+    for (angle, turns) in [
+        (3.2, -1.0),
+        (-3.3, 1.0),
+        (20.0, -3.0),
+        (-20.0, 3.0),
+        (PI + 1.0, -1.0),
+    ] {
+        let wrapped = puma.project_angle(angle);
+        assert!(puma.contains(wrapped), "{angle} -> {wrapped}");
+        assert!(
+            (wrapped - (angle + turns * TAU)).abs() < 1e-14,
+            "{angle} -> {wrapped}"
+        );
+    }
+    // An angle in the gap the limits leave out goes to the end nearer round the circle.
+    assert_eq!(puma.project_angle(3.14159265 + 3e-9), 3.14159265);
+    assert_eq!(puma.project_angle(-3.14159265 - 3e-9), -3.14159265);
+    // Wider limits ([-2 pi, 2 pi], as UR arms have) and a half-open range wrap too.
+    let wide = JointLimits::new(-TAU, TAU).unwrap();
+    assert!((wide.project_angle(7.0) - (7.0 - TAU)).abs() < 1e-15);
+    let open = JointLimits::new(f64::NEG_INFINITY, 1.0).unwrap();
+    assert!((open.project_angle(1.5) - (1.5 - TAU)).abs() < 1e-15);
+    // Limits a gap wider than FULL_TURN_GAP short of a turn stop the hinge: clamped.
+    let short = JointLimits::new(-PI, PI - 2.0 * FULL_TURN_GAP).unwrap();
+    assert!(!short.spans_full_turn());
+    assert_eq!(short.project_angle(3.2), PI - 2.0 * FULL_TURN_GAP);
+    assert_eq!(JointLimits::new(-1.5, 1.5).unwrap().project_angle(-2.0), -1.5);
+    // A step of a chain's full-turn hinge wraps, its slider with limits wider than 2 pi m is
+    // clamped, and only the narrower limits stop a parameter (Chain::parameter_stops).
+    let text = robot(
+        &["a", "b", "c", "d"],
+        &[
+            (
+                "turn",
+                "revolute",
+                "a",
+                "b",
+                r#"<axis xyz="0 0 1"/><limit lower="-3.14159265" upper="3.14159265" effort="1" velocity="1"/>"#,
+            ),
+            (
+                "rail",
+                "prismatic",
+                "b",
+                "c",
+                r#"<origin xyz="0.5 0 0"/><axis xyz="1 0 0"/><limit lower="-4" upper="4" effort="1" velocity="1"/>"#,
+            ),
+            ("bend", "revolute", "c", "d", LIMIT),
+        ],
+    );
+    let arm = parse_urdf(&text, "turn.urdf", None, None).unwrap();
+    let chain = &arm.chain;
+    let start = chain.with_joint_values(&arm.start, &[3.0, 3.9, 0.9]).unwrap();
+    let moved = chain
+        .retract(
+            &start,
+            &DVector::from_vec(vec![0.5, 0.5, 0.5]),
+            Parameterisation::Manifold,
+        )
+        .unwrap();
+    let values = chain.joint_values(&moved);
+    assert!((values[0] - (3.5 - TAU)).abs() < 1e-15, "{values:?}");
+    assert_eq!(values[1..], [4.0, 1.0]);
+    assert!(chain.limit_violations(&moved).is_empty());
+    let stops: Vec<bool> = chain.parameter_stops().iter().map(Option::is_some).collect();
+    assert_eq!(stops, [false, true, true]);
+    let limited: Vec<bool> = chain.parameter_limits().iter().map(Option::is_some).collect();
+    assert_eq!(limited, [true, true, true]);
+}
+
 /// A URDF text of links `links` and joints given as (name, type, parent, child, extra XML).
 fn robot(links: &[&str], joints: &[(&str, &str, &str, &str, &str)]) -> String {
     let mut text = String::from("<?xml version=\"1.0\"?>\n<robot name=\"test\">\n");

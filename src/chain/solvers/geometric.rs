@@ -72,7 +72,7 @@ fn turn_joint(
             let angle = a.dot(&f.cross(&t)).atan2(f.dot(&t));
             match chain.joint_limits()[j] {
                 None => *w += axis.into_inner() * angle,
-                Some(limits) => *w = axis.into_inner() * limits.clamp(axis.dot(w) + angle),
+                Some(limits) => *w = axis.into_inner() * limits.project_angle(axis.dot(w) + angle),
             }
         }
         JointKind::Prismatic { .. } | JointKind::Fixed => {}

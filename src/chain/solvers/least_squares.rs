@@ -9,9 +9,13 @@
 //! clamps), and a joint that sits at a limit while the step would push it further out is held
 //! there: the step is recomputed from the other joints' columns of J (an active set, repeated until
 //! no more joints are caught), so the other joints take up the work instead of the step being cut
-//! short by the clamp.
+//! short by the clamp. A hinge whose limits span a full turn
+//! ([`JointLimits::spans_full_turn`]) has no stop: its trial angle wraps by whole turns into the
+//! limits ([`JointLimits::project_angle`]) and it is never held.
 //!
 //! [`Chain::retract`]: crate::chain::Chain::retract
+//! [`JointLimits::spans_full_turn`]: crate::chain::JointLimits::spans_full_turn
+//! [`JointLimits::project_angle`]: crate::chain::JointLimits::project_angle
 
 use nalgebra::{DMatrix, DVector, Matrix3};
 

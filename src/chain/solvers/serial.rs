@@ -116,13 +116,20 @@ impl FastSolve<'_> {
         point.residual = PointResidual::of(self.target, &self.rows[..self.m], w, &point.tip, &end);
     }
 
-    /// Point `into` = the current point moved by `dx`, each value clamped into its limits.
+    /// Point `into` = the current point moved by `dx`, each value projected into its limits (a
+    /// slider's clamped, a hinge's [`JointLimits::project_angle`]d, as `Chain::retract` does).
+    ///
+    /// [`JointLimits::project_angle`]: crate::chain::JointLimits::project_angle
     fn trial(&mut self, dx: &[f64], into: usize) {
         let q = self.points[self.cur].q;
         let point = &mut self.points[into];
         for (j, joint) in self.arm.joints.iter().enumerate() {
             let v = q[j] + dx[j];
-            point.q[j] = joint.limits.map_or(v, |l| l.clamp(v));
+            point.q[j] = match joint.limits {
+                None => v,
+                Some(l) if joint.prismatic => l.clamp(v),
+                Some(l) => l.project_angle(v),
+            };
         }
         self.evaluate(into);
     }
@@ -161,7 +168,7 @@ impl FastSolve<'_> {
     fn limited_step(&self, dx: &mut [f64], mut solve: impl FnMut(&[f64], &mut [f64])) {
         let (n, m) = (self.n(), self.m);
         solve(&self.jac[..n * m], &mut dx[..n]);
-        if self.arm.joints.iter().all(|j| j.limits.is_none()) {
+        if self.arm.joints.iter().all(|j| j.stops.is_none()) {
             return;
         }
         let x = &self.points[self.cur].q;
@@ -169,7 +176,7 @@ impl FastSolve<'_> {
         loop {
             let mut caught = false;
             for (k, joint) in self.arm.joints.iter().enumerate() {
-                if let Some(l) = &joint.limits
+                if let Some(l) = &joint.stops
                     && !held[k]
                     && pushes_out(x[k], l, dx[k])
                 {
@@ -202,7 +209,7 @@ impl FastSolve<'_> {
 
     /// state.rs's `held_at_limits`: some joint at a limit that -J^T e pushes against.
     fn held_at_limits(&mut self) -> bool {
-        if self.arm.joints.iter().all(|j| j.limits.is_none()) {
+        if self.arm.joints.iter().all(|j| j.stops.is_none()) {
             return false;
         }
         self.jacobian();
@@ -219,7 +226,7 @@ impl FastSolve<'_> {
                     .zip(&point.residual.e[..m])
                     .map(|(a, b)| a * b)
                     .sum::<f64>();
-                joint.limits.is_some_and(|l| pushes_out(point.q[k], &l, descent))
+                joint.stops.is_some_and(|l| pushes_out(point.q[k], &l, descent))
             })
     }
 

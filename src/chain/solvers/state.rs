@@ -20,7 +20,8 @@
 //! which is what a real arm stuck against its limits needs (kicks keep it on the same side of
 //! them). No configuration the state
 //! holds is ever outside the joint limits: a start outside them is refused, and every step is
-//! projected into them.
+//! projected into them (a hinge whose limits span a full turn wraps round instead of stopping,
+//! [`JointLimits::project_angle`](crate::chain::JointLimits::project_angle)).
 
 use nalgebra::{DVector, Rotation3};
 use rand::SeedableRng;
@@ -161,7 +162,8 @@ pub struct SolverState<'a> {
     pub(super) pose: Pose,
     pub(super) residual: Residual,
     pub(super) damping: f64,
-    /// The limits of each free parameter ([`Chain::parameter_limits`]).
+    /// The limits that stop each free parameter ([`Chain::parameter_stops`]: a hinge whose limits
+    /// span a full turn wraps instead).
     pub(super) parameter_limits: Vec<Option<JointLimits>>,
     kicks_used: usize,
     restarts_used: usize,
@@ -206,7 +208,7 @@ impl<'a> SolverState<'a> {
             pose,
             residual,
             damping: options.initial_damping,
-            parameter_limits: chain.parameter_limits(),
+            parameter_limits: chain.parameter_stops(),
             kicks_used: 0,
             restarts_used: 0,
             restart_rng: None,

@@ -48,6 +48,9 @@ pub(super) struct Movable {
     pub(super) coordinate: Option<(usize, f64)>,
     pub(super) prismatic: bool,
     pub(super) limits: Option<JointLimits>,
+    /// The limits that stop it: `limits`, except none for a hinge whose limits span a full turn
+    /// ([`Chain::parameter_stops`]).
+    pub(super) stops: Option<JointLimits>,
     /// Its index among the chain's joints.
     pub(super) joint: usize,
 }
@@ -80,6 +83,8 @@ impl SerialArm {
                     coordinate: coordinate_axis(&axis),
                     prismatic: matches!(kind, JointKind::Prismatic { .. }),
                     limits: chain.joint_limits()[i],
+                    stops: chain.joint_limits()[i]
+                        .filter(|l| matches!(kind, JointKind::Prismatic { .. }) || !l.spans_full_turn()),
                     joint: i,
                 });
                 acc = Rigid::translation(Vector3::zeros());
