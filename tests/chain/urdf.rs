@@ -268,6 +268,8 @@ fn steps_are_clamped_into_the_limits_and_the_start_into_them_too() {
 }
 
 #[test]
+// The URDF's pi to 8 digits is the point: its limits fall 7.2e-9 short of a full turn.
+#[allow(clippy::approx_constant)]
 fn a_hinge_whose_limits_span_a_full_turn_wraps_and_a_narrower_one_or_a_slider_is_clamped() {
     use so3anim::chain::{FULL_TURN_GAP, JointLimits};
     use std::f64::consts::{PI, TAU};
