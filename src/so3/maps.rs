@@ -43,7 +43,54 @@ pub fn sinc(x: f64) -> f64 {
     }
 }
 
-/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula, from one sin_cos of
+/// (sin x, cos x) to within about 2e-16 (absolute) of the correctly rounded values for
+/// |x| <= [`FAST_SIN_COS_RANGE`] (libm's otherwise): x = k pi/2 + r with the Cody-Waite two-part
+/// pi/2 (its high part has 33 bits, so k pi/2_hi is exact for |k| < 2^20), |r| <= pi/4, then
+/// fdlibm's kernel polynomials (__kernel_sin, __kernel_cos: error below 2^-58 on [-pi/4, pi/4]),
+/// rotated into k's quadrant. [`exp`] takes one per call, the serial-arm fast path one per hinge
+/// and forward kinematics pass: libm's sincos costs about twice as much.
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // the first 33 bits of pi/2
+    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_2e-1,
+        8.333_333_333_322_49e-3,
+        -1.984_126_982_985_795e-4,
+        2.755_731_370_707_007e-6,
+        -2.505_076_025_340_686_3e-8,
+        1.589_690_995_211_55e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_66e-2,
+        -1.388_888_888_887_411e-3,
+        2.480_158_728_947_673e-5,
+        -2.755_731_435_139_066_3e-7,
+        2.087_572_321_298_175e-9,
+        -1.135_964_755_778_819_5e-11,
+    ];
+    if x.is_nan() || x.abs() > FAST_SIN_COS_RANGE {
+        return x.sin_cos();
+    }
+    // Round to the nearest integer by adding and removing 1.5 * 2^52 (exact for |x 2/pi| < 2^51;
+    // f64::round is a libm call on the baseline x86-64 target).
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let r = (x - k * PIO2_HI) - k * PIO2_LO;
+    let z = r * r;
+    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
+    let cos = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
+    match (k as i64).rem_euclid(4) {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
+/// The largest |x| (radians) [`sin_cos`] reduces itself; beyond it, libm's.
+pub const FAST_SIN_COS_RANGE: f64 = 1e5;
+
+/// The coefficients (sin t / t, (1 - cos t) / t^2) of Rodrigues' formula, from one [`sin_cos`] of
 /// t / 2: sin t = 2 sin(t/2) cos(t/2) and 1 - cos t = 2 sin^2(t/2), so neither has the
 /// cancellation of 1 - cos t as t -> 0; Taylor series below [`SMALL_ANGLE`].
 fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
@@ -54,7 +101,7 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
             0.5 - t2 / 24.0 * (1.0 - t2 / 30.0),
         )
     } else {
-        let (s, c) = (0.5 * theta).sin_cos();
+        let (s, c) = sin_cos(0.5 * theta);
         (2.0 * s * c / theta, 2.0 * s * s / (theta * theta))
     }
 }
@@ -287,6 +334,37 @@ pub fn lecture_exp_partial_derivatives(w: &Vector3<f64>) -> [Matrix3<f64>; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`sin_cos`] against libm's sin and cos: random angles of a few turns and far beyond,
+    /// quadrant boundaries, signed zeros, and the handover to libm.
+    #[test]
+    fn the_fast_sine_and_cosine_match_libm() {
+        use rand::{Rng, SeedableRng, rngs::StdRng};
+        let mut rng = StdRng::seed_from_u64(2);
+        let mut angles: Vec<f64> = (0..100_000).map(|_| rng.random_range(-20.0..20.0)).collect();
+        angles.extend((0..20_000).map(|_| rng.random_range(-FAST_SIN_COS_RANGE..FAST_SIN_COS_RANGE)));
+        for k in -64..=64 {
+            let edge = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            angles.extend([edge, edge.next_up(), edge.next_down()]);
+        }
+        angles.extend([
+            0.0,
+            -0.0,
+            1e-300,
+            FAST_SIN_COS_RANGE,
+            2.0 * FAST_SIN_COS_RANGE,
+            f64::NAN,
+        ]);
+        for x in angles {
+            let (s, c) = sin_cos(x);
+            if x.is_nan() {
+                assert!(s.is_nan() && c.is_nan());
+                continue;
+            }
+            assert!((s - x.sin()).abs() <= 2.5e-16, "sin({x}) = {s} vs {}", x.sin());
+            assert!((c - x.cos()).abs() <= 2.5e-16, "cos({x}) = {c} vs {}", x.cos());
+        }
+    }
 
     #[test]
     fn exp_log_round_trip_on_ordinary_angles() {

@@ -392,37 +392,6 @@ mod tests {
         .collect()
     }
 
-    /// [`sin_cos`] against libm's sin and cos: random angles within the joint-limit range and far
-    /// beyond it, quadrant boundaries, signed zeros, and the handover to libm.
-    #[test]
-    fn the_fast_sine_and_cosine_match_libm() {
-        use rand::Rng;
-        let mut rng = StdRng::seed_from_u64(2);
-        let mut angles: Vec<f64> = (0..100_000).map(|_| rng.random_range(-20.0..20.0)).collect();
-        angles.extend((0..20_000).map(|_| rng.random_range(-FAST_SIN_COS_RANGE..FAST_SIN_COS_RANGE)));
-        for k in -64..=64 {
-            let edge = f64::from(k) * std::f64::consts::FRAC_PI_4;
-            angles.extend([edge, edge.next_up(), edge.next_down()]);
-        }
-        angles.extend([
-            0.0,
-            -0.0,
-            1e-300,
-            FAST_SIN_COS_RANGE,
-            2.0 * FAST_SIN_COS_RANGE,
-            f64::NAN,
-        ]);
-        for x in angles {
-            let (s, c) = sin_cos(x);
-            if x.is_nan() {
-                assert!(s.is_nan() && c.is_nan());
-                continue;
-            }
-            assert!((s - x.sin()).abs() <= 2.5e-16, "sin({x}) = {s} vs {}", x.sin());
-            assert!((c - x.cos()).abs() <= 2.5e-16, "cos({x}) = {c} vs {}", x.cos());
-        }
-    }
-
     /// The compiled arm's forward kinematics is the chain's: the tip, its orientation, and every
     /// movable joint's world axis and origin, at random joint values.
     #[test]

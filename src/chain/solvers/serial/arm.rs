@@ -8,6 +8,7 @@ use crate::chain::model::{Chain, Configuration, JointKind, JointLimits};
 
 use super::MAX_FAST_JOINTS;
 use crate::chain::solvers::fast::PointResidual;
+use crate::so3::maps::sin_cos;
 
 /// A rigid transform x -> r x + t.
 #[derive(Clone, Copy, Debug)]
@@ -162,53 +163,6 @@ impl SerialArm {
         point.frame = r * self.tip.r;
     }
 }
-
-/// (sin x, cos x) to within about 2e-16 (absolute) of the correctly rounded values for
-/// |x| <= [`FAST_SIN_COS_RANGE`] (libm's otherwise): x = k pi/2 + r with the Cody-Waite two-part
-/// pi/2 (its high part has 33 bits, so k pi/2_hi is exact for |k| < 2^20), |r| <= pi/4, then
-/// fdlibm's kernel polynomials (__kernel_sin, __kernel_cos: error below 2^-58 on [-pi/4, pi/4]),
-/// rotated into k's quadrant. A forward kinematics pass takes one per hinge, and libm's sincos
-/// cost about three times as much.
-pub(super) fn sin_cos(x: f64) -> (f64, f64) {
-    const PIO2_HI: f64 = 1.570_796_326_734_125_6; // the first 33 bits of pi/2
-    const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI
-    const S: [f64; 6] = [
-        -1.666_666_666_666_663_2e-1,
-        8.333_333_333_322_49e-3,
-        -1.984_126_982_985_795e-4,
-        2.755_731_370_707_007e-6,
-        -2.505_076_025_340_686_3e-8,
-        1.589_690_995_211_55e-10,
-    ];
-    const C: [f64; 6] = [
-        4.166_666_666_666_66e-2,
-        -1.388_888_888_887_411e-3,
-        2.480_158_728_947_673e-5,
-        -2.755_731_435_139_066_3e-7,
-        2.087_572_321_298_175e-9,
-        -1.135_964_755_778_819_5e-11,
-    ];
-    if x.is_nan() || x.abs() > FAST_SIN_COS_RANGE {
-        return x.sin_cos();
-    }
-    // Round to the nearest integer by adding and removing 1.5 * 2^52 (exact for |x 2/pi| < 2^51;
-    // f64::round is a libm call on the baseline x86-64 target).
-    const ROUND: f64 = 6_755_399_441_055_744.0;
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
-    let r = (x - k * PIO2_HI) - k * PIO2_LO;
-    let z = r * r;
-    let sin = r + r * z * (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))));
-    let cos = 1.0 - 0.5 * z + z * z * (C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))));
-    match (k as i64).rem_euclid(4) {
-        0 => (sin, cos),
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        _ => (-cos, sin),
-    }
-}
-
-/// The largest |x| (radians) [`sin_cos`] reduces itself; beyond it, libm's.
-pub(super) const FAST_SIN_COS_RANGE: f64 = 1e5;
 
 /// A configuration of the compiled arm with what the solver needs of it.
 #[derive(Clone, Copy, Debug)]
