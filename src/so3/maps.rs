@@ -49,6 +49,8 @@ pub fn sinc(x: f64) -> f64 {
 /// fdlibm's kernel polynomials (__kernel_sin, __kernel_cos: error below 2^-58 on [-pi/4, pi/4]),
 /// rotated into k's quadrant. [`exp`] takes one per call, the serial-arm fast path one per hinge
 /// and forward kinematics pass: libm's sincos costs about twice as much.
+// Inlined: a call spills the caller's registers around it (exp's callers hold matrices).
+#[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     const PIO2_HI: f64 = 1.570_796_326_734_125_6; // the first 33 bits of pi/2
     const PIO2_LO: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_HI

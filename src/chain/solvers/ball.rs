@@ -196,7 +196,8 @@ impl<'a, const N: usize> BallSolve<'a, N> {
             target,
             options,
             cur: 0,
-            points: [Point::new(); 3],
+            // Each built in place (an array repeat would build one and copy it).
+            points: [Point::new(), Point::new(), Point::new()],
         };
         solve.points[0].set_omegas(solve.chain.n, |i| start.joint_rotations[i]);
         solve.evaluate(0);
@@ -207,7 +208,9 @@ impl<'a, const N: usize> BallSolve<'a, N> {
         &self.points[self.cur]
     }
 
-    /// Forward kinematics and the residual of `self.points[i].rotations`.
+    /// Forward kinematics and the residual of `self.points[i].rotations` (inlined into the
+    /// trial, where the pass follows the rotations' products).
+    #[inline(always)]
     fn evaluate(&mut self, i: usize) {
         let chain = &self.chain;
         let point = &mut self.points[i];
