@@ -155,6 +155,27 @@ impl JointLimits {
         value.clamp(self.lower, self.upper)
     }
 
+    /// The half of finite limits away from one end: [mid, upper] away from the lower end
+    /// (`from_lower`), else [lower, mid], mid = (lower + upper) / 2; the limits themselves when an
+    /// end is infinite.
+    pub fn far_half(&self, from_lower: bool) -> JointLimits {
+        if !self.is_finite() {
+            return *self;
+        }
+        let mid = 0.5 * (self.lower + self.upper);
+        if from_lower {
+            JointLimits {
+                lower: mid,
+                upper: self.upper,
+            }
+        } else {
+            JointLimits {
+                lower: self.lower,
+                upper: mid,
+            }
+        }
+    }
+
     /// Whether these limits, as a hinge's, span a full turn: upper - lower >= 2 pi -
     /// [`FULL_TURN_GAP`]. Every rotation about the axis is then an angle within them (up to that
     /// gap), so no end stops the hinge: an angle beyond one end is the same rotation as an angle
@@ -645,8 +666,19 @@ impl Chain {
         config: &Configuration,
         rng: &mut R,
     ) -> Configuration {
+        self.random_configuration_within(config, &self.limits, rng)
+    }
+
+    /// [`Chain::random_configuration`] with each hinge and prismatic joint drawn within
+    /// `limits[i]` instead of its own limits (narrower ones, such as [`JointLimits::far_half`]).
+    pub(crate) fn random_configuration_within<R: Rng + ?Sized>(
+        &self,
+        config: &Configuration,
+        limits: &[Option<JointLimits>],
+        rng: &mut R,
+    ) -> Configuration {
         let mut out = config.clone();
-        for (i, (kind, limits)) in self.joints.iter().zip(&self.limits).enumerate() {
+        for (i, (kind, limits)) in self.joints.iter().zip(limits).enumerate() {
             match kind {
                 JointKind::Ball => out.joint_rotations[i] = log(&uniform_rotation(rng)),
                 JointKind::Hinge { axis } => {

@@ -120,3 +120,41 @@ fn the_fast_path_takes_the_general_paths_steps_on_urdf_arms() {
         }
     }
 }
+
+/// The bench's problem on the Puma 560 (its first 40 targets, its options: 40 restarts, progress
+/// window 2, DLS from lambda 0.3): many solves stall against the wrist and elbow stops and
+/// restart, their held joints drawn from the far halves of their limits, and the fast path
+/// takes the general code's steps: the same outcome, iterations and restarts, and the same joint
+/// values to 1e-12.
+#[test]
+fn restarts_from_stalls_at_the_stops_are_the_general_codes_on_the_fast_path() {
+    let arm = arm("puma560_robot.urdf");
+    let targets = ik_urdf::random_target_poses(&arm, 40, 1);
+    let options = |record_trace| SolverOptions {
+        tolerance: ik_urdf::TOLERANCE,
+        rotation_tolerance: ik_urdf::TOLERANCE,
+        max_iterations: ik_urdf::MAX_ITERATIONS,
+        start: Some(arm.start.clone()),
+        restarts: ik_urdf::RESTARTS,
+        restart_seed: 1 + ik_urdf::RESTART_SEED_OFFSET,
+        initial_damping: ik_urdf::INITIAL_DAMPING,
+        progress_window: ik_urdf::PROGRESS_WINDOW,
+        record_trace,
+        ..SolverOptions::default()
+    };
+    let mut restarts = 0;
+    for (i, target) in targets.iter().enumerate() {
+        let general = solve(&arm.chain, target, SolverKind::Dls, &options(true)).unwrap();
+        let fast = solve(&arm.chain, target, SolverKind::Dls, &options(false)).unwrap();
+        assert_eq!(
+            (general.outcome.name(), general.iterations, general.restarts),
+            (fast.outcome.name(), fast.iterations, fast.restarts),
+            "target {i}"
+        );
+        let d = joint_difference(&arm, &general, &fast);
+        assert!(d <= 1e-12, "target {i}: joint values differ by {d:e}");
+        assert!(fast.converged(), "target {i}: {fast}");
+        restarts += fast.restarts;
+    }
+    assert!(restarts >= 20, "{restarts} restarts");
+}

@@ -127,6 +127,48 @@ fn a_hinge_with_a_full_turn_of_limits_steps_through_its_ends() {
     }
 }
 
+/// The Puma 560 is not redundant for a pose (6 joints, 6 rows): a joint held at a stop leaves
+/// fewer free joints than rows, and the stall is a minimum on that joint's side. A restart draws
+/// such a joint from the half of its limits away from the stop: nearly every joint that ends a
+/// failed attempt at a stop starts the next one in its far half (uniform draws would put half of
+/// them there), and every trace entry stays within the limits.
+#[test]
+fn a_restart_draws_a_joint_held_at_a_stop_from_the_far_half_of_its_limits() {
+    let arm = arm("puma560_robot.urdf");
+    let chain = &arm.chain;
+    let options = SolverOptions {
+        record_trace: true,
+        restarts: 40,
+        progress_window: 2,
+        initial_damping: 0.3,
+        restart_seed: 2,
+        ..options(&arm)
+    };
+    let (mut far, mut held) = (0, 0);
+    for target in &ik_urdf::random_target_poses(&arm, 40, 1) {
+        let solution = solve(chain, target, SolverKind::Dls, &options).unwrap();
+        assert_within_limits(chain, &solution);
+        for pair in solution.trace.windows(2).filter(|w| w[1].restarted) {
+            let (stall, start) = (&pair[0].configuration, &pair[1].configuration);
+            let (before, after) = (chain.joint_values(stall), chain.joint_values(start));
+            for joint in chain.joints_at_limits(stall, 1e-12) {
+                let limits = chain.joint_limits()[joint].unwrap();
+                if limits.spans_full_turn() {
+                    continue;
+                }
+                let mid = 0.5 * (limits.lower + limits.upper);
+                held += 1;
+                far += usize::from((before[joint] < mid) != (after[joint] < mid));
+            }
+        }
+    }
+    assert!(held >= 20, "{held} joints at stops");
+    assert!(
+        far as f64 >= 0.9 * held as f64,
+        "{far} of {held} restarted in the far half"
+    );
+}
+
 #[test]
 fn the_transpose_solver_honours_the_limits_even_where_it_is_slow() {
     let arm = arm("lbr_iiwa_14_r820.urdf");

@@ -308,6 +308,11 @@ fn a_hinge_whose_limits_span_a_full_turn_wraps_and_a_narrower_one_or_a_slider_is
     assert!(!short.spans_full_turn());
     assert_eq!(short.project_angle(3.2), PI - 2.0 * FULL_TURN_GAP);
     assert_eq!(JointLimits::new(-1.5, 1.5).unwrap().project_angle(-2.0), -1.5);
+    // The half away from an end, for a restart's draw (the whole of a half-open range).
+    let l = JointLimits::new(-1.0, 2.0).unwrap();
+    assert_eq!(l.far_half(true), JointLimits::new(0.5, 2.0).unwrap());
+    assert_eq!(l.far_half(false), JointLimits::new(-1.0, 0.5).unwrap());
+    assert_eq!(open.far_half(false), open);
     // A step of a chain's full-turn hinge wraps, its slider with limits wider than 2 pi m is
     // clamped, and only the narrower limits stop a parameter (Chain::parameter_stops).
     let text = robot(

@@ -34,7 +34,7 @@ use rand::rngs::StdRng;
 
 use crate::chain::fk::pose_of;
 use crate::chain::jacobian::JacobianKind;
-use crate::chain::model::{Chain, Configuration, JointKind, random_joint_value};
+use crate::chain::model::{Chain, Configuration, JointKind, JointLimits, random_joint_value};
 
 use super::fast::{self, FastPath, PointResidual};
 use super::least_squares::pushes_out;
@@ -207,27 +207,25 @@ impl FastSolve<'_> {
         }
     }
 
+    /// Entry k of the descent direction -J^T e at the current point (`self.jac` computed there).
+    fn descent(&self, k: usize) -> f64 {
+        let m = self.m;
+        -self.jac[k * m..(k + 1) * m]
+            .iter()
+            .zip(&self.current().residual.e[..m])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+    }
+
     /// state.rs's `held_at_limits`: some joint at a limit that -J^T e pushes against.
     fn held_at_limits(&mut self) -> bool {
         if self.arm.joints.iter().all(|j| j.stops.is_none()) {
             return false;
         }
         self.jacobian();
-        let m = self.m;
-        let point = self.current();
-        self.arm
-            .joints
-            .iter()
-            .zip(self.jac.chunks_exact(m))
-            .enumerate()
-            .any(|(k, (joint, c))| {
-                let descent = -c
-                    .iter()
-                    .zip(&point.residual.e[..m])
-                    .map(|(a, b)| a * b)
-                    .sum::<f64>();
-                joint.stops.is_some_and(|l| pushes_out(point.q[k], &l, descent))
-            })
+        let q = &self.current().q;
+        (self.arm.joints.iter().enumerate())
+            .any(|(k, joint)| joint.stops.is_some_and(|l| pushes_out(q[k], &l, self.descent(k))))
     }
 
     /// A spare point = the current one bent by [`KICK_ANGLE`] at every hinge, alternating in sign by the
@@ -248,10 +246,30 @@ impl FastSolve<'_> {
         into
     }
 
+    /// state.rs's `restart_draw_limits`: each joint's limits, or with n <= m the half away from
+    /// the stop that the descent -J^T e pushes a held joint against (`self.jac` is the Jacobian at
+    /// the current point: the step that stalled computed it).
+    fn restart_draw_limits(&self) -> [Option<JointLimits>; MAX_FAST_JOINTS] {
+        let mut limits = [None; MAX_FAST_JOINTS];
+        let far = self.n() <= self.m;
+        for (k, joint) in self.arm.joints.iter().enumerate() {
+            limits[k] = joint.limits;
+            if let Some(stop) = joint.stops.filter(|_| far) {
+                let descent = self.descent(k);
+                if pushes_out(self.current().q[k], &stop, descent) {
+                    limits[k] = Some(stop.far_half(descent < 0.0));
+                }
+            }
+        }
+        limits
+    }
+
     /// A spare point = the closest (lowest ||e||) of [`RESTART_CANDIDATES`] random
-    /// configurations within the limits, drawn as [`Chain::random_configuration`] draws them
-    /// (state.rs's `restart_configuration`); returns its index.
+    /// configurations within the limits (a held joint's far half, `restart_draw_limits`), drawn
+    /// as [`Chain::random_configuration`] draws them (state.rs's `restart_configuration`);
+    /// returns its index.
     fn restart(&mut self, rng: &mut StdRng) -> usize {
+        let limits = self.restart_draw_limits();
         let (mut best, mut scratch) = self.spare();
         let mut lowest: Option<f64> = None;
         for _ in 0..RESTART_CANDIDATES {
@@ -261,7 +279,7 @@ impl FastSolve<'_> {
                 } else {
                     JointKind::Hinge { axis: joint.axis }
                 };
-                self.points[scratch].q[j] = random_joint_value(&kind, joint.limits, rng);
+                self.points[scratch].q[j] = random_joint_value(&kind, limits[j], rng);
             }
             self.evaluate(scratch);
             let error = self.points[scratch].residual.norm;

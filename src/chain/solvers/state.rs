@@ -406,7 +406,8 @@ impl<'a> SolverState<'a> {
     }
 
     /// Where a restart starts: of [`RESTART_CANDIDATES`] configurations drawn at random within the
-    /// limits ([`Chain::random_configuration`], from the seeded generator of the restarts), the one
+    /// limits ([`Chain::random_configuration`], from the seeded generator of the restarts; a joint
+    /// held at a stop within the half away from it, [`SolverState::restart_draw_limits`]), the one
     /// with the smallest ||e||. Picking the closest of a few draws costs a forward kinematics each
     /// and roughly halves the restarts a real arm with tight limits needs (the Puma 560's wrist and
     /// elbow limits leave one or two of its eight solution branches inside the limits).
@@ -416,9 +417,12 @@ impl<'a> SolverState<'a> {
             .restart_rng
             .take()
             .unwrap_or_else(|| StdRng::seed_from_u64(seed));
+        let limits = self.restart_draw_limits();
         let mut best: Option<(f64, Configuration)> = None;
         for _ in 0..RESTART_CANDIDATES {
-            let candidate = self.chain.random_configuration(&self.config, &mut rng);
+            let candidate = self
+                .chain
+                .random_configuration_within(&self.config, &limits, &mut rng);
             let pose = pose_from_rotations(self.chain, &candidate, &candidate.local_rotations());
             let error = Residual::of(&self.target, &pose, self.options.orientation_weight).norm();
             if best.as_ref().is_none_or(|(lowest, _)| error < *lowest) {
@@ -427,6 +431,44 @@ impl<'a> SolverState<'a> {
         }
         self.restart_rng = Some(rng);
         best.map_or_else(|| self.config.clone(), |(_, c)| c)
+    }
+
+    /// The limits a restart draws each joint within: its own, except that on a chain with no
+    /// more free parameters than the residual has rows (P <= m: an arm that is not redundant for
+    /// the target) a joint the stall holds at a stop, the descent -J^T e pushing against it, is
+    /// drawn from the [half of its limits away from that stop](JointLimits::far_half). Holding one
+    /// joint leaves such an arm fewer free parameters than rows, so the stall is a true minimum of
+    /// ||e|| within the limits, and its basin lies on the held joint's side: from starts drawn
+    /// there the Puma 560 falls back into it (75 of its 237 stalls on the bench's targets repeated
+    /// an earlier stall of the same solve). A redundant arm (the iiwa, 7 joints for 6 rows) can
+    /// move round a held joint, and draws from the whole range.
+    fn restart_draw_limits(&self) -> Vec<Option<JointLimits>> {
+        let mut limits = self.chain.joint_limits().to_vec();
+        if self.chain.parameter_count() > self.residual.vector.len()
+            || self.parameter_limits.iter().all(Option::is_none)
+        {
+            return limits;
+        }
+        let jac = least_squares::residual_jacobian(self);
+        let descent = -(jac.transpose() * &self.residual.vector);
+        self.keep_jacobian(jac);
+        let x = self.chain.parameters(&self.config);
+        let mut k = 0;
+        for (i, kind) in self.chain.joints().iter().enumerate() {
+            match kind {
+                JointKind::Ball => k += 3,
+                JointKind::Hinge { .. } | JointKind::Prismatic { .. } => {
+                    if let Some(stop) = self.parameter_limits[k]
+                        && least_squares::pushes_out(x[k], &stop, descent[k])
+                    {
+                        limits[i] = Some(stop.far_half(descent[k] < 0.0));
+                    }
+                    k += 1;
+                }
+                JointKind::Fixed => {}
+            }
+        }
+        limits
     }
 
     /// The current configuration bent by [`KICK_ANGLE`] at every joint, alternating in sign: about
