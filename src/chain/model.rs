@@ -403,8 +403,10 @@ impl Chain {
                     "mount rotation of joint {i} has a non-finite entry"
                 )));
             }
-            // Its components are at most MAX_LENGTH (checked above), so |bone|^2 cannot overflow.
+            // Its components are at most MAX_LENGTH (checked above), so |bone|^2 cannot overflow;
+            // its length must be at most MAX_LENGTH too, as every configuration's bone is.
             let (direction, length) = direction(&segment.bone).unwrap_or((Vector3::x_axis(), 0.0));
+            check_length_bound(length, &format!("length of the bone of joint {i}"))?;
             chain.bone_lengths.push(length);
             chain.bone_directions.push(direction);
             chain.mounts.push(segment.mount);

@@ -446,6 +446,11 @@ impl<'a> Tree<'a> {
         for &c in joint.origin.xyz.iter() {
             check_length_bound(c, "its origin xyz").map_err(|e| self.joint_error(j, e))?;
         }
+        // The origin is the bone before the joint: its length is bounded too, not only its
+        // coordinates (xyz = 1e12 0 1e12 is a bone of 1.41e12 m).
+        let xyz = Vector3::from(*joint.origin.xyz);
+        check_length_bound(xyz.norm(), "the length |xyz| of its origin")
+            .map_err(|e| self.joint_error(j, e))?;
         finite(&joint.origin.rpy, "origin rpy")?;
         let axis = Vector3::from(*joint.axis.xyz);
         let kind = match joint_type {

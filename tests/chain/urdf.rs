@@ -687,4 +687,42 @@ fn fuzz_findings_a_path_of_fixed_joints_and_a_huge_origin_are_refused_not_a_pani
     let long = huge.replace("1e300 1e300 0", "3e11 4e11 0");
     let arm = parse_urdf(&long, "arm.urdf", None, None).unwrap();
     assert_eq!(arm.chain.bone_lengths()[0], 5e11);
+    // Each coordinate within 1e12 m but the bone 1.41e12 m long: the chain loaded and forward
+    // kinematics then refused its own start pose. Refused at the joint's line now.
+    let diagonal = huge.replace("1e300 1e300 0", "1e12 0 1e12");
+    let msg = refused(&diagonal, None, None);
+    assert!(
+        msg.contains("joint 'j2'")
+            && msg.contains("line")
+            && msg.contains("|xyz| of its origin: 1414213562373"),
+        "{msg}"
+    );
+    let edge = huge.replace("1e300 1e300 0", "6e11 8e11 0");
+    let arm = parse_urdf(&edge, "arm.urdf", None, None).unwrap();
+    assert_eq!(arm.chain.bone_lengths()[0], 1e12);
+    assert!(arm.chain.forward_kinematics(&arm.start).is_ok());
+}
+
+#[test]
+fn a_serial_chain_refuses_a_bone_longer_than_the_largest_length_even_with_every_coordinate_within() {
+    use so3anim::chain::model::MAX_LENGTH;
+    use so3anim::chain::{Chain, Segment};
+    let segments = |bone: Vector3<f64>| {
+        vec![Segment {
+            kind: JointKind::hinge(Vector3::z()).unwrap(),
+            limits: None,
+            mount: nalgebra::Rotation3::identity(),
+            bone,
+        }]
+    };
+    let err = Chain::serial(
+        Vector3::zeros(),
+        segments(Vector3::new(MAX_LENGTH, 0.0, MAX_LENGTH)),
+    )
+    .err()
+    .expect("a bone of 1.41e12 m is refused");
+    assert_eq!(err.exit_code(), 2);
+    assert!(err.to_string().contains("length of the bone of joint 0"), "{err}");
+    let chain = Chain::serial(Vector3::zeros(), segments(Vector3::new(6e11, 8e11, 0.0))).unwrap();
+    assert!(chain.forward_kinematics(&chain.rest_configuration()).is_ok());
 }
