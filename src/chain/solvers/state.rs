@@ -40,8 +40,12 @@ use super::{
 /// solve to count as making progress.
 pub const PROGRESS_FRACTION: f64 = 0.01;
 
-/// How many random configurations a restart draws to start from the closest of them.
-pub const RESTART_CANDIDATES: usize = 16;
+/// How many random configurations a restart draws to start from the closest of them. The URDF
+/// bench over target seeds 1-3 and restart seeds 2, 3 and 7 (callgrind, instructions per DLS
+/// solve): 16 draws 191k (Puma 560) and 95k (iiwa), 8 draws 178k and 94k, 4 draws 178k and 94k,
+/// with the same solved counts; the closest of more draws is rarely in a better basin, and each
+/// draw costs a forward kinematics.
+pub const RESTART_CANDIDATES: usize = 8;
 
 /// A joint this close to an end of its limits (radians or metres) is reported at it.
 pub const LIMIT_REPORT_TOLERANCE: f64 = 1e-9;
