@@ -719,8 +719,7 @@ fn a_serial_chain_refuses_a_bone_longer_than_the_largest_length_even_with_every_
         Vector3::zeros(),
         segments(Vector3::new(MAX_LENGTH, 0.0, MAX_LENGTH)),
     )
-    .err()
-    .expect("a bone of 1.41e12 m is refused");
+    .expect_err("a bone of 1.41e12 m is refused");
     assert_eq!(err.exit_code(), 2);
     assert!(err.to_string().contains("length of the bone of joint 0"), "{err}");
     let chain = Chain::serial(Vector3::zeros(), segments(Vector3::new(6e11, 8e11, 0.0))).unwrap();
