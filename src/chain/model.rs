@@ -78,6 +78,16 @@ impl JointKind {
         })
     }
 
+    /// The limits that stop this joint, given its `limits`: those, except none for a hinge whose
+    /// limits [span a full turn](JointLimits::spans_full_turn) (a step beyond one end wraps round
+    /// to the other, [`JointLimits::project_angle`]).
+    pub fn stops(&self, limits: Option<JointLimits>) -> Option<JointLimits> {
+        match self {
+            JointKind::Hinge { .. } => limits.filter(|l| !l.spans_full_turn()),
+            _ => limits,
+        }
+    }
+
     /// The number of free parameters of this joint: 3 (ball), 1 (hinge, prismatic) or 0 (fixed).
     pub fn degrees_of_freedom(&self) -> usize {
         match self {

@@ -51,38 +51,30 @@ impl Chain {
     /// The limits of each free parameter (in the order of [`Chain::parameters`]): a limited hinge's
     /// or prismatic joint's, and none for ball-joint components, lengths and the base.
     pub fn parameter_limits(&self) -> Vec<Option<JointLimits>> {
+        self.per_parameter_limits(|_, limits| limits)
+    }
+
+    /// The limits that stop each free parameter: [`Chain::parameter_limits`], except none for a
+    /// hinge whose limits [span a full turn](JointLimits::spans_full_turn) ([`JointKind::stops`]).
+    pub fn parameter_stops(&self) -> Vec<Option<JointLimits>> {
+        self.per_parameter_limits(JointKind::stops)
+    }
+
+    /// `of(kind, limits)` of each hinge and prismatic joint at its parameter, none elsewhere.
+    fn per_parameter_limits(
+        &self,
+        of: impl Fn(&JointKind, Option<JointLimits>) -> Option<JointLimits>,
+    ) -> Vec<Option<JointLimits>> {
         let mut limits = Vec::with_capacity(self.parameter_count());
         for (kind, limit) in self.joints().iter().zip(self.joint_limits()) {
             match kind {
                 JointKind::Ball => limits.extend([None; 3]),
-                JointKind::Hinge { .. } | JointKind::Prismatic { .. } => limits.push(*limit),
+                JointKind::Hinge { .. } | JointKind::Prismatic { .. } => limits.push(of(kind, *limit)),
                 JointKind::Fixed => {}
             }
         }
         limits.resize(self.parameter_count(), None);
         limits
-    }
-
-    /// The limits that stop each free parameter: [`Chain::parameter_limits`], except none for a
-    /// hinge whose limits [span a full turn](JointLimits::spans_full_turn) (a step beyond one end
-    /// wraps round to the other, [`JointLimits::project_angle`]).
-    pub fn parameter_stops(&self) -> Vec<Option<JointLimits>> {
-        let mut stops = self.parameter_limits();
-        let mut k = 0;
-        for (kind, limit) in self.joints().iter().zip(self.joint_limits()) {
-            match kind {
-                JointKind::Ball => k += 3,
-                JointKind::Hinge { .. } => {
-                    if limit.is_some_and(|l| l.spans_full_turn()) {
-                        stops[k] = None;
-                    }
-                    k += 1;
-                }
-                JointKind::Prismatic { .. } => k += 1,
-                JointKind::Fixed => {}
-            }
-        }
-        stops
     }
 
     /// The configuration with free parameters `x` (the inverse of [`Chain::parameters`]); the fixed

@@ -50,7 +50,7 @@ pub(super) struct Movable {
     pub(super) prismatic: bool,
     pub(super) limits: Option<JointLimits>,
     /// The limits that stop it: `limits`, except none for a hinge whose limits span a full turn
-    /// ([`Chain::parameter_stops`]).
+    /// ([`JointKind::stops`]).
     pub(super) stops: Option<JointLimits>,
     /// Its index among the chain's joints.
     pub(super) joint: usize,
@@ -84,8 +84,7 @@ impl SerialArm {
                     coordinate: coordinate_axis(&axis),
                     prismatic: matches!(kind, JointKind::Prismatic { .. }),
                     limits: chain.joint_limits()[i],
-                    stops: chain.joint_limits()[i]
-                        .filter(|l| matches!(kind, JointKind::Prismatic { .. }) || !l.spans_full_turn()),
+                    stops: kind.stops(chain.joint_limits()[i]),
                     joint: i,
                 });
                 acc = Rigid::translation(Vector3::zeros());
