@@ -6,8 +6,8 @@
 //! residual of a trial point, the Jacobian, the joint limits a step pushes against, the kick, a
 //! restart's random draws, and what ends a solve.
 //!
-//! - [`run`]: state.rs's `step` and `run`: a step's proposal, at a stationary point (or
-//!   [`stagnating`]) the reach check, a kick ([`MAX_KICKS`], without restarts) or a restart, else
+//! - [`run`]: state.rs's `step` and `run`: a step's proposal (none when [`stagnating`]), at a
+//!   stationary point the reach check, a kick ([`MAX_KICKS`], without restarts) or a restart, else
 //!   stalled; then the end by residual or the iteration cap;
 //! - the steps, least_squares.rs's: Newton dx = -J^+ e by [`line_search`] (and the optimal
 //!   transpose direction when that does not halve ||e||, the lower residual winning), damped least
@@ -343,17 +343,24 @@ pub(super) fn run(path: &mut impl FastPath, kind: SolverKind, options: &SolverOp
         return run;
     }
     loop {
-        let proposal = match kind {
-            SolverKind::Newton => newton_step(path, options.singular_value_cutoff),
-            SolverKind::Dls => dls_step(path, &mut damping, options.initial_damping),
-            _ => transpose_step(path, options.transpose_step),
-        };
-        let stagnating = stagnating(
+        // A stagnating solve takes no step (state.rs's `step`).
+        let proposal = if stagnating(
             &history,
             options.progress_window,
             path.residual(path.current()).norm,
-        );
-        let (next, kicked, restarted) = match proposal.next.filter(|_| !stagnating) {
+        ) {
+            Proposal {
+                next: None,
+                damping: None,
+            }
+        } else {
+            match kind {
+                SolverKind::Newton => newton_step(path, options.singular_value_cutoff),
+                SolverKind::Dls => dls_step(path, &mut damping, options.initial_damping),
+                _ => transpose_step(path, options.transpose_step),
+            }
+        };
+        let (next, kicked, restarted) = match proposal.next {
             Some(next) => (next, false, false),
             None => {
                 if let Some(outcome) = path.out_of_reach() {

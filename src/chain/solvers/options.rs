@@ -59,8 +59,8 @@ pub struct SolverOptions {
     /// The seed of the restarts' random configurations (the same seed, the same solve).
     pub restart_seed: u64,
     /// When not 0: a solve whose last `progress_window` steps lowered ||e|| by less than 1 % in all
-    /// counts as stalled there (and kicks, restarts or stops as at a stationary point) instead of
-    /// creeping on to the iteration cap.
+    /// counts as stalled there (and kicks, restarts or stops as at a stationary point, without
+    /// computing another step) instead of creeping on to the iteration cap.
     pub progress_window: usize,
 }
 

@@ -247,11 +247,14 @@ impl FastSolve<'_> {
     }
 
     /// state.rs's `restart_draw_limits`: each joint's limits, or with n <= m the half away from
-    /// the stop that the descent -J^T e pushes a held joint against (`self.jac` is the Jacobian at
-    /// the current point: the step that stalled computed it).
-    fn restart_draw_limits(&self) -> [Option<JointLimits>; MAX_FAST_JOINTS] {
+    /// the stop that the descent -J^T e pushes a held joint against (the Jacobian computed at the
+    /// current point into `self.jac`).
+    fn restart_draw_limits(&mut self) -> [Option<JointLimits>; MAX_FAST_JOINTS] {
         let mut limits = [None; MAX_FAST_JOINTS];
         let far = self.n() <= self.m;
+        if far && self.arm.joints.iter().any(|j| j.stops.is_some()) {
+            self.jacobian();
+        }
         for (k, joint) in self.arm.joints.iter().enumerate() {
             limits[k] = joint.limits;
             if let Some(stop) = joint.stops.filter(|_| far) {

@@ -262,15 +262,24 @@ impl<'a> SolverState<'a> {
         if self.outcome.is_some() {
             return self.outcome;
         }
-        let proposal = match self.kind {
-            SolverKind::Newton => least_squares::newton_step(self),
-            SolverKind::Transpose => least_squares::transpose_step(self),
-            SolverKind::Dls => least_squares::dls_step(self),
-            SolverKind::Ccd => geometric::ccd_step(self),
-            SolverKind::Fabrik => geometric::fabrik_step(self),
+        // A stagnating solve takes no step: it kicks, restarts or ends as at a stationary point,
+        // and none of that needs the step (a restart computes the Jacobian it needs itself).
+        let proposal = if self.stagnating() {
+            Proposal {
+                next: None,
+                smallest_singular_value: None,
+                damping: None,
+            }
+        } else {
+            match self.kind {
+                SolverKind::Newton => least_squares::newton_step(self),
+                SolverKind::Transpose => least_squares::transpose_step(self),
+                SolverKind::Dls => least_squares::dls_step(self),
+                SolverKind::Ccd => geometric::ccd_step(self),
+                SolverKind::Fabrik => geometric::fabrik_step(self),
+            }
         };
-        let stagnating = self.stagnating();
-        let (next, kicked, restarted) = match proposal.next.filter(|_| !stagnating) {
+        let (next, kicked, restarted) = match proposal.next {
             Some(next) => (next, false, false),
             None => {
                 let closest_distance = self.residual.position;

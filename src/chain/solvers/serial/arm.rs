@@ -34,15 +34,51 @@ impl Rigid {
     }
 }
 
+/// A fixed rigid transform of forward kinematics, its rotation `None` when it is exactly the
+/// identity (URDF origins often have no rpy) and its translation `None` when it is zero, so that
+/// forward kinematics skips them.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Fixed {
+    pub(super) r: Option<Matrix3<f64>>,
+    pub(super) t: Option<Vector3<f64>>,
+}
+
+impl Fixed {
+    fn of(rigid: &Rigid) -> Fixed {
+        Fixed {
+            r: (rigid.r != Matrix3::identity()).then_some(rigid.r),
+            t: (rigid.t != Vector3::zeros()).then_some(rigid.t),
+        }
+    }
+
+    /// The frame (r, t) followed by this transform: (r R_F, t + r t_F).
+    #[inline(always)]
+    fn apply(&self, r: &mut Matrix3<f64>, t: &mut Vector3<f64>) {
+        if let Some(ft) = &self.t {
+            *t += *r * ft;
+        }
+        if let Some(fr) = &self.r {
+            *r *= fr;
+        }
+    }
+
+    /// This transform itself as (r, t): the identity frame followed by it, without the products
+    /// with the identity.
+    #[inline(always)]
+    fn start(&self) -> (Matrix3<f64>, Vector3<f64>) {
+        (
+            self.r.unwrap_or_else(Matrix3::identity),
+            self.t.unwrap_or_else(Vector3::zeros),
+        )
+    }
+}
+
 /// A movable joint of the compiled arm.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Movable {
     /// F_j: from the previous movable joint's moved frame (the world for the first) to this
-    /// joint's mounted frame; its rotation `None` when it is exactly the identity (URDF origins
-    /// often have no rpy) and its translation `None` when it is zero, so that forward kinematics
-    /// skips them.
-    pub(super) before_r: Option<Matrix3<f64>>,
-    pub(super) before_t: Option<Vector3<f64>>,
+    /// joint's mounted frame.
+    pub(super) before: Fixed,
     pub(super) axis: Unit<Vector3<f64>>,
     /// (k, s) when the axis is exactly s e_k (s = +-1), as URDF axes usually are: the joint's
     /// rotation then changes only two columns of the frame, and z_j is a column of it.
@@ -66,7 +102,8 @@ pub(super) fn coordinate_axis(axis: &Vector3<f64>) -> Option<(usize, f64)> {
 #[derive(Clone, Debug)]
 pub(super) struct SerialArm {
     pub(super) joints: Vec<Movable>,
-    pub(super) tip: Rigid,
+    /// F_tip, from the last movable joint's moved frame to the tip.
+    pub(super) tip: Fixed,
 }
 
 impl SerialArm {
@@ -78,8 +115,7 @@ impl SerialArm {
             acc.r *= chain.mounts()[i].matrix();
             if let Some(axis) = kind.axis() {
                 joints.push(Movable {
-                    before_r: (acc.r != Matrix3::identity()).then_some(acc.r),
-                    before_t: (acc.t != Vector3::zeros()).then_some(acc.t),
+                    before: Fixed::of(&acc),
                     axis,
                     coordinate: coordinate_axis(&axis),
                     prismatic: matches!(kind, JointKind::Prismatic { .. }),
@@ -92,7 +128,10 @@ impl SerialArm {
             let bone = chain.bone_directions()[i].into_inner() * config.bone_lengths[i];
             acc = acc.then(&Rigid::translation(bone));
         }
-        SerialArm { joints, tip: acc }
+        SerialArm {
+            joints,
+            tip: Fixed::of(&acc),
+        }
     }
 
     pub(super) fn n(&self) -> usize {
@@ -129,15 +168,16 @@ impl SerialArm {
     /// ```
     ///
     /// with (s', c) = (sin sq, cos sq): 12 products instead of a 3 x 3 product.
+    ///
+    /// The product starts at F_0 itself (not the identity times F_0).
     pub(super) fn forward_kinematics(&self, point: &mut Point) {
-        let mut r = Matrix3::identity();
-        let mut t = Vector3::zeros();
+        let Some(first) = self.joints.first() else {
+            return;
+        };
+        let (mut r, mut t) = first.before.start();
         for (j, joint) in self.joints.iter().enumerate() {
-            if let Some(before_t) = &joint.before_t {
-                t += r * before_t;
-            }
-            if let Some(before_r) = &joint.before_r {
-                r *= before_r;
+            if j > 0 {
+                joint.before.apply(&mut r, &mut t);
             }
             let q = point.q[j];
             let z = match joint.coordinate {
@@ -158,8 +198,9 @@ impl SerialArm {
                 r *= Rotation3::from_axis_angle(&joint.axis, q).matrix();
             }
         }
-        point.tip = t + r * self.tip.t;
-        point.frame = r * self.tip.r;
+        self.tip.apply(&mut r, &mut t);
+        point.tip = t;
+        point.frame = r;
     }
 }
 
