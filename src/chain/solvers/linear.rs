@@ -101,10 +101,10 @@ impl Gram {
         })
     }
 
-    /// The Cholesky factor L (lower triangle) of G + lambda^2 I, G = L L^T; `None` if a pivot is
+    /// The Cholesky factor L (lower triangle) of G + lambda^2 I = L L^T; `None` if a pivot is
     /// not positive or its square is below [`WELL_CONDITIONED`] times the largest diagonal entry of
     /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
-    fn cholesky(&self, lambda2: f64) -> Option<[[f64; 6]; 6]> {
+    fn cholesky(&self, lambda2: f64) -> Option<Cholesky> {
         with_size!(self.size, cholesky_of(self, lambda2, false))
     }
 
@@ -222,20 +222,30 @@ fn rows_gram_6(cols: &[f64]) -> [[f64; 6]; 6] {
     g
 }
 
-/// [`Gram::cholesky`] for size D.
+/// A Cholesky factor L (its lower triangle) and the reciprocals 1 / L_jj of its diagonal, by
+/// which its column j and both triangular solves multiply: a division is several times the
+/// latency of a product, and these are on the solve's chain of dependent operations.
+struct Cholesky {
+    l: [[f64; 6]; 6],
+    inverse_diagonal: [f64; 6],
+}
+
+/// [`Gram::cholesky`] for size D:
+///
+/// ```text
+/// L_jj = sqrt(G_jj + lambda^2 - sum_k<j L_jk^2),   L_ij = (G_ij - sum_k<j L_ik L_jk) (1 / L_jj)   (i > j)
+/// ```
+///
+/// With `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
 // Indices as in the formulas; with the size a constant the loops unroll.
 #[allow(clippy::needless_range_loop)]
-/// With `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
-fn cholesky_of<const D: usize>(
-    gram: &Gram,
-    lambda2: f64,
-    set_aside_zero_rows: bool,
-) -> Option<[[f64; 6]; 6]> {
+fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: bool) -> Option<Cholesky> {
     if gram.largest_diagonal.is_nan() || gram.largest_diagonal <= 0.0 {
         return None;
     }
     let floor = WELL_CONDITIONED * gram.largest_diagonal;
     let mut l = [[0.0; 6]; 6];
+    let mut inverse_diagonal = [0.0; 6];
     for j in 0..D {
         let mut known = 0.0;
         for k in 0..j {
@@ -251,16 +261,18 @@ fn cholesky_of<const D: usize>(
             return None;
         }
         let root = pivot.sqrt();
+        let inverse = 1.0 / root;
         l[j][j] = root;
+        inverse_diagonal[j] = inverse;
         for i in j + 1..D {
             let mut known = 0.0;
             for k in 0..j {
                 known += l[i][k] * l[j][k];
             }
-            l[i][j] = (gram.g[i][j] - known) / root;
+            l[i][j] = (gram.g[i][j] - known) * inverse;
         }
     }
-    Some(l)
+    Some(Cholesky { l, inverse_diagonal })
 }
 
 /// [`Gram::solve_into`] for size D.
@@ -274,7 +286,7 @@ fn solve_with<const D: usize>(
     lambda2: f64,
     dx: &mut [f64],
 ) -> bool {
-    let Some(l) = cholesky_of::<D>(gram, lambda2, true) else {
+    let Some(Cholesky { l, inverse_diagonal }) = cholesky_of::<D>(gram, lambda2, true) else {
         return false;
     };
     let columns = cols.chunks_exact(m);
@@ -298,14 +310,14 @@ fn solve_with<const D: usize>(
         for k in 0..i {
             v -= l[i][k] * y[k];
         }
-        y[i] = v / l[i][i];
+        y[i] = v * inverse_diagonal[i];
     }
     for i in (0..D).rev() {
         let mut v = y[i];
         for k in i + 1..D {
             v -= l[k][i] * y[k];
         }
-        y[i] = v / l[i][i];
+        y[i] = v * inverse_diagonal[i];
     }
     if gram.by_rows {
         for (out, c) in dx.iter_mut().zip(cols.chunks_exact(D)) {

@@ -374,9 +374,9 @@ pub(super) fn solve(
     let mut fast = FastSolve::new(&arm, target, options);
     fast.points[fast.cur].q = arm.values(chain, &start);
     fast.evaluate(fast.cur);
-    let first = *fast.current();
+    let first = fast.current().residual;
     let run = fast::run(&mut fast, kind, options);
-    let last = *fast.current();
+    let last = fast.current();
     let configuration = arm.configuration(&start, &last.q[..n]);
     let end = fast::End {
         pose: pose_of(chain, &configuration),
@@ -387,8 +387,8 @@ pub(super) fn solve(
     let start = fast::End {
         pose: pose_of(chain, &start),
         configuration: start,
-        position: first.residual.position,
-        rotation: first.residual.rotation_norm,
+        position: first.position,
+        rotation: first.rotation_norm,
     };
     fast::solution(chain, run, start, end)
 }

@@ -25,11 +25,11 @@ impl Rigid {
         }
     }
 
-    /// self, then `other` in self's frame.
-    pub(super) fn then(&self, other: &Rigid) -> Rigid {
+    /// self, then a translation by `t` in self's frame.
+    pub(super) fn then_translation(&self, t: &Vector3<f64>) -> Rigid {
         Rigid {
-            r: self.r * other.r,
-            t: self.t + self.r * other.t,
+            r: self.r,
+            t: self.t + self.r * t,
         }
     }
 }
@@ -112,7 +112,10 @@ impl SerialArm {
         let mut joints = Vec::with_capacity(MAX_FAST_JOINTS);
         let mut acc = Rigid::translation(config.base_translation);
         for (i, kind) in chain.joints().iter().enumerate() {
-            acc.r *= chain.mounts()[i].matrix();
+            // As forward kinematics, an identity mount is no product.
+            if chain.is_mounted(i) {
+                acc.r *= chain.mounts()[i].matrix();
+            }
             if let Some(axis) = kind.axis() {
                 joints.push(Movable {
                     before: Fixed::of(&acc),
@@ -126,7 +129,7 @@ impl SerialArm {
                 acc = Rigid::translation(Vector3::zeros());
             }
             let bone = chain.bone_directions()[i].into_inner() * config.bone_lengths[i];
-            acc = acc.then(&Rigid::translation(bone));
+            acc = acc.then_translation(&bone);
         }
         SerialArm {
             joints,
