@@ -767,8 +767,17 @@ impl Chain {
             .zip(&self.joints)
             .enumerate()
         {
+            // exp(0) is the identity: only a non-zero rotation can be too large to compute with.
             named_check(
-                |what| check_finite_vector(w, what).and_then(|()| checked_exp(w, what).map(|_| ())),
+                |what| {
+                    check_finite_vector(w, what).and_then(|()| {
+                        if *w == Vector3::zeros() {
+                            Ok(())
+                        } else {
+                            checked_exp(w, what).map(|_| ())
+                        }
+                    })
+                },
                 || format!("rotation of joint {i}"),
             )?;
             if !d.is_finite() {
