@@ -326,7 +326,8 @@ pub(super) fn run(path: &mut impl FastPath, kind: SolverKind, options: &SolverOp
     // ||e|| after each step since the start, the last kick or restart (only a progress window
     // reads it).
     let keep_history = options.progress_window > 0;
-    let mut history = Vec::new();
+    // Room for the usual attempt, so that it grows rarely.
+    let mut history = Vec::with_capacity(if keep_history { 32 } else { 0 });
     if keep_history {
         history.push(path.residual(path.current()).norm);
     }
