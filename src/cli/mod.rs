@@ -81,8 +81,9 @@ pub struct CommonArgs {
     #[arg(long)]
     pub adapter: Option<String>,
     /// Multisample antialiasing of the whole frame: 1 = none, 4 = every pixel 4x (default: the
-    /// whole frame 4x on a GPU; on a CPU adapter such as lavapipe the 3D views alone 4x with the
-    /// overlay, self-antialiased, at 1x: manifest `render.antialiasing` says which).
+    /// whole frame 4x on a GPU; on a CPU adapter such as lavapipe one sample with the 3D edges
+    /// given their 4x-MSAA colours by an edge pass, the overlay self-antialiased: manifest
+    /// `render.antialiasing` says which).
     #[arg(long, allow_negative_numbers = true)]
     pub msaa: Option<i64>,
     /// Text size as a factor of the house size, from 0.5 to 3 (e.g. 1.5 for the back rows of a
@@ -237,7 +238,7 @@ pub enum Command {
         #[arg(long, allow_hyphen_values = true)]
         size: Option<String>,
         /// `bench render` only: MSAA of the whole frame, 1 (none) or 4 (default: the renderer's
-        /// choice for the adapter, on a CPU adapter the 3D views alone 4x).
+        /// choice for the adapter, on a CPU adapter the edge pass).
         #[arg(long, allow_negative_numbers = true)]
         msaa: Option<i64>,
         /// Pick the GPU adapter whose name contains this (case-insensitive); also SO3ANIM_ADAPTER.

@@ -58,10 +58,11 @@ pub struct RenderRecord {
     /// `Vulkan`, `Gl`, ...
     pub backend: String,
     pub driver: String,
-    /// MSAA samples of the 3D views (1 = none).
+    /// MSAA samples of the 3D views (1 = none, and with the edge pass).
     pub msaa: u32,
-    /// Which parts were multisampled ([`crate::render::Antialiasing::label`]): `none (1x)`,
-    /// `3d-views 4x, overlay 1x` (the default on CPU rasterisers) or `whole frame 4x`.
+    /// How the frame was antialiased ([`crate::render::Antialiasing::label`]): `none (1x)`,
+    /// `3d-edges 4x coverage, overlay 1x` (the edge pass, the default on CPU rasterisers) or
+    /// `whole frame 4x`.
     pub antialiasing: String,
 }
 

@@ -137,30 +137,34 @@ fn gl_fallback_warning(adapter: &str) -> String {
     )
 }
 
-/// How a frame is antialiased: which parts are rendered multisampled.
+/// How a frame is antialiased: multisampled, or with the 3D edges' coverage computed.
 ///
 /// The overlay (2D rects, plot strokes, text) antialiases itself in every mode: strokes by
 /// analytic coverage `clamp(half width + 1/2 - |distance|, 0, 1)`, text by the glyph atlas'
-/// coverage. What MSAA adds is the coverage of 3D edges (silhouettes of meshes and tubes).
+/// coverage. What MSAA or the edge pass adds is the coverage of 3D edges (silhouettes, ribbon
+/// sides and creases of meshes and tubes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Antialiasing {
     /// One sample per pixel everywhere (`--msaa 1`): jagged 3D silhouettes.
     None,
-    /// The 3D views (their backgrounds, meshes and tubes) with `n`-fold MSAA in a target the size
-    /// of the views' bounding box, resolved and copied into the frame; the overlay drawn over them
-    /// with one sample. The default on CPU rasterisers (lavapipe, llvmpipe), which shade every
-    /// sample: it pays for the samples only where the 3D views are.
-    Views(u32),
     /// The whole frame with `n`-fold MSAA (`--msaa 4`); the default on GPUs.
     Frame(u32),
+    /// The 3D views with one sample in a target the size of their bounding box, copied into the
+    /// frame; then every visible 3D edge pixel gets the colour 4x MSAA would give it, from the
+    /// share of the 4 standard sample positions across the edge ([`super::edges`]: one bilinear
+    /// sample per edge pixel); the overlay is drawn over them with one sample. The default on
+    /// CPU rasterisers (lavapipe, llvmpipe), which shade every sample of a multisampled target:
+    /// for the five-panel 1280x720 frame this costs them about a sixth of the one-sample frame,
+    /// where 4x MSAA of the views alone cost about twice it.
+    Edges,
 }
 
 impl Antialiasing {
     /// The samples per pixel of the 3D views (what `render.msaa` in a manifest records).
     pub fn view_samples(self) -> u32 {
         match self {
-            Antialiasing::None => 1,
-            Antialiasing::Views(n) | Antialiasing::Frame(n) => n,
+            Antialiasing::None | Antialiasing::Edges => 1,
+            Antialiasing::Frame(n) => n,
         }
     }
 
@@ -168,27 +172,26 @@ impl Antialiasing {
     pub fn frame_samples(self) -> u32 {
         match self {
             Antialiasing::Frame(n) => n,
-            Antialiasing::None | Antialiasing::Views(_) => 1,
+            Antialiasing::None | Antialiasing::Edges => 1,
         }
     }
 
     /// A short name, as manifests and golden-image records write it: `none (1x)`,
-    /// `3d-views 4x, overlay 1x` or `whole frame 4x`.
+    /// `3d-edges 4x coverage, overlay 1x` or `whole frame 4x`.
     pub fn label(self) -> String {
         match self {
             Antialiasing::None => "none (1x)".to_string(),
-            Antialiasing::Views(n) => format!("3d-views {n}x, overlay 1x"),
             Antialiasing::Frame(n) => format!("whole frame {n}x"),
+            Antialiasing::Edges => "3d-edges 4x coverage, overlay 1x".to_string(),
         }
     }
 }
 
 /// The antialiasing: `--msaa 1` none, `--msaa N` the whole frame at N samples, if colour and
-/// depth formats support it; by default the whole frame at 4 samples on a GPU, and the 3D views
-/// alone at 4 samples on a CPU rasteriser ([`Antialiasing::Views`]), 1 where 4 is unsupported.
-/// CPU rasterisers shade every sample, so whole-frame 4x MSAA costs them about 3x the frame time
-/// (measured 10 vs 26-41 fps for the five-panel 1280x720 frame); the 3D views of that frame
-/// cover about a third of it.
+/// depth formats support it; by default the whole frame at 4 samples on a GPU, and the edge pass
+/// ([`Antialiasing::Edges`]) on a CPU rasteriser or where 4 samples are unsupported. CPU
+/// rasterisers shade every sample, so whole-frame 4x MSAA costs them about 3x the frame time
+/// (measured 10 vs 26-41 fps for the five-panel 1280x720 frame).
 pub fn antialiasing(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<Antialiasing> {
     let ok = |n: u32| {
         let color = adapter.get_texture_format_features(COLOR_FORMAT);
@@ -211,8 +214,7 @@ pub fn antialiasing(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
                 .filter(|&k| ok(k))
                 .collect::<Vec<_>>()
         ))),
-        None if !ok(4) => Ok(Antialiasing::None),
-        None if adapter.get_info().device_type == wgpu::DeviceType::Cpu => Ok(Antialiasing::Views(4)),
+        None if !ok(4) || adapter.get_info().device_type == wgpu::DeviceType::Cpu => Ok(Antialiasing::Edges),
         None => Ok(Antialiasing::Frame(4)),
     }
 }

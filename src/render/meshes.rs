@@ -4,6 +4,7 @@
 //! Every triangle winds counter-clockwise seen from outside (front face = CCW), and vertex
 //! normals point outwards; `tests` check both.
 
+use super::edges::{EdgeCandidate, EdgeCandidates, mesh_edges};
 use super::gpu::LitVertex;
 use crate::draw::Shape;
 use bytemuck::{Pod, Zeroable};
@@ -291,12 +292,17 @@ pub struct MeshRange {
     pub vertex_start: u32,
     pub vertex_end: u32,
     pub lowest_index: u32,
+    /// Its edges ([`mesh_edges`]): `edges[edge_first..edge_first + edge_count]`, in the mesh's own
+    /// vertex and triangle numbers.
+    pub edge_first: u32,
+    pub edge_count: u32,
 }
 
 /// All meshes concatenated into one vertex and one index list, with each kind's ranges.
 pub struct MeshPool {
     pub vertices: Vec<MeshVertex>,
     pub indices: Vec<u32>,
+    pub edges: Vec<EdgeCandidate>,
     /// Per [`MeshKind::ALL`] entry and level of detail.
     pub ranges: Vec<[MeshRange; LODS.len()]>,
 }
@@ -307,6 +313,7 @@ impl MeshPool {
         let mut pool = MeshPool {
             vertices: Vec::new(),
             indices: Vec::new(),
+            edges: Vec::new(),
             ranges: Vec::new(),
         };
         for kind in MeshKind::ALL {
@@ -321,7 +328,15 @@ impl MeshPool {
                     vertex_start: base + lowest_index,
                     vertex_end: base + m.indices.iter().copied().max().map_or(0, |v| v + 1),
                     lowest_index,
+                    edge_first: pool.edges.len() as u32,
+                    edge_count: 0,
                 };
+                let positions: Vec<[f32; 3]> = m.vertices.iter().map(|v| v.position).collect();
+                let normals: Vec<[f32; 3]> = m.vertices.iter().map(|v| v.normal).collect();
+                // A tube cap's rim always joins its tube: not an open side.
+                let edges = mesh_edges(&positions, &normals, &m.indices, kind != MeshKind::Cap);
+                range.edge_count = edges.len() as u32;
+                pool.edges.extend(edges);
                 pool.vertices.extend_from_slice(&m.vertices);
                 pool.indices.extend_from_slice(&m.indices);
             }
@@ -335,7 +350,8 @@ impl MeshPool {
         self.ranges[kind as usize][lod.min(LODS.len() - 1)]
     }
 
-    /// Appends the unit mesh `kind` placed by `m` as world-space vertices and absolute indices.
+    /// Appends the unit mesh `kind` placed by `m` as world-space vertices and absolute indices,
+    /// and its edges to `edges` (absolute vertex and triangle numbers).
     /// Normals map by the cofactor matrix det(A) A^-T = [b x c, c x a, a x b] of the linear part
     /// A = [a b c], times sign(det A); a mirrored placement (det A < 0) has its triangles
     /// reversed so they still wind counter-clockwise seen from outside.
@@ -350,8 +366,10 @@ impl MeshPool {
         m: &PlacedMesh,
         vertices: &mut Vec<LitVertex>,
         indices: &mut Vec<u32>,
+        edges: &mut EdgeCandidates,
     ) {
         let range = self.range(kind, lod);
+        let face_offset = (indices.len() / 3) as u32;
         let r = &m.rows;
         let a = [r[0][0], r[1][0], r[2][0]];
         let b = [r[0][1], r[1][1], r[2][1]];
@@ -374,6 +392,10 @@ impl MeshPool {
             });
         }
         let shift = |i: u32| i - range.lowest_index + offset;
+        let own = &self.edges[range.edge_first as usize..(range.edge_first + range.edge_count) as usize];
+        edges
+            .edges
+            .extend(own.iter().map(|e| e.shifted(shift, face_offset)));
         for t in tris.chunks(3) {
             if det < 0.0 {
                 indices.extend_from_slice(&[shift(t[0]), shift(t[2]), shift(t[1])]);
@@ -434,7 +456,14 @@ mod tests {
                 }],
                 Vec::new(),
             );
-            pool.expand(MeshKind::Sphere, 1, &m, &mut v, &mut idx);
+            pool.expand(
+                MeshKind::Sphere,
+                1,
+                &m,
+                &mut v,
+                &mut idx,
+                &mut crate::render::edges::EdgeCandidates::default(),
+            );
             assert_eq!(
                 idx.iter().min(),
                 Some(&1),

@@ -9,19 +9,20 @@
 //! calls for a five-panel frame. The multisampled colour target (sRGB) is resolved and copied into a staging
 //! buffer with rows padded to 256 bytes, then read back.
 //!
-//! With [`Antialiasing::Views`] (the default on CPU rasterisers) the backgrounds and 3D views are
-//! drawn instead into multisampled targets the size of the views' bounding box
+//! With [`Antialiasing::Edges`] (the default on CPU rasterisers) the backgrounds and 3D views are
+//! drawn instead with one sample into targets the size of the views' bounding box
 //! ([`prepare::FramePlan::views_box`]; cleared to the scenes' background when they share an
-//! opaque one, [`prepare::FramePlan::shared_scene_background`], instead of drawing its quads at
-//! every sample), resolved there, and each scene's rectangle copied into the cleared one-sample
-//! frame, over which the overlay is drawn: three passes (views, clear, overlay) and a copy per
-//! scene. The
-//! overlay's depths all lie in front of every scene's, so a fresh depth buffer orders it as the
-//! scenes' one would.
+//! opaque one, [`prepare::FramePlan::shared_scene_background`], instead of drawing its quads),
+//! and each scene's rectangle is copied into the cleared frame; the edge pass ([`edges`]) then
+//! gives every visible 3D edge pixel its 4x-MSAA colour from the views' colour and depth, and
+//! the overlay is drawn over it all: four passes (views, clear, edges, overlay) and a copy per
+//! scene. The overlay's depths all lie in front of every scene's, so a fresh depth buffer orders
+//! it as the scenes' one would.
 //!
 //! | file | content |
 //! |------|---------|
-//! | [`device`] | adapter choice, MSAA support, device creation |
+//! | [`device`] | adapter choice, antialiasing, device creation |
+//! | [`edges`] | the 3D edges that show, and their antialiasing pass (GPAA) |
 //! | [`meshes`] | unit meshes, placed on the CPU into world-space vertices |
 //! | [`tubes`] | thick 3D polylines -> swept circles or camera-facing ribbons, round caps |
 //! | [`overlay`] | 2D rects, round-capped polylines and glyph quads as triangles |
@@ -32,6 +33,7 @@
 //! | [`readback`] | staging ring and padded-row readback |
 
 pub mod device;
+pub mod edges;
 pub mod gpu;
 pub mod meshes;
 pub mod overlay;
@@ -61,8 +63,8 @@ pub struct RendererOptions {
     /// `SO3ANIM_ADAPTER` is read, and when that is unset the preferred adapter is used.
     pub adapter: Option<String>,
     /// MSAA samples of the whole frame: `Some(1)` none, `Some(4)` the whole frame 4x; `None` = the
-    /// adapter's default: the whole frame 4x on a GPU, the 3D views alone 4x with the overlay at
-    /// 1x on a CPU rasteriser ([`Antialiasing`], [`device::antialiasing`]).
+    /// adapter's default: the whole frame 4x on a GPU, the edge pass (the 3D edges at 4x-MSAA
+    /// coverage, one sample) on a CPU rasteriser ([`Antialiasing`], [`device::antialiasing`]).
     pub msaa: Option<u32>,
 }
 
@@ -157,6 +159,8 @@ pub struct Renderer {
     lit_indices: GrowBuffer,
     solid: GrowBuffer,
     text: GrowBuffer,
+    edge_vertices: GrowBuffer,
+    edge_indices: GrowBuffer,
     scene_uniforms: GrowBuffer,
     scene_bind_group: wgpu::BindGroup,
     overlay_uniform: wgpu::Buffer,
@@ -167,6 +171,11 @@ pub struct Renderer {
     /// the scene backgrounds drawn into [`ViewTargets`].
     views_uniform: wgpu::Buffer,
     views_bind_group: wgpu::BindGroup,
+    /// The edge pass's uniform, bilinear sampler, and bind group over the current
+    /// [`ViewTargets`] (with [`Antialiasing::Edges`]).
+    edge_uniform: wgpu::Buffer,
+    bilinear: wgpu::Sampler,
+    edge_bind_group: Option<wgpu::BindGroup>,
     targets: Option<Targets>,
     views: Option<ViewTargets>,
     plan: FramePlan,
@@ -204,6 +213,28 @@ fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     })
 }
 
+/// A bind group of `layout` with `resources` at bindings 0, 1, 2, ...
+fn bind_group(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    resources: &[wgpu::BindingResource],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = resources
+        .iter()
+        .enumerate()
+        .map(|(binding, resource)| wgpu::BindGroupEntry {
+            binding: binding as u32,
+            resource: resource.clone(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &entries,
+    })
+}
+
 fn overlay_bind_group(
     device: &wgpu::Device,
     p: &Pipelines,
@@ -211,30 +242,39 @@ fn overlay_bind_group(
     atlas: &wgpu::Texture,
 ) -> wgpu::BindGroup {
     let view = atlas.create_view(&Default::default());
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("overlay"),
-        layout: &p.overlay_layout,
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: uniform.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(&view),
-            },
-        ],
-    })
+    let resources = [
+        uniform.as_entire_binding(),
+        wgpu::BindingResource::TextureView(&view),
+    ];
+    bind_group(device, "overlay", &p.overlay_layout, &resources)
+}
+
+/// The edge pass's bind group: `uniform`, the one-sample 3D views' colour and depth, `sampler`.
+fn edge_bind_group(
+    device: &wgpu::Device,
+    p: &Pipelines,
+    uniform: &wgpu::Buffer,
+    views: &ViewTargets,
+    sampler: &wgpu::Sampler,
+) -> wgpu::BindGroup {
+    let resources = [
+        uniform.as_entire_binding(),
+        wgpu::BindingResource::TextureView(&views.color_view),
+        wgpu::BindingResource::TextureView(&views.depth_view),
+        wgpu::BindingResource::Sampler(sampler),
+    ];
+    bind_group(device, "edges", &p.edge_layout, &resources)
 }
 
 /// Begins a render pass into `view` (resolved into `resolve` with MSAA, the samples then
-/// discarded), loading or clearing the colour, with a cleared depth buffer that is not kept.
+/// discarded), loading or clearing the colour, with `depth` (a depth buffer, cleared, and whether
+/// to keep it after the pass) or none.
 fn begin_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     view: &wgpu::TextureView,
     resolve: Option<&wgpu::TextureView>,
     load: wgpu::LoadOp<wgpu::Color>,
-    depth: &wgpu::TextureView,
+    depth: Option<(&wgpu::TextureView, bool)>,
 ) -> wgpu::RenderPass<'e> {
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("frame"),
@@ -251,11 +291,15 @@ fn begin_pass<'e>(
                 },
             },
         })],
-        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: depth,
+        depth_stencil_attachment: depth.map(|(view, keep)| wgpu::RenderPassDepthStencilAttachment {
+            view,
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(1.0),
-                store: wgpu::StoreOp::Discard,
+                store: if keep {
+                    wgpu::StoreOp::Store
+                } else {
+                    wgpu::StoreOp::Discard
+                },
             }),
             stencil_ops: None,
         }),
@@ -302,6 +346,13 @@ impl Renderer {
         };
         let overlay_uniform = uniform("overlay uniform");
         let views_uniform = uniform("3d views box uniform");
+        let edge_uniform = uniform("3d edges uniform");
+        let bilinear = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("3d edges bilinear"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         let atlas = GlyphAtlas::new(max_size.min(8192));
         let atlas_tex = atlas_texture(&device, atlas.size());
         let views_bind_group = overlay_bind_group(&device, &pipelines, &views_uniform, &atlas_tex);
@@ -311,6 +362,8 @@ impl Renderer {
             lit_indices: GrowBuffer::new(&device, "lit indices", wgpu::BufferUsages::INDEX, 1 << 21),
             solid: GrowBuffer::new(&device, "overlay solids", vertex, 1 << 18),
             text: GrowBuffer::new(&device, "overlay text", vertex, 1 << 16),
+            edge_vertices: GrowBuffer::new(&device, "3d edge vertices", vertex, 1 << 18),
+            edge_indices: GrowBuffer::new(&device, "3d edge indices", wgpu::BufferUsages::INDEX, 1 << 17),
             device,
             queue,
             summary,
@@ -327,6 +380,9 @@ impl Renderer {
             overlay_bind_group,
             views_uniform,
             views_bind_group,
+            edge_uniform,
+            bilinear,
+            edge_bind_group: None,
             targets: None,
             views: None,
             plan: FramePlan::default(),
@@ -354,13 +410,15 @@ impl Renderer {
         self.max_size
     }
 
-    /// The antialiasing in use, in words: "none (MSAA x1)", "3D views MSAA x4, overlay x1" or
-    /// "MSAA x4, whole frame".
+    /// The antialiasing in use, in words: "none (MSAA x1)", "MSAA x4, whole frame" or "3D edges
+    /// at 4x MSAA coverage (1 sample + edge pass), overlay x1".
     pub fn antialiasing(&self) -> String {
         match self.aa {
             Antialiasing::None => "none (MSAA x1)".to_string(),
-            Antialiasing::Views(n) => format!("3D views MSAA x{n}, overlay x1"),
             Antialiasing::Frame(n) => format!("MSAA x{n}, whole frame"),
+            Antialiasing::Edges => {
+                "3D edges at 4x MSAA coverage (1 sample + edge pass), overlay x1".to_string()
+            }
         }
     }
 
@@ -490,6 +548,7 @@ impl Renderer {
             self.targets = Some(Targets::new(&self.device, w, h, samples, STAGING_RING));
         }
         let mut plan = std::mem::take(&mut self.plan);
+        plan.antialias_edges = self.aa == Antialiasing::Edges;
         let start = Instant::now();
         let built = plan.build(list, &self.pool, &mut self.atlas);
         let prepare = start.elapsed();
@@ -552,21 +611,38 @@ impl Renderer {
             .write(device, queue, bytemuck::cast_slice(&plan.lit_indices));
         self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
         self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
+        self.edge_vertices
+            .write(device, queue, bytemuck::cast_slice(&plan.edges.vertices));
+        self.edge_indices
+            .write(device, queue, bytemuck::cast_slice(&plan.edges.indices));
         queue.write_buffer(
             &self.overlay_uniform,
             0,
             bytemuck::bytes_of(&plan.overlay_uniform),
         );
 
-        // The 3D views' own targets, when they are multisampled apart from the frame.
+        // The 3D views' own targets, when they are drawn apart from the frame.
         let views_box = match self.aa {
-            Antialiasing::Views(n) => plan.views_box().map(|b| (b, n)),
+            Antialiasing::Edges => plan.views_box(),
             _ => None,
         };
-        if let Some(([x, y, w, h], n)) = views_box {
+        if let Some([x, y, w, h]) = views_box {
             if self.views.as_ref().is_none_or(|v| v.size() != [w, h]) {
-                self.views = Some(ViewTargets::new(device, w, h, n));
+                let views = ViewTargets::new(device, w, h);
+                self.edge_bind_group = Some(edge_bind_group(
+                    device,
+                    &self.pipelines,
+                    &self.edge_uniform,
+                    &views,
+                    &self.bilinear,
+                ));
+                self.views = Some(views);
             }
+            let edge_uniform = gpu::EdgeUniform {
+                frame_size: [plan.width as f32, plan.height as f32],
+                views_origin: [x as f32, y as f32],
+            };
+            queue.write_buffer(&self.edge_uniform, 0, bytemuck::bytes_of(&edge_uniform));
             let uniform = gpu::OverlayUniform {
                 target_size: [w as f32, h as f32],
                 origin: [x as f32, y as f32],
@@ -582,47 +658,34 @@ impl Renderer {
             device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let [r, g, b, a] = plan.clear;
         let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
-        match (views_box, &self.views) {
-            (Some(([x, y, ..], _)), Some(views)) => {
+        match (views_box, &self.views, &self.edge_bind_group) {
+            (Some([x, y, ..]), Some(views), Some(edge_group)) => {
                 {
                     // Cleared to the scenes' shared background, if they share one, instead of
-                    // drawing their background quads at every sample.
+                    // drawing their background quads.
                     let (views_clear, backgrounds) = match plan.shared_scene_background {
                         Some([r, g, b, a]) => (wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), None),
                         None => (clear, Some(&self.views_bind_group)),
                     };
-                    let mut pass = begin_pass(
-                        &mut encoder,
-                        &views.msaa_view,
-                        Some(&views.resolve_view),
-                        views_clear,
-                        &views.depth_view,
-                    );
+                    // The depth is kept for the edge pass.
+                    let depth = Some((&views.depth_view, true));
+                    let mut pass = begin_pass(&mut encoder, &views.color_view, None, views_clear, depth);
                     self.draw_scenes(&mut pass, plan, [x, y], backgrounds);
-                    // wgpu's GL backend resolves with glBlitFramebuffer, which obeys the scissor
-                    // still set: the whole box must resolve, not the last view alone.
-                    let [w, h] = views.size();
-                    pass.set_scissor_rect(0, 0, w, h);
                 }
-                // Clear the frame, copy the resolved views in, draw the overlay over them.
-                drop(begin_pass(
-                    &mut encoder,
-                    &targets.resolve_view,
-                    None,
-                    clear,
-                    &targets.depth_view,
-                ));
+                // Clear the frame, copy the views in, antialias their edges, draw the overlay.
+                drop(begin_pass(&mut encoder, &targets.resolve_view, None, clear, None));
                 for scene in &plan.scenes {
                     targets.copy_views_in(&mut encoder, views, [x, y], scene.scissor);
                 }
                 let load = wgpu::LoadOp::Load;
-                let mut pass = begin_pass(
-                    &mut encoder,
-                    &targets.resolve_view,
-                    None,
-                    load,
-                    &targets.depth_view,
-                );
+                // The edges in a pass of their own: in the overlay's pass, the one draw that
+                // samples a texture cost lavapipe's queue thread 4-6 ms more per frame.
+                {
+                    let mut pass = begin_pass(&mut encoder, &targets.resolve_view, None, load, None);
+                    self.draw_edges(&mut pass, plan, edge_group);
+                }
+                let depth = Some((&targets.depth_view, false));
+                let mut pass = begin_pass(&mut encoder, &targets.resolve_view, None, load, depth);
                 self.draw_overlay(&mut pass, plan);
             }
             _ => {
@@ -630,7 +693,8 @@ impl Renderer {
                     Some(m) => (m, Some(&targets.resolve_view)),
                     None => (&targets.resolve_view, None),
                 };
-                let mut pass = begin_pass(&mut encoder, view, resolve, clear, &targets.depth_view);
+                let depth = Some((&targets.depth_view, false));
+                let mut pass = begin_pass(&mut encoder, view, resolve, clear, depth);
                 self.draw_scenes(&mut pass, plan, [0, 0], Some(&self.overlay_bind_group));
                 self.draw_overlay(&mut pass, plan);
             }
@@ -678,6 +742,22 @@ impl Renderer {
                 pass.set_pipeline(&p.lit[d.translucent as usize]);
                 pass.draw_indexed(d.first..d.first + d.count, 0, 0..1);
             }
+        }
+    }
+
+    /// The antialiased 3D edges of every scene, each within its scissor, reading the one-sample
+    /// views through `group` ([`edges`]).
+    fn draw_edges(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan, group: &wgpu::BindGroup) {
+        pass.set_viewport(0.0, 0.0, plan.width as f32, plan.height as f32, 0.0, 1.0);
+        pass.set_pipeline(&self.pipelines.edge);
+        pass.set_bind_group(0, group, &[]);
+        pass.set_vertex_buffer(0, self.edge_vertices.buffer.slice(..));
+        pass.set_index_buffer(self.edge_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+        for scene in plan.scenes.iter().filter(|s| s.edges[1] > 0) {
+            let [sx, sy, sw, sh] = scene.scissor;
+            pass.set_scissor_rect(sx, sy, sw, sh);
+            let [first, count] = scene.edges;
+            pass.draw_indexed(first..first + count, 0, 0..1);
         }
     }
 

@@ -6,6 +6,7 @@
 //! earlier ones the way a painter would, with no depth clears between them. Each scene's
 //! background quad sits at the far end of its slice.
 
+use super::edges::{EdgeCandidates, EdgeQuads, EdgeView, Projected, push_visible_edges};
 use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SceneUniform, linear_color};
 use super::meshes::{LODS, MeshKind, MeshPool, PlacedMesh, lod_for};
 use super::overlay::{push_glyph, push_polyline, push_quad};
@@ -45,6 +46,8 @@ pub struct ScenePlan {
     /// Index of its block in the uniform buffer.
     pub uniform_index: u32,
     pub draws: Vec<SceneDraw>,
+    /// Its antialiased edges: indices `first..first + count` of the frame plan's edge quads.
+    pub edges: [u32; 2],
 }
 
 /// Everything one frame needs, reused between frames (vectors keep their capacity).
@@ -59,6 +62,16 @@ pub struct FramePlan {
     /// World-space vertices of every placed mesh and tube of the frame.
     pub lit_vertices: Vec<LitVertex>,
     pub lit_indices: Vec<u32>,
+    /// Whether to find the visible 3D edges and fill [`FramePlan::edges`]
+    /// ([`super::Antialiasing::Edges`]).
+    pub antialias_edges: bool,
+    /// The parallelograms of the visible 3D edges of every scene ([`super::edges`]), in frame
+    /// pixels.
+    pub edges: EdgeQuads,
+    /// Scratch: the edges of the scene being built that may show.
+    edge_candidates: EdgeCandidates,
+    /// Scratch: the scene's vertices projected into the frame.
+    projected: Vec<Projected>,
     /// Scratch: the ring records of the tubes being swept.
     rings: Vec<TubePointGpu>,
     /// Scratch: the end caps of the tube being swept.
@@ -219,6 +232,11 @@ struct RibbonView {
     units_per_px_at_unit_depth: f32,
 }
 
+/// Pixels per world unit at unit view depth in `scene`'s viewport: (h / 2) / tan(fov_y / 2).
+fn px_per_unit_at_unit_depth(scene: &Scene3d) -> f32 {
+    0.5 * scene.viewport.h / (0.5 * scene.camera.fov_y_deg.to_radians()).tan()
+}
+
 fn view_depth(eye: &Point3<f32>, forward: &Vector3<f32>, p: &Point3<f32>) -> f32 {
     (p - eye).dot(forward)
 }
@@ -265,6 +283,7 @@ impl FramePlan {
         self.uniforms.clear();
         self.lit_vertices.clear();
         self.lit_indices.clear();
+        self.edges.clear();
         self.solid.clear();
         self.text.clear();
         self.spare_draws.extend(self.scenes.drain(..).map(|s| s.draws));
@@ -311,17 +330,36 @@ impl FramePlan {
                 );
             }
             let uniform_index = self.uniforms.len() as u32;
-            self.uniforms
-                .push(scene_uniform(&scene.camera, v.w / v.h, bounds(scene)));
+            let uniform = scene_uniform(&scene.camera, v.w / v.h, bounds(scene));
+            self.uniforms.push(uniform);
             let mut draws = self.spare_draws.pop().unwrap_or_default();
             draws.clear();
+            let first_vertex = self.lit_vertices.len() as u32;
+            self.edge_candidates.clear();
             self.build_scene(scene, i, pool, &mut draws)?;
+            let viewport = [vx0, vy0, vx1 - vx0, vy1 - vy0];
+            let depth_range = [lo + 1e-5, far_end - 1e-5];
+            let first_edge = self.edges.indices.len() as u32;
+            if self.antialias_edges {
+                let px_per_unit = px_per_unit_at_unit_depth(scene);
+                let view = EdgeView::of(scene, &uniform, viewport, depth_range, px_per_unit);
+                push_visible_edges(
+                    &view,
+                    &self.lit_vertices,
+                    first_vertex,
+                    &self.lit_indices,
+                    &self.edge_candidates,
+                    &mut self.projected,
+                    &mut self.edges,
+                );
+            }
             self.scenes.push(ScenePlan {
-                viewport: [vx0, vy0, vx1 - vx0, vy1 - vy0],
+                viewport,
                 scissor: sc,
-                depth_range: [lo + 1e-5, far_end - 1e-5],
+                depth_range,
                 uniform_index,
                 draws,
+                edges: [first_edge, self.edges.indices.len() as u32 - first_edge],
             });
         }
         self.background_vertices = self.solid.len() as u32;
@@ -397,8 +435,7 @@ impl FramePlan {
         let mut translucent = std::mem::take(&mut self.translucent);
         translucent.clear();
         let opaque_first = self.lit_indices.len() as u32;
-        // Pixels per world unit at unit view depth.
-        let px_per_unit = 0.5 * scene.viewport.h / (0.5 * scene.camera.fov_y_deg.to_radians()).tan();
+        let px_per_unit = px_per_unit_at_unit_depth(scene);
         for (k, m) in scene.meshes.iter().enumerate() {
             if !m.transform.iter().all(|v| v.is_finite()) {
                 return Err(Error::input(format!(
@@ -428,6 +465,7 @@ impl FramePlan {
                     &placed(m),
                     &mut self.lit_vertices,
                     &mut self.lit_indices,
+                    &mut self.edge_candidates,
                 );
             }
         }
@@ -468,9 +506,14 @@ impl FramePlan {
         let translucent_first = self.lit_indices.len() as u32;
         for (_, item) in translucent.drain(..) {
             match item {
-                Translucent::Mesh(m, kind, lod) => {
-                    pool.expand(kind, lod, &m, &mut self.lit_vertices, &mut self.lit_indices)
-                }
+                Translucent::Mesh(m, kind, lod) => pool.expand(
+                    kind,
+                    lod,
+                    &m,
+                    &mut self.lit_vertices,
+                    &mut self.lit_indices,
+                    &mut self.edge_candidates,
+                ),
                 Translucent::Tube(k) => {
                     let t = &scene.tubes[k];
                     self.push_tube_geometry(t, nearest_px_per_unit(t), &view, pool)
@@ -512,11 +555,24 @@ impl FramePlan {
                 view.units_per_px_at_unit_depth,
                 &mut self.lit_vertices,
                 &mut self.lit_indices,
+                &mut self.edge_candidates,
             );
         } else {
-            sweep(&self.rings, &mut self.lit_vertices, &mut self.lit_indices);
+            sweep(
+                &self.rings,
+                &mut self.lit_vertices,
+                &mut self.lit_indices,
+                &mut self.edge_candidates,
+            );
             for c in &self.caps {
-                pool.expand(MeshKind::Cap, 0, c, &mut self.lit_vertices, &mut self.lit_indices);
+                pool.expand(
+                    MeshKind::Cap,
+                    0,
+                    c,
+                    &mut self.lit_vertices,
+                    &mut self.lit_indices,
+                    &mut self.edge_candidates,
+                );
             }
         }
     }

@@ -96,39 +96,37 @@ fn texture(
     })
 }
 
-/// The targets of [`super::device::Antialiasing::Views`]: multisampled colour and depth the size
-/// of the 3D views' bounding box, and the one-sample texture they resolve into, which is then
-/// copied into the frame.
+/// The targets of the 3D views drawn apart from the frame ([`super::device::Antialiasing::Edges`]):
+/// one-sample colour and depth the size of the 3D views' bounding box. The colour is copied into
+/// the frame; the edge pass samples both.
 pub struct ViewTargets {
     width: u32,
     height: u32,
-    pub msaa_view: wgpu::TextureView,
+    pub color: wgpu::Texture,
+    pub color_view: wgpu::TextureView,
     pub depth_view: wgpu::TextureView,
-    pub resolve: wgpu::Texture,
-    pub resolve_view: wgpu::TextureView,
 }
 
 impl ViewTargets {
-    /// Targets for a `width` x `height` box of 3D views at `samples` samples.
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> ViewTargets {
-        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let msaa = |label, format| texture(device, label, width, height, samples, format, attach);
-        let resolve = texture(
+    /// Targets for a `width` x `height` box of 3D views.
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> ViewTargets {
+        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+        let color = texture(
             device,
-            "3d views resolved",
+            "3d views",
             width,
             height,
             1,
             COLOR_FORMAT,
-            attach | wgpu::TextureUsages::COPY_SRC,
+            usage | wgpu::TextureUsages::COPY_SRC,
         );
+        let depth = texture(device, "3d views depth", width, height, 1, DEPTH_FORMAT, usage);
         ViewTargets {
             width,
             height,
-            msaa_view: msaa("3d views msaa colour", COLOR_FORMAT).create_view(&Default::default()),
-            depth_view: msaa("3d views msaa depth", DEPTH_FORMAT).create_view(&Default::default()),
-            resolve_view: resolve.create_view(&Default::default()),
-            resolve,
+            color_view: color.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            color,
         }
     }
 
@@ -196,8 +194,8 @@ impl Targets {
     }
 
     /// Records the copy of the frame rectangle `rect` (x, y, width, height in frame pixels) of
-    /// the resolved 3D views `views` into the frame; the views' top-left corner lies at `origin`
-    /// in the frame.
+    /// the 3D views `views` into the frame; the views' top-left corner lies at `origin` in the
+    /// frame.
     pub fn copy_views_in(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -208,7 +206,7 @@ impl Targets {
         let [x, y, w, h] = rect;
         encoder.copy_texture_to_texture(
             wgpu::TexelCopyTextureInfo {
-                texture: &views.resolve,
+                texture: &views.color,
                 mip_level: 0,
                 origin: wgpu::Origin3d {
                     x: x - origin[0],

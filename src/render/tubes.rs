@@ -8,6 +8,7 @@
 //! The ring frame (`side` vector) is carried along by parallel transport so the rings do not
 //! twist; a loop spreads its holonomy evenly so that the last ring equals the first.
 
+use super::edges::{EdgeCandidate, EdgeCandidates, NO_FACE};
 use super::gpu::LitVertex;
 use super::meshes::{PlacedMesh, TUBE_SIDES};
 use crate::draw::Tube;
@@ -48,8 +49,15 @@ static RING_DIRECTIONS: std::sync::LazyLock<[(f32, f32); TUBE_SIDES]> = std::syn
 
 /// Sweeps a circle through ring records: [`TUBE_SIDES`] vertices per ring, and the quads
 /// between each ring and the next unless the ring ends a run. Indices are absolute in
-/// `vertices`; triangles wind counter-clockwise seen from outside.
-pub fn sweep(rings: &[TubePointGpu], vertices: &mut Vec<LitVertex>, indices: &mut Vec<u32>) {
+/// `vertices`; triangles wind counter-clockwise seen from outside. The edges along the tube
+/// between neighbouring quads go to `edges` (where its silhouette runs; the rings' edges join
+/// quads that turn by less than [`SHARP_TURN_DEG`], and the caps close the runs).
+pub fn sweep(
+    rings: &[TubePointGpu],
+    vertices: &mut Vec<LitVertex>,
+    indices: &mut Vec<u32>,
+    edges: &mut EdgeCandidates,
+) {
     let n = TUBE_SIDES;
     let table = &*RING_DIRECTIONS;
     for (i, r) in rings.iter().enumerate() {
@@ -69,9 +77,18 @@ pub fn sweep(rings: &[TubePointGpu], vertices: &mut Vec<LitVertex>, indices: &mu
         }
         if r.tangent_end[3] == 0.0 && i + 1 < rings.len() {
             let next = base + n as u32;
+            // Quad k is triangles 2k (base+k, base+k1, next+k1) and 2k + 1 (base+k, next+k1,
+            // next+k) from `face`; the edge base+k -> next+k lies between quad k and quad k - 1.
+            let face = (indices.len() / 3) as u32;
             for k in 0..n as u32 {
                 let k1 = (k + 1) % n as u32;
                 indices.extend_from_slice(&[base + k, base + k1, next + k1, base + k, next + k1, next + k]);
+                let before = (k + n as u32 - 1) % n as u32;
+                edges.edges.push(EdgeCandidate {
+                    ends: [base + k, next + k],
+                    faces: [face + 2 * k + 1, face + 2 * before],
+                    crease: false,
+                });
             }
         }
     }
@@ -90,7 +107,8 @@ pub const RIBBON_MIN_HALF_WIDTH_PX: f32 = 0.55;
 /// cap, indistinguishable from a round one below [`RIBBON_BELOW_PX`]). The normal faces the
 /// eye. This costs 2 triangles per segment instead of 2 x [`TUBE_SIDES`]. The half-width is
 /// at least [`RIBBON_MIN_HALF_WIDTH_PX`]: `units_per_px_at_unit_depth` converts it to world
-/// units at each ring's depth along `forward`.
+/// units at each ring's depth along `forward`. Its segments' two sides go to `edges` as ribbon
+/// sides, the ends of its runs as open sides.
 pub fn sweep_ribbon(
     rings: &[TubePointGpu],
     eye: &Point3<f32>,
@@ -98,6 +116,7 @@ pub fn sweep_ribbon(
     units_per_px_at_unit_depth: f32,
     vertices: &mut Vec<LitVertex>,
     indices: &mut Vec<u32>,
+    edges: &mut EdgeCandidates,
 ) {
     for (i, r) in rings.iter().enumerate() {
         let mut c = Vector3::new(r.pos_radius[0], r.pos_radius[1], r.pos_radius[2]);
@@ -126,7 +145,22 @@ pub fn sweep_ribbon(
             });
         }
         if !ends_run {
+            // Triangle `face` (base, base+2, base+3) holds the next ring's end, `face + 1`
+            // (base, base+3, base+1) this ring's.
+            let face = (indices.len() / 3) as u32;
             indices.extend_from_slice(&[base, base + 2, base + 3, base, base + 3, base + 1]);
+            edges.ribbon_sides.push([base, base + 2, base + 1, base + 3]);
+            let open = |ends, face| EdgeCandidate {
+                ends,
+                faces: [face, NO_FACE],
+                crease: false,
+            };
+            if starts_run {
+                edges.edges.push(open([base, base + 1], face + 1));
+            }
+            if rings[i + 1].tangent_end[3] != 0.0 || i + 2 == rings.len() {
+                edges.edges.push(open([base + 2, base + 3], face));
+            }
         }
     }
 }
@@ -405,7 +439,12 @@ mod tests {
         let (mut rings, mut caps) = (Vec::new(), Vec::new());
         push_tube(&tube(l), [1.0; 4], 0.0, &mut rings, &mut caps);
         let (mut verts, mut idx) = (Vec::new(), Vec::new());
-        sweep(&rings, &mut verts, &mut idx);
+        sweep(
+            &rings,
+            &mut verts,
+            &mut idx,
+            &mut crate::render::edges::EdgeCandidates::default(),
+        );
         assert_eq!(verts.len(), 4 * TUBE_SIDES);
         assert_eq!(
             idx.len(),

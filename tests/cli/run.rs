@@ -523,10 +523,10 @@ fn bench_render_honours_frames_size_and_msaa_and_breaks_a_frame_into_stages() {
             Some("1"),
             "antialiasing: none (MSAA x1) (asked for with --msaa 1)",
         ),
-        // lavapipe's default: the 3D views alone multisampled.
+        // lavapipe's default: one sample and the edge pass.
         (
             None,
-            "antialiasing: 3D views MSAA x4, overlay x1 (the default for this adapter",
+            "antialiasing: 3D edges at 4x MSAA coverage (1 sample + edge pass), overlay x1 (the default for this adapter",
         ),
     ] {
         let mut args = vec![

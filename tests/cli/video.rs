@@ -131,7 +131,7 @@ fn a_gif_has_every_frame_the_delays_of_its_fps_and_pixels_close_to_the_frames() 
     assert!([1, 4].contains(&render["msaa"].as_u64().unwrap()), "{render}");
     let aa = render["antialiasing"].as_str().unwrap();
     assert!(
-        ["3d-views 4x, overlay 1x", "whole frame 4x"].contains(&aa),
+        ["3d-edges 4x coverage, overlay 1x", "whole frame 4x"].contains(&aa),
         "antialiased by default: {render}"
     );
     assert_eq!(

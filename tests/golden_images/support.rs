@@ -5,7 +5,7 @@
 //!
 //! The references under `tests/golden/` were rendered on lavapipe (Mesa's Vulkan CPU rasteriser,
 //! adapter name "llvmpipe ..."), with the renderer's default antialiasing there (on CPU adapters
-//! the 3D views 4x MSAA, the overlay 1x); CI installs lavapipe too. So:
+//! the edge pass: one sample, the 3D edges at 4x-MSAA coverage); CI installs lavapipe too. So:
 //!
 //! 1. The tests render on lavapipe whenever it is installed, even on a machine with a GPU, unless
 //!    `SO3ANIM_ADAPTER` names another adapter.

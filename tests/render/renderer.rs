@@ -400,10 +400,14 @@ fn the_default_antialiasing_is_at_least_twice_as_close_to_4x_msaa_as_1x_is() {
         "the default ({}) is {default_off:.4} from 4x MSAA, 1x is {one_off:.4}: not twice as close",
         default.antialiasing()
     );
-    assert_ne!(default.msaa(), 1, "the default antialiases the 3D views");
-    if let Antialiasing::Views(_) = default.antialiasing_mode() {
-        // Only the 3D views are multisampled: around them the frame is the 1x frame, byte for
-        // byte (the overlay at one sample, composited the same way).
+    assert_ne!(
+        default.antialiasing_mode(),
+        Antialiasing::None,
+        "the default antialiases the 3D views"
+    );
+    if let Antialiasing::Edges = default.antialiasing_mode() {
+        // Only the 3D views' edges are antialiased: around the views the frame is the 1x frame,
+        // byte for byte (the overlay at one sample, composited the same way).
         let mut plan_box = [u32::MAX, u32::MAX, 0, 0];
         for s in &list.scenes {
             let v = s.viewport;
@@ -425,6 +429,73 @@ fn the_default_antialiasing_is_at_least_twice_as_close_to_4x_msaa_as_1x_is() {
         // And inside them the default frame is not the 1x one.
         assert!(mad_rgb(&d, &a) > 0.5 * one_off);
     }
+}
+
+/// A dark box turned by 12 degrees about the view axis and 25 about the horizontal one, and a
+/// pale one behind it, over a white background: straight silhouettes and creases between nearly
+/// flat colours, where the edge pass gives what 4x MSAA gives. (No face is seen edge on: two
+/// edges less than a pixel apart are the edge pass's known limit.)
+fn tilted_boxes(width: u32, height: u32) -> DrawList {
+    let mut list = DrawList::new(width, height, [1.0; 4]);
+    let cam = Camera {
+        eye: Point3::new(0.0, -6.0, 0.0),
+        target: Point3::origin(),
+        up: Vector3::z(),
+        fov_y_deg: 30.0,
+    };
+    let mut s = Scene3d::new(Rect::new(0.0, 0.0, width as f32, height as f32), cam);
+    s.background = Some([1.0; 4]);
+    let turn = nalgebra::Matrix4::new_rotation(Vector3::new(25f32.to_radians(), 0.0, 0.0))
+        * nalgebra::Matrix4::new_rotation(Vector3::new(0.0, 12f32.to_radians(), 0.0));
+    let boxed = |size: f32, y: f32, color: [f32; 4]| MeshInstance {
+        shape: Shape::Cube,
+        transform: nalgebra::Matrix4::new_translation(&Vector3::new(0.0, y, 0.0))
+            * turn
+            * nalgebra::Matrix4::new_scaling(size),
+        color,
+    };
+    s.meshes.push(boxed(0.6, 0.0, [0.1, 0.12, 0.3, 1.0]));
+    s.meshes.push(boxed(1.1, 2.0, [0.85, 0.6, 0.3, 1.0]));
+    list.scenes.push(s);
+    list
+}
+
+#[test]
+fn the_edge_pass_gives_straight_edges_the_colours_of_4x_msaa() {
+    let (Some(mut one), Some(mut four)) = (with_msaa(Some(1)), with_msaa(Some(4))) else {
+        return;
+    };
+    let mut edges = renderer();
+    if edges.antialiasing_mode() != Antialiasing::Edges {
+        return;
+    }
+    let list = tilted_boxes(320, 180);
+    let [a, e, f] = [&mut one, &mut edges, &mut four].map(|r| r.render(&list).unwrap());
+    let channel_gap = |x: &image::RgbaImage, y: &image::RgbaImage, k: usize| {
+        let (p, q) = (x.as_raw(), y.as_raw());
+        (0..3).map(|c| p[4 * k + c].abs_diff(q[4 * k + c])).max().unwrap()
+    };
+    // The edge pixels: where 1x and 4x MSAA differ visibly.
+    let edge_pixels: Vec<usize> = (0..(a.width() * a.height()) as usize)
+        .filter(|&k| channel_gap(&a, &f, k) > 6)
+        .collect();
+    let close = edge_pixels
+        .iter()
+        .filter(|&&k| channel_gap(&e, &f, k) <= 6)
+        .count();
+    eprintln!(
+        "{} of {} edge pixels within 6 levels of 4x MSAA",
+        close,
+        edge_pixels.len()
+    );
+    assert!(edge_pixels.len() > 300, "too few edge pixels for a measure");
+    // The shading inside a face varies a little between the sample positions and the centre;
+    // where two edges meet (the boxes' corners) a pixel takes one edge's blend.
+    assert!(
+        close as f64 >= 0.98 * edge_pixels.len() as f64,
+        "only {close} of {} edge pixels are within 6 levels of 4x MSAA",
+        edge_pixels.len()
+    );
 }
 
 /// Encodes PNGs on `threads` worker threads (image crate, fast compression, Sub filter) and
