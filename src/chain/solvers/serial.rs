@@ -247,11 +247,14 @@ impl FastSolve<'_> {
     }
 
     /// state.rs's `restart_draw_limits`: each joint's limits, or with n <= m the half away from
-    /// the stop that the descent -J^T e pushes a held joint against (`self.jac` is the Jacobian at
-    /// the current point: the step that stalled computed it).
-    fn restart_draw_limits(&self) -> [Option<JointLimits>; MAX_FAST_JOINTS] {
+    /// the stop that the descent -J^T e pushes a held joint against (the Jacobian computed at the
+    /// current point into `self.jac`).
+    fn restart_draw_limits(&mut self) -> [Option<JointLimits>; MAX_FAST_JOINTS] {
         let mut limits = [None; MAX_FAST_JOINTS];
         let far = self.n() <= self.m;
+        if far && self.arm.joints.iter().any(|j| j.stops.is_some()) {
+            self.jacobian();
+        }
         for (k, joint) in self.arm.joints.iter().enumerate() {
             limits[k] = joint.limits;
             if let Some(stop) = joint.stops.filter(|_| far) {
@@ -371,9 +374,9 @@ pub(super) fn solve(
     let mut fast = FastSolve::new(&arm, target, options);
     fast.points[fast.cur].q = arm.values(chain, &start);
     fast.evaluate(fast.cur);
-    let first = *fast.current();
+    let first = fast.current().residual;
     let run = fast::run(&mut fast, kind, options);
-    let last = *fast.current();
+    let last = fast.current();
     let configuration = arm.configuration(&start, &last.q[..n]);
     let end = fast::End {
         pose: pose_of(chain, &configuration),
@@ -384,8 +387,8 @@ pub(super) fn solve(
     let start = fast::End {
         pose: pose_of(chain, &start),
         configuration: start,
-        position: first.residual.position,
-        rotation: first.residual.rotation_norm,
+        position: first.position,
+        rotation: first.rotation_norm,
     };
     fast::solution(chain, run, start, end)
 }
