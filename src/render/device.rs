@@ -149,13 +149,12 @@ pub enum Antialiasing {
     None,
     /// The whole frame with `n`-fold MSAA (`--msaa 4`); the default on GPUs.
     Frame(u32),
-    /// The 3D views with one sample in a target the size of their bounding box, copied into the
-    /// frame; then every visible 3D edge pixel gets the colour 4x MSAA would give it, from the
-    /// share of the 4 standard sample positions across the edge ([`super::edges`]: one bilinear
-    /// sample per edge pixel); the overlay is drawn over them with one sample. The default on
-    /// CPU rasterisers (lavapipe, llvmpipe), which shade every sample of a multisampled target:
-    /// for the five-panel 1280x720 frame this costs them about a sixth of the one-sample frame,
-    /// where 4x MSAA of the views alone cost about twice it.
+    /// One sample per pixel, the depth read back with the colour; then, on the CPU, every pixel
+    /// a visible 3D edge cuts gets the colour 4x MSAA would give it, from the share of the 4
+    /// standard sample positions across the edge ([`super::edges`]). The default on CPU
+    /// rasterisers (lavapipe, llvmpipe), which shade every sample of a multisampled target: for
+    /// the five-panel 1280x720 frame of `bench render` it costs them about a tenth of the frame
+    /// (43 against 48 fps end to end), where 4x MSAA of the 3D views alone cost half of it.
     Edges,
 }
 
@@ -189,7 +188,8 @@ impl Antialiasing {
 
 /// The antialiasing: `--msaa 1` none, `--msaa N` the whole frame at N samples, if colour and
 /// depth formats support it; by default the whole frame at 4 samples on a GPU, and the edge pass
-/// ([`Antialiasing::Edges`]) on a CPU rasteriser or where 4 samples are unsupported. CPU
+/// ([`Antialiasing::Edges`]) on a CPU rasteriser or where 4 samples are unsupported, if the
+/// adapter can copy depth textures (wgpu's GL backend cannot: there 4x, or none). CPU
 /// rasterisers shade every sample, so whole-frame 4x MSAA costs them about 3x the frame time
 /// (measured 10 vs 26-41 fps for the five-panel 1280x720 frame).
 pub fn antialiasing(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::Result<Antialiasing> {
@@ -214,8 +214,19 @@ pub fn antialiasing(adapter: &wgpu::Adapter, requested: Option<u32>) -> crate::R
                 .filter(|&k| ok(k))
                 .collect::<Vec<_>>()
         ))),
-        None if !ok(4) || adapter.get_info().device_type == wgpu::DeviceType::Cpu => Ok(Antialiasing::Edges),
-        None => Ok(Antialiasing::Frame(4)),
+        None => {
+            // The edge pass reads the depth back: wgpu's GL backend cannot copy depth textures.
+            let depth_copies = adapter
+                .get_downlevel_capabilities()
+                .flags
+                .contains(wgpu::DownlevelFlags::DEPTH_TEXTURE_AND_BUFFER_COPIES);
+            let cpu = adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+            Ok(match (depth_copies, ok(4)) {
+                (true, four) if cpu || !four => Antialiasing::Edges,
+                (_, true) => Antialiasing::Frame(4),
+                (_, false) => Antialiasing::None,
+            })
+        }
     }
 }
 

@@ -1,24 +1,25 @@
 //! Geometric antialiasing of the 3D edges ("GPAA", after E. Persson, 2011): the coverage AA that
-//! the one-sample 3D views of [`super::Antialiasing::Edges`] get instead of multisampling.
+//! the one-sample frames of [`super::Antialiasing::Edges`] get instead of multisampling.
 //!
-//! A CPU rasteriser pays for every MSAA sample of every pixel; this pays per edge pixel. The 3D
-//! views are drawn with one sample. Then every visible edge that separates two differently
-//! coloured regions (below) is drawn as a parallelogram one pixel high (an edge that is more
-//! horizontal than vertical) or one pixel wide (otherwise), centred on the edge. It covers, in
-//! each column (row) the edge spans, the one pixel whose centre lies within 1/2 of the edge
-//! along the minor axis: the only pixel of that column the edge cuts. With `d` the offset from
-//! the pixel centre to the edge along the minor axis, the box-filter coverage of the side the
-//! centre lies on is `1/2 + |d|` (exact for a straight edge that leaves the pixel through the
-//! sides it is measured between), so the pixel becomes
+//! A CPU rasteriser pays for every MSAA sample of every pixel; this pays per edge pixel. The
+//! frame is drawn with one sample and read back with its depth. While the frame plan is built,
+//! the CPU lists every visible edge that separates two differently coloured regions (below), in
+//! frame pixels ([`ScreenEdge`]). After readback, [`antialias`] walks each edge along its major
+//! axis: in each column (row) it spans, the one pixel whose centre lies within 1/2 of the edge
+//! along the minor axis is the only pixel of that column the edge cuts. With `d` the offset from
+//! that centre to the edge along the minor axis and `s` the slope, a sample at offset `o` from
+//! the centre lies `d + o.minor − s · o.major` from the edge; of the 4 standard 4x MSAA sample
+//! positions, `k` lie across it, and the pixel becomes
 //!
 //! ```text
-//! (1/2 + |d|) · itself + (1/2 − |d|) · its neighbour across the edge,
+//! (1 − k/4) · itself + (k/4) · its neighbour across the edge        (in linear light)
 //! ```
 //!
-//! which one bilinear sample of the one-sample image, taken `1/2 − |d|` pixels towards the
-//! edge's other side, gives in linear light (the views' target is sRGB, so filtering decodes
-//! first). Both sides of an edge are treated alike, unlike edge "fringes" that can only add
-//! coverage outwards.
+//! what 4x MSAA gives a straight edge between two flat colours. (|s| <= 1 keeps every sample
+//! within 1/2 of the centre along the minor axis, so no other pixel of the column has a sample
+//! across.) Both sides of an edge are treated alike, unlike edge "fringes" that can only add
+//! coverage outwards. Done on the GPU instead, the pass reads the finished 3D views mid-frame,
+//! which stalls lavapipe's pipeline: end to end 30 fps against 43 here (49 with no antialiasing).
 //!
 //! Which edges ([`EdgeCandidate`], built with the triangles; [`push_visible_edges`] picks):
 //! - a **silhouette**: between a front-facing and a back-facing triangle;
@@ -27,17 +28,21 @@
 //!   (a cube's edge, a cylinder's rim), where the shading jumps.
 //!
 //! An edge behind nearer geometry must not blur the pixels in front of it: the pass reads the
-//! views' depth buffer and skips a pixel where both it and its neighbour across the edge hold
-//! something nearer than the edge pulled [`OCCLUSION_TOLERANCE_PX`] towards the eye. (Either
+//! frame's depth and skips a pixel where both it and its neighbour across the edge hold
+//! something nearer than the edge pulled [`OCCLUSION_TOLERANCE_PX`] towards the eye, and a
+//! pixel where either holds the overlay (labels and strokes write depths in front of every
+//! scene). (Either
 //! alone would not do: beside a silhouette the front triangle faces the camera at a grazing
 //! angle, so the pixel the edge cuts may lie several pixels' worth nearer than the edge, while
 //! its neighbour across shows what lies behind.)
 //!
 //! Limits: two edges less than a pixel apart (a sub-pixel sliver) blend against the wrong
-//! neighbour, and where edges of different objects cross, the last one drawn wins that pixel;
-//! ribbons are kept at least a pixel wide ([`super::tubes::RIBBON_MIN_HALF_WIDTH_PX`]) for this.
+//! neighbour, and where edges cross (a corner, two objects) the last one listed wins that
+//! pixel; ribbons are kept at least a pixel wide ([`super::tubes::RIBBON_MIN_HALF_WIDTH_PX`])
+//! for this. Each edge reads the frame as it was before the pass, so the order of edges changes
+//! nothing else.
 
-use super::gpu::{EdgeVertex, LitVertex, SceneUniform};
+use super::gpu::{LitVertex, SceneUniform};
 use crate::draw::Scene3d;
 use std::collections::HashMap;
 
@@ -232,120 +237,132 @@ fn on_screen(
 /// would fight over the same pixels.
 pub const CREASE_MIN_FACE_PX: f32 = 1.0;
 
-/// The antialiased edges of a frame: indexed quads in frame pixels, each holding one edge or a
-/// ribbon segment's two sides.
-#[derive(Default)]
-pub struct EdgeQuads {
-    pub vertices: Vec<EdgeVertex>,
-    pub indices: Vec<u32>,
-}
-
-/// An edge's line as the edge pass needs it: a point on it, its minor axis ((0, 1) when it is
-/// more horizontal than vertical, else (1, 0)) and its slope (change along the minor axis per
-/// pixel along the major one, at most 1 in size).
+/// An edge that shows, in frame pixels: its ends, their window depths (pulled towards the eye
+/// for the occlusion test), and the scissor of its scene (x, y, width, height), outside which
+/// it touches nothing.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct EdgeLine {
-    start: [f32; 2],
-    axis: [f32; 2],
-    slope: f32,
+pub struct ScreenEdge {
+    pub ends: [[f32; 2]; 2],
+    pub depths: [f32; 2],
+    pub scissor: [u32; 4],
 }
 
-impl EdgeLine {
-    /// The line from `a` to `b`; `None` when they lie within a thousandth of a pixel.
-    fn through(a: Projected, b: Projected) -> Option<EdgeLine> {
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let (axis, slope) = if dx.abs().max(dy.abs()) < 1e-3 {
-            return None;
-        } else if dx.abs() >= dy.abs() {
-            ([0.0, 1.0], dy / dx)
+/// The standard 4x MSAA sample positions (Vulkan, D3D) relative to the pixel centre, y down.
+pub const SAMPLES_4X: [[f32; 2]; 4] = [[-0.125, -0.375], [0.375, -0.125], [-0.375, 0.125], [0.125, 0.375]];
+
+/// sRGB-encoded byte -> linear light.
+static SRGB_TO_LINEAR: std::sync::LazyLock<[f32; 256]> = std::sync::LazyLock::new(|| {
+    std::array::from_fn(|i| crate::draw::identity::srgb_to_linear(i as f32 / 255.0))
+});
+
+/// Linear light in 4096 steps -> the nearest sRGB byte.
+static LINEAR_TO_SRGB: std::sync::LazyLock<Vec<u8>> = std::sync::LazyLock::new(|| {
+    (0..4096)
+        .map(|i| (crate::draw::identity::linear_to_srgb(i as f32 / 4095.0) * 255.0).round() as u8)
+        .collect()
+});
+
+/// The edge pass over a rendered frame (module docs): `pixels` premultiplied RGBA8 in sRGB,
+/// `width` per row, `depth` its window depths (row-major, `depth_stride` per row), `edges` what
+/// shows. Each pixel an
+/// edge cuts gets the colour 4x MSAA would give it, blended in linear light from the frame as it
+/// was before the pass. Pixels where the overlay drew (depth below `overlay_depth`) are left
+/// alone, and so is an edge where both the pixel and its neighbour across hold something nearer.
+pub fn antialias(
+    pixels: &mut [u8],
+    depth: &[f32],
+    depth_stride: usize,
+    width: u32,
+    edges: &[ScreenEdge],
+    overlay_depth: f32,
+) {
+    if edges.is_empty() {
+        return;
+    }
+    let original = pixels.to_vec();
+    let (to_linear, to_srgb) = (&*SRGB_TO_LINEAR, &*LINEAR_TO_SRGB);
+    let mut blend = |here: usize, there: usize, w: f32| {
+        for c in 0..4 {
+            let (a, b) = (original[4 * here + c], original[4 * there + c]);
+            pixels[4 * here + c] = if c == 3 {
+                (a as f32 + (b as f32 - a as f32) * w).round() as u8
+            } else {
+                let l = to_linear[a as usize] + (to_linear[b as usize] - to_linear[a as usize]) * w;
+                to_srgb[(l * 4095.0).round().clamp(0.0, 4095.0) as usize]
+            };
+        }
+    };
+    for e in edges {
+        let [p, q] = e.ends;
+        let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+        if dx.abs().max(dy.abs()) < 1e-3 {
+            continue;
+        }
+        // Work along the major axis (index `ma`), across along the minor one (`mi`).
+        let (ma, mi) = if dx.abs() >= dy.abs() { (0, 1) } else { (1, 0) };
+        let (a, b, za, zb) = if p[ma] <= q[ma] {
+            (p, q, e.depths[0], e.depths[1])
         } else {
-            ([1.0, 0.0], dx / dy)
+            (q, p, e.depths[1], e.depths[0])
         };
-        Some(EdgeLine {
-            start: [a.x, a.y],
-            axis,
-            slope,
-        })
+        let slope = (b[mi] - a[mi]) / (b[ma] - a[ma]);
+        let [sx, sy, sw, sh] = e.scissor.map(|v| v as i64);
+        let (lo, hi) = ([sx, sy], [sx + sw, sy + sh]);
+        // The columns (rows) whose centres lie in [a, b) along the major axis.
+        let first = ((a[ma] - 0.5).ceil() as i64).max(lo[ma]);
+        let last = ((b[ma] - 0.5).ceil() as i64).min(hi[ma]);
+        for m in first..last {
+            let centre = m as f32 + 0.5;
+            let t = (centre - a[ma]) / (b[ma] - a[ma]);
+            let edge = a[mi] + slope * (centre - a[ma]);
+            // The pixel the edge cuts, its centre's offset d past the edge, its neighbour across.
+            let k = edge.floor() as i64;
+            let d = k as f32 + 0.5 - edge;
+            let across = if d >= 0.0 { k - 1 } else { k + 1 };
+            if k < lo[mi] || k >= hi[mi] || across < lo[mi] || across >= hi[mi] {
+                continue;
+            }
+            let xy = |minor: i64| if ma == 0 { (m, minor) } else { (minor, m) };
+            let (pixel, depth_at) = (
+                |(x, y): (i64, i64)| (y * width as i64 + x) as usize,
+                |(x, y): (i64, i64)| depth[y as usize * depth_stride + x as usize],
+            );
+            let (here, there) = (pixel(xy(k)), pixel(xy(across)));
+            let (dh, dt) = (depth_at(xy(k)), depth_at(xy(across)));
+            if dh < overlay_depth || dt < overlay_depth || dh.max(dt) < za + (zb - za) * t {
+                continue;
+            }
+            let n = SAMPLES_4X
+                .iter()
+                .filter(|s| {
+                    let ds = d + s[mi] - slope * s[ma];
+                    (ds < 0.0) != (d < 0.0)
+                })
+                .count();
+            if n > 0 {
+                blend(here, there, n as f32 * 0.25);
+            }
+        }
     }
 }
 
-/// A second line no pixel lies near, for a quad with one edge.
-const NO_LINE: EdgeLine = EdgeLine {
-    start: [-1e6, -1e6],
-    axis: [0.0, 1.0],
-    slope: 0.0,
-};
+/// The edges that show, gathered for a frame.
+#[derive(Default)]
+pub struct ScreenEdges {
+    pub list: Vec<ScreenEdge>,
+}
 
-impl EdgeQuads {
+impl ScreenEdges {
     pub fn clear(&mut self) {
-        self.vertices.clear();
-        self.indices.clear();
+        self.list.clear();
     }
 
-    /// Appends the quad with `corners` (position, depth): two at one end, then the two at the
-    /// other in the same order. It must cover the pixels whose centres lie within 1/2 of
-    /// `lines` along their shared minor axis.
-    fn push(&mut self, corners: [([f32; 2], f32); 4], lines: [EdgeLine; 2]) {
-        let base = self.vertices.len() as u32;
-        let [a, b] = lines;
-        self.vertices.extend(corners.iter().map(|&(pos, z)| EdgeVertex {
-            pos,
-            z,
-            axis: a.axis,
-            lines: [a.start[0], a.start[1], a.slope, b.start[0], b.start[1], b.slope],
-        }));
-        self.indices
-            .extend_from_slice(&[base, base + 1, base + 3, base, base + 3, base + 2]);
-    }
-
-    /// The quad of one edge from `a` to `b`: half a pixel either side along its minor axis.
-    fn push_edge(&mut self, a: Projected, b: Projected) {
-        let Some(line) = EdgeLine::through(a, b) else {
-            return;
-        };
-        let corner =
-            |p: Projected, push: f32| ([p.x + line.axis[0] * push, p.y + line.axis[1] * push], p.depth);
-        self.push(
-            [corner(a, -0.5), corner(a, 0.5), corner(b, -0.5), corner(b, 0.5)],
-            [line, NO_LINE],
-        );
-    }
-
-    /// The quad of a ribbon segment's two sides, `a0`-`a1` and `b0`-`b1` (a pixel or more
-    /// apart): from half a pixel beyond one side to half a pixel beyond the other.
-    fn push_ribbon(&mut self, [a0, a1, b0, b1]: [Projected; 4]) {
-        let (Some(a), Some(b)) = (EdgeLine::through(a0, a1), EdgeLine::through(b0, b1)) else {
-            return;
-        };
-        // Both sides along side a's minor axis; push each half a pixel away from the other.
-        let b = if b.axis == a.axis {
-            b
-        } else {
-            return self.push_sides_apart([a0, a1, b0, b1]);
-        };
-        let minor = |p: Projected| if a.axis[1] == 1.0 { p.y } else { p.x };
-        let out = if minor(a0) + minor(a1) >= minor(b0) + minor(b1) {
-            0.5
-        } else {
-            -0.5
-        };
-        let corner = |p: Projected, push: f32| ([p.x + a.axis[0] * push, p.y + a.axis[1] * push], p.depth);
-        self.push(
-            [
-                corner(a0, out),
-                corner(b0, -out),
-                corner(a1, out),
-                corner(b1, -out),
-            ],
-            [a, b],
-        );
-    }
-
-    /// A ribbon segment whose two sides have different minor axes (it runs at 45 degrees on
-    /// screen): one quad per side.
-    fn push_sides_apart(&mut self, [a0, a1, b0, b1]: [Projected; 4]) {
-        self.push_edge(a0, a1);
-        self.push_edge(b0, b1);
+    fn push(&mut self, a: Projected, b: Projected, scissor: [u32; 4]) {
+        self.list.push(ScreenEdge {
+            ends: [[a.x, a.y], [b.x, b.y]],
+            depths: [a.depth, b.depth],
+            scissor,
+        });
     }
 }
 
@@ -362,22 +379,23 @@ impl EdgeCandidates {
 pub struct EdgeCandidates {
     /// Edges between two triangles or of one.
     pub edges: Vec<EdgeCandidate>,
-    /// Ribbon segments, both long sides in one quad (a ribbon always faces the eye, and its
-    /// sides lie at least a pixel apart): `[a0, a1, b0, b1]`, side a from vertex a0 to a1, side
-    /// b from b0 to b1.
+    /// Ribbon segments, whose two long sides always show (a ribbon faces the eye): `[a0, a1, b0,
+    /// b1]`, side a from vertex a0 to a1, side b from b0 to b1.
     pub ribbon_sides: Vec<[u32; 4]>,
 }
 
-/// Appends the quads of the edges among `candidates` that show (module docs): `vertices` from
-/// `first_vertex` on are the scene's, projected into `scratch`.
+/// Appends the edges among `candidates` that show (module docs), each with `scissor`:
+/// `vertices` from `first_vertex` on are the scene's, projected into `scratch`.
+#[allow(clippy::too_many_arguments)]
 pub fn push_visible_edges(
     view: &EdgeView,
     vertices: &[LitVertex],
     first_vertex: u32,
     indices: &[u32],
     candidates: &EdgeCandidates,
+    scissor: [u32; 4],
     scratch: &mut Vec<Projected>,
-    out: &mut EdgeQuads,
+    out: &mut ScreenEdges,
 ) {
     scratch.clear();
     scratch.extend(
@@ -402,13 +420,14 @@ pub fn push_visible_edges(
             [None, None] => false,
         };
         if shows {
-            out.push_edge(a, b);
+            out.push(a, b, scissor);
         }
     }
     for r in &candidates.ribbon_sides {
-        let corners = r.map(at);
-        if corners.iter().all(|p| p.in_front) {
-            out.push_ribbon(corners);
+        let [a0, a1, b0, b1] = r.map(at);
+        if [a0, a1, b0, b1].iter().all(|p| p.in_front) {
+            out.push(a0, a1, scissor);
+            out.push(b0, b1, scissor);
         }
     }
 }
@@ -479,23 +498,24 @@ mod tests {
             &mut indices,
             &mut candidates,
         );
-        let mut quads = EdgeQuads::default();
+        let mut edges = ScreenEdges::default();
         push_visible_edges(
             &view,
             &vertices,
             0,
             &indices,
             &candidates,
+            [0, 0, 400, 400],
             &mut Vec::new(),
-            &mut quads,
+            &mut edges,
         );
-        assert!(quads.indices.len() / 6 >= 12, "{} edges", quads.indices.len() / 6);
+        assert!(edges.list.len() >= 12, "{} edges", edges.list.len());
         // The silhouette of a sphere of radius 1 at distance 5: a circle of angular radius
         // asin(1/5) about the centre of the view.
         let radius = px_per_unit * (0.2f32.asin()).tan();
-        for v in &quads.vertices {
-            let r = (v.pos[0] - 200.0).hypot(v.pos[1] - 200.0);
-            // Within the tessellation's chord error, plus the quad's half pixel.
+        for p in edges.list.iter().flat_map(|e| e.ends) {
+            let r = (p[0] - 200.0).hypot(p[1] - 200.0);
+            // Within the tessellation's chord error.
             assert!(
                 (r - radius).abs() < 0.08 * radius + 0.8,
                 "corner at {r} px, silhouette {radius} px"

@@ -53,31 +53,6 @@ pub struct OverlayUniform {
     pub origin: [f32; 2],
 }
 
-/// A corner of an edge quad ([`super::edges`]): frame pixel position, window depth (pulled
-/// towards the eye for the occlusion test), the quad's minor axis ((0, 1) when its edges are
-/// more horizontal than vertical, else (1, 0)) and its one or two edges' lines, the same at
-/// every corner: `lines` = (a point on line a, line a's slope, a point on line b, its slope),
-/// the slope being the change along the minor axis per pixel along the major one. Keep in sync
-/// with `VertexEdge` in shaders/edges.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct EdgeVertex {
-    pub pos: [f32; 2],
-    pub z: f32,
-    pub axis: [f32; 2],
-    pub lines: [f32; 6],
-}
-
-/// The edge pass's uniform: the frame's size and the 3D views' box corner in frame pixels (the
-/// views' colour and depth textures are box-sized). Keep in sync with `EdgeUniform` in
-/// shaders/edges.wgsl.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct EdgeUniform {
-    pub frame_size: [f32; 2],
-    pub views_origin: [f32; 2],
-}
-
 /// sRGB-encoded channel value -> linear light (IEC 61966-2-1).
 pub fn srgb_to_linear(c: f32) -> f32 {
     let c = c.clamp(0.0, 1.0);

@@ -9,20 +9,16 @@
 //! calls for a five-panel frame. The multisampled colour target (sRGB) is resolved and copied into a staging
 //! buffer with rows padded to 256 bytes, then read back.
 //!
-//! With [`Antialiasing::Edges`] (the default on CPU rasterisers) the backgrounds and 3D views are
-//! drawn instead with one sample into targets the size of the views' bounding box
-//! ([`prepare::FramePlan::views_box`]; cleared to the scenes' background when they share an
-//! opaque one, [`prepare::FramePlan::shared_scene_background`], instead of drawing its quads),
-//! and each scene's rectangle is copied into the cleared frame; the edge pass ([`edges`]) then
-//! gives every visible 3D edge pixel its 4x-MSAA colour from the views' colour and depth, and
-//! the overlay is drawn over it all: four passes (views, clear, edges, overlay) and a copy per
-//! scene. The overlay's depths all lie in front of every scene's, so a fresh depth buffer orders
-//! it as the scenes' one would.
+//! With [`Antialiasing::Edges`] (the default on CPU rasterisers) the frame is drawn the same way
+//! with one sample, its depth is read back with it, and the edge pass ([`edges`]) then gives, on
+//! the CPU, every pixel a visible 3D edge cuts the colour 4x MSAA would give it. (Done on the GPU
+//! instead, the pass must read the finished views mid-frame, and lavapipe's queue thread then
+//! waits for its raster threads each frame: 30 instead of 49 fps end to end.)
 //!
 //! | file | content |
 //! |------|---------|
 //! | [`device`] | adapter choice, antialiasing, device creation |
-//! | [`edges`] | the 3D edges that show, and their antialiasing pass (GPAA) |
+//! | [`edges`] | the 3D edges that show, and the edge pass that antialiases them (GPAA) |
 //! | [`meshes`] | unit meshes, placed on the CPU into world-space vertices |
 //! | [`tubes`] | thick 3D polylines -> swept circles or camera-facing ribbons, round caps |
 //! | [`overlay`] | 2D rects, round-capped polylines and glyph quads as triangles |
@@ -50,7 +46,7 @@ use gpu::SCENE_UNIFORM_STRIDE;
 use meshes::MeshPool;
 use pipelines::Pipelines;
 use prepare::FramePlan;
-use readback::{Targets, ViewTargets};
+use readback::Targets;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -159,26 +155,17 @@ pub struct Renderer {
     lit_indices: GrowBuffer,
     solid: GrowBuffer,
     text: GrowBuffer,
-    edge_vertices: GrowBuffer,
-    edge_indices: GrowBuffer,
     scene_uniforms: GrowBuffer,
     scene_bind_group: wgpu::BindGroup,
     overlay_uniform: wgpu::Buffer,
     atlas: GlyphAtlas,
     atlas_texture: wgpu::Texture,
     overlay_bind_group: wgpu::BindGroup,
-    /// The overlay uniform of the 3D views' box (its size and origin) and its bind group, for
-    /// the scene backgrounds drawn into [`ViewTargets`].
-    views_uniform: wgpu::Buffer,
-    views_bind_group: wgpu::BindGroup,
-    /// The edge pass's uniform, bilinear sampler, and bind group over the current
-    /// [`ViewTargets`] (with [`Antialiasing::Edges`]).
-    edge_uniform: wgpu::Buffer,
-    bilinear: wgpu::Sampler,
-    edge_bind_group: Option<wgpu::BindGroup>,
     targets: Option<Targets>,
-    views: Option<ViewTargets>,
     plan: FramePlan,
+    /// The visible 3D edges of the frame in each staging slot, for the edge pass when it is read
+    /// back ([`Antialiasing::Edges`]).
+    slot_edges: Vec<Vec<edges::ScreenEdge>>,
 }
 
 fn scene_bind_group(device: &wgpu::Device, p: &Pipelines, buffer: &wgpu::Buffer) -> wgpu::BindGroup {
@@ -249,32 +236,16 @@ fn overlay_bind_group(
     bind_group(device, "overlay", &p.overlay_layout, &resources)
 }
 
-/// The edge pass's bind group: `uniform`, the one-sample 3D views' colour and depth, `sampler`.
-fn edge_bind_group(
-    device: &wgpu::Device,
-    p: &Pipelines,
-    uniform: &wgpu::Buffer,
-    views: &ViewTargets,
-    sampler: &wgpu::Sampler,
-) -> wgpu::BindGroup {
-    let resources = [
-        uniform.as_entire_binding(),
-        wgpu::BindingResource::TextureView(&views.color_view),
-        wgpu::BindingResource::TextureView(&views.depth_view),
-        wgpu::BindingResource::Sampler(sampler),
-    ];
-    bind_group(device, "edges", &p.edge_layout, &resources)
-}
-
 /// Begins a render pass into `view` (resolved into `resolve` with MSAA, the samples then
-/// discarded), loading or clearing the colour, with `depth` (a depth buffer, cleared, and whether
-/// to keep it after the pass) or none.
+/// discarded), loading or clearing the colour, with the depth buffer `depth` cleared, and kept
+/// after the pass when `keep_depth` (for the edge pass).
 fn begin_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     view: &wgpu::TextureView,
     resolve: Option<&wgpu::TextureView>,
     load: wgpu::LoadOp<wgpu::Color>,
-    depth: Option<(&wgpu::TextureView, bool)>,
+    depth: &wgpu::TextureView,
+    keep_depth: bool,
 ) -> wgpu::RenderPass<'e> {
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("frame"),
@@ -291,11 +262,11 @@ fn begin_pass<'e>(
                 },
             },
         })],
-        depth_stencil_attachment: depth.map(|(view, keep)| wgpu::RenderPassDepthStencilAttachment {
-            view,
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: depth,
             depth_ops: Some(wgpu::Operations {
                 load: wgpu::LoadOp::Clear(1.0),
-                store: if keep {
+                store: if keep_depth {
                     wgpu::StoreOp::Store
                 } else {
                     wgpu::StoreOp::Discard
@@ -345,25 +316,14 @@ impl Renderer {
             })
         };
         let overlay_uniform = uniform("overlay uniform");
-        let views_uniform = uniform("3d views box uniform");
-        let edge_uniform = uniform("3d edges uniform");
-        let bilinear = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("3d edges bilinear"),
-            mag_filter: wgpu::FilterMode::Linear,
-            min_filter: wgpu::FilterMode::Linear,
-            ..Default::default()
-        });
         let atlas = GlyphAtlas::new(max_size.min(8192));
         let atlas_tex = atlas_texture(&device, atlas.size());
-        let views_bind_group = overlay_bind_group(&device, &pipelines, &views_uniform, &atlas_tex);
         let overlay_bind_group = overlay_bind_group(&device, &pipelines, &overlay_uniform, &atlas_tex);
         Ok(Renderer {
             lit_vertices: GrowBuffer::new(&device, "lit vertices", vertex, 1 << 22),
             lit_indices: GrowBuffer::new(&device, "lit indices", wgpu::BufferUsages::INDEX, 1 << 21),
             solid: GrowBuffer::new(&device, "overlay solids", vertex, 1 << 18),
             text: GrowBuffer::new(&device, "overlay text", vertex, 1 << 16),
-            edge_vertices: GrowBuffer::new(&device, "3d edge vertices", vertex, 1 << 18),
-            edge_indices: GrowBuffer::new(&device, "3d edge indices", wgpu::BufferUsages::INDEX, 1 << 17),
             device,
             queue,
             summary,
@@ -378,13 +338,8 @@ impl Renderer {
             atlas,
             atlas_texture: atlas_tex,
             overlay_bind_group,
-            views_uniform,
-            views_bind_group,
-            edge_uniform,
-            bilinear,
-            edge_bind_group: None,
             targets: None,
-            views: None,
+            slot_edges: vec![Vec::new(); STAGING_RING],
             plan: FramePlan::default(),
         })
     }
@@ -545,7 +500,15 @@ impl Renderer {
         }
         if self.targets.as_ref().is_none_or(|t| t.size() != [w, h]) {
             let samples = self.aa.frame_samples();
-            self.targets = Some(Targets::new(&self.device, w, h, samples, STAGING_RING));
+            let reads_depth = self.aa == Antialiasing::Edges;
+            self.targets = Some(Targets::new(
+                &self.device,
+                w,
+                h,
+                samples,
+                STAGING_RING,
+                reads_depth,
+            ));
         }
         let mut plan = std::mem::take(&mut self.plan);
         plan.antialias_edges = self.aa == Antialiasing::Edges;
@@ -553,6 +516,8 @@ impl Renderer {
         let built = plan.build(list, &self.pool, &mut self.atlas);
         let prepare = start.elapsed();
         let result = built.and_then(|()| self.encode(&plan, slot));
+        // The edges go with the frame to its staging slot, for the edge pass at readback.
+        std::mem::swap(&mut self.slot_edges[slot], &mut plan.edges.list);
         self.plan = plan;
         result.map(|index| (index, prepare))
     }
@@ -562,10 +527,12 @@ impl Renderer {
         let tex_size = [self.atlas_texture.width(), self.atlas_texture.height()];
         let rows = if size != tex_size {
             self.atlas_texture = atlas_texture(&self.device, size);
-            let group =
-                |uniform| overlay_bind_group(&self.device, &self.pipelines, uniform, &self.atlas_texture);
-            self.overlay_bind_group = group(&self.overlay_uniform);
-            self.views_bind_group = group(&self.views_uniform);
+            self.overlay_bind_group = overlay_bind_group(
+                &self.device,
+                &self.pipelines,
+                &self.overlay_uniform,
+                &self.atlas_texture,
+            );
             self.atlas.take_dirty_rows();
             Some((0, size[1]))
         } else {
@@ -611,44 +578,11 @@ impl Renderer {
             .write(device, queue, bytemuck::cast_slice(&plan.lit_indices));
         self.solid.write(device, queue, bytemuck::cast_slice(&plan.solid));
         self.text.write(device, queue, bytemuck::cast_slice(&plan.text));
-        self.edge_vertices
-            .write(device, queue, bytemuck::cast_slice(&plan.edges.vertices));
-        self.edge_indices
-            .write(device, queue, bytemuck::cast_slice(&plan.edges.indices));
         queue.write_buffer(
             &self.overlay_uniform,
             0,
             bytemuck::bytes_of(&plan.overlay_uniform),
         );
-
-        // The 3D views' own targets, when they are drawn apart from the frame.
-        let views_box = match self.aa {
-            Antialiasing::Edges => plan.views_box(),
-            _ => None,
-        };
-        if let Some([x, y, w, h]) = views_box {
-            if self.views.as_ref().is_none_or(|v| v.size() != [w, h]) {
-                let views = ViewTargets::new(device, w, h);
-                self.edge_bind_group = Some(edge_bind_group(
-                    device,
-                    &self.pipelines,
-                    &self.edge_uniform,
-                    &views,
-                    &self.bilinear,
-                ));
-                self.views = Some(views);
-            }
-            let edge_uniform = gpu::EdgeUniform {
-                frame_size: [plan.width as f32, plan.height as f32],
-                views_origin: [x as f32, y as f32],
-            };
-            queue.write_buffer(&self.edge_uniform, 0, bytemuck::bytes_of(&edge_uniform));
-            let uniform = gpu::OverlayUniform {
-                target_size: [w as f32, h as f32],
-                origin: [x as f32, y as f32],
-            };
-            queue.write_buffer(&self.views_uniform, 0, bytemuck::bytes_of(&uniform));
-        }
 
         let targets = self
             .targets
@@ -658,46 +592,23 @@ impl Renderer {
             device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         let [r, g, b, a] = plan.clear;
         let clear = wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a });
-        match (views_box, &self.views, &self.edge_bind_group) {
-            (Some([x, y, ..]), Some(views), Some(edge_group)) => {
-                {
-                    // Cleared to the scenes' shared background, if they share one, instead of
-                    // drawing their background quads.
-                    let (views_clear, backgrounds) = match plan.shared_scene_background {
-                        Some([r, g, b, a]) => (wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), None),
-                        None => (clear, Some(&self.views_bind_group)),
-                    };
-                    // The depth is kept for the edge pass.
-                    let depth = Some((&views.depth_view, true));
-                    let mut pass = begin_pass(&mut encoder, &views.color_view, None, views_clear, depth);
-                    self.draw_scenes(&mut pass, plan, [x, y], backgrounds);
-                }
-                // Clear the frame, copy the views in, antialias their edges, draw the overlay.
-                drop(begin_pass(&mut encoder, &targets.resolve_view, None, clear, None));
-                for scene in &plan.scenes {
-                    targets.copy_views_in(&mut encoder, views, [x, y], scene.scissor);
-                }
-                let load = wgpu::LoadOp::Load;
-                // The edges in a pass of their own: in the overlay's pass, the one draw that
-                // samples a texture cost lavapipe's queue thread 4-6 ms more per frame.
-                {
-                    let mut pass = begin_pass(&mut encoder, &targets.resolve_view, None, load, None);
-                    self.draw_edges(&mut pass, plan, edge_group);
-                }
-                let depth = Some((&targets.depth_view, false));
-                let mut pass = begin_pass(&mut encoder, &targets.resolve_view, None, load, depth);
-                self.draw_overlay(&mut pass, plan);
-            }
-            _ => {
-                let (view, resolve) = match &targets.msaa_view {
-                    Some(m) => (m, Some(&targets.resolve_view)),
-                    None => (&targets.resolve_view, None),
-                };
-                let depth = Some((&targets.depth_view, false));
-                let mut pass = begin_pass(&mut encoder, view, resolve, clear, depth);
-                self.draw_scenes(&mut pass, plan, [0, 0], Some(&self.overlay_bind_group));
-                self.draw_overlay(&mut pass, plan);
-            }
+        {
+            let (view, resolve) = match &targets.msaa_view {
+                Some(m) => (m, Some(&targets.resolve_view)),
+                None => (&targets.resolve_view, None),
+            };
+            // The edge pass reads the depth back with the colour.
+            let keep_depth = targets.reads_depth();
+            let mut pass = begin_pass(
+                &mut encoder,
+                view,
+                resolve,
+                clear,
+                &targets.depth_view,
+                keep_depth,
+            );
+            self.draw_scenes(&mut pass, plan);
+            self.draw_overlay(&mut pass, plan);
         }
         targets.copy_to_staging(&mut encoder, slot);
         let index = queue.submit([encoder.finish()]);
@@ -708,32 +619,21 @@ impl Renderer {
         Ok(index)
     }
 
-    /// The scene backgrounds (drawn with `backgrounds`, the overlay bind group of the target;
-    /// `None`: not drawn, the target was cleared to them) and every 3D view, each in its
-    /// viewport, scissor and depth slice, into a target whose top-left corner lies at `origin` in
-    /// the frame.
-    fn draw_scenes(
-        &self,
-        pass: &mut wgpu::RenderPass<'_>,
-        plan: &FramePlan,
-        origin: [u32; 2],
-        backgrounds: Option<&wgpu::BindGroup>,
-    ) {
+    /// The scene backgrounds and every 3D view, each in its viewport, scissor and depth slice.
+    fn draw_scenes(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan) {
         let p = &self.pipelines;
         // Scene backgrounds at the far end of each scene's depth slice.
-        if let Some(group) = backgrounds.filter(|_| plan.background_vertices > 0) {
-            pass.set_bind_group(0, group, &[]);
+        if plan.background_vertices > 0 {
+            pass.set_bind_group(0, &self.overlay_bind_group, &[]);
             pass.set_vertex_buffer(0, self.solid.buffer.slice(..));
             pass.set_pipeline(&p.background);
             pass.draw(0..plan.background_vertices, 0..1);
         }
-        let [ox, oy] = origin;
         for scene in &plan.scenes {
             let [x, y, vw, vh] = scene.viewport;
-            let (x, y) = (x - ox as f32, y - oy as f32);
             pass.set_viewport(x, y, vw, vh, scene.depth_range[0], scene.depth_range[1]);
             let [sx, sy, sw, sh] = scene.scissor;
-            pass.set_scissor_rect(sx - ox, sy - oy, sw, sh);
+            pass.set_scissor_rect(sx, sy, sw, sh);
             let offset = scene.uniform_index * SCENE_UNIFORM_STRIDE as u32;
             pass.set_bind_group(0, &self.scene_bind_group, &[offset]);
             pass.set_vertex_buffer(0, self.lit_vertices.buffer.slice(..));
@@ -742,22 +642,6 @@ impl Renderer {
                 pass.set_pipeline(&p.lit[d.translucent as usize]);
                 pass.draw_indexed(d.first..d.first + d.count, 0, 0..1);
             }
-        }
-    }
-
-    /// The antialiased 3D edges of every scene, each within its scissor, reading the one-sample
-    /// views through `group` ([`edges`]).
-    fn draw_edges(&self, pass: &mut wgpu::RenderPass<'_>, plan: &FramePlan, group: &wgpu::BindGroup) {
-        pass.set_viewport(0.0, 0.0, plan.width as f32, plan.height as f32, 0.0, 1.0);
-        pass.set_pipeline(&self.pipelines.edge);
-        pass.set_bind_group(0, group, &[]);
-        pass.set_vertex_buffer(0, self.edge_vertices.buffer.slice(..));
-        pass.set_index_buffer(self.edge_indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-        for scene in plan.scenes.iter().filter(|s| s.edges[1] > 0) {
-            let [sx, sy, sw, sh] = scene.scissor;
-            pass.set_scissor_rect(sx, sy, sw, sh);
-            let [first, count] = scene.edges;
-            pass.draw_indexed(first..first + count, 0, 0..1);
         }
     }
 
@@ -808,7 +692,7 @@ impl Renderer {
             .targets
             .as_mut()
             .ok_or_else(|| Error::env("render targets missing"))?;
-        let image = targets.read_staging(&self.device, slot)?;
+        let image = targets.read_staging(&self.device, slot, &self.slot_edges[slot])?;
         self.take_errors()?;
         Ok(image)
     }

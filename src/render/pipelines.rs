@@ -1,22 +1,18 @@
 //! Shader modules, bind group layouts and the render pipelines, created once per renderer.
 
 use super::device::{Antialiasing, COLOR_FORMAT, DEPTH_FORMAT};
-use super::gpu::{EdgeUniform, EdgeVertex, LitVertex, OverlayUniform, OverlayVertex, SCENE_UNIFORM_STRIDE};
+use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SCENE_UNIFORM_STRIDE};
 use std::num::NonZeroU64;
 
 /// The WGSL of the lit 3D pass.
 pub const SCENE_WGSL: &str = include_str!("../../shaders/scene.wgsl");
 /// The WGSL of the 2D overlay.
 pub const OVERLAY_WGSL: &str = include_str!("../../shaders/overlay.wgsl");
-/// The WGSL of the 3D edges' antialiasing pass.
-pub const EDGES_WGSL: &str = include_str!("../../shaders/edges.wgsl");
 
 /// Every pipeline and layout the renderer draws with.
 pub struct Pipelines {
     pub scene_layout: wgpu::BindGroupLayout,
     pub overlay_layout: wgpu::BindGroupLayout,
-    /// The edge pass's uniform, the one-sample 3D views' colour and depth, a bilinear sampler.
-    pub edge_layout: wgpu::BindGroupLayout,
     /// The lit 3D geometry, indexed by `translucent`, at the 3D views' samples.
     pub lit: [wgpu::RenderPipeline; 2],
     /// The scene backgrounds (solid quads, depth written), at the 3D views' samples.
@@ -25,17 +21,12 @@ pub struct Pipelines {
     pub overlay_solid: wgpu::RenderPipeline,
     pub overlay_stroke: wgpu::RenderPipeline,
     pub overlay_text: wgpu::RenderPipeline,
-    /// The 3D edges' antialiasing ([`super::edges`]), at the frame's samples, in a pass of its
-    /// own before the overlay's, without a depth buffer (it reads the views' depth).
-    pub edge: wgpu::RenderPipeline,
 }
 
 const LIT_VERTEX: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
 const OVERLAY_VERTEX: [wgpu::VertexAttribute; 4] =
     wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x2, 2 => Float32, 3 => Float32x4];
-const EDGE_VERTEX: [wgpu::VertexAttribute; 5] =
-    wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32, 2 => Float32x2, 3 => Float32x3, 4 => Float32x3];
 
 fn layout<'a, T>(
     step_mode: wgpu::VertexStepMode,
@@ -57,11 +48,10 @@ struct Variant<'a> {
     buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
     layout: &'a wgpu::PipelineLayout,
     blend: bool,
-    /// Depth writes and test; `None`: no depth buffer.
-    depth: Option<(bool, wgpu::CompareFunction)>,
+    depth_write: bool,
+    depth_compare: wgpu::CompareFunction,
     cull: Option<wgpu::Face>,
     front_face: wgpu::FrontFace,
-    topology: wgpu::PrimitiveTopology,
 }
 
 fn pipeline(device: &wgpu::Device, v: Variant, samples: u32) -> wgpu::RenderPipeline {
@@ -75,15 +65,15 @@ fn pipeline(device: &wgpu::Device, v: Variant, samples: u32) -> wgpu::RenderPipe
             buffers: v.buffers,
         },
         primitive: wgpu::PrimitiveState {
-            topology: v.topology,
+            topology: wgpu::PrimitiveTopology::TriangleList,
             front_face: v.front_face,
             cull_mode: v.cull,
             ..Default::default()
         },
-        depth_stencil: v.depth.map(|(write, compare)| wgpu::DepthStencilState {
+        depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(write),
-            depth_compare: Some(compare),
+            depth_write_enabled: Some(v.depth_write),
+            depth_compare: Some(v.depth_compare),
             stencil: Default::default(),
             bias: Default::default(),
         }),
@@ -159,56 +149,6 @@ impl Pipelines {
                 texture(1, wgpu::TextureSampleType::Float { filterable: false }),
             ],
         });
-        let edge_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("edges"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: NonZeroU64::new(std::mem::size_of::<EdgeUniform>() as u64),
-                    },
-                    count: None,
-                },
-                texture(1, wgpu::TextureSampleType::Float { filterable: true }),
-                texture(2, wgpu::TextureSampleType::Float { filterable: false }),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 3,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
-        });
-        let edge_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("edges"),
-            bind_group_layouts: &[Some(&edge_layout)],
-            immediate_size: 0,
-        });
-        let edges_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("edges.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(EDGES_WGSL.into()),
-        });
-        let edge_buffers = [layout::<EdgeVertex>(wgpu::VertexStepMode::Vertex, &EDGE_VERTEX)];
-        let edge = pipeline(
-            device,
-            Variant {
-                label: "3d edges",
-                module: &edges_module,
-                vertex_entry: "vs_edge",
-                fragment_entry: "fs_edge",
-                buffers: &edge_buffers,
-                layout: &edge_pl,
-                blend: false,
-                depth: None,
-                cull: None,
-                front_face: wgpu::FrontFace::Ccw,
-                topology: wgpu::PrimitiveTopology::TriangleList,
-            },
-            frame_samples,
-        );
         let scene_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
             bind_group_layouts: &[Some(&scene_layout)],
@@ -233,10 +173,10 @@ impl Pipelines {
                 buffers: &lit_buffers,
                 layout: &scene_pl,
                 blend: translucent,
-                depth: Some((!translucent, wgpu::CompareFunction::Less)),
+                depth_write: !translucent,
+                depth_compare: wgpu::CompareFunction::Less,
                 cull: Some(wgpu::Face::Back),
                 front_face: wgpu::FrontFace::Ccw,
-                topology: wgpu::PrimitiveTopology::TriangleList,
             };
             pipeline(device, v, view_samples)
         };
@@ -249,14 +189,16 @@ impl Pipelines {
                 buffers: &overlay_buffers,
                 layout: &overlay_pl,
                 blend: true,
-                depth: Some(if text {
-                    (false, wgpu::CompareFunction::Always)
+                // Text writes its depth too (in front of every scene) so that the edge pass
+                // leaves the pixels under labels alone; nothing is drawn after it.
+                depth_write: true,
+                depth_compare: if text {
+                    wgpu::CompareFunction::Always
                 } else {
-                    (true, wgpu::CompareFunction::Less)
-                }),
+                    wgpu::CompareFunction::Less
+                },
                 cull: None,
                 front_face: wgpu::FrontFace::Ccw,
-                topology: wgpu::PrimitiveTopology::TriangleList,
             };
             pipeline(device, v, samples)
         };
@@ -266,10 +208,8 @@ impl Pipelines {
             overlay_solid: flat("overlay solid", "fs_solid", false, frame_samples),
             overlay_stroke: flat("overlay stroke", "fs_stroke", false, frame_samples),
             overlay_text: flat("overlay text", "fs_text", true, frame_samples),
-            edge,
             scene_layout,
             overlay_layout,
-            edge_layout,
         }
     }
 }

@@ -6,7 +6,7 @@
 //! earlier ones the way a painter would, with no depth clears between them. Each scene's
 //! background quad sits at the far end of its slice.
 
-use super::edges::{EdgeCandidates, EdgeQuads, EdgeView, Projected, push_visible_edges};
+use super::edges::{EdgeCandidates, EdgeView, Projected, ScreenEdges, push_visible_edges};
 use super::gpu::{LitVertex, OverlayUniform, OverlayVertex, SceneUniform, linear_color};
 use super::meshes::{LODS, MeshKind, MeshPool, PlacedMesh, lod_for};
 use super::overlay::{push_glyph, push_polyline, push_quad};
@@ -46,8 +46,6 @@ pub struct ScenePlan {
     /// Index of its block in the uniform buffer.
     pub uniform_index: u32,
     pub draws: Vec<SceneDraw>,
-    /// Its antialiased edges: indices `first..first + count` of the frame plan's edge quads.
-    pub edges: [u32; 2],
 }
 
 /// Everything one frame needs, reused between frames (vectors keep their capacity).
@@ -65,9 +63,9 @@ pub struct FramePlan {
     /// Whether to find the visible 3D edges and fill [`FramePlan::edges`]
     /// ([`super::Antialiasing::Edges`]).
     pub antialias_edges: bool,
-    /// The parallelograms of the visible 3D edges of every scene ([`super::edges`]), in frame
+    /// The visible 3D edges of every scene ([`super::edges`]), in frame
     /// pixels.
-    pub edges: EdgeQuads,
+    pub edges: ScreenEdges,
     /// Scratch: the edges of the scene being built that may show.
     edge_candidates: EdgeCandidates,
     /// Scratch: the scene's vertices projected into the frame.
@@ -84,21 +82,10 @@ pub struct FramePlan {
     /// strokes from [`FramePlan::stroke_first`] on.
     pub solid: Vec<OverlayVertex>,
     pub background_vertices: u32,
-    /// The linear colour of every scene's background, when all scenes have one, opaque and the
-    /// same: a target holding the scenes alone may be cleared to it instead of drawing the
-    /// background quads (which a multisampled target pays for per sample).
-    pub shared_scene_background: Option<[f64; 4]>,
     pub stroke_first: u32,
     /// Glyph quads, drawn last without depth test.
     pub text: Vec<OverlayVertex>,
     pub scenes: Vec<ScenePlan>,
-}
-
-/// See [`FramePlan::shared_scene_background`].
-fn shared_background(list: &DrawList) -> Option<[f64; 4]> {
-    let first = list.scenes.first()?.background?;
-    let shared = first[3] >= 1.0 && list.scenes.iter().all(|s| s.background == Some(first));
-    shared.then(|| linear_color(first).map(f64::from))
 }
 
 fn finite(values: &[f32]) -> bool {
@@ -249,28 +236,6 @@ enum Translucent {
 }
 
 impl FramePlan {
-    /// The bounding box `[x, y, w, h]` in whole pixels of every 3D view's viewport (and so of
-    /// their scissors and backgrounds), rounded outwards and clamped to the image; `None` without
-    /// 3D views.
-    pub fn views_box(&self) -> Option<[u32; 4]> {
-        let (mut x0, mut y0) = (f32::INFINITY, f32::INFINITY);
-        let (mut x1, mut y1) = (f32::NEG_INFINITY, f32::NEG_INFINITY);
-        for s in &self.scenes {
-            let [x, y, w, h] = s.viewport;
-            (x0, y0) = (x0.min(x), y0.min(y));
-            (x1, y1) = (x1.max(x + w), y1.max(y + h));
-        }
-        let union = Rect {
-            x: x0,
-            y: y0,
-            w: x1 - x0,
-            h: y1 - y0,
-        };
-        (!self.scenes.is_empty())
-            .then(|| scissor(&union, self.width, self.height))
-            .flatten()
-    }
-
     /// Fills the plan from `list`, rasterising new glyphs into `atlas`.
     pub fn build(&mut self, list: &DrawList, pool: &MeshPool, atlas: &mut GlyphAtlas) -> crate::Result<()> {
         self.width = list.width;
@@ -339,7 +304,6 @@ impl FramePlan {
             self.build_scene(scene, i, pool, &mut draws)?;
             let viewport = [vx0, vy0, vx1 - vx0, vy1 - vy0];
             let depth_range = [lo + 1e-5, far_end - 1e-5];
-            let first_edge = self.edges.indices.len() as u32;
             if self.antialias_edges {
                 let px_per_unit = px_per_unit_at_unit_depth(scene);
                 let view = EdgeView::of(scene, &uniform, viewport, depth_range, px_per_unit);
@@ -349,6 +313,7 @@ impl FramePlan {
                     first_vertex,
                     &self.lit_indices,
                     &self.edge_candidates,
+                    sc,
                     &mut self.projected,
                     &mut self.edges,
                 );
@@ -359,11 +324,9 @@ impl FramePlan {
                 depth_range,
                 uniform_index,
                 draws,
-                edges: [first_edge, self.edges.indices.len() as u32 - first_edge],
             });
         }
         self.background_vertices = self.solid.len() as u32;
-        self.shared_scene_background = shared_background(list);
 
         let o = &list.overlay;
         let items = (o.rects.len() + o.lines.len()) as f32;
@@ -633,30 +596,6 @@ mod tests {
         assert!(b[1] < a[0] && a[0] < a[1] && b[0] > OVERLAY_DEPTH);
         assert_eq!(plan.background_vertices, 12, "two background quads");
         assert!(!plan.text.is_empty() && plan.solid.len() > 6);
-    }
-
-    #[test]
-    fn the_views_box_holds_every_viewport_rounded_outwards_and_clamped() {
-        let pool = MeshPool::build();
-        let mut atlas = GlyphAtlas::new(2048);
-        let mut l = list();
-        l.scenes[0].viewport = Rect::new(10.4, 20.6, 100.0, 50.2);
-        l.scenes[1].viewport = Rect::new(200.5, 5.0, 119.5, 40.0);
-        let mut plan = FramePlan::default();
-        plan.build(&l, &pool, &mut atlas).unwrap();
-        // x from floor(10.4) to ceil(320.0), y from floor(5.0) to ceil(70.8).
-        assert_eq!(plan.views_box(), Some([10, 5, 310, 66]));
-        for s in &plan.scenes {
-            let [x, y, w, h] = s.scissor;
-            assert!(
-                x >= 10 && y >= 5 && x + w <= 320 && y + h <= 71,
-                "{:?}",
-                s.scissor
-            );
-        }
-        l.scenes.clear();
-        plan.build(&l, &pool, &mut atlas).unwrap();
-        assert_eq!(plan.views_box(), None);
     }
 
     #[test]

@@ -5,6 +5,8 @@
 //! padding again.
 
 use super::device::{COLOR_FORMAT, DEPTH_FORMAT};
+use super::edges::{ScreenEdge, antialias};
+use super::prepare::OVERLAY_DEPTH;
 use crate::Error;
 use std::sync::mpsc::{Receiver, channel};
 
@@ -67,7 +69,11 @@ pub struct Targets {
     pub msaa_view: Option<wgpu::TextureView>,
     pub resolve: wgpu::Texture,
     pub resolve_view: wgpu::TextureView,
+    /// The depth target, and whether it is read back with the colour (for the edge pass: its
+    /// staging buffers then hold the depth rows after the colour rows).
+    depth: wgpu::Texture,
     pub depth_view: wgpu::TextureView,
+    reads_depth: bool,
     staging: Vec<Staging>,
 }
 
@@ -96,49 +102,16 @@ fn texture(
     })
 }
 
-/// The targets of the 3D views drawn apart from the frame ([`super::device::Antialiasing::Edges`]):
-/// one-sample colour and depth the size of the 3D views' bounding box. The colour is copied into
-/// the frame; the edge pass samples both.
-pub struct ViewTargets {
-    width: u32,
-    height: u32,
-    pub color: wgpu::Texture,
-    pub color_view: wgpu::TextureView,
-    pub depth_view: wgpu::TextureView,
-}
-
-impl ViewTargets {
-    /// Targets for a `width` x `height` box of 3D views.
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> ViewTargets {
-        let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
-        let color = texture(
-            device,
-            "3d views",
-            width,
-            height,
-            1,
-            COLOR_FORMAT,
-            usage | wgpu::TextureUsages::COPY_SRC,
-        );
-        let depth = texture(device, "3d views depth", width, height, 1, DEPTH_FORMAT, usage);
-        ViewTargets {
-            width,
-            height,
-            color_view: color.create_view(&Default::default()),
-            depth_view: depth.create_view(&Default::default()),
-            color,
-        }
-    }
-
-    /// Width and height in pixels.
-    pub fn size(&self) -> [u32; 2] {
-        [self.width, self.height]
-    }
-}
-
 impl Targets {
     /// Targets for `width` x `height` with `samples`-fold MSAA and `ring` staging buffers.
-    pub fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32, ring: usize) -> Targets {
+    pub fn new(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        samples: u32,
+        ring: usize,
+        reads_depth: bool,
+    ) -> Targets {
         let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
         let msaa_view = (samples > 1).then(|| {
             texture(
@@ -162,14 +135,21 @@ impl Targets {
             attach | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::COPY_DST,
         );
         let resolve_view = resolve.create_view(&Default::default());
-        let depth_view = texture(device, "depth", width, height, samples, DEPTH_FORMAT, attach)
-            .create_view(&Default::default());
+        let depth_usage = if reads_depth {
+            attach | wgpu::TextureUsages::COPY_SRC
+        } else {
+            attach
+        };
+        let depth = texture(device, "depth", width, height, samples, DEPTH_FORMAT, depth_usage);
+        let depth_view = depth.create_view(&Default::default());
         let padded = padded_row(width);
+        // Colour rows, then (when read) depth rows: both 4 bytes per pixel.
+        let images = if reads_depth { 2 } else { 1 };
         let staging = (0..ring)
             .map(|_| Staging {
                 buffer: device.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("staging"),
-                    size: padded as u64 * height as u64,
+                    size: images * padded as u64 * height as u64,
                     usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
                 }),
@@ -183,7 +163,9 @@ impl Targets {
             msaa_view,
             resolve,
             resolve_view,
+            depth,
             depth_view,
+            reads_depth,
             staging,
         }
     }
@@ -193,65 +175,42 @@ impl Targets {
         [self.width, self.height]
     }
 
-    /// Records the copy of the frame rectangle `rect` (x, y, width, height in frame pixels) of
-    /// the 3D views `views` into the frame; the views' top-left corner lies at `origin` in the
-    /// frame.
-    pub fn copy_views_in(
-        &self,
-        encoder: &mut wgpu::CommandEncoder,
-        views: &ViewTargets,
-        origin: [u32; 2],
-        rect: [u32; 4],
-    ) {
-        let [x, y, w, h] = rect;
-        encoder.copy_texture_to_texture(
-            wgpu::TexelCopyTextureInfo {
-                texture: &views.color,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: x - origin[0],
-                    y: y - origin[1],
-                    z: 0,
-                },
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d { x, y, z: 0 },
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-        );
+    /// Whether the depth is read back with the colour.
+    pub fn reads_depth(&self) -> bool {
+        self.reads_depth
     }
 
-    /// Records the copy of the resolved image into staging buffer `slot`.
+    /// Records the copy of the resolved image (and the depth, when read back) into staging
+    /// buffer `slot`.
     pub fn copy_to_staging(&self, encoder: &mut wgpu::CommandEncoder, slot: usize) {
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.staging[slot].buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded),
-                    rows_per_image: Some(self.height),
+        let copy = |encoder: &mut wgpu::CommandEncoder, texture, aspect, offset| {
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect,
                 },
-            },
-            wgpu::Extent3d {
-                width: self.width,
-                height: self.height,
-                depth_or_array_layers: 1,
-            },
-        );
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &self.staging[slot].buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset,
+                        bytes_per_row: Some(self.padded),
+                        rows_per_image: Some(self.height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width: self.width,
+                    height: self.height,
+                    depth_or_array_layers: 1,
+                },
+            )
+        };
+        copy(encoder, &self.resolve, wgpu::TextureAspect::All, 0);
+        if self.reads_depth {
+            let offset = self.padded as u64 * self.height as u64;
+            copy(encoder, &self.depth, wgpu::TextureAspect::DepthOnly, offset);
+        }
     }
 
     /// Asks for staging buffer `slot` to be mapped once the submitted copy is done.
@@ -265,7 +224,14 @@ impl Targets {
     }
 
     /// Copies the (already waited-for) staging buffer `slot` into an image and unmaps it.
-    pub fn read_staging(&mut self, device: &wgpu::Device, slot: usize) -> crate::Result<image::RgbaImage> {
+    /// With the depth read back, the edge pass ([`super::edges::antialias`]) runs over `edges`
+    /// before the colours get straight alpha.
+    pub fn read_staging(
+        &mut self,
+        device: &wgpu::Device,
+        slot: usize,
+        edges: &[ScreenEdge],
+    ) -> crate::Result<image::RgbaImage> {
         let s = &mut self.staging[slot];
         let rx = s
             .pending
@@ -287,7 +253,20 @@ impl Targets {
                 .buffer
                 .get_mapped_range(..)
                 .map_err(|e| Error::env(format!("reading the frame back failed: {e}")))?;
-            unpad_rows(&view, self.width, self.height, self.padded, &mut pixels);
+            let image_bytes = self.padded as usize * self.height as usize;
+            unpad_rows(
+                &view[..image_bytes],
+                self.width,
+                self.height,
+                self.padded,
+                &mut pixels,
+            );
+            if self.reads_depth {
+                // Rows start 256-byte aligned in the mapping, so the floats are aligned too.
+                let depth: &[f32] = bytemuck::cast_slice(&view[image_bytes..2 * image_bytes]);
+                let stride = self.padded as usize / 4;
+                antialias(&mut pixels, depth, stride, self.width, edges, OVERLAY_DEPTH);
+            }
         }
         s.buffer.unmap();
         unpremultiply(&mut pixels);
