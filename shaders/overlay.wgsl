@@ -5,8 +5,7 @@
 
 struct OverlayUniform {
     target_size: vec2<f32>,
-    // The target's top-left corner in frame pixels (non-zero for the 3D views' box).
-    origin: vec2<f32>,
+    pad: vec2<f32>,
 };
 
 @group(0) @binding(0) var<uniform> overlay: OverlayUniform;
@@ -28,7 +27,7 @@ struct Flat {
 @vertex
 fn vs_overlay(v: VertexOverlay) -> Flat {
     var out: Flat;
-    let p = v.pos - overlay.origin;
+    let p = v.pos;
     let ndc = vec2<f32>(p.x / overlay.target_size.x * 2.0 - 1.0, 1.0 - p.y / overlay.target_size.y * 2.0);
     out.clip = vec4<f32>(ndc, v.z, 1.0);
     out.uv = v.uv;

@@ -42,15 +42,14 @@ pub struct OverlayVertex {
     pub color: [f32; 4],
 }
 
-/// The overlay's uniform: the target's size in pixels and where its top-left corner lies in the
-/// frame (zero for the frame itself; the 3D views' box for the scene backgrounds drawn into it):
-/// a frame pixel p lands at NDC x = 2 (p.x - origin.x) / size.x - 1, y = 1 - 2 (p.y - origin.y) / size.y.
-/// Keep in sync with `OverlayUniform` in shaders/overlay.wgsl.
+/// The overlay's uniform: the frame's size in pixels; a pixel p lands at NDC
+/// x = 2 p.x / size.x - 1, y = 1 - 2 p.y / size.y. `pad` fills the block to 16 bytes. Keep in sync
+/// with `OverlayUniform` in shaders/overlay.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct OverlayUniform {
     pub target_size: [f32; 2],
-    pub origin: [f32; 2],
+    pub pad: [f32; 2],
 }
 
 /// sRGB-encoded channel value -> linear light (IEC 61966-2-1).

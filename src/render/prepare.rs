@@ -254,7 +254,7 @@ impl FramePlan {
         self.spare_draws.extend(self.scenes.drain(..).map(|s| s.draws));
         self.overlay_uniform = OverlayUniform {
             target_size: [list.width as f32, list.height as f32],
-            origin: [0.0; 2],
+            pad: [0.0; 2],
         };
 
         let n = list.scenes.len().max(1) as f32;
