@@ -145,6 +145,15 @@ pub struct EdgeView {
     /// The window depths clip depth 0 and 1 map to.
     pub depth_range: [f32; 2],
     pub units_per_px_at_unit_depth: f32,
+    /// The eye in clip coordinates: clip(p + t (eye - p)) = clip(p) + t (eye_clip - clip(p)), the
+    /// projection being linear in homogeneous coordinates.
+    eye_clip: [f32; 4],
+}
+
+/// `p` in clip coordinates under `view_proj` (column-major).
+fn clip(view_proj: &[[f32; 4]; 4], p: [f32; 3]) -> [f32; 4] {
+    let m = view_proj;
+    [0, 1, 2, 3].map(|r| m[0][r] * p[0] + m[1][r] * p[1] + m[2][r] * p[2] + m[3][r])
 }
 
 /// A vertex projected into the frame: pixel position, window depth pulled towards the eye by
@@ -170,6 +179,7 @@ impl EdgeView {
         let c = &scene.camera;
         let forward = (c.target - c.eye).normalize();
         EdgeView {
+            eye_clip: clip(&uniform.view_proj, [c.eye.x, c.eye.y, c.eye.z]),
             view_proj: uniform.view_proj,
             eye: [c.eye.x, c.eye.y, c.eye.z],
             forward: [forward.x, forward.y, forward.z],
@@ -179,14 +189,9 @@ impl EdgeView {
         }
     }
 
-    fn clip(&self, p: [f32; 3]) -> [f32; 4] {
-        let m = &self.view_proj;
-        [0, 1, 2, 3].map(|r| m[0][r] * p[0] + m[1][r] * p[1] + m[2][r] * p[2] + m[3][r])
-    }
-
     /// `p` in frame pixels (y down) and window depth, pulled towards the eye by the tolerance.
     pub fn project(&self, p: [f32; 3]) -> Projected {
-        let c = self.clip(p);
+        let c = clip(&self.view_proj, p);
         if c[3] <= 1e-9 {
             return Projected::default();
         }
@@ -196,8 +201,8 @@ impl EdgeView {
         let depth = (0..3).map(|i| -to_eye[i] * self.forward[i]).sum::<f32>();
         let pull =
             (OCCLUSION_TOLERANCE_PX * self.units_per_px_at_unit_depth * depth / distance.max(1e-12)).min(0.5);
-        let q = [0, 1, 2].map(|i| p[i] + to_eye[i] * pull);
-        let cq = self.clip(q);
+        // The pulled point, on the same ray through the eye, in clip coordinates.
+        let cq = [0, 1, 2, 3].map(|i| c[i] + pull * (self.eye_clip[i] - c[i]));
         let z = if cq[3] > 1e-9 {
             (cq[2] / cq[3]).clamp(0.0, 1.0)
         } else {

@@ -200,28 +200,6 @@ fn atlas_texture(device: &wgpu::Device, size: [u32; 2]) -> wgpu::Texture {
     })
 }
 
-/// A bind group of `layout` with `resources` at bindings 0, 1, 2, ...
-fn bind_group(
-    device: &wgpu::Device,
-    label: &str,
-    layout: &wgpu::BindGroupLayout,
-    resources: &[wgpu::BindingResource],
-) -> wgpu::BindGroup {
-    let entries: Vec<wgpu::BindGroupEntry> = resources
-        .iter()
-        .enumerate()
-        .map(|(binding, resource)| wgpu::BindGroupEntry {
-            binding: binding as u32,
-            resource: resource.clone(),
-        })
-        .collect();
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some(label),
-        layout,
-        entries: &entries,
-    })
-}
-
 fn overlay_bind_group(
     device: &wgpu::Device,
     p: &Pipelines,
@@ -229,11 +207,20 @@ fn overlay_bind_group(
     atlas: &wgpu::Texture,
 ) -> wgpu::BindGroup {
     let view = atlas.create_view(&Default::default());
-    let resources = [
-        uniform.as_entire_binding(),
-        wgpu::BindingResource::TextureView(&view),
-    ];
-    bind_group(device, "overlay", &p.overlay_layout, &resources)
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("overlay"),
+        layout: &p.overlay_layout,
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniform.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&view),
+            },
+        ],
+    })
 }
 
 /// Begins a render pass into `view` (resolved into `resolve` with MSAA, the samples then
