@@ -36,6 +36,15 @@ pub struct Pose {
 }
 
 impl Pose {
+    /// An empty pose with room for a chain of `n` joints.
+    fn with_capacity(n: usize) -> Pose {
+        Pose {
+            joint_positions: Vec::with_capacity(n + 1),
+            joint_frames: Vec::with_capacity(n + 1),
+            link_origins: Vec::with_capacity(n),
+        }
+    }
+
     /// p_n, the end effector position.
     pub fn end_effector(&self) -> Vector3<f64> {
         self.joint_positions[self.joint_positions.len() - 1]
@@ -55,9 +64,15 @@ impl Pose {
     }
 }
 
-/// Forward kinematics of a configuration (no checks; see [`Chain::forward_kinematics`]).
+/// Forward kinematics of a configuration (no checks; see [`Chain::forward_kinematics`]), each local
+/// rotation R_i = exp(hat(omega_i)) computed as the walk reaches it (none for omega_i = 0).
 pub(crate) fn pose_of(chain: &Chain, config: &Configuration) -> Pose {
-    pose_from_rotations(chain, config, &config.local_rotations())
+    let mut pose = Pose::with_capacity(config.joint_rotations.len());
+    walk(chain, config, &mut pose, |i| {
+        let omega = &config.joint_rotations[i];
+        (*omega != Vector3::zeros()).then(|| exp(omega))
+    });
+    pose
 }
 
 /// Forward kinematics of `config` given its local rotations R_i = exp(hat(omega_i)).
@@ -66,12 +81,7 @@ pub(crate) fn pose_from_rotations(
     config: &Configuration,
     rotations: &[Rotation3<f64>],
 ) -> Pose {
-    let n = rotations.len();
-    let mut pose = Pose {
-        joint_positions: Vec::with_capacity(n + 1),
-        joint_frames: Vec::with_capacity(n + 1),
-        link_origins: Vec::with_capacity(n),
-    };
+    let mut pose = Pose::with_capacity(rotations.len());
     pose_into(chain, config, rotations, &mut pose);
     pose
 }
@@ -84,6 +94,19 @@ pub(crate) fn pose_into(
     rotations: &[Rotation3<f64>],
     pose: &mut Pose,
 ) {
+    walk(chain, config, pose, |i| Some(rotations[i]));
+}
+
+/// The walk of forward kinematics (the formulas of the module docs) into `pose`, with joint i's
+/// local rotation `rotation(i)`, `None` for the identity. An identity mount or rotation and a
+/// zero bone are skipped rather than multiplied or added: the same values, fewer products (a
+/// URDF arm's fixed joints have all three).
+fn walk(
+    chain: &Chain,
+    config: &Configuration,
+    pose: &mut Pose,
+    rotation: impl Fn(usize) -> Option<Rotation3<f64>>,
+) {
     pose.joint_positions.clear();
     pose.joint_frames.clear();
     pose.link_origins.clear();
@@ -94,18 +117,23 @@ pub(crate) fn pose_into(
         .iter()
         .zip(chain.mounts())
         .zip(chain.bone_directions());
-    for (i, (((kind, mount), direction), r)) in segments.zip(rotations).enumerate() {
+    for (i, ((kind, mount), direction)) in segments.enumerate() {
         if chain.is_mounted(i) {
             frame *= mount;
         }
-        frame *= r;
+        if let Some(r) = rotation(i) {
+            frame *= r;
+        }
         pose.joint_positions.push(position);
         pose.joint_frames.push(frame);
         if let JointKind::Prismatic { axis } = kind {
             position += frame * (axis.into_inner() * config.joint_displacements[i]);
         }
         pose.link_origins.push(position);
-        position += frame * (direction.into_inner() * config.bone_lengths[i]);
+        let length = config.bone_lengths[i];
+        if length != 0.0 {
+            position += frame * (direction.into_inner() * length);
+        }
     }
     pose.joint_positions.push(position);
     pose.joint_frames.push(frame);

@@ -128,8 +128,11 @@ impl SerialArm {
                 });
                 acc = Rigid::translation(Vector3::zeros());
             }
-            let bone = chain.bone_directions()[i].into_inner() * config.bone_lengths[i];
-            acc = acc.then_translation(&bone);
+            // As forward kinematics, a zero bone is no translation.
+            let length = config.bone_lengths[i];
+            if length != 0.0 {
+                acc = acc.then_translation(&(chain.bone_directions()[i].into_inner() * length));
+            }
         }
         SerialArm {
             joints,
