@@ -301,7 +301,8 @@ pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
         1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
     } else {
         let half = 0.5 * theta;
-        (1.0 - half * half.cos() / half.sin()) / (theta * theta)
+        let (sin, cos) = sin_cos(half);
+        (1.0 - half * cos / sin) / (theta * theta)
     };
     identity_plus_hat_terms(w, -0.5, c)
 }
