@@ -101,15 +101,15 @@ impl Gram {
         })
     }
 
-    /// The Cholesky factor L (lower triangle) of G + lambda^2 I = L L^T; `None` if a pivot is
-    /// not positive or its square is below [`WELL_CONDITIONED`] times the largest diagonal entry of
-    /// G (then sigma_min / sigma_max is below about 1e-4 and the SVD decides instead).
-    fn cholesky(&self, lambda2: f64) -> Option<Cholesky> {
-        with_size!(self.size, cholesky_of(self, lambda2, false))
+    /// Whether G + lambda^2 I = L L^T factors: false if a pivot is not positive or its square is
+    /// below [`WELL_CONDITIONED`] times the largest diagonal entry of G (then sigma_min /
+    /// sigma_max is below about 1e-4 and the SVD decides instead).
+    fn factors(&self, lambda2: f64) -> bool {
+        with_size!(self.size, factors_of(self, lambda2))
     }
 
     /// dx from (G + lambda^2 I) y = rhs by Cholesky, rhs = e (by rows, then dx = J^T y) or J^T e
-    /// (dx = y); `None` if [`Gram::cholesky`] refuses.
+    /// (dx = y); `None` if G + lambda^2 I does not factor ([`Gram::factors`]).
     #[cfg(test)]
     fn solve(&self, jac: &DMatrix<f64>, e: &DVector<f64>, lambda2: f64) -> Option<DVector<f64>> {
         let mut dx = DVector::zeros(jac.ncols());
@@ -124,20 +124,22 @@ impl Gram {
     }
 
     /// [`Gram::solve`] for the columns `cols` of `m` entries each, into `dx` (one entry per
-    /// column); false (and `dx` unspecified) if [`Gram::cholesky`] refuses or dx is not finite.
+    /// column); false (and `dx` unspecified) if G + lambda^2 I does not factor ([`Gram::factors`]) or dx is not finite.
     fn solve_into(&self, cols: &[f64], m: usize, e: &[f64], lambda2: f64, dx: &mut [f64]) -> bool {
         with_size!(self.size, solve_with(self, cols, m, e, lambda2, dx))
     }
 
     /// The smallest eigenvalue of G (sigma_min(J)^2) when G is well conditioned (as
-    /// [`Gram::cholesky`] decides), in closed form for d = 3 (the trigonometric solution of the
+    /// [`Gram::factors`] decides), in closed form for d = 3 (the trigonometric solution of the
     /// characteristic cubic, absolute error ~ 1e-16 ||G||, so sigma_min to ~1e-8 relative at the
     /// worst conditioning accepted, far better above it); `None` otherwise.
     fn smallest_eigenvalue(&self) -> Option<f64> {
         if self.size != 3 {
             return None;
         }
-        self.cholesky(0.0)?;
+        if !self.factors(0.0) {
+            return None;
+        }
         let g = &self.g;
         let (a, b, c) = (g[0][0], g[1][1], g[2][2]);
         let (x, y, z) = (g[1][0], g[2][0], g[2][1]);
@@ -222,15 +224,22 @@ fn rows_gram_6(cols: &[f64]) -> [[f64; 6]; 6] {
     g
 }
 
-/// A Cholesky factor L (its lower triangle) and the reciprocals 1 / L_jj of its diagonal, by
-/// which its column j and both triangular solves multiply: a division is several times the
-/// latency of a product, and these are on the solve's chain of dependent operations.
-struct Cholesky {
-    l: [[f64; 6]; 6],
-    inverse_diagonal: [f64; 6],
+/// A Cholesky factor L (its lower triangle) of size D and the reciprocals 1 / L_jj of its
+/// diagonal, by which its column j and both triangular solves multiply: a division is several
+/// times the latency of a product, and these are on the solve's chain of dependent operations.
+/// Sized D rather than 6, so that a solve neither clears nor copies a padded 6 x 6 array.
+struct Cholesky<const D: usize> {
+    l: [[f64; D]; D],
+    inverse_diagonal: [f64; D],
 }
 
-/// [`Gram::cholesky`] for size D:
+/// [`Gram::factors`] for size D.
+fn factors_of<const D: usize>(gram: &Gram, lambda2: f64) -> bool {
+    cholesky_of::<D>(gram, lambda2, false).is_some()
+}
+
+/// The Cholesky factor L of G + lambda^2 I = L L^T for size D, or `None` where [`Gram::factors`]
+/// says no:
 ///
 /// ```text
 /// L_jj = sqrt(G_jj + lambda^2 - sum_k<j L_jk^2),   L_ij = (G_ij - sum_k<j L_ik L_jk) (1 / L_jj)   (i > j)
@@ -239,13 +248,13 @@ struct Cholesky {
 /// With `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
 // Indices as in the formulas; with the size a constant the loops unroll.
 #[allow(clippy::needless_range_loop)]
-fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: bool) -> Option<Cholesky> {
+fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: bool) -> Option<Cholesky<D>> {
     if gram.largest_diagonal.is_nan() || gram.largest_diagonal <= 0.0 {
         return None;
     }
     let floor = WELL_CONDITIONED * gram.largest_diagonal;
-    let mut l = [[0.0; 6]; 6];
-    let mut inverse_diagonal = [0.0; 6];
+    let mut l = [[0.0; D]; D];
+    let mut inverse_diagonal = [0.0; D];
     for j in 0..D {
         let mut known = 0.0;
         for k in 0..j {
