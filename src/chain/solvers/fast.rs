@@ -77,15 +77,25 @@ impl PointResidual {
             .map(|goal| log(&(goal.transpose() * end)));
         let dr = rotation.unwrap_or_else(Vector3::zeros) * weight;
         let mut e = [0.0; 6];
-        for (slot, &row) in e.iter_mut().zip(rows) {
-            *slot = if row < 3 { dp[row] } else { dr[row - 3] };
-        }
+        write_column(&mut e, rows, &dp, &dr);
+        let (position, rotation_norm) = if rows.len() == 6 {
+            // The full mask: the mask's norms without its branches (the same sums).
+            (
+                sum_of_squares(&dp).sqrt(),
+                rotation.map(|r| sum_of_squares(&r).sqrt()),
+            )
+        } else {
+            (
+                target.mask.position_norm(&dp),
+                rotation.map(|r| target.mask.rotation_norm(&r)),
+            )
+        };
         PointResidual {
             e,
             norm: norm(&e[..rows.len()]),
-            position: target.mask.position_norm(&dp),
+            position,
             rotation,
-            rotation_norm: rotation.map(|r| target.mask.rotation_norm(&r)),
+            rotation_norm,
         }
     }
 
@@ -401,6 +411,14 @@ pub(super) fn run(path: &mut impl FastPath, kind: SolverKind, options: &SolverOp
             return run;
         }
     }
+}
+
+/// v_x^2 + v_y^2 + v_z^2, summed in that order (as [`ComponentMask::position_norm`] sums a full
+/// mask's squares).
+///
+/// [`ComponentMask::position_norm`]: crate::chain::ComponentMask::position_norm
+fn sum_of_squares(v: &Vector3<f64>) -> f64 {
+    v.x * v.x + v.y * v.y + v.z * v.z
 }
 
 /// ||v|| as nalgebra sums it for a `DVector` (the general code's norms).
