@@ -36,6 +36,27 @@ macro_rules! with_size {
     };
 }
 
+/// `$body` with `$i` bound to 0, 1, ... D - 1 in turn as literals (D <= 6): the loop over the
+/// rows or columns of a small factor written out, so that the loops inside it, whose bounds
+/// depend on `$i`, have constant trip counts and unroll (as a `for` loop over `$i` they do not,
+/// and their counters cost a quarter of a 6 x 6 solve). `$body` may `return`.
+macro_rules! for_each_index {
+    ($d:expr, $i:ident => $body:block) => {
+        for_each_index!(@ $d, $i, $body, 0 1 2 3 4 5)
+    };
+    ($d:expr, rev $i:ident => $body:block) => {
+        for_each_index!(@ $d, $i, $body, 5 4 3 2 1 0)
+    };
+    (@ $d:expr, $i:ident, $body:block, $($n:literal)*) => {
+        $(
+            if $n < $d {
+                let $i: usize = $n;
+                $body
+            }
+        )*
+    };
+}
+
 /// The Gram matrix G of the m x P Jacobian J: J J^T (by rows) when m <= P, else J^T J, of size
 /// d = min(m, P) <= 6, its lower triangle in the top-left corner of a 6 x 6 array on the stack, so
 /// that one Cholesky factorisation written for d <= 6 serves every size (3 x 3 for a position
@@ -82,6 +103,8 @@ impl Gram {
         }
         let g = if by_rows {
             rows_gram_of(cols, m)
+        } else if m == 6 {
+            with_size!(p, columns_gram_6(cols))
         } else {
             let mut g = [[0.0; 6]; 6];
             let column = |i: usize| &cols[i * m..(i + 1) * m];
@@ -175,6 +198,22 @@ fn rows_gram<const M: usize>(cols: &[f64]) -> [[f64; 6]; 6] {
     g
 }
 
+/// G = J^T J (lower triangle) for P < 6 columns of 6 rows each (a pose target's Jacobian with
+/// joints held), G_ij = c_i . c_j: [`Gram::of_columns`]'s loop with the sizes constants, so
+/// that it unrolls (the same sums).
+// Indices as in the formulas.
+#[allow(clippy::needless_range_loop)]
+fn columns_gram_6<const P: usize>(cols: &[f64]) -> [[f64; 6]; 6] {
+    let mut g = [[0.0; 6]; 6];
+    let column = |i: usize| -> &[f64; 6] { cols[i * 6..(i + 1) * 6].try_into().unwrap_or(&[0.0; 6]) };
+    for_each_index!(P, i => {
+        for j in 0..=i {
+            g[i][j] = dot(column(i), column(j));
+        }
+    });
+    g
+}
+
 /// [`rows_gram`] for `m` rows (1..=6): [`rows_gram_6`] for a full pose target.
 fn rows_gram_of(cols: &[f64], m: usize) -> [[f64; 6]; 6] {
     if m == 6 {
@@ -255,7 +294,7 @@ fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: b
     let floor = WELL_CONDITIONED * gram.largest_diagonal;
     let mut l = [[0.0; D]; D];
     let mut inverse_diagonal = [0.0; D];
-    for j in 0..D {
+    for_each_index!(D, j => {
         let mut known = 0.0;
         for k in 0..j {
             known += l[j][k] * l[j][k];
@@ -280,7 +319,7 @@ fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: b
             }
             l[i][j] = (gram.g[i][j] - known) * inverse;
         }
-    }
+    });
     Some(Cholesky { l, inverse_diagonal })
 }
 
@@ -314,20 +353,20 @@ fn solve_with<const D: usize>(
         }
     }
     // L z = rhs, then L^T y = z, in place.
-    for i in 0..D {
+    for_each_index!(D, i => {
         let mut v = y[i];
         for k in 0..i {
             v -= l[i][k] * y[k];
         }
         y[i] = v * inverse_diagonal[i];
-    }
-    for i in (0..D).rev() {
+    });
+    for_each_index!(D, rev i => {
         let mut v = y[i];
         for k in i + 1..D {
             v -= l[k][i] * y[k];
         }
         y[i] = v * inverse_diagonal[i];
-    }
+    });
     if gram.by_rows {
         for (out, c) in dx.iter_mut().zip(cols.chunks_exact(D)) {
             let c: &[f64; D] = c.try_into().unwrap_or(&[0.0; D]);
