@@ -262,6 +262,9 @@ pub struct Chain {
     joints: Vec<JointKind>,
     limits: Vec<Option<JointLimits>>,
     mounts: Vec<Rotation3<f64>>,
+    /// Whether each mount is other than the identity (see [`Chain::is_mounted`]), kept with
+    /// `mounts`.
+    mounted: Vec<bool>,
     bone_directions: Vec<Unit<Vector3<f64>>>,
     base_translation: Vector3<f64>,
     movable_base: bool,
@@ -377,6 +380,7 @@ impl Chain {
             joints: vec![JointKind::Ball; n],
             limits: vec![None; n],
             mounts: vec![Rotation3::identity(); n],
+            mounted: vec![false; n],
             bone_directions: vec![Vector3::x_axis(); n],
             base_translation: Vector3::zeros(),
             movable_base: false,
@@ -400,6 +404,7 @@ impl Chain {
             joints: Vec::with_capacity(n),
             limits: Vec::with_capacity(n),
             mounts: Vec::with_capacity(n),
+            mounted: Vec::with_capacity(n),
             bone_directions: Vec::with_capacity(n),
             base_translation,
             movable_base: false,
@@ -420,6 +425,7 @@ impl Chain {
             chain.bone_lengths.push(length);
             chain.bone_directions.push(direction);
             chain.mounts.push(segment.mount);
+            chain.mounted.push(segment.mount != Rotation3::identity());
             chain.joints.push(segment.kind);
             chain.limits.push(None);
             limits.push(segment.limits);
@@ -517,10 +523,11 @@ impl Chain {
     }
 
     /// Whether joint i's mount is a rotation other than the identity (forward kinematics skips the
-    /// product with an identity mount).
+    /// product with an identity mount); known since the chain was made, so that each walk over the
+    /// joints tests a flag rather than compares nine entries.
     #[inline]
     pub(crate) fn is_mounted(&self, i: usize) -> bool {
-        self.mounts[i] != Rotation3::identity()
+        self.mounted[i]
     }
 
     /// u_i, the direction of each bone in its joint's frame (x in the lecture's chains).
@@ -830,7 +837,7 @@ impl Chain {
         if self.movable_base
             || self.extensible_bones
             || self.joints.iter().any(|j| *j != JointKind::Ball)
-            || self.mounts.iter().any(|m| *m != Rotation3::identity())
+            || self.mounted.contains(&true)
         {
             return None;
         }
