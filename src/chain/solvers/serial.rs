@@ -29,7 +29,7 @@
 //! - nothing is allocated per iteration; the [`Solution`] (its trace: the start and the end, as
 //!   without a trace) is built once at the end.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::rngs::StdRng;
 
 use crate::chain::fk::pose_of;
@@ -143,22 +143,19 @@ impl FastSolve<'_> {
             .residual
             .rotation
             .map(|r| fast::weighted_inverse(&r, weight) * point.frame.transpose());
-        for j in 0..n {
-            let z = point.axes[j];
-            let (linear, angular) = if self.arm.joints[j].prismatic {
-                (z, Vector3::zeros())
+        // Without an orientation target no mask keeps the rotation rows (`Target::with_mask`).
+        let weighted = weighted.unwrap_or_else(Matrix3::zeros);
+        let columns = (self.arm.joints.iter())
+            .zip(&point.axes[..n])
+            .zip(&point.origins[..n])
+            .zip(self.jac[..n * m].chunks_exact_mut(m));
+        for (((joint, z), origin), column) in columns {
+            let (linear, angular) = if joint.prismatic {
+                (*z, Vector3::zeros())
             } else {
-                (
-                    z.cross(&(point.tip - point.origins[j])),
-                    weighted.map_or_else(Vector3::zeros, |a| a * z),
-                )
+                (z.cross(&(point.tip - origin)), weighted * z)
             };
-            fast::write_column(
-                &mut self.jac[j * m..(j + 1) * m],
-                &self.rows[..m],
-                &linear,
-                &angular,
-            );
+            fast::write_column(column, &self.rows[..m], &linear, &angular);
         }
     }
 
