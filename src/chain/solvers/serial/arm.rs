@@ -181,17 +181,19 @@ impl SerialArm {
             return;
         };
         let (mut r, mut t) = first.before.start();
-        for (j, joint) in self.joints.iter().enumerate() {
+        let joints = (self.joints.iter().enumerate())
+            .zip(&point.q)
+            .zip(point.axes.iter_mut().zip(&mut point.origins));
+        for (((j, joint), &q), (axis, origin)) in joints {
             if j > 0 {
                 joint.before.apply(&mut r, &mut t);
             }
-            let q = point.q[j];
             let z = match joint.coordinate {
                 Some((k, sign)) => r.column(k) * sign,
                 None => r * joint.axis.into_inner(),
             };
-            point.axes[j] = z;
-            point.origins[j] = t;
+            *axis = z;
+            *origin = t;
             if joint.prismatic {
                 t += z * q;
             } else if let Some((k, sign)) = joint.coordinate {
