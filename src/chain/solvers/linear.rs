@@ -5,7 +5,7 @@
 //! damped (DLS):              dx = J^T (J J^T + lambda^2 I)^-1 e = (J^T J + lambda^2 I)^-1 J^T e
 //! ```
 //!
-//! Both go through a Cholesky factorisation of the small Gram matrix (at most 6 x 6) when that is
+//! Both go through a Cholesky factorisation (square-root free, L D L^T) of the small Gram matrix (at most 6 x 6) when that is
 //! well conditioned (once the exactly zero rows of J are set aside, see [`Gram`]), which is exact and several times cheaper than an SVD; otherwise, near a
 //! singular configuration, through the thin SVD J = U S V^T, where the pseudo-inverse drops the
 //! singular values below the cutoff:
@@ -263,41 +263,45 @@ fn rows_gram_6(cols: &[f64]) -> [[f64; 6]; 6] {
     g
 }
 
-/// A Cholesky factor L (its lower triangle) of size D and the reciprocals 1 / L_jj of its
-/// diagonal, by which its column j and both triangular solves multiply: a division is several
-/// times the latency of a product, and these are on the solve's chain of dependent operations.
-/// Sized D rather than 6, so that a solve neither clears nor copies a padded 6 x 6 array.
-struct Cholesky<const D: usize> {
+/// The square-root-free Cholesky factorisation G + lambda^2 I = L D L^T of size D: L unit lower
+/// triangular (its strict lower triangle), and the reciprocals 1 / d_j of D, by which its column j
+/// and the solve multiply. No square root and one division per column: both are several times
+/// the latency of a product, and they are on the solve's chain of dependent operations (L L^T
+/// with L_jj = sqrt(d_j) takes a square root and a division a column). Sized D rather than 6, so
+/// that a solve neither clears nor copies a padded 6 x 6 array.
+struct Ldl<const D: usize> {
     l: [[f64; D]; D],
-    inverse_diagonal: [f64; D],
+    inverse_pivot: [f64; D],
 }
 
 /// [`Gram::factors`] for size D.
 fn factors_of<const D: usize>(gram: &Gram, lambda2: f64) -> bool {
-    cholesky_of::<D>(gram, lambda2, false).is_some()
+    ldl_of::<D>(gram, lambda2, false).is_some()
 }
 
-/// The Cholesky factor L of G + lambda^2 I = L L^T for size D, or `None` where [`Gram::factors`]
-/// says no:
+/// The factors L D L^T of G + lambda^2 I for size D, or `None` where [`Gram::factors`] says no:
 ///
 /// ```text
-/// L_jj = sqrt(G_jj + lambda^2 - sum_k<j L_jk^2),   L_ij = (G_ij - sum_k<j L_ik L_jk) (1 / L_jj)   (i > j)
+/// d_j = G_jj + lambda^2 - sum_k<j L_jk^2 d_k,   L_ij = (G_ij - sum_k<j L_ik (L_jk d_k)) (1 / d_j)   (i > j)
 /// ```
 ///
-/// With `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
+/// (d_j is the square of L L^T's pivot L_jj, so the conditioning test is the same). With
+/// `set_aside_zero_rows`, a zero diagonal entry counts as the largest one (see [`Gram`]).
 // Indices as in the formulas; with the size a constant the loops unroll.
 #[allow(clippy::needless_range_loop)]
-fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: bool) -> Option<Cholesky<D>> {
+fn ldl_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: bool) -> Option<Ldl<D>> {
     if gram.largest_diagonal.is_nan() || gram.largest_diagonal <= 0.0 {
         return None;
     }
     let floor = WELL_CONDITIONED * gram.largest_diagonal;
+    // L_ij and L_ij d_j (i > j).
     let mut l = [[0.0; D]; D];
-    let mut inverse_diagonal = [0.0; D];
+    let mut scaled = [[0.0; D]; D];
+    let mut inverse_pivot = [0.0; D];
     for_each_index!(D, j => {
         let mut known = 0.0;
         for k in 0..j {
-            known += l[j][k] * l[j][k];
+            known += l[j][k] * scaled[j][k];
         }
         let diagonal = if set_aside_zero_rows && gram.g[j][j] == 0.0 {
             gram.largest_diagonal
@@ -308,19 +312,19 @@ fn cholesky_of<const D: usize>(gram: &Gram, lambda2: f64, set_aside_zero_rows: b
         if pivot.is_nan() || pivot < floor {
             return None;
         }
-        let root = pivot.sqrt();
-        let inverse = 1.0 / root;
-        l[j][j] = root;
-        inverse_diagonal[j] = inverse;
+        let inverse = 1.0 / pivot;
+        inverse_pivot[j] = inverse;
         for i in j + 1..D {
             let mut known = 0.0;
             for k in 0..j {
-                known += l[i][k] * l[j][k];
+                known += l[i][k] * scaled[j][k];
             }
-            l[i][j] = (gram.g[i][j] - known) * inverse;
+            let v = gram.g[i][j] - known;
+            scaled[i][j] = v;
+            l[i][j] = v * inverse;
         }
     });
-    Some(Cholesky { l, inverse_diagonal })
+    Some(Ldl { l, inverse_pivot })
 }
 
 /// [`Gram::solve_into`] for size D.
@@ -334,7 +338,7 @@ fn solve_with<const D: usize>(
     lambda2: f64,
     dx: &mut [f64],
 ) -> bool {
-    let Some(Cholesky { l, inverse_diagonal }) = cholesky_of::<D>(gram, lambda2, true) else {
+    let Some(Ldl { l, inverse_pivot }) = ldl_of::<D>(gram, lambda2, true) else {
         return false;
     };
     let columns = cols.chunks_exact(m);
@@ -352,20 +356,20 @@ fn solve_with<const D: usize>(
             y[i] = 0.0;
         }
     }
-    // L z = rhs, then L^T y = z, in place.
+    // L z = rhs, then L^T y = D^-1 z, in place.
     for_each_index!(D, i => {
         let mut v = y[i];
         for k in 0..i {
             v -= l[i][k] * y[k];
         }
-        y[i] = v * inverse_diagonal[i];
+        y[i] = v;
     });
     for_each_index!(D, rev i => {
-        let mut v = y[i];
+        let mut v = y[i] * inverse_pivot[i];
         for k in i + 1..D {
             v -= l[k][i] * y[k];
         }
-        y[i] = v * inverse_diagonal[i];
+        y[i] = v;
     });
     if gram.by_rows {
         for (out, c) in dx.iter_mut().zip(cols.chunks_exact(D)) {
