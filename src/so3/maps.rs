@@ -298,11 +298,16 @@ pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
     let theta = w.norm();
     let c = if theta < 1e-2 {
         let t2 = theta * theta;
-        1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0
+        // By products, not divisions by 720 and 30240.
+        const C2: f64 = 1.0 / 720.0;
+        const C4: f64 = 1.0 / 30240.0;
+        1.0 / 12.0 + t2 * (C2 + t2 * C4)
     } else {
+        // (1 - h cos h / sin h) / t^2 = (sin h - h cos h) / (t^2 sin h), h = t / 2: one
+        // division (it is on the Jacobian's chain of dependent operations).
         let half = 0.5 * theta;
         let (sin, cos) = sin_cos(half);
-        (1.0 - half * cos / sin) / (theta * theta)
+        (sin - half * cos) / (theta * theta * sin)
     };
     identity_plus_hat_terms(w, -0.5, c)
 }
