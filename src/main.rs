@@ -5,6 +5,13 @@
 use clap::Parser;
 use so3anim::cli::Task;
 
+/// mimalloc rather than the system's malloc: the IK benchmarks and the animations allocate and
+/// free many small vectors (a solution's configurations, poses and trace), where glibc's free
+/// lists cost several times mimalloc's (`bench ik --urdf` on the Puma 560: about 3.5 % of the time
+/// per solve).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     // Mesa's Vulkan loader prints "XDG_RUNTIME_DIR is invalid or not set" on headless machines
     // where it is unset; it only looks for a display there, so point it at the temp dir. Safe:
