@@ -668,6 +668,39 @@ mod gram_tests {
         2.0 * (x - x.floor()) - 1.0
     }
 
+    /// The L D L^T solves, written out per size, against the SVD's damped solution at every shape
+    /// a residual gives (m = 1 ..= 6 rows, 1 ..= 8 columns: J J^T for m <= P, J^T J below, the
+    /// full 6-row J^T J of a pose target with joints held among them), undamped and damped.
+    #[test]
+    fn the_factored_solves_match_the_svd_at_every_size() {
+        let mut checked = 0;
+        for m in 1..=6 {
+            for p in 1..=8 {
+                let jac = DMatrix::from_fn(m, p, |i, j| entry(m * 10 + p, i, j));
+                let e = DVector::from_fn(m, |i, _| (i as f64 * 0.9 + 0.3).sin());
+                let svd = jac.clone().svd_unordered(true, true);
+                for lambda in [0.0, 1e-2, 0.5] {
+                    let l2: f64 = lambda * lambda;
+                    let Some(got) = Gram::of(&jac).unwrap().solve(&jac, &e, l2) else {
+                        // Refused as ill-conditioned: the SVD takes it (tested elsewhere).
+                        continue;
+                    };
+                    let mut expected = DVector::zeros(p);
+                    let f = |s: f64| if l2 > 0.0 { s / (s * s + l2) } else { 1.0 / s };
+                    filtered_solve(&svd, e.as_slice(), f, expected.as_mut_slice());
+                    let scale = expected.amax().max(1.0);
+                    assert!(
+                        (&got - &expected).amax() <= 1e-10 * scale,
+                        "{m} x {p}, lambda {lambda}: {got} vs {expected}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        // Nearly every shape factors (random entries are well conditioned).
+        assert!(checked >= 130, "{checked} of 144 solved by the factor");
+    }
+
     #[test]
     fn the_gram_eigenvalue_gives_the_svds_smallest_singular_value() {
         for seed in 0..50 {
