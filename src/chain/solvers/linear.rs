@@ -5,9 +5,10 @@
 //! damped (DLS):              dx = J^T (J J^T + lambda^2 I)^-1 e = (J^T J + lambda^2 I)^-1 J^T e
 //! ```
 //!
-//! Both go through a Cholesky factorisation (square-root free, L D L^T) of the small Gram matrix (at most 6 x 6) when that is
-//! well conditioned (once the exactly zero rows of J are set aside, see [`Gram`]), which is exact and several times cheaper than an SVD; otherwise, near a
-//! singular configuration, through the thin SVD J = U S V^T, where the pseudo-inverse drops the
+//! Both go through a Cholesky factorisation (its square-root-free form, L D L^T) of the small
+//! Gram matrix (at most 6 x 6) when that is well conditioned (once the exactly zero rows of J are
+//! set aside, see [`Gram`]), which is exact and several times cheaper than an SVD; otherwise, near
+//! a singular configuration, through the thin SVD J = U S V^T, where the pseudo-inverse drops the
 //! singular values below the cutoff:
 //!
 //! ```text
@@ -124,9 +125,9 @@ impl Gram {
         })
     }
 
-    /// Whether G + lambda^2 I = L L^T factors: false if a pivot is not positive or its square is
-    /// below [`WELL_CONDITIONED`] times the largest diagonal entry of G (then sigma_min /
-    /// sigma_max is below about 1e-4 and the SVD decides instead).
+    /// Whether G + lambda^2 I = L D L^T factors: false if a pivot d_j is below
+    /// [`WELL_CONDITIONED`] times the largest diagonal entry of G (then sigma_min / sigma_max is
+    /// below about 1e-4 and the SVD decides instead).
     fn factors(&self, lambda2: f64) -> bool {
         with_size!(self.size, factors_of(self, lambda2))
     }
@@ -147,7 +148,8 @@ impl Gram {
     }
 
     /// [`Gram::solve`] for the columns `cols` of `m` entries each, into `dx` (one entry per
-    /// column); false (and `dx` unspecified) if G + lambda^2 I does not factor ([`Gram::factors`]) or dx is not finite.
+    /// column); false (and `dx` unspecified) if G + lambda^2 I does not factor
+    /// ([`Gram::factors`]) or dx is not finite.
     fn solve_into(&self, cols: &[f64], m: usize, e: &[f64], lambda2: f64, dx: &mut [f64]) -> bool {
         with_size!(self.size, solve_with(self, cols, m, e, lambda2, dx))
     }
