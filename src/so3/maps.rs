@@ -292,8 +292,9 @@ pub fn right_jacobian(w: &Vector3<f64>) -> Matrix3<f64> {
 /// J_l(w)^-1 = I - hat(w) / 2 + (1 / t^2 - (1 + cos t) / (2 t sin t)) hat(w)^2
 /// ```
 ///
-/// The coefficient is evaluated as (1 - (t / 2) cot(t / 2)) / t^2, which is finite at t = pi
-/// (where the printed form is 0 / 0) and uses the series 1/12 + t^2/720 below 1e-2.
+/// The coefficient is (1 - h cot h) / t^2 with h = t / 2, evaluated as (sin h - h cos h) /
+/// (t^2 sin h), which is finite at t = pi (where the printed form is 0 / 0), and by the series
+/// 1/12 + t^2/720 + t^4/30240 below 1e-2.
 pub fn left_jacobian_inverse(w: &Vector3<f64>) -> Matrix3<f64> {
     let theta = w.norm();
     let c = if theta < 1e-2 {
