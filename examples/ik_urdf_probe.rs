@@ -13,10 +13,7 @@
 //! system allocator, not the binary's mimalloc.
 use std::path::Path;
 
-use so3anim::bench::ik_urdf::{
-    INITIAL_DAMPING, MAX_ITERATIONS, PROGRESS_WINDOW, RESTART_SEED_OFFSET, RESTARTS, TOLERANCE,
-    random_target_poses,
-};
+use so3anim::bench::ik_urdf::{RESTART_SEED_OFFSET, bench_options, random_target_poses};
 use so3anim::chain::urdf::{UrdfArm, read_urdf_file};
 use so3anim::chain::{Solution, SolverKind, SolverOptions, Target, solve};
 
@@ -51,16 +48,8 @@ fn main() {
     });
     let targets = random_target_poses(&arm, 200, seed);
     let options = SolverOptions {
-        tolerance: TOLERANCE,
-        rotation_tolerance: TOLERANCE,
-        max_iterations: MAX_ITERATIONS,
-        start: Some(arm.start.clone()),
-        record_trace: false,
-        restarts: RESTARTS,
         restart_seed,
-        initial_damping: INITIAL_DAMPING,
-        progress_window: PROGRESS_WINDOW,
-        ..SolverOptions::default()
+        ..bench_options(&arm, seed)
     };
     let solutions = solve_all(&arm, &targets, kind, &options);
     let converged = solutions.iter().filter(|s| s.converged()).count();

@@ -172,13 +172,11 @@ fn checked(chain: &Chain, target: &Target, solution: &crate::chain::Solution) ->
         && chain.limit_violations(&solution.configuration).is_empty()
 }
 
-/// Runs every solver on `targets` poses of `arm` drawn from `seed`.
-pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> {
-    if targets == 0 {
-        return Err(Error::input("bench ik --urdf needs at least 1 target"));
-    }
-    let poses = random_target_poses(arm, targets, seed);
-    let options = SolverOptions {
+/// The options of every solve of the benchmark on `arm` with targets from `seed`: the
+/// tolerances, the cap, all joints at 0 (clipped into the limits) as the start, no trace, the
+/// restarts from seed `seed + RESTART_SEED_OFFSET`, the initial damping and the progress window.
+pub fn bench_options(arm: &UrdfArm, seed: u64) -> SolverOptions {
+    SolverOptions {
         tolerance: TOLERANCE,
         rotation_tolerance: TOLERANCE,
         max_iterations: MAX_ITERATIONS,
@@ -189,7 +187,16 @@ pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> 
         initial_damping: INITIAL_DAMPING,
         progress_window: PROGRESS_WINDOW,
         ..SolverOptions::default()
-    };
+    }
+}
+
+/// Runs every solver on `targets` poses of `arm` drawn from `seed`.
+pub fn run(arm: &UrdfArm, targets: usize, seed: u64) -> Result<UrdfBenchReport> {
+    if targets == 0 {
+        return Err(Error::input("bench ik --urdf needs at least 1 target"));
+    }
+    let poses = random_target_poses(arm, targets, seed);
+    let options = bench_options(arm, seed);
     let mut rows = Vec::new();
     for solver in SolverKind::ALL {
         if let Err(e) = solver.check_supports(&arm.chain, &poses[0]) {
